@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.18)
+project(SpinPaint VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SPIN_BUILD_TESTS "Build the test suite" ON)
+option(SPIN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# === Dependencies: Debian packages only, found, never downloaded
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(spectra REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+
+# CHOLMOD (SuiteSparse 5.x ships no CMake config): headers, library and its BLAS.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(spin_cholmod INTERFACE)
+target_include_directories(spin_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(spin_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+
+# Warnings per target, never global.
+function(spin_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+endfunction()
+
+# === core: numerics, mesh, I/O, solver thread. No GL, GLM, GLFW or ImGui.
+add_library(spin_core STATIC
+  core/src/status.cpp
+  core/src/obj_io.cpp
+  core/src/tri_mesh.cpp
+  core/src/geometry.cpp
+  core/src/dirac.cpp
+  core/src/spin_solver.cpp
+  core/src/rho_source.cpp
+  core/src/primitives.cpp
+)
+add_library(spin::core ALIAS spin_core)
+target_include_directories(spin_core PUBLIC core/include)
+target_compile_features(spin_core PUBLIC cxx_std_17)
+target_link_libraries(spin_core
+  PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE Spectra::Spectra tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY})
+target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+spin_warnings(spin_core)
+
+# === CLI
+add_executable(spinpaint-cli app/cli/main.cpp)
+target_link_libraries(spinpaint-cli PRIVATE spin::core nlohmann_json::nlohmann_json)
+spin_warnings(spinpaint-cli)
+
+# === Tests
+if(SPIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

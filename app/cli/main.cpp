@@ -1,0 +1,400 @@
+// spinpaint-cli: headless spin transformations (Crane, Pinkall, Schröder 2011) of OBJ meshes.
+// Exit codes: 0 ok, 2 usage, 3 bad input, 4 solve failed, 5 output could not be written.
+
+#include "spin/geometry.h"
+#include "spin/obj_io.h"
+#include "spin/primitives.h"
+#include "spin/rho_source.h"
+#include "spin/spin_solver.h"
+#include "spin/tri_mesh.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace {
+
+using nlohmann::json;
+using namespace spin;
+
+constexpr int kExitOk = 0, kExitUsage = 2, kExitBadInput = 3, kExitSolveFailed = 4, kExitWriteFailed = 5;
+
+const char* kUsage = R"(usage:
+  spinpaint-cli apply IN.obj -o OUT.obj (--rho-image IMG [--scale S] | --rho-file F | --rho-const C)
+                [--variant standard|generalized|spinxform] [--place original|unit] [--tolerance T]
+                [--max-iterations N] [--json]
+  spinpaint-cli stats ORIGINAL.obj DEFORMED.obj [--json]
+  spinpaint-cli info IN.obj [--json]
+  spinpaint-cli generate uv-sphere|icosphere|cube-sphere [--resolution N] -o OUT.obj
+  spinpaint-cli generate bumps-image [--resolution PIXELS] -o OUT.png
+  spinpaint-cli --help
+
+exit codes: 0 ok, 2 usage, 3 bad input, 4 solve failed, 5 output could not be written
+)";
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// === Arguments: positionals, --key value options and --flags, checked against what a command accepts.
+struct Args {
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> options;
+  std::set<std::string> flags;
+  std::string error;
+
+  bool has(const std::string& k) const { return options.count(k) > 0; }
+  std::string get(const std::string& k, const std::string& fallback = "") const {
+    auto it = options.find(k);
+    return it == options.end() ? fallback : it->second;
+  }
+};
+
+Args parseArgs(int argc, char** argv, int first, const std::set<std::string>& valueOptions,
+               const std::set<std::string>& flagOptions) {
+  Args a;
+  for (int i = first; i < argc; ++i) {
+    const std::string s = argv[i];
+    if (s.size() > 1 && s[0] == '-' && !(s.size() > 1 && (std::isdigit(s[1]) || s[1] == '.'))) {
+      if (valueOptions.count(s)) {
+        if (i + 1 >= argc) return a.error = s + " needs a value", a;
+        if (a.options.count(s)) return a.error = s + " given twice", a;
+        a.options[s] = argv[++i];
+      } else if (flagOptions.count(s)) {
+        a.flags.insert(s);
+      } else {
+        return a.error = "unknown option " + s, a;
+      }
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+bool parseNumber(const std::string& s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return !s.empty() && end && *end == '\0' && std::isfinite(out);
+}
+bool parseInt(const std::string& s, int& out) {
+  char* end = nullptr;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  out = static_cast<int>(v);
+  return !s.empty() && end && *end == '\0' && v > 0 && v < (1 << 30);
+}
+
+int usageError(const std::string& message) {
+  std::cerr << "spinpaint-cli: " << message << "\n" << kUsage;
+  return kExitUsage;
+}
+int fail(int code, const std::string& message) {
+  std::cerr << "spinpaint-cli: " << message << "\n";
+  return code;
+}
+int exitCodeFor(const Status& s) {
+  switch (s.code) {
+  case StatusCode::Ok:
+    return kExitOk;
+  case StatusCode::InvalidInput:
+    return kExitBadInput;
+  case StatusCode::IoError:
+    return kExitWriteFailed;
+  default:
+    return kExitSolveFailed;
+  }
+}
+
+json meshJson(const TriMesh& m) {
+  return {{"vertices", m.nVertices()},
+          {"faces", m.nFaces()},
+          {"edges", m.nEdges()},
+          {"boundary_loops", m.nBoundaryLoops()},
+          {"genus", m.genus},
+          {"components", m.nComponents},
+          {"euler_characteristic", m.eulerCharacteristic},
+          {"has_uv", m.hasUV}};
+}
+
+void printWarnings(const ObjModel& model) {
+  for (const std::string& w : model.warnings) std::cerr << "spinpaint-cli: warning: " << w << "\n";
+}
+
+// === apply
+int cmdApply(int argc, char** argv) {
+  const Args a = parseArgs(argc, argv, 2,
+                           {"-o", "--rho-image", "--scale", "--rho-file", "--rho-const", "--variant", "--place",
+                            "--tolerance", "--max-iterations"},
+                           {"--json"});
+  if (!a.error.empty()) return usageError(a.error);
+  if (a.positional.size() != 1) return usageError("apply takes exactly one input mesh");
+  if (!a.has("-o")) return usageError("apply needs -o OUT.obj");
+  const int nSources = a.has("--rho-image") + a.has("--rho-file") + a.has("--rho-const");
+  if (nSources != 1) return usageError("give exactly one of --rho-image, --rho-file, --rho-const");
+  if (a.has("--scale") && !a.has("--rho-image")) return usageError("--scale applies to --rho-image only");
+
+  SpinOptions options;
+  if (a.has("--variant") && !parseVariant(a.get("--variant"), options.variant))
+    return usageError("unknown variant '" + a.get("--variant") + "' (standard, generalized, spinxform)");
+  if (a.has("--place") && !parsePlacement(a.get("--place"), options.placement))
+    return usageError("unknown placement '" + a.get("--place") + "' (original, unit)");
+  if (a.has("--tolerance") && (!parseNumber(a.get("--tolerance"), options.tolerance) || options.tolerance <= 0))
+    return usageError("--tolerance needs a positive number");
+  if (a.has("--max-iterations") && !parseInt(a.get("--max-iterations"), options.maxIterations))
+    return usageError("--max-iterations needs a positive integer");
+  double scale = 5.0, rhoConst = 0.0;
+  if (a.has("--scale") && !parseNumber(a.get("--scale"), scale)) return usageError("--scale needs a number");
+  if (a.has("--rho-const") && !parseNumber(a.get("--rho-const"), rhoConst))
+    return usageError("--rho-const needs a finite number");
+  const bool asJson = a.flags.count("--json") > 0;
+  const std::string input = a.positional[0], output = a.get("-o");
+
+  // Load
+  double t0 = now();
+  ObjModel model;
+  auto mesh = std::make_shared<TriMesh>();
+  Status s = readObj(input, model);
+  const double tRead = now() - t0;
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  printWarnings(model);
+  t0 = now();
+  s = buildTriMesh(model, *mesh);
+  const double tBuild = now() - t0;
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+
+  // rho
+  t0 = now();
+  Eigen::VectorXd rho;
+  if (a.has("--rho-image")) {
+    GrayImage image;
+    s = loadGrayImage(a.get("--rho-image"), image);
+    if (s.ok()) s = rhoFromImage(*mesh, image, scale, rho);
+  } else if (a.has("--rho-file")) {
+    s = rhoFromFile(a.get("--rho-file"), mesh->nFaces(), rho);
+  } else {
+    rho = Eigen::VectorXd::Constant(mesh->nFaces(), rhoConst);
+  }
+  const double tRho = now() - t0;
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+
+  // Solve
+  SpinSolver solver(mesh);
+  if (!solver.setupStatus().ok()) return fail(exitCodeFor(solver.setupStatus()), solver.setupStatus().message);
+  const SpinResult r = solver.solve(rho, options);
+  if (!r.status.ok()) return fail(exitCodeFor(r.status), "solve failed: " + r.status.message);
+
+  // Write: the result in the file's vertex order; unused `v` keep their position.
+  t0 = now();
+  std::vector<Eigen::Vector3d> positions = model.positions;
+  for (int v = 0; v < mesh->nVertices(); ++v) positions[mesh->vertexToObj[v]] = r.positions.row(v).transpose();
+  s = writeObj(output, model, positions);
+  const double tWrite = now() - t0;
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+
+  const SetupTimes& st = solver.setupTimes();
+  json j = {{"command", "apply"},
+            {"input", input},
+            {"output", output},
+            {"variant", variantName(options.variant)},
+            {"placement", placementName(options.placement)},
+            {"tolerance", options.tolerance},
+            {"eigenvalue", r.eigenvalue},
+            {"eigen_residual", r.eigenResidual},
+            {"iterations", r.iterations},
+            {"converged", r.converged},
+            {"shift", r.shift},
+            {"poisson_residual", r.poissonResidual},
+            {"integrability_residual", r.integrabilityResidual},
+            {"q_mean", r.qMean},
+            {"q_max", r.qMax},
+            {"rho_min", rho.minCoeff()},
+            {"rho_max", rho.maxCoeff()}};
+  j.update(meshJson(*mesh));
+  const double load = tRead + tBuild + tRho;
+  j["seconds"] = {
+      {"load", {{"total", load}, {"read", tRead}, {"build", tBuild}, {"rho", tRho}}},
+      {"setup",
+       {{"total", st.total()}, {"pattern", st.pattern}, {"analysis", st.analysis}, {"laplacian", st.laplacian}}},
+      {"update",
+       {{"total", r.times.total()},
+        {"assembly", r.times.assembly},
+        {"factorization", r.times.factorization},
+        {"iterations", r.times.iterations},
+        {"poisson", r.times.poisson},
+        {"quality", r.times.quality}}},
+      {"write", {{"total", tWrite}}},
+      {"total", load + st.total() + r.times.total() + tWrite}};
+  if (asJson) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s -> %s\n", input.c_str(), output.c_str());
+    std::printf("  mesh        %d vertices, %d faces, %d boundary loops, genus %d%s\n", mesh->nVertices(),
+                mesh->nFaces(), mesh->nBoundaryLoops(), mesh->genus, mesh->hasUV ? ", texture coordinates" : "");
+    std::printf("  rho         [%.4g, %.4g]\n", rho.minCoeff(), rho.maxCoeff());
+    std::printf("  eigen       %s: gamma = %.10g, residual %.3g after %d solves%s\n", variantName(options.variant),
+                r.eigenvalue, r.eigenResidual, r.iterations, r.converged ? " (converged)" : "");
+    std::printf("  poisson     residual %.3g, integrability residual %.3g\n", r.poissonResidual,
+                r.integrabilityResidual);
+    std::printf("  conformal   Q_mean %.6f, Q_max %.6f (1 is ideal)\n", r.qMean, r.qMax);
+    std::printf("  seconds     load %.3f, setup %.3f (pattern %.3f, analysis %.3f, laplacian %.3f),\n", load,
+                st.total(), st.pattern, st.analysis, st.laplacian);
+    std::printf("              update %.3f (assembly %.3f, factorization %.3f, iterations %.3f, poisson %.3f), "
+                "write %.3f\n",
+                r.times.total(), r.times.assembly, r.times.factorization, r.times.iterations, r.times.poisson, tWrite);
+  }
+  return kExitOk;
+}
+
+// === stats
+int cmdStats(int argc, char** argv) {
+  const Args a = parseArgs(argc, argv, 2, {}, {"--json"});
+  if (!a.error.empty()) return usageError(a.error);
+  if (a.positional.size() != 2) return usageError("stats takes ORIGINAL.obj DEFORMED.obj");
+  ObjModel m0, m1;
+  TriMesh t0, t1;
+  Status s = loadMesh(a.positional[0], m0, t0);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  s = loadMesh(a.positional[1], m1, t1);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  if (t0.nVertices() != t1.nVertices() || t0.F != t1.F)
+    return fail(kExitBadInput, a.positional[1] + ": does not have the same vertices and faces as " + a.positional[0] +
+                                   " (stats compares two immersions of one mesh)");
+  const Eigen::VectorXd q = quasiConformalError(t0.V, t1.V, t0.F);
+  const QuasiConformalStats qs = quasiConformalStats(q, faceAreas(t0.V, t0.F));
+  const double area0 = totalArea(t0.V, t0.F), area1 = totalArea(t1.V, t1.F);
+  json j = {{"command", "stats"},
+            {"original", a.positional[0]},
+            {"deformed", a.positional[1]},
+            {"q_mean", qs.mean},
+            {"q_max", qs.max},
+            {"area_original", area0},
+            {"area_deformed", area1},
+            {"area_change", area1 / area0 - 1.0}};
+  j.update(meshJson(t0));
+  if (t0.closed()) {
+    const double vol0 = enclosedVolume(t0.V, t0.F), vol1 = enclosedVolume(t1.V, t1.F);
+    j["volume_original"] = vol0;
+    j["volume_deformed"] = vol1;
+    j["volume_change"] = vol1 / vol0 - 1.0;
+  } else {
+    j["volume_original"] = j["volume_deformed"] = j["volume_change"] = nullptr; // no volume with boundary
+  }
+  if (a.flags.count("--json")) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("  conformal  Q_mean %.6f, Q_max %.6f (1 is ideal)\n", qs.mean, qs.max);
+    std::printf("  area       %.6g -> %.6g (%+.3f %%)\n", area0, area1, 100.0 * (area1 / area0 - 1.0));
+    if (t0.closed())
+      std::printf("  volume     %.6g -> %.6g (%+.3f %%)\n", j["volume_original"].get<double>(),
+                  j["volume_deformed"].get<double>(), 100.0 * j["volume_change"].get<double>());
+    else
+      std::printf("  volume     (mesh has boundary: no enclosed volume)\n");
+  }
+  return kExitOk;
+}
+
+// === info
+int cmdInfo(int argc, char** argv) {
+  const Args a = parseArgs(argc, argv, 2, {}, {"--json"});
+  if (!a.error.empty()) return usageError(a.error);
+  if (a.positional.size() != 1) return usageError("info takes one mesh");
+  ObjModel model;
+  TriMesh mesh;
+  const Status s = loadMesh(a.positional[0], model, mesh);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  printWarnings(model);
+  json j = meshJson(mesh);
+  j["command"] = "info";
+  j["input"] = a.positional[0];
+  j["area"] = totalArea(mesh.V, mesh.F);
+  j["unused_vertices"] = static_cast<int>(model.positions.size()) - mesh.nVertices();
+  j["polygons"] = model.nPolygons();
+  j["materials"] = model.materialNames;
+  if (a.flags.count("--json")) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s: %d vertices (%d unused), %d polygons -> %d triangles, %d edges\n", a.positional[0].c_str(),
+                mesh.nVertices(), j["unused_vertices"].get<int>(), model.nPolygons(), mesh.nFaces(), mesh.nEdges());
+    std::printf("  %d boundary loops, genus %d, Euler characteristic %d, %s texture coordinates, area %.6g\n",
+                mesh.nBoundaryLoops(), mesh.genus, mesh.eulerCharacteristic, mesh.hasUV ? "with" : "without",
+                j["area"].get<double>());
+  }
+  return kExitOk;
+}
+
+// === generate
+int cmdGenerate(int argc, char** argv) {
+  const Args a = parseArgs(argc, argv, 2, {"-o", "--resolution"}, {});
+  if (!a.error.empty()) return usageError(a.error);
+  if (a.positional.size() != 1 || !a.has("-o")) return usageError("generate takes a kind and -o OUT.obj");
+  int n = 0;
+  if (a.has("--resolution") && !parseInt(a.get("--resolution"), n)) return usageError("--resolution needs N > 0");
+  const std::string kind = a.positional[0];
+  ObjModel model;
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  if (kind == "uv-sphere") {
+    n = n ? n : 32;
+    model = uvSphere(2 * n, n);
+  } else if (kind == "icosphere") {
+    icosahedralSphere(n ? n : 20, V, F);
+    model = modelFromArrays(V, F);
+  } else if (kind == "bumps-image") {
+    // A demo rho image: gray 0.5 (no change) with raised and lowered smooth bumps away from the poles.
+    GrayImage img;
+    img.width = img.height = n ? n : 512;
+    img.values.assign(static_cast<size_t>(img.width) * img.height, 0.5);
+    const double bumps[][4] = {{0.12, 0.55, 0.06, 0.45}, {0.37, 0.42, 0.05, -0.35}, {0.62, 0.6, 0.07, 0.4},
+                               {0.87, 0.45, 0.05, 0.35}, {0.5, 0.3, 0.04, -0.3},    {0.25, 0.7, 0.04, 0.3}};
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const double u = (x + 0.5) / img.width, v = (y + 0.5) / img.height;
+        double g = 0.5;
+        for (const auto& b : bumps) {
+          const double du = std::min(std::abs(u - b[0]), 1.0 - std::abs(u - b[0])) * 2.0; // longitude wraps
+          g += b[3] * std::exp(-(du * du + (v - b[1]) * (v - b[1])) / (2 * b[2] * b[2]));
+        }
+        img.values[static_cast<size_t>(y) * img.width + x] = g;
+      }
+    const Status s = writeGrayPng(a.get("-o"), img);
+    if (!s.ok()) return fail(exitCodeFor(s), s.message);
+    return kExitOk;
+  } else if (kind == "cube-sphere") {
+    cubeSphere(n ? n : 48, V, F);
+    model = modelFromArrays(V, F);
+  } else {
+    return usageError("unknown kind '" + kind + "' (uv-sphere, icosphere, cube-sphere, bumps-image)");
+  }
+  const Status s = writeObj(a.get("-o"), model, model.positions);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  return kExitOk;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usageError("no command");
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") return std::cout << kUsage, kExitOk;
+  try {
+    if (cmd == "apply") return cmdApply(argc, argv);
+    if (cmd == "stats") return cmdStats(argc, argv);
+    if (cmd == "info") return cmdInfo(argc, argv);
+    if (cmd == "generate") return cmdGenerate(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return fail(kExitSolveFailed, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(kExitSolveFailed, std::string("internal error: ") + e.what());
+  }
+  return usageError("unknown command '" + cmd + "'");
+}

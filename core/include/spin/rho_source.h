@@ -1,0 +1,40 @@
+#pragma once
+// Where the change of mean-curvature half-density rho (one value per face, paper Sec. 5.3) comes from.
+
+#include "spin/status.h"
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace spin {
+
+/// A grayscale image, values in [0, 1], row 0 at the BOTTOM (SpinXForm's and OpenGL's origin).
+struct GrayImage {
+  int width = 0, height = 0;
+  std::vector<double> values; // width * height, row-major from the bottom row
+  double at(int x, int y) const { return values[static_cast<size_t>(y) * width + x]; }
+  /// Bilinear sample at pixel coordinates (x, y): pixels floor(x), floor(x)+1 (likewise y), clamped.
+  double sampleBilinear(double x, double y) const;
+};
+
+/// Loads any image stb_image reads (PNG, TGA, JPEG, BMP, PSD, GIF, HDR, PIC, PNM), 8 or 16 bit; colour images
+/// are converted to luminance. 8-bit values are divided by 255, 16-bit ones by 65535.
+Status loadGrayImage(const std::string& path, GrayImage& out);
+
+/// Writes an 8-bit grayscale PNG (values clamped to [0, 1]; row 0 of the image is the bottom row), atomically.
+Status writeGrayPng(const std::string& path, const GrayImage& image);
+
+/// SpinXForm's mapping: rho per face = mean of three bilinear samples, one at each corner's texture coordinate
+/// (u, v) at pixel coordinates (u w, v h); gray g maps to rho = (2g - 1) * scale (scale 5 in SpinXForm).
+/// @return InvalidInput when the mesh has no texture coordinates.
+Status rhoFromImage(const TriMesh& mesh, const GrayImage& image, double scale, Eigen::VectorXd& rhoPerFace);
+
+/// One value per line (blank lines and lines starting with '#' skipped); exactly #F values.
+Status rhoFromFile(const std::string& path, int nFaces, Eigen::VectorXd& rhoPerFace);
+
+/// Writes one value per line (%.17g), atomically.
+Status writeRhoFile(const std::string& path, const Eigen::VectorXd& rhoPerFace);
+
+} // namespace spin

@@ -1,0 +1,118 @@
+#pragma once
+// Spin transformations of a triangle mesh (Crane, Pinkall, Schröder 2011): for a change of mean-curvature
+// half-density rho per face, the similarity field lambda (the eigenproblem of Eq. 6 or 7) and the new surface
+// (the Poisson problem of Sec. 5.6, edge vectors of Eq. 8).
+//
+// SpinSolver is stateful, one per mesh: the pattern of E, its symbolic analysis and the Laplacian factor are
+// made once; each solve() assembles new values, factorises and iterates; preview() reuses the previous
+// factor as a preconditioner for cheap live updates. Use it from one thread at a time; cancellation is polled
+// between stages and iterations.
+
+#include "spin/status.h"
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace spin {
+
+enum class EigenVariant {
+  Standard,    // Eq. 7: (AV)*(AV) l = gamma l, V = M_V^{-1/2} rescaled to mean 1, smallest gamma, converged
+  Generalized, // Eq. 6: A*A l = gamma B*A l, the gamma of smallest |gamma|, converged
+  SpinXForm    // SpinXForm v0.1: E = A^H M_F A, exactly 3 inverse iterations from lambda = 1
+};
+enum class Placement {
+  Original, // the input's frame and units: centroid, total area and orientation matched (best similarity)
+  Unit      // SpinXForm's: centred at the mean vertex, largest vertex norm 1
+};
+
+const char* variantName(EigenVariant v);
+const char* placementName(Placement p);
+bool parseVariant(const std::string& name, EigenVariant& out);
+bool parsePlacement(const std::string& name, Placement& out);
+
+struct SpinOptions {
+  EigenVariant variant = EigenVariant::Standard;
+  Placement placement = Placement::Original;
+  double tolerance = 1e-10;   // relative eigen residual |E l - gamma l| / (|gamma| |l|) to stop at
+  int maxIterations = 100;    // linear solves before NotConverged
+  bool warmStart = true;      // start from the previous lambda of this solver, when there is one
+  int previewIterations = 3;  // preconditioned steps of preview()
+  bool computeQuality = true; // per-face quasi-conformal error of the result
+};
+
+/// Cheap to copy and poll. Default-constructed: never cancelled (CLI, tests).
+class CancelToken {
+public:
+  CancelToken() = default;
+  CancelToken(const std::atomic<std::uint64_t>* latest, std::uint64_t generation)
+      : latest_(latest), generation_(generation) {}
+  bool cancelled() const { return latest_ && latest_->load(std::memory_order_relaxed) != generation_; }
+
+private:
+  const std::atomic<std::uint64_t>* latest_ = nullptr;
+  std::uint64_t generation_ = 0;
+};
+
+/// Seconds spent per mesh, once.
+struct SetupTimes {
+  double pattern = 0, analysis = 0, laplacian = 0;
+  double total() const { return pattern + analysis + laplacian; }
+};
+/// Seconds spent per rho.
+struct UpdateTimes {
+  double assembly = 0, factorization = 0, iterations = 0, poisson = 0, quality = 0;
+  double total() const { return assembly + factorization + iterations + poisson + quality; }
+};
+
+struct SpinResult {
+  Status status;
+  Eigen::MatrixX3d positions;       // #V by 3 (TriMesh order), placed as asked
+  Eigen::MatrixX4d lambda;          // #V quaternions (w x y z), mean |lambda|^2 = 1
+  double eigenvalue = 0;            // gamma
+  double eigenResidual = 0;         // relative residual of the eigen equation (see README)
+  int iterations = 0;               // linear solves with the factor
+  bool converged = false;           // residual below tolerance (always false for spinxform's fixed 3 steps)
+  double poissonResidual = 0;       // |L f - b| / |b| of the Poisson system
+  double integrabilityResidual = 0; // sum w |df - e~|^2 / sum w |e~|^2 (Sec. 5.6's r, relative)
+  double shift = 0;                 // diagonal shift used in the factorisation (0 unless E was singular)
+  bool preview = false;             // from preview(): previous factor, fixed number of steps
+  Eigen::VectorXd qcPerFace;        // #F quasi-conformal error (Sec. 6.1)
+  double qMean = 1, qMax = 1;
+  UpdateTimes times;
+};
+
+class SpinSolver {
+public:
+  /// Does the per-mesh set-up; check setupStatus() before solving.
+  explicit SpinSolver(std::shared_ptr<const TriMesh> mesh);
+  ~SpinSolver();
+  SpinSolver(const SpinSolver&) = delete;
+  SpinSolver& operator=(const SpinSolver&) = delete;
+
+  const Status& setupStatus() const;
+  const SetupTimes& setupTimes() const;
+  const TriMesh& mesh() const;
+
+  /// Full update: assemble, factorise, iterate to options.tolerance, reconstruct.
+  SpinResult solve(const Eigen::VectorXd& rhoPerFace, const SpinOptions& options,
+                   const CancelToken& cancel = CancelToken());
+
+  /// Live-preview update: options.previewIterations preconditioned inverse-iteration steps with the factor of
+  /// the last solve() (no refactorisation), warm-started from its lambda. Falls back to solve() when there is
+  /// no previous factor for this variant.
+  SpinResult preview(const Eigen::VectorXd& rhoPerFace, const SpinOptions& options,
+                     const CancelToken& cancel = CancelToken());
+
+  /// Forgets the previous lambda (the next solve starts from lambda = 1).
+  void resetWarmStart();
+
+private:
+  struct Internals;
+  std::unique_ptr<Internals> d_;
+};
+
+} // namespace spin

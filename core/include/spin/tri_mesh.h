@@ -1,0 +1,55 @@
+#pragma once
+// The triangle mesh the numerics work on: validated, compact (unused OBJ vertices dropped), immutable once
+// built. Polygons of the file are split into triangle fans; the maps back to the file are kept.
+
+#include "spin/obj_io.h"
+#include "spin/status.h"
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace spin {
+
+struct TriMesh {
+  // === Geometry and connectivity
+  Eigen::MatrixX3d V; // #V by 3 positions of the used vertices
+  Eigen::MatrixX3i F; // #F by 3 triangles, counter-clockwise seen from outside (indices into V)
+
+  // === Maps to the file
+  std::vector<int> vertexToObj;   // #V: index into ObjModel::positions
+  std::vector<int> objToVertex;   // #positions: index into V, -1 for an unused `v`
+  std::vector<int> faceToPolygon; // #F: polygon of ObjModel the triangle came from
+  bool hasUV = false;             // every corner has a texture coordinate
+  Eigen::MatrixXd cornerUV;       // #F by 6 (u0 v0 u1 v1 u2 v2) when hasUV, else empty
+
+  // === Topology (filled by build)
+  Eigen::MatrixX2i edges;                      // #E by 2 undirected edges, edges(e,0) < edges(e,1)
+  std::vector<std::vector<int>> boundaryLoops; // each loop's vertices in order (surface on the left, see .cpp)
+  std::vector<char> isBoundaryVertex;          // #V
+  int nComponents = 0;
+  int eulerCharacteristic = 0; // V - E + F
+  int genus = 0;               // (2 - b - chi) / 2 for a connected surface with b boundary loops
+
+  int nVertices() const { return static_cast<int>(V.rows()); }
+  int nFaces() const { return static_cast<int>(F.rows()); }
+  int nEdges() const { return static_cast<int>(edges.rows()); }
+  int nBoundaryLoops() const { return static_cast<int>(boundaryLoops.size()); }
+  bool closed() const { return boundaryLoops.empty(); }
+};
+
+/// Builds and validates the mesh of an OBJ model. Checks, each with a message naming the file, line and
+/// element: no faces; NaN/Inf coordinates; a face that repeats a vertex or has zero area; an edge shared by
+/// more than two faces; a vertex whose faces form several fans (non-manifold vertex); two faces that
+/// traverse an edge in the same direction (inconsistent orientation); several connected components
+/// (refused: SpinPaint solves one connected surface). Unused `v` are ignored (their index is kept in the maps).
+Status buildTriMesh(const ObjModel& model, TriMesh& out);
+
+/// Builds a mesh straight from arrays (generated meshes, tests): same checks as buildTriMesh.
+Status buildTriMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, TriMesh& out);
+
+/// Convenience: readObj + buildTriMesh.
+Status loadMesh(const std::string& path, ObjModel& model, TriMesh& mesh);
+
+} // namespace spin

@@ -1,0 +1,701 @@
+// OBJ reading and writing. tinyobjloader parses faces, groups and materials; a cheap pre-scan of the lines
+// supplies what tinyobj does not keep: the line of every `v` and `f`, the `mtllib` names as written, the
+// `usemtl` name of every face and which corners have a `vt`/`vn` field. The pre-scan also reads the `v` and
+// `vt` numbers itself: tinyobj's number parser is not round-trip exact and reads nan/inf as 0.
+
+#include "spin/obj_io.h"
+
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <string>
+#include <system_error>
+#include <unistd.h>
+#include <unordered_map>
+
+namespace spin {
+
+namespace fs = std::filesystem;
+
+bool ObjModel::hasTexcoords() const {
+  if (cornerVT.empty()) return false;
+  return std::all_of(cornerVT.begin(), cornerVT.end(), [](int i) { return i >= 0; });
+}
+
+namespace {
+
+using FilePtr = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
+
+bool isBlank(char c) {
+  return c == ' ' || c == '\t';
+}
+
+std::string errnoText(int err) {
+  return std::strerror(err);
+}
+
+std::string at(const std::string& path, int line) {
+  return path + ":" + std::to_string(line) + ": ";
+}
+
+// Reads a whole file; false with a reason on failure.
+bool readWholeFile(const std::string& path, std::string& text, std::string& reason) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    reason = "it is a folder";
+    return false;
+  }
+  FilePtr f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) {
+    reason = errnoText(errno);
+    return false;
+  }
+  text.clear();
+  const uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size < (uintmax_t(1) << 40)) text.reserve(static_cast<size_t>(size) + 1);
+  char buf[1 << 16];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) text.append(buf, n);
+  if (std::ferror(f.get())) {
+    reason = errnoText(errno);
+    return false;
+  }
+  return true;
+}
+
+// Calls fn(lineNumber, begin, end) for every line, splitting like tinyobj (\n, \r\n and \r end a line). The
+// range stops at an embedded NUL, as tinyobj parses the line's c_str(). fn returns false to stop.
+template <class Fn>
+void forEachLine(const std::string& text, Fn&& fn) {
+  const char* const base = text.data();
+  const size_t n = text.size();
+  size_t pos = 0;
+  int lineNo = 0;
+  while (pos < n) {
+    size_t end = pos;
+    while (end < n && base[end] != '\n' && base[end] != '\r') ++end;
+    ++lineNo;
+    const char* b = base + pos;
+    const char* e = base + end;
+    if (const void* nul = std::memchr(b, '\0', end - pos)) e = static_cast<const char*>(nul);
+    if (!fn(lineNo, b, e, pos)) return;
+    pos = (end + 1 < n && base[end] == '\r' && base[end + 1] == '\n') ? end + 2 : end + 1;
+  }
+}
+
+const char* skipBlanks(const char* p, const char* e) {
+  while (p < e && isBlank(*p)) ++p;
+  return p;
+}
+
+const char* tokenEnd(const char* p, const char* e) {
+  while (p < e && !isBlank(*p)) ++p;
+  return p;
+}
+
+// Character i of the line, '\0' past its end (tinyobj looks at the NUL-terminated buffer).
+char charAt(const char* p, const char* e, size_t i) {
+  return p + i < e ? p[i] : '\0';
+}
+
+// Exact number parsing (from_chars is locale independent and correctly rounded).
+bool parseNumber(const char* b, const char* e, double& out) {
+  if (b < e && *b == '+') {
+    ++b;
+    if (b < e && *b == '-') return false;
+  }
+  if (b == e) return false;
+  const auto r = std::from_chars(b, e, out);
+  if (r.ec == std::errc::result_out_of_range && r.ptr == e) {
+    out = std::strtod(std::string(b, e).c_str(), nullptr); // overflow -> inf, underflow -> 0 or subnormal
+    return true;
+  }
+  return r.ec == std::errc() && r.ptr == e;
+}
+
+// Reads up to `want` numbers of a statement; returns how many were read, -1 on a bad token (put in `bad`).
+int parseNumbers(const char* p, const char* e, int want, double* out, std::string& bad) {
+  int got = 0;
+  while (got < want) {
+    p = skipBlanks(p, e);
+    if (p == e) break;
+    const char* t = tokenEnd(p, e);
+    if (!parseNumber(p, t, out[got])) {
+      bad.assign(p, t);
+      return -1;
+    }
+    ++got;
+    p = t;
+  }
+  return got;
+}
+
+bool isIndexField(const char* b, const char* e) {
+  if (b < e && (*b == '-' || *b == '+')) ++b;
+  if (b == e) return false;
+  for (const char* p = b; p < e; ++p)
+    if (*p < '0' || *p > '9') return false;
+  return true;
+}
+
+bool isZeroField(const char* b, const char* e) {
+  if (b < e && (*b == '-' || *b == '+')) ++b;
+  for (const char* p = b; p < e; ++p)
+    if (*p != '0') return false;
+  return true;
+}
+
+enum : unsigned char { kHasVT = 1, kHasVN = 2 };
+
+struct ScanFace {
+  int line = 0;
+  int firstCorner = 0; // into Scan::cornerFlags
+  int material = -1;   // into Scan::usemtlNames
+  size_t offset = 0;   // start of its line in the text
+};
+
+struct Scan {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<int> positionLine;
+  std::vector<Eigen::Vector2d> texcoords;
+  int nNormals = 0;
+  std::vector<ScanFace> faces;
+  std::vector<unsigned char> cornerFlags;           // per corner, kHasVT | kHasVN
+  std::vector<std::pair<int, std::string>> mtllibs; // line, name
+  std::vector<std::string> usemtlNames;             // distinct, non-empty
+  std::vector<int> usemtlLine;                      // first line of each name
+
+  int corners(size_t f) const {
+    const size_t next = f + 1 < faces.size() ? faces[f + 1].firstCorner : cornerFlags.size();
+    return static_cast<int>(next) - faces[f].firstCorner;
+  }
+};
+
+// tinyobj's SplitString: split on ' ' with '\' escaping the next character.
+std::vector<std::string> splitMtllib(const char* b, const char* e) {
+  std::vector<std::string> names;
+  std::string cur;
+  bool escaping = false;
+  auto flush = [&] {
+    const size_t s = cur.find_first_not_of(" \t");
+    if (s != std::string::npos) names.push_back(cur.substr(s, cur.find_last_not_of(" \t") - s + 1));
+    cur.clear();
+  };
+  for (const char* p = b; p < e; ++p) {
+    if (escaping) {
+      escaping = false;
+    } else if (*p == '\\') {
+      escaping = true;
+      continue;
+    } else if (*p == ' ') {
+      flush();
+      continue;
+    }
+    cur += *p;
+  }
+  flush();
+  return names;
+}
+
+// One corner token of a face: which optional fields it has; false when malformed.
+bool classifyCorner(const char* b, const char* e, unsigned char& flags, bool& zero) {
+  const char* s1 = std::find(b, e, '/');
+  flags = 0;
+  zero = false;
+  if (!isIndexField(b, s1)) return false;
+  zero = isZeroField(b, s1);
+  if (s1 == e) return true;
+  const char* s2 = std::find(s1 + 1, e, '/');
+  if (s2 == e) { // v/vt
+    if (!isIndexField(s1 + 1, e)) return false;
+    zero = zero || isZeroField(s1 + 1, e);
+    flags = kHasVT;
+    return true;
+  }
+  if (std::find(s2 + 1, e, '/') != e) return false;
+  if (!isIndexField(s2 + 1, e)) return false; // v/vt/vn or v//vn: vn required
+  zero = zero || isZeroField(s2 + 1, e);
+  flags = kHasVN;
+  if (s2 > s1 + 1) {
+    if (!isIndexField(s1 + 1, s2)) return false;
+    zero = zero || isZeroField(s1 + 1, s2);
+    flags |= kHasVT;
+  }
+  return true;
+}
+
+Status scanObj(const std::string& path, const std::string& text, Scan& s) {
+  Status st;
+  int currentMaterial = -1;
+  std::unordered_map<std::string, int> materialIndex;
+  forEachLine(text, [&](int line, const char* b, const char* e, size_t offset) {
+    const char* p = skipBlanks(b, e);
+    if (p == e || *p == '#') return true;
+    const char c0 = charAt(p, e, 0), c1 = charAt(p, e, 1);
+    if (c0 == 'v' && isBlank(c1)) {
+      double xyz[3];
+      std::string bad;
+      const int got = parseNumbers(p + 2, e, 3, xyz, bad);
+      if (got < 0) {
+        st = Status::invalid(at(path, line) + "cannot read the vertex coordinate '" + bad + "'");
+        return false;
+      }
+      if (got < 3) {
+        st = Status::invalid(at(path, line) + "a vertex needs 3 coordinates, this one has " + std::to_string(got));
+        return false;
+      }
+      s.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+      s.positionLine.push_back(line);
+    } else if (c0 == 'v' && c1 == 'n' && isBlank(charAt(p, e, 2))) {
+      ++s.nNormals;
+    } else if (c0 == 'v' && c1 == 't' && isBlank(charAt(p, e, 2))) {
+      double uv[2] = {0.0, 0.0};
+      std::string bad;
+      const int got = parseNumbers(p + 3, e, 2, uv, bad);
+      if (got < 0) {
+        st = Status::invalid(at(path, line) + "cannot read the texture coordinate '" + bad + "'");
+        return false;
+      }
+      if (got < 1) {
+        st = Status::invalid(at(path, line) + "a texture coordinate needs at least 1 value");
+        return false;
+      }
+      s.texcoords.emplace_back(uv[0], uv[1]);
+    } else if (c0 == 'f' && isBlank(c1)) {
+      ScanFace f;
+      f.line = line;
+      f.firstCorner = static_cast<int>(s.cornerFlags.size());
+      f.material = currentMaterial;
+      f.offset = offset;
+      int n = 0;
+      for (const char* q = skipBlanks(p + 2, e); q < e; q = skipBlanks(q, e)) {
+        const char* t = tokenEnd(q, e);
+        unsigned char flags;
+        bool zero;
+        if (!classifyCorner(q, t, flags, zero)) {
+          st = Status::invalid(at(path, line) + "malformed face corner '" + std::string(q, t) +
+                               "' (expected v, v/vt, v//vn or v/vt/vn)");
+          return false;
+        }
+        if (zero) {
+          st = Status::invalid(at(path, line) + "face corner '" + std::string(q, t) +
+                               "' uses index 0 (OBJ indices start at 1)");
+          return false;
+        }
+        s.cornerFlags.push_back(flags);
+        ++n;
+        q = t;
+      }
+      if (n < 3) {
+        st = Status::invalid(at(path, line) + "face has fewer than 3 corners (" + std::to_string(n) + ")");
+        return false;
+      }
+      s.faces.push_back(f);
+    } else if (e - p >= 6 && std::strncmp(p, "usemtl", 6) == 0) {
+      const char* q = skipBlanks(p + 6, e);
+      const std::string name(q, tokenEnd(q, e));
+      if (name.empty()) {
+        currentMaterial = -1;
+      } else {
+        auto it = materialIndex.find(name);
+        if (it == materialIndex.end()) {
+          it = materialIndex.emplace(name, static_cast<int>(s.usemtlNames.size())).first;
+          s.usemtlNames.push_back(name);
+          s.usemtlLine.push_back(line);
+        }
+        currentMaterial = it->second;
+      }
+    } else if (e - p >= 7 && std::strncmp(p, "mtllib", 6) == 0 && isBlank(p[6])) {
+      for (std::string& name : splitMtllib(p + 7, e)) s.mtllibs.emplace_back(line, std::move(name));
+    }
+    return true;
+  });
+  return st;
+}
+
+// Field `component` (0 v, 1 vt, 2 vn) of corner `k` of the face whose line starts at `offset`, as written.
+std::string rawIndex(const std::string& text, size_t offset, int k, int component) {
+  std::string result;
+  forEachLine(text.substr(offset, text.find_first_of("\r\n", offset) - offset),
+              [&](int, const char* b, const char* e, size_t) {
+                const char* q = skipBlanks(b, e);
+                q = skipBlanks(q + 1, e); // past `f`
+                for (int i = 0; i < k && q < e; ++i) q = skipBlanks(tokenEnd(q, e), e);
+                const char* t = tokenEnd(q, e);
+                for (int c = 0; c < component && q < t; ++c) q = std::min(t, std::find(q, t, '/') + 1);
+                result.assign(q, std::find(q, t, '/'));
+                return false;
+              });
+  return result;
+}
+
+// "face refers to vertex 120 but the file defines 100 vertices" (relative indices explained).
+std::string indexMessage(const std::string& raw, int resolved, int count, const char* what, const char* whats) {
+  const long rawValue = std::strtol(raw.c_str(), nullptr, 10);
+  std::string msg = std::string("face refers to ") + what + " " + raw;
+  if (rawValue < 0) {
+    const long before = static_cast<long>(resolved) - rawValue;
+    msg += " (relative) but only " + std::to_string(before) + " " + (before == 1 ? what : whats) +
+           " are defined before this line";
+  } else {
+    msg += " but the file defines " + std::to_string(count) + " " + (count == 1 ? what : whats);
+  }
+  return msg;
+}
+
+// "newmtl" name -> the .mtl that defines it (first definition wins, like tinyobj's map).
+void scanMaterialLibrary(const fs::path& mtlPath, std::unordered_map<std::string, fs::path>& libraryOf) {
+  std::string text, reason;
+  if (!readWholeFile(mtlPath.string(), text, reason)) return;
+  forEachLine(text, [&](int, const char* b, const char* e, size_t) {
+    const char* p = skipBlanks(b, e);
+    if (e - p >= 7 && std::strncmp(p, "newmtl", 6) == 0 && isBlank(p[6])) {
+      std::string name(p + 7, e);
+      name.erase(name.find_last_not_of(" \t") + 1);
+      libraryOf.emplace(name, mtlPath);
+    }
+    return true;
+  });
+}
+
+bool fileExists(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
+Status readObjImpl(const std::string& path, ObjModel& out) {
+  std::string text, reason;
+  if (!readWholeFile(path, text, reason)) return Status::invalid(path + ": cannot open file (" + reason + ")");
+
+  Scan scan;
+  if (Status st = scanObj(path, text, scan); !st.ok()) return st;
+
+  const fs::path objFolder = fs::absolute(fs::path(path)).parent_path();
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = false;
+  config.vertex_color = false;
+  config.mtl_search_path = objFolder.string();
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path, config)) {
+    std::string err = reader.Error();
+    while (!err.empty() && (err.back() == '\n' || err.back() == '.')) err.pop_back();
+    if (err.empty()) err = "cannot parse the file";
+    const size_t l = err.rfind("line ");
+    const int line = l == std::string::npos ? 0 : std::atoi(err.c_str() + l + 5);
+    return Status::invalid(line > 0 ? at(path, line) + err : path + ": " + err);
+  }
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  const std::vector<tinyobj::shape_t>& shapes = reader.GetShapes();
+  const std::vector<tinyobj::material_t>& materials = reader.GetMaterials();
+
+  auto mismatch = [&](const char* what) {
+    return Status::fail(StatusCode::InternalError,
+                        path + ": the line pre-scan and tinyobjloader disagree about the " + what);
+  };
+  if (attrib.vertices.size() != 3 * scan.positions.size()) return mismatch("vertices");
+  if (attrib.texcoords.size() != 2 * scan.texcoords.size()) return mismatch("texture coordinates");
+  if (attrib.normals.size() != 3 * static_cast<size_t>(scan.nNormals)) return mismatch("normals");
+
+  ObjModel m;
+  m.sourcePath = path;
+  m.positions = std::move(scan.positions);
+  m.positionLine = std::move(scan.positionLine);
+  m.texcoords = std::move(scan.texcoords);
+  m.normals.resize(scan.nNormals);
+  for (int i = 0; i < scan.nNormals; ++i)
+    m.normals[i] = Eigen::Vector3d(attrib.normals[3 * i], attrib.normals[3 * i + 1], attrib.normals[3 * i + 2]);
+
+  // Material libraries as written; a missing one is a warning.
+  std::unordered_map<std::string, fs::path> libraryOf; // material name -> .mtl defining it
+  for (const auto& [line, name] : scan.mtllibs) {
+    if (std::find(m.mtllibs.begin(), m.mtllibs.end(), name) != m.mtllibs.end()) continue;
+    m.mtllibs.push_back(name);
+    const fs::path mtlPath = objFolder / name;
+    if (fileExists(mtlPath))
+      scanMaterialLibrary(mtlPath, libraryOf);
+    else
+      m.warnings.push_back(at(path, line) + "material library '" + name + "' not found (looked for " +
+                           mtlPath.lexically_normal().string() + ")");
+  }
+
+  // Materials: tinyobj's, then `usemtl` names no library defines (kept so that writing keeps them).
+  for (const tinyobj::material_t& mat : materials) m.materialNames.push_back(mat.name);
+  std::vector<int> extraMaterial(scan.usemtlNames.size(), -1);
+
+  const int nV = static_cast<int>(m.positions.size());
+  const int nVT = static_cast<int>(m.texcoords.size());
+  const int nVN = scan.nNormals;
+  const size_t nCorners = scan.cornerFlags.size();
+  m.polyStart.reserve(scan.faces.size() + 1);
+  m.cornerV.reserve(nCorners);
+  m.cornerVT.reserve(nCorners);
+  m.cornerVN.reserve(nCorners);
+  m.polyMaterial.reserve(scan.faces.size());
+  m.polyLine.reserve(scan.faces.size());
+
+  // Shapes in order are the faces in file order (tinyobj flushes a group at every `g`, `o` and `usemtl`
+  // change and appends); corner counts are checked face by face to make sure the two stay aligned.
+  size_t face = 0;
+  for (const tinyobj::shape_t& shape : shapes) {
+    const tinyobj::mesh_t& mesh = shape.mesh;
+    size_t idx = 0;
+    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f, ++face) {
+      if (face >= scan.faces.size()) return mismatch("faces");
+      const ScanFace& sf = scan.faces[face];
+      const int n = scan.corners(face);
+      // tinyobj stores the corner count in an unsigned char but keeps every corner's indices.
+      if ((n & 0xff) != mesh.num_face_vertices[f] || idx + n > mesh.indices.size()) return mismatch("faces");
+      for (int k = 0; k < n; ++k) {
+        const tinyobj::index_t& ix = mesh.indices[idx + k];
+        const unsigned char flags = scan.cornerFlags[sf.firstCorner + k];
+        if (ix.vertex_index < 0 || ix.vertex_index >= nV)
+          return Status::invalid(at(path, sf.line) + indexMessage(rawIndex(text, sf.offset, k, 0), ix.vertex_index, nV,
+                                                                  "vertex", "vertices"));
+        int vt = -1, vn = -1;
+        if (flags & kHasVT) {
+          if (ix.texcoord_index < 0 || ix.texcoord_index >= nVT)
+            return Status::invalid(at(path, sf.line) + indexMessage(rawIndex(text, sf.offset, k, 1), ix.texcoord_index,
+                                                                    nVT, "texture coordinate", "texture coordinates"));
+          vt = ix.texcoord_index;
+        } else if (ix.texcoord_index != -1) {
+          return mismatch("faces");
+        }
+        if (flags & kHasVN) {
+          if (ix.normal_index < 0 || ix.normal_index >= nVN)
+            return Status::invalid(at(path, sf.line) + indexMessage(rawIndex(text, sf.offset, k, 2), ix.normal_index,
+                                                                    nVN, "normal", "normals"));
+          vn = ix.normal_index;
+        } else if (ix.normal_index != -1) {
+          return mismatch("faces");
+        }
+        m.cornerV.push_back(ix.vertex_index);
+        m.cornerVT.push_back(vt);
+        m.cornerVN.push_back(vn);
+      }
+      idx += n;
+      m.polyStart.push_back(static_cast<int>(m.cornerV.size()));
+      m.polyLine.push_back(sf.line);
+
+      int mat = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
+      if (mat >= static_cast<int>(materials.size())) return mismatch("materials");
+      if (mat < 0 && sf.material >= 0) {
+        int& extra = extraMaterial[sf.material];
+        if (extra < 0) {
+          extra = static_cast<int>(m.materialNames.size());
+          m.materialNames.push_back(scan.usemtlNames[sf.material]);
+          m.warnings.push_back(at(path, scan.usemtlLine[sf.material]) + "material '" + scan.usemtlNames[sf.material] +
+                               "' is not defined in any material library");
+        }
+        mat = extra;
+      }
+      m.polyMaterial.push_back(mat);
+    }
+    if (idx != mesh.indices.size()) return mismatch("faces");
+  }
+  if (face != scan.faces.size()) return mismatch("faces");
+
+  // map_Kd relative to the folder of the .mtl that defines the material; "" when missing (with a warning).
+  m.diffuseTextures.assign(m.materialNames.size(), std::string());
+  for (size_t i = 0; i < materials.size(); ++i) {
+    const std::string& tex = materials[i].diffuse_texname;
+    if (tex.empty()) continue;
+    const auto it = libraryOf.find(materials[i].name);
+    const fs::path library = it != libraryOf.end() ? it->second.lexically_normal() : fs::path(path);
+    const fs::path folder = it != libraryOf.end() ? it->second.parent_path() : objFolder;
+    fs::path resolved = (folder / tex).lexically_normal();
+    if (!fileExists(resolved) && tex.find('\\') != std::string::npos) {
+      std::string slashed = tex;
+      std::replace(slashed.begin(), slashed.end(), '\\', '/');
+      const fs::path alt = (folder / slashed).lexically_normal();
+      if (fileExists(alt)) resolved = alt;
+    }
+    if (fileExists(resolved))
+      m.diffuseTextures[i] = resolved.string();
+    else
+      m.warnings.push_back(library.string() + ": texture '" + tex + "' of material '" + materials[i].name +
+                           "' not found (looked for " + resolved.string() + ")");
+  }
+  if (!reader.Error().empty()) m.warnings.push_back(path + ": " + reader.Error());
+
+  out = std::move(m);
+  return Status::success();
+}
+
+// Checks that the model's arrays fit together (a generated model may be inconsistent).
+Status checkModel(const ObjModel& model) {
+  const int nP = model.nPolygons();
+  const size_t nC = model.cornerV.size();
+  auto bad = [](const std::string& what) { return Status::invalid("writeObj: inconsistent model: " + what); };
+  if (model.polyStart.empty() || model.polyStart.front() != 0 || static_cast<size_t>(model.polyStart.back()) != nC)
+    return bad("polyStart does not span the corners");
+  for (int p = 0; p < nP; ++p)
+    if (model.polyStart[p + 1] < model.polyStart[p]) return bad("polyStart is not increasing");
+  if (!model.cornerVT.empty() && model.cornerVT.size() != nC) return bad("cornerVT size");
+  if (!model.polyMaterial.empty() && model.polyMaterial.size() != static_cast<size_t>(nP))
+    return bad("polyMaterial size");
+  const int nV = static_cast<int>(model.positions.size()), nVT = static_cast<int>(model.texcoords.size());
+  for (size_t c = 0; c < nC; ++c) {
+    if (model.cornerV[c] < 0 || model.cornerV[c] >= nV) return bad("a corner's vertex index is out of range");
+    if (!model.cornerVT.empty() && (model.cornerVT[c] < -1 || model.cornerVT[c] >= nVT))
+      return bad("a corner's texture coordinate index is out of range");
+  }
+  for (int mat : model.polyMaterial)
+    if (mat < -1 || mat >= static_cast<int>(model.materialNames.size())) return bad("a material index is out of range");
+  return Status::success();
+}
+
+// Escapes a name for an `mtllib` line (tinyobj splits on ' ' with '\' as escape).
+std::string escapeMtllib(const std::string& name) {
+  std::string s;
+  for (char c : name) {
+    if (c == ' ' || c == '\\') s += '\\';
+    s += c;
+  }
+  return s;
+}
+
+// Opens a new temporary file next to `path` (exclusive create, so nothing existing is touched).
+FilePtr createTemp(const std::string& path, std::string& tmp, int& err) {
+  std::random_device rd;
+  std::mt19937_64 rng((static_cast<uint64_t>(rd()) << 32) ^ static_cast<uint64_t>(::getpid()));
+  static const char hex[] = "0123456789abcdef";
+  for (int attempt = 0; attempt < 16; ++attempt) {
+    tmp = path + ".tmp-";
+    uint64_t r = rng();
+    for (int i = 0; i < 6; ++i, r >>= 4) tmp += hex[r & 15];
+    FilePtr f(std::fopen(tmp.c_str(), "wbx"), &std::fclose);
+    if (f) return f;
+    err = errno;
+    if (err != EEXIST) break;
+  }
+  tmp.clear();
+  return FilePtr(nullptr, &std::fclose);
+}
+
+Status writeObjImpl(const std::string& path, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions) {
+  if (positions.size() != model.positions.size())
+    return Status::invalid(path + ": writeObj got " + std::to_string(positions.size()) +
+                           " positions for a model with " + std::to_string(model.positions.size()) + " vertices");
+  if (Status st = checkModel(model); !st.ok()) return st;
+  for (size_t i = 0; i < positions.size(); ++i)
+    if (!positions[i].allFinite())
+      return Status::invalid(path + ": vertex " + std::to_string(i + 1) + " has a non-finite position");
+
+  // Area-weighted vertex normals from the polygons' fan triangles.
+  std::vector<Eigen::Vector3d> normals(positions.size(), Eigen::Vector3d::Zero());
+  for (int p = 0; p < model.nPolygons(); ++p) {
+    const int s = model.polyStart[p], n = model.polyStart[p + 1] - s;
+    for (int k = 1; k + 1 < n; ++k) {
+      const int a = model.cornerV[s], b = model.cornerV[s + k], c = model.cornerV[s + k + 1];
+      const Eigen::Vector3d w = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
+      normals[a] += w;
+      normals[b] += w;
+      normals[c] += w;
+    }
+  }
+
+  // mtllib names relative to the output's folder.
+  const fs::path outFolder = fs::absolute(fs::path(path)).parent_path();
+  std::vector<std::string> mtllibs;
+  for (const std::string& name : model.mtllibs) {
+    if (model.sourcePath.empty()) {
+      mtllibs.push_back(name);
+      continue;
+    }
+    const fs::path original = (fs::absolute(fs::path(model.sourcePath)).parent_path() / name).lexically_normal();
+    std::error_code ec;
+    fs::path rel = fs::relative(original, outFolder, ec);
+    mtllibs.push_back((ec || rel.empty() ? original : rel).generic_string());
+  }
+
+  // Declared in this order so that the file is closed before the temp is removed and the buffer freed.
+  std::vector<char> buffer(1 << 20);
+  struct TempGuard {
+    std::string name;
+    ~TempGuard() {
+      if (!name.empty()) std::remove(name.c_str());
+    }
+  } guard;
+  std::string tmp;
+  int err = 0;
+  FilePtr f = createTemp(path, tmp, err);
+  if (!f) return Status::fail(StatusCode::IoError, path + ": cannot create the file (" + errnoText(err) + ")");
+  guard.name = tmp;
+  std::setvbuf(f.get(), buffer.data(), _IOFBF, buffer.size());
+
+  std::FILE* o = f.get();
+  std::fprintf(o, "# Written by SpinPaint%s%s\n", model.sourcePath.empty() ? "" : " from ",
+               model.sourcePath.empty() ? "" : fs::path(model.sourcePath).filename().string().c_str());
+  std::fprintf(o, "# %zu vertices, %d faces\n", positions.size(), model.nPolygons());
+  for (const std::string& name : mtllibs) std::fprintf(o, "mtllib %s\n", escapeMtllib(name).c_str());
+  for (const Eigen::Vector3d& v : positions) std::fprintf(o, "v %.17g %.17g %.17g\n", v.x(), v.y(), v.z());
+  for (const Eigen::Vector2d& t : model.texcoords) std::fprintf(o, "vt %.17g %.17g\n", t.x(), t.y());
+  for (const Eigen::Vector3d& n : normals) {
+    const double len = n.norm();
+    if (len > 0 && std::isfinite(len))
+      std::fprintf(o, "vn %.9g %.9g %.9g\n", n.x() / len, n.y() / len, n.z() / len);
+    else
+      std::fputs("vn 0 0 1\n", o);
+  }
+  int material = -1;
+  for (int p = 0; p < model.nPolygons(); ++p) {
+    const int mat = model.polyMaterial.empty() ? -1 : model.polyMaterial[p];
+    if (mat != material) {
+      if (mat >= 0)
+        std::fprintf(o, "usemtl %s\n", model.materialNames[mat].c_str());
+      else
+        std::fputs("usemtl\n", o); // back to no material
+      material = mat;
+    }
+    std::fputc('f', o);
+    for (int c = model.polyStart[p]; c < model.polyStart[p + 1]; ++c) {
+      const int v = model.cornerV[c] + 1;
+      const int vt = model.cornerVT.empty() ? -1 : model.cornerVT[c];
+      if (vt >= 0)
+        std::fprintf(o, " %d/%d/%d", v, vt + 1, v);
+      else
+        std::fprintf(o, " %d//%d", v, v);
+    }
+    std::fputc('\n', o);
+  }
+
+  if (std::fflush(o) != 0 || std::ferror(o) || ::fsync(fileno(o)) != 0)
+    return Status::fail(StatusCode::IoError, path + ": cannot write the file (" + errnoText(errno) + ")");
+  if (std::fclose(f.release()) != 0)
+    return Status::fail(StatusCode::IoError, path + ": cannot write the file (" + errnoText(errno) + ")");
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) return Status::fail(StatusCode::IoError, path + ": cannot replace the file (" + ec.message() + ")");
+  guard.name.clear();
+  return Status::success();
+}
+
+} // namespace
+
+Status readObj(const std::string& path, ObjModel& out) {
+  try {
+    return readObjImpl(path, out);
+  } catch (const std::exception& e) {
+    return Status::invalid(path + ": " + e.what());
+  }
+}
+
+Status writeObj(const std::string& path, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions) {
+  try {
+    return writeObjImpl(path, model, positions);
+  } catch (const std::exception& e) {
+    return Status::fail(StatusCode::IoError, path + ": " + e.what());
+  }
+}
+
+} // namespace spin

@@ -1,0 +1,159 @@
+#include "spin/rho_source.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+namespace spin {
+
+double GrayImage::sampleBilinear(double x, double y) const {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const double tx = x - fx, ty = y - fy;
+  auto clampX = [&](double v) { return static_cast<int>(std::min<double>(std::max<double>(v, 0), width - 1)); };
+  auto clampY = [&](double v) { return static_cast<int>(std::min<double>(std::max<double>(v, 0), height - 1)); };
+  const int x0 = clampX(fx), x1 = clampX(fx + 1), y0 = clampY(fy), y1 = clampY(fy + 1);
+  return (1 - tx) * (1 - ty) * at(x0, y0) + tx * (1 - ty) * at(x1, y0) + (1 - tx) * ty * at(x0, y1) +
+         tx * ty * at(x1, y1);
+}
+
+Status loadGrayImage(const std::string& path, GrayImage& out) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) return Status::invalid(path + ": cannot open image (" + std::strerror(errno) + ")");
+  int w = 0, h = 0, channels = 0;
+  const bool sixteen = stbi_is_16_bit_from_file(file);
+  char magic[2] = {0, 0};
+  const bool pnm = std::fread(magic, 1, 2, file) == 2 && magic[0] == 'P' && (magic[1] == '5' || magic[1] == '6');
+  std::fseek(file, 0, SEEK_SET);
+  GrayImage img;
+  if (sixteen) {
+    stbi_us* data = stbi_load_from_file_16(file, &w, &h, &channels, 1);
+    std::fclose(file);
+    if (!data) return Status::invalid(path + ": not a readable image (" + stbi_failure_reason() + ")");
+    // stb_image 2.27 (Debian 12) returns 16-bit PNM samples in file byte order, but PNM is big-endian.
+    if (pnm)
+      for (size_t i = 0; i < static_cast<size_t>(w) * h; ++i)
+        data[i] = static_cast<stbi_us>((data[i] >> 8) | (data[i] << 8));
+    img.values.resize(static_cast<size_t>(w) * h);
+    for (int y = 0; y < h; ++y) // stb's first row is the top one
+      for (int x = 0; x < w; ++x) img.values[static_cast<size_t>(h - 1 - y) * w + x] = data[y * w + x] / 65535.0;
+    stbi_image_free(data);
+  } else {
+    stbi_uc* data = stbi_load_from_file(file, &w, &h, &channels, 1);
+    std::fclose(file);
+    if (!data) return Status::invalid(path + ": not a readable image (" + stbi_failure_reason() + ")");
+    img.values.resize(static_cast<size_t>(w) * h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) img.values[static_cast<size_t>(h - 1 - y) * w + x] = data[y * w + x] / 255.0;
+    stbi_image_free(data);
+  }
+  if (w <= 0 || h <= 0) return Status::invalid(path + ": the image is empty");
+  img.width = w;
+  img.height = h;
+  out = std::move(img);
+  return Status::success();
+}
+
+Status writeGrayPng(const std::string& path, const GrayImage& image) {
+  if (image.width <= 0 || image.height <= 0 || image.values.size() != static_cast<size_t>(image.width) * image.height)
+    return Status::invalid(path + ": the image to write is empty or inconsistent");
+  std::vector<unsigned char> bytes(image.values.size());
+  for (int y = 0; y < image.height; ++y) // PNG rows run top to bottom
+    for (int x = 0; x < image.width; ++x) {
+      const double v = std::min(1.0, std::max(0.0, image.at(x, image.height - 1 - y)));
+      bytes[static_cast<size_t>(y) * image.width + x] = static_cast<unsigned char>(std::lround(v * 255.0));
+    }
+  const std::string tmp = path + ".tmp-spinpaint";
+  if (!stbi_write_png(tmp.c_str(), image.width, image.height, 1, bytes.data(), image.width)) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    return Status::fail(StatusCode::IoError, path + ": cannot write PNG");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
+  }
+  return Status::success();
+}
+
+Status rhoFromImage(const TriMesh& mesh, const GrayImage& image, double scale, Eigen::VectorXd& rhoPerFace) {
+  if (!mesh.hasUV)
+    return Status::invalid("the mesh has no texture coordinates (vt on every face corner), so a rho image cannot be "
+                           "mapped onto it: give rho per face with --rho-file or --rho-const");
+  if (image.width <= 0 || image.height <= 0) return Status::invalid("the rho image is empty");
+  if (!std::isfinite(scale)) return Status::invalid("the rho scale is not finite");
+  Eigen::VectorXd rho(mesh.nFaces());
+  for (int f = 0; f < mesh.nFaces(); ++f) {
+    double sum = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double u = mesh.cornerUV(f, 2 * c), v = mesh.cornerUV(f, 2 * c + 1);
+      sum += image.sampleBilinear(u * image.width, v * image.height);
+    }
+    rho[f] = (2.0 * (sum / 3.0) - 1.0) * scale;
+  }
+  rhoPerFace = std::move(rho);
+  return Status::success();
+}
+
+Status rhoFromFile(const std::string& path, int nFaces, Eigen::VectorXd& rhoPerFace) {
+  std::ifstream in(path);
+  if (!in) return Status::invalid(path + ": cannot open rho file (" + std::strerror(errno) + ")");
+  std::vector<double> values;
+  std::string line;
+  int lineNo = 0;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const char* begin = line.c_str() + first;
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(begin, &end);
+    const bool rest = std::string(end).find_first_not_of(" \t\r") != std::string::npos;
+    if (end == begin || rest || errno == ERANGE || !std::isfinite(v))
+      return Status::invalid(path + ":" + std::to_string(lineNo) + ": not a finite number: '" + line + "'");
+    values.push_back(v);
+  }
+  if (static_cast<int>(values.size()) != nFaces)
+    return Status::invalid(path + ": has " + std::to_string(values.size()) + " values but the mesh has " +
+                           std::to_string(nFaces) + " faces (one value per triangle, in file order)");
+  rhoPerFace = Eigen::Map<Eigen::VectorXd>(values.data(), nFaces);
+  return Status::success();
+}
+
+Status writeRhoFile(const std::string& path, const Eigen::VectorXd& rhoPerFace) {
+  const std::string tmp = path + ".tmp-spinpaint";
+  {
+    std::ofstream out(tmp);
+    if (!out) return Status::fail(StatusCode::IoError, path + ": cannot write (" + std::strerror(errno) + ")");
+    char buf[64];
+    for (int f = 0; f < rhoPerFace.size(); ++f) {
+      std::snprintf(buf, sizeof buf, "%.17g\n", rhoPerFace[f]);
+      out << buf;
+    }
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      return Status::fail(StatusCode::IoError, path + ": write failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
+  }
+  return Status::success();
+}
+
+} // namespace spin

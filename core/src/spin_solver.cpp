@@ -1,0 +1,480 @@
+#include "spin/spin_solver.h"
+
+#include "spin/dirac.h"
+#include "spin/geometry.h"
+#include "spin/quaternion.h"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <vector>
+
+namespace spin {
+
+using cd = std::complex<double>;
+
+const char* variantName(EigenVariant v) {
+  switch (v) {
+  case EigenVariant::Standard:
+    return "standard";
+  case EigenVariant::Generalized:
+    return "generalized";
+  case EigenVariant::SpinXForm:
+    return "spinxform";
+  }
+  return "?";
+}
+const char* placementName(Placement p) {
+  return p == Placement::Original ? "original" : "unit";
+}
+bool parseVariant(const std::string& name, EigenVariant& out) {
+  for (EigenVariant v : {EigenVariant::Standard, EigenVariant::Generalized, EigenVariant::SpinXForm})
+    if (name == variantName(v)) return out = v, true;
+  return false;
+}
+bool parsePlacement(const std::string& name, Placement& out) {
+  for (Placement p : {Placement::Original, Placement::Unit})
+    if (name == placementName(p)) return out = p, true;
+  return false;
+}
+
+namespace {
+
+class Stopwatch {
+public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// Complex vector of lambda = 1 at every vertex.
+Eigen::VectorXcd onesQuaternion(int nV) {
+  Eigen::VectorXcd x = Eigen::VectorXcd::Zero(2 * nV);
+  for (int v = 0; v < nV; ++v) x[2 * v] = 1.0;
+  return x;
+}
+
+// Scales each vertex's pair (r1, r2) by s_v.
+Eigen::VectorXcd scalePerVertex(const Eigen::VectorXcd& x, const Eigen::VectorXd& s, bool divide) {
+  Eigen::VectorXcd y(x.size());
+  for (int v = 0; v < s.size(); ++v) {
+    const double f = divide ? 1.0 / s[v] : s[v];
+    y[2 * v] = x[2 * v] * f;
+    y[2 * v + 1] = x[2 * v + 1] * f;
+  }
+  return y;
+}
+
+double meanDiagonal(const ComplexMatrix& upper) {
+  double sum = 0;
+  for (int col = 0; col < upper.outerSize(); ++col) {
+    const int last = upper.outerIndexPtr()[col + 1] - 1; // the diagonal is the last entry of its column
+    sum += upper.valuePtr()[last].real();
+  }
+  return sum / upper.outerSize();
+}
+
+struct EigenRun {
+  Status status;
+  Eigen::VectorXcd x;
+  double gamma = 0, residual = 0;
+  int solves = 0;
+  bool converged = false;
+};
+
+using Apply = std::function<void(const Eigen::VectorXcd&, Eigen::VectorXcd&)>;
+
+// Relative residual |E x - gamma x| / (|gamma| |x|); for gamma ~ 0 (E singular: rho already integrable) the
+// backward error |E x| / (mean diag(E) |x|) instead, which is the only meaningful measure there.
+double eigenResidual(const Eigen::VectorXcd& Ex, const Eigen::VectorXcd& x, double gamma, double diagScale) {
+  const double denom = std::abs(gamma) > 1e-9 * diagScale ? std::abs(gamma) : diagScale;
+  return (Ex - gamma * x).norm() / (denom * x.norm());
+}
+
+// Smallest eigenpair of the Hermitian E by Lanczos on the shift-inverted operator S = (E + s)^{-1} (applied by
+// `applyInverse`, one factor solve), with full reorthogonalisation and restarts every kMaxBasis vectors. Each
+// step extracts the Ritz vector of the largest Ritz value of S and checks the true residual with E, so the
+// stopping test is exactly the reported residual. Far fewer solves than plain inverse iteration for the same
+// tolerance (the README has the measurements).
+EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& E, Eigen::VectorXcd x0, double tol,
+                         int maxSolves, double diagScale, const CancelToken& cancel) {
+  constexpr int kMaxBasis = 24;
+  EigenRun run;
+  std::vector<Eigen::VectorXcd> Q;
+  std::vector<double> alpha, beta;
+  Eigen::VectorXcd w;
+  x0.normalize();
+  Q.push_back(x0);
+  run.x = x0;
+  while (run.solves < maxSolves) {
+    if (cancel.cancelled()) return run.status = Status::fail(StatusCode::Cancelled, "cancelled"), run;
+    const int k = static_cast<int>(Q.size()) - 1;
+    applyInverse(Q[k], w);
+    ++run.solves;
+    alpha.push_back(Q[k].dot(w).real()); // dot() conjugates its left argument
+    for (int pass = 0; pass < 2; ++pass)
+      for (const auto& q : Q) w -= q.dot(w) * q;
+    beta.push_back(w.norm());
+
+    const int m = k + 1;
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(m, m);
+    for (int i = 0; i < m; ++i) {
+      T(i, i) = alpha[i];
+      if (i + 1 < m) T(i, i + 1) = T(i + 1, i) = beta[i];
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> tri(T);
+    const Eigen::VectorXd y = tri.eigenvectors().col(m - 1); // largest Ritz value of S: smallest of E
+    Eigen::VectorXcd x = Eigen::VectorXcd::Zero(x0.size());
+    for (int i = 0; i < m; ++i) x += y[i] * Q[i];
+    x.normalize();
+    const Eigen::VectorXcd Ex = hermitianProduct(E, x);
+    run.gamma = x.dot(Ex).real();
+    run.residual = eigenResidual(Ex, x, run.gamma, diagScale);
+    run.x = x;
+    if (!std::isfinite(run.residual))
+      return run.status = Status::fail(StatusCode::NotConverged, "the eigen iteration produced NaN"), run;
+    if (run.residual < tol) return run.converged = true, run;
+
+    const bool invariant = beta.back() <= 1e-14 * std::abs(tri.eigenvalues()[m - 1]);
+    if (invariant || m == kMaxBasis) { // restart from the current Ritz vector
+      Q.assign(1, x);
+      alpha.clear();
+      beta.clear();
+    } else {
+      Q.push_back(w / beta.back());
+    }
+  }
+  run.status =
+      Status::fail(StatusCode::NotConverged, "the eigen solve stopped after " + std::to_string(run.solves) +
+                                                 " solves at relative residual " + std::to_string(run.residual));
+  return run;
+}
+
+} // namespace
+
+// === Internals
+
+struct SpinSolver::Internals {
+  std::shared_ptr<const TriMesh> mesh;
+  Status setup;
+  SetupTimes setupTimes;
+
+  Eigen::VectorXd faceArea, vertexArea;
+  Eigen::VectorXd standardScale; // V = M_V^{-1/2} rescaled to mean 1 (Eq. 7)
+  Eigen::VectorXd ones;
+  Eigen::VectorXd cotW; // per edge
+  std::unique_ptr<DiracAssembler> assembler;
+
+  ComplexMatrix E, Enew, R; // values of the factored matrix; preview scratch; right side of Eq. 6
+  Eigen::CholmodSupernodalLLT<ComplexMatrix, Eigen::Upper> factor;
+  bool factorValid = false;
+  EigenVariant factorVariant = EigenVariant::Standard;
+  double factorShift = 0;
+
+  Eigen::SparseMatrix<double> laplacian;                                      // full, for residuals
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> lap; // last vertex pinned
+
+  bool haveLambda = false;
+  Eigen::VectorXcd lastLambda; // complex form of the last lambda (not scaled by V)
+
+  const Eigen::VectorXd& scaleFor(EigenVariant v) const { return v == EigenVariant::Standard ? standardScale : ones; }
+
+  Status factorize(EigenVariant variant);
+  Status reconstruct(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result);
+  void finish(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result, Stopwatch& sw);
+};
+
+Status SpinSolver::Internals::factorize(EigenVariant variant) {
+  // Try without shift first (SpinXForm's exact matrix); a singular E (rho = 0 on a closed surface: constants in
+  // the kernel) fails or loses accuracy, so retry with a tiny diagonal shift that keeps the eigenvectors.
+  const double scale = meanDiagonal(E);
+  for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
+    factor.setShift(relative * scale);
+    factor.factorize(E);
+    if (factor.info() == Eigen::Success) {
+      factorValid = true;
+      factorVariant = variant;
+      factorShift = relative * scale;
+      return Status::success();
+    }
+  }
+  factorValid = false;
+  return Status::fail(StatusCode::FactorizationFailed,
+                      "the Cholesky factorisation of E failed even with a diagonal shift (is rho finite?)");
+}
+
+Status SpinSolver::Internals::reconstruct(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options,
+                                          SpinResult& result) {
+  const TriMesh& m = *mesh;
+  const int nV = m.nVertices();
+  Eigen::MatrixX4d lam = fromComplexForm(lambdaComplex);
+  const double meanNorm2 = lam.rowwise().squaredNorm().mean();
+  if (!(meanNorm2 > 0) || !std::isfinite(meanNorm2))
+    return Status::fail(StatusCode::NotConverged, "the similarity field lambda vanished or is not finite");
+  lam /= std::sqrt(meanNorm2);
+  result.lambda = lam;
+
+  // Eq. 8: new edge vectors, then the Poisson problem L f = b with b_i = -sum_j w_ij e~_ij (Sec. 5.6).
+  Eigen::MatrixX3d b = Eigen::MatrixX3d::Zero(nV, 3);
+  Eigen::MatrixX3d target(m.nEdges(), 3);
+  for (int e = 0; e < m.nEdges(); ++e) {
+    const int i = m.edges(e, 0), j = m.edges(e, 1);
+    const Quaternion li(lam(i, 0), lam(i, 1), lam(i, 2), lam(i, 3));
+    const Quaternion lj(lam(j, 0), lam(j, 1), lam(j, 2), lam(j, 3));
+    const Quaternion edge = Quaternion::imaginary((m.V.row(j) - m.V.row(i)).transpose());
+    const Quaternion et = (li.conj() * edge * li) * (1.0 / 3.0) + (li.conj() * edge * lj) * (1.0 / 6.0) +
+                          (lj.conj() * edge * li) * (1.0 / 6.0) + (lj.conj() * edge * lj) * (1.0 / 3.0);
+    const Eigen::RowVector3d t = et.im().transpose();
+    target.row(e) = t;
+    b.row(i) -= cotW[e] * t;
+    b.row(j) += cotW[e] * t;
+  }
+  Eigen::MatrixX3d f = Eigen::MatrixX3d::Zero(nV, 3);
+  f.topRows(nV - 1) = lap.solve(b.topRows(nV - 1));
+  if (lap.info() != Eigen::Success || !f.allFinite())
+    return Status::fail(StatusCode::FactorizationFailed, "the Poisson solve failed");
+  result.poissonResidual = (laplacian * f - b).norm() / std::max(b.norm(), 1e-300);
+  double misfit = 0, norm = 0;
+  for (int e = 0; e < m.nEdges(); ++e) {
+    misfit += (f.row(m.edges(e, 1)) - f.row(m.edges(e, 0)) - target.row(e)).squaredNorm();
+    norm += target.row(e).squaredNorm();
+  }
+  result.integrabilityResidual = misfit / std::max(norm, 1e-300);
+
+  if (options.placement == Placement::Original) {
+    const Similarity s = bestSimilarity(f, m.V, vertexArea, true, totalArea(f, m.F), faceArea.sum());
+    result.positions = s.apply(f);
+  } else {
+    const Eigen::RowVector3d c = f.colwise().mean();
+    f.rowwise() -= c;
+    f /= f.rowwise().norm().maxCoeff();
+    result.positions = f;
+  }
+  return Status::success();
+}
+
+void SpinSolver::Internals::finish(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options,
+                                   SpinResult& result, Stopwatch& sw) {
+  const Status s = reconstruct(lambdaComplex, options, result);
+  result.times.poisson = sw.lap();
+  if (!s.ok()) {
+    result.status = s;
+    return;
+  }
+  lastLambda = lambdaComplex;
+  haveLambda = true;
+  if (options.computeQuality) {
+    result.qcPerFace = quasiConformalError(mesh->V, result.positions, mesh->F);
+    const QuasiConformalStats q = quasiConformalStats(result.qcPerFace, faceArea);
+    result.qMean = q.mean;
+    result.qMax = q.max;
+  }
+  result.times.quality = sw.lap();
+}
+
+// === SpinSolver
+
+SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh) : d_(std::make_unique<Internals>()) {
+  Internals& d = *d_;
+  d.mesh = std::move(mesh);
+  const TriMesh& m = *d.mesh;
+  if (m.nFaces() == 0 || m.nVertices() < 3) {
+    d.setup = Status::invalid("the mesh has no faces");
+    return;
+  }
+  Stopwatch sw;
+  d.faceArea = faceAreas(m.V, m.F);
+  d.vertexArea = vertexAreas(m.V, m.F);
+  d.standardScale = d.vertexArea.cwiseSqrt().cwiseInverse();
+  d.standardScale /= d.standardScale.mean();
+  d.ones = Eigen::VectorXd::Ones(m.nVertices());
+  d.assembler = std::make_unique<DiracAssembler>(m);
+  d.E = d.assembler->pattern();
+  d.Enew = d.E;
+  d.setupTimes.pattern = sw.lap();
+
+  d.factor.cholmod().print = 0; // failures come back as a Status, not as text on stderr
+  d.lap.cholmod().print = 0;
+  d.factor.analyzePattern(d.E);
+  if (d.factor.info() != Eigen::Success) {
+    d.setup = Status::fail(StatusCode::FactorizationFailed, "the symbolic analysis of E failed");
+    return;
+  }
+  d.setupTimes.analysis = sw.lap();
+
+  d.cotW = cotanWeights(m);
+  d.laplacian = cotanLaplacian(m);
+  const int n = m.nVertices() - 1;
+  d.lap.compute(d.laplacian.topLeftCorner(n, n));
+  if (d.lap.info() != Eigen::Success) {
+    d.setup = Status::fail(StatusCode::FactorizationFailed,
+                           "the cotan Laplacian could not be factorised (degenerate triangles?)");
+    return;
+  }
+  d.setupTimes.laplacian = sw.lap();
+}
+
+SpinSolver::~SpinSolver() = default;
+const Status& SpinSolver::setupStatus() const {
+  return d_->setup;
+}
+const SetupTimes& SpinSolver::setupTimes() const {
+  return d_->setupTimes;
+}
+const TriMesh& SpinSolver::mesh() const {
+  return *d_->mesh;
+}
+void SpinSolver::resetWarmStart() {
+  d_->haveLambda = false;
+}
+
+SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel) {
+  Internals& d = *d_;
+  SpinResult result;
+  if (!d.setup.ok()) return result.status = d.setup, result;
+  const TriMesh& m = *d.mesh;
+  if (rho.size() != m.nFaces())
+    return result.status = Status::invalid("rho has " + std::to_string(rho.size()) + " values but the mesh has " +
+                                           std::to_string(m.nFaces()) + " faces"),
+           result;
+  if (!rho.allFinite()) return result.status = Status::invalid("rho has a NaN or infinite value"), result;
+  if (!(options.tolerance > 0) || options.maxIterations < 1)
+    return result.status = Status::invalid("the tolerance must be positive and the iteration cap at least 1"), result;
+
+  Stopwatch sw;
+  const EigenVariant variant = options.variant;
+  const Eigen::VectorXd& S = d.scaleFor(variant);
+  d.assembler->assemble(rho, S, DiracProduct::AhMA, d.E);
+  if (variant == EigenVariant::Generalized) {
+    if (d.R.nonZeros() == 0) d.R = d.assembler->pattern();
+    d.assembler->assemble(rho, d.ones, DiracProduct::BhMASym, d.R);
+  }
+  result.times.assembly = sw.lap();
+  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+
+  result.status = d.factorize(variant);
+  result.shift = d.factorShift;
+  result.times.factorization = sw.lap();
+  if (!result.status.ok()) return result;
+  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+
+  const double diagScale = meanDiagonal(d.E);
+  const Apply applyInverse = [&](const Eigen::VectorXcd& in, Eigen::VectorXcd& out) { out = d.factor.solve(in); };
+  const Eigen::VectorXcd start = (options.warmStart && d.haveLambda && variant != EigenVariant::SpinXForm)
+                                     ? d.lastLambda
+                                     : onesQuaternion(m.nVertices());
+  Eigen::VectorXcd lambda;
+  if (variant == EigenVariant::SpinXForm) {
+    // SpinXForm v0.1: three inverse power iterations from lambda = 1, normalised each time.
+    Eigen::VectorXcd x = start;
+    for (int it = 0; it < 3; ++it) {
+      x = d.factor.solve(x);
+      x.normalize();
+    }
+    const Eigen::VectorXcd Ex = hermitianProduct(d.E, x);
+    result.eigenvalue = x.dot(Ex).real();
+    result.eigenResidual = eigenResidual(Ex, x, result.eigenvalue, diagScale);
+    result.iterations = 3;
+    result.converged = result.eigenResidual < options.tolerance;
+    lambda = x;
+  } else {
+    // Eq. 7 (and the first stage of Eq. 6): smallest eigenpair of E = S A^H M_F A S; lambda = S lambda-hat.
+    EigenRun run = lanczosSmallest(applyInverse, d.E, scalePerVertex(start, S, true), options.tolerance,
+                                   options.maxIterations, diagScale, cancel);
+    result.iterations = run.solves;
+    if (!run.status.ok()) {
+      result.status = run.status;
+      result.eigenvalue = run.gamma;
+      result.eigenResidual = run.residual;
+      result.times.iterations = sw.lap();
+      if (run.status.code == StatusCode::Cancelled) return result;
+    }
+    lambda = scalePerVertex(run.x, S, false);
+    result.eigenvalue = run.gamma;
+    result.eigenResidual = run.residual;
+    result.converged = run.converged;
+
+    if (variant == EigenVariant::Generalized && run.converged && std::abs(run.gamma) > 1e-9 * diagScale) {
+      // Eq. 6: A*A l = gamma B*A l. The first stage found the near-kernel of A*A; now inverse iteration on the
+      // pencil, x <- (A*A)^{-1} B*A x, converges to the gamma of smallest |gamma|. (When A*A is singular rho is
+      // already integrable: gamma = 0 and the first stage's lambda is the answer.)
+      Eigen::VectorXcd x = lambda.normalized();
+      result.converged = false;
+      const int cap = options.maxIterations;
+      for (int it = 0; it < cap; ++it) {
+        if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+        const Eigen::VectorXcd Rx = hermitianProduct(d.R, x);
+        const Eigen::VectorXcd Lx = hermitianProduct(d.E, x);
+        const double gamma = x.dot(Lx).real() / x.dot(Rx).real();
+        result.eigenvalue = gamma;
+        result.eigenResidual = (Lx - gamma * Rx).norm() / (std::abs(gamma) * Rx.norm());
+        if (result.eigenResidual < options.tolerance) {
+          result.converged = true;
+          break;
+        }
+        x = d.factor.solve(Rx);
+        x.normalize();
+        ++result.iterations;
+      }
+      lambda = x;
+      if (!result.converged)
+        result.status =
+            Status::fail(StatusCode::NotConverged,
+                         "the generalized eigen solve (Eq. 6) stopped after " + std::to_string(result.iterations) +
+                             " solves at relative residual " + std::to_string(result.eigenResidual));
+    }
+  }
+  result.times.iterations = sw.lap();
+  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+
+  const Status keep = result.status;
+  d.finish(lambda, options, result, sw);
+  if (result.status.ok() && !keep.ok()) result.status = keep; // NotConverged stays visible
+  return result;
+}
+
+SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel) {
+  Internals& d = *d_;
+  const bool usable = d.setup.ok() && d.factorValid && d.haveLambda && rho.size() == d.mesh->nFaces() &&
+                      rho.allFinite() && d.factorVariant == options.variant;
+  if (!usable) return solve(rho, options, cancel);
+
+  SpinResult result;
+  result.preview = true;
+  Stopwatch sw;
+  // The factor holds S E_old S for this variant (the generalized variant previews with its left side A*A).
+  const Eigen::VectorXd& S = d.scaleFor(options.variant);
+  d.assembler->assemble(rho, S, DiracProduct::AhMA, d.Enew);
+  result.times.assembly = sw.lap();
+
+  // Preconditioned inverse iteration x <- x - P_old^{-1} (E_new x - mu x), mu the Rayleigh quotient.
+  const double diagScale = meanDiagonal(d.Enew);
+  Eigen::VectorXcd x = scalePerVertex(d.lastLambda, S, true).normalized();
+  for (int it = 0; it < options.previewIterations; ++it) {
+    if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+    const Eigen::VectorXcd Ex = hermitianProduct(d.Enew, x);
+    const double mu = x.dot(Ex).real();
+    x -= d.factor.solve(Eigen::VectorXcd(Ex - mu * x));
+    x.normalize();
+    ++result.iterations;
+  }
+  const Eigen::VectorXcd Ex = hermitianProduct(d.Enew, x);
+  result.eigenvalue = x.dot(Ex).real();
+  result.eigenResidual = eigenResidual(Ex, x, result.eigenvalue, diagScale);
+  result.converged = result.eigenResidual < options.tolerance;
+  result.shift = d.factorShift;
+  result.times.iterations = sw.lap();
+  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+  d.finish(scalePerVertex(x, S, false), options, result, sw);
+  return result;
+}
+
+} // namespace spin

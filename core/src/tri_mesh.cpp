@@ -1,0 +1,344 @@
+// TriMesh construction: fan triangulation, compaction, validation and topology.
+//
+// Connectivity comes from one sorted array of half-edge keys (min vertex, max vertex, half-edge id): groups of
+// equal keys are the undirected edges, so non-manifold edges, orientation and neighbours fall out of one
+// O(n log n) sort. Vertex fans and components use union-find on corners and triangles.
+//
+// Boundary loops follow the boundary half-edges in the triangles' own direction: a boundary half-edge i->j of
+// a triangle is followed by the boundary half-edge that starts at j. The surface therefore lies to the left of
+// the walking direction seen from the side its normals point to (an open disk in the xy plane with +z normals
+// has its outer loop counter-clockwise; a hole runs clockwise).
+
+#include "spin/tri_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <numeric>
+#include <string>
+#include <vector>
+
+namespace spin {
+
+namespace {
+
+struct DisjointSets {
+  std::vector<int> parent, size;
+  explicit DisjointSets(int n) : parent(n), size(n, 1) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (size[a] < size[b]) std::swap(a, b);
+    parent[b] = a;
+    size[a] += size[b];
+  }
+};
+
+// Names things in messages: "path:line", "path: face N" or "face N" when there is neither.
+struct Namer {
+  std::string path;
+  const std::vector<int>* polyLine = nullptr;
+  const std::vector<int>* positionLine = nullptr;
+
+  static int lineOf(const std::vector<int>* lines, int i) {
+    return lines && i >= 0 && static_cast<size_t>(i) < lines->size() ? (*lines)[i] : 0;
+  }
+  std::string file() const { return path.empty() ? std::string() : path + ": "; }
+  std::string loc(const std::vector<int>* lines, int i, const char* what) const {
+    const int line = lineOf(lines, i);
+    if (line > 0) return (path.empty() ? std::string("line ") : path + ":") + std::to_string(line) + ": ";
+    return file() + what + " " + std::to_string(i + 1) + ": ";
+  }
+  std::string face(int p) const { return loc(polyLine, p, "face"); }
+  std::string vertex(int v) const { return loc(positionLine, v, "vertex"); }
+  // "the face at line 12" or "face 4".
+  std::string faceRef(int p) const {
+    const int line = lineOf(polyLine, p);
+    return line > 0 ? "the face at line " + std::to_string(line) : "face " + std::to_string(p + 1);
+  }
+  std::string facesRef(const std::vector<int>& polys) const {
+    bool lines = true;
+    for (int p : polys) lines = lines && lineOf(polyLine, p) > 0;
+    std::string s = lines ? "lines " : "faces ";
+    for (size_t i = 0; i < polys.size(); ++i) {
+      if (i) s += ", ";
+      s += std::to_string(lines ? lineOf(polyLine, polys[i]) : polys[i] + 1);
+    }
+    return s;
+  }
+};
+
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+struct HalfEdgeKey {
+  uint64_t key; // (min vertex << 32) | max vertex
+  int he;       // 3 * triangle + k: edge k runs from corner k to corner k+1
+  bool operator<(const HalfEdgeKey& o) const { return key != o.key ? key < o.key : he < o.he; }
+};
+
+Status build(const ObjModel& model, const Namer& name, TriMesh& out) {
+  const int nPoly = model.nPolygons();
+  const int nPos = static_cast<int>(model.positions.size());
+  if (nPoly <= 0)
+    return Status::invalid(name.path.empty() ? "the mesh has no faces" : name.path + ": the file has no faces");
+
+  // Structure and indices (readObj already guarantees these; generated models may not).
+  if (model.polyStart.front() != 0 || static_cast<size_t>(model.polyStart.back()) != model.cornerV.size())
+    return Status::invalid(name.file() + "inconsistent model: polyStart does not span the corners");
+  const bool uv = model.hasTexcoords() && model.cornerVT.size() == model.cornerV.size();
+  for (int p = 0; p < nPoly; ++p) {
+    const int s = model.polyStart[p], n = model.polyStart[p + 1] - s;
+    if (n < 3) return Status::invalid(name.face(p) + "face has fewer than 3 corners (" + std::to_string(n) + ")");
+    for (int c = s; c < s + n; ++c) {
+      const int v = model.cornerV[c];
+      if (v < 0 || v >= nPos)
+        return Status::invalid(name.face(p) + "face refers to vertex " + std::to_string(v + 1) + " but there are " +
+                               std::to_string(nPos) + " vertices");
+      if (uv && model.cornerVT[c] >= static_cast<int>(model.texcoords.size()))
+        return Status::invalid(name.face(p) + "face refers to texture coordinate " +
+                               std::to_string(model.cornerVT[c] + 1) + " but there are " +
+                               std::to_string(model.texcoords.size()));
+    }
+  }
+
+  TriMesh m;
+  // Compaction: used vertices in file order.
+  m.objToVertex.assign(nPos, -1);
+  for (int v : model.cornerV) m.objToVertex[v] = 0;
+  for (int v = 0; v < nPos; ++v)
+    if (m.objToVertex[v] == 0) {
+      m.objToVertex[v] = static_cast<int>(m.vertexToObj.size());
+      m.vertexToObj.push_back(v);
+    }
+  const int nV = static_cast<int>(m.vertexToObj.size());
+  m.V.resize(nV, 3);
+  for (int i = 0; i < nV; ++i) {
+    const Eigen::Vector3d& x = model.positions[m.vertexToObj[i]];
+    if (!x.allFinite())
+      return Status::invalid(name.vertex(m.vertexToObj[i]) + "vertex " + std::to_string(m.vertexToObj[i] + 1) +
+                             " has a non-finite coordinate (" + num(x.x()) + " " + num(x.y()) + " " + num(x.z()) + ")");
+    m.V.row(i) = x.transpose();
+  }
+
+  // Fan triangulation with the repeat / zero-area checks.
+  int nF = 0;
+  for (int p = 0; p < nPoly; ++p) nF += model.polyStart[p + 1] - model.polyStart[p] - 2;
+  m.F.resize(nF, 3);
+  m.faceToPolygon.resize(nF);
+  m.hasUV = uv;
+  if (uv) m.cornerUV.resize(nF, 6);
+  std::vector<int> sorted;
+  int t = 0;
+  for (int p = 0; p < nPoly; ++p) {
+    const int s = model.polyStart[p], n = model.polyStart[p + 1] - s;
+    sorted.assign(model.cornerV.begin() + s, model.cornerV.begin() + s + n);
+    std::sort(sorted.begin(), sorted.end());
+    const auto rep = std::adjacent_find(sorted.begin(), sorted.end());
+    if (rep != sorted.end())
+      return Status::invalid(name.face(p) + "face repeats vertex " + std::to_string(*rep + 1) + " (degenerate face)");
+    for (int k = 1; k + 1 < n; ++k, ++t) {
+      const int c[3] = {s, s + k, s + k + 1};
+      for (int j = 0; j < 3; ++j) m.F(t, j) = m.objToVertex[model.cornerV[c[j]]];
+      const Eigen::Vector3d a = m.V.row(m.F(t, 0)), b = m.V.row(m.F(t, 1)), d = m.V.row(m.F(t, 2));
+      const double area = 0.5 * (b - a).cross(d - a).norm();
+      const double longest2 = std::max({(b - a).squaredNorm(), (d - a).squaredNorm(), (d - b).squaredNorm()});
+      if (!(area > 1e-12 * longest2))
+        return Status::invalid(
+            name.face(p) + "zero-area (degenerate) face: vertices " + std::to_string(model.cornerV[c[0]] + 1) + ", " +
+            std::to_string(model.cornerV[c[1]] + 1) + ", " + std::to_string(model.cornerV[c[2]] + 1) + " span no area");
+      m.faceToPolygon[t] = p;
+      if (uv)
+        for (int j = 0; j < 3; ++j) {
+          const Eigen::Vector2d& tc = model.texcoords[model.cornerVT[c[j]]];
+          m.cornerUV(t, 2 * j) = tc.x();
+          m.cornerUV(t, 2 * j + 1) = tc.y();
+        }
+    }
+  }
+
+  // Half-edges sorted by undirected edge.
+  std::vector<HalfEdgeKey> keys(3 * static_cast<size_t>(nF));
+  for (int f = 0; f < nF; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = m.F(f, k), b = m.F(f, (k + 1) % 3);
+      keys[3 * f + k] = {(static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b), 3 * f + k};
+    }
+  std::sort(keys.begin(), keys.end());
+  const size_t nKeys = keys.size();
+  auto heFrom = [&](int he) { return m.F(he / 3, he % 3); };
+  auto heTo = [&](int he) { return m.F(he / 3, (he % 3 + 1) % 3); };
+  auto objOf = [&](int v) { return std::to_string(m.vertexToObj[v] + 1); };
+  auto groupEnd = [&](size_t i) {
+    size_t j = i + 1;
+    while (j < nKeys && keys[j].key == keys[i].key) ++j;
+    return j;
+  };
+
+  for (size_t i = 0; i < nKeys;) {
+    const size_t j = groupEnd(i);
+    if (j - i > 2) {
+      std::vector<int> polys;
+      for (size_t g = i; g < j && polys.size() < 8; ++g) polys.push_back(m.faceToPolygon[keys[g].he / 3]);
+      const int a = heFrom(keys[i].he), b = heTo(keys[i].he);
+      return Status::invalid(name.file() + "non-manifold edge between vertices " + objOf(std::min(a, b)) + " and " +
+                             objOf(std::max(a, b)) + ": it is shared by " + std::to_string(j - i) + " faces (" +
+                             name.facesRef(polys) + "); an edge may belong to at most 2 faces");
+    }
+    i = j;
+  }
+
+  int nE = 0;
+  for (size_t i = 0; i < nKeys;) {
+    const size_t j = groupEnd(i);
+    ++nE;
+    if (j - i == 2 && heFrom(keys[i].he) == heFrom(keys[i + 1].he)) {
+      const int p0 = m.faceToPolygon[keys[i].he / 3], p1 = m.faceToPolygon[keys[i + 1].he / 3];
+      return Status::invalid(name.file() + "inconsistent orientation: " + name.faceRef(p0) + " and " +
+                             name.faceRef(p1) + " both traverse the edge from vertex " + objOf(heFrom(keys[i].he)) +
+                             " to vertex " + objOf(heTo(keys[i].he)) +
+                             " in the same direction (flip one of them so that neighbouring faces agree)");
+    }
+    i = j;
+  }
+
+  // Non-manifold vertices: corners at a vertex joined across interior edges must form a single fan.
+  DisjointSets corners(3 * nF), tris(nF);
+  for (size_t i = 0; i < nKeys;) {
+    const size_t j = groupEnd(i);
+    if (j - i == 2) {
+      const int h1 = keys[i].he, h2 = keys[i + 1].he; // h1: a->b, h2: b->a
+      const int t1 = h1 / 3, k1 = h1 % 3, t2 = h2 / 3, k2 = h2 % 3;
+      corners.unite(3 * t1 + k1, 3 * t2 + (k2 + 1) % 3); // at a
+      corners.unite(3 * t1 + (k1 + 1) % 3, 3 * t2 + k2); // at b
+      tris.unite(t1, t2);
+    }
+    i = j;
+  }
+  std::vector<int> fans(nV, 0);
+  for (int c = 0; c < 3 * nF; ++c)
+    if (corners.find(c) == c) ++fans[m.F(c / 3, c % 3)];
+  for (int v = 0; v < nV; ++v) {
+    if (fans[v] <= 1) continue;
+    std::vector<int> roots, polys;
+    for (int c = 0; c < 3 * nF && polys.size() < 2; ++c) {
+      if (m.F(c / 3, c % 3) != v) continue;
+      const int r = corners.find(c);
+      if (std::find(roots.begin(), roots.end(), r) != roots.end()) continue;
+      roots.push_back(r);
+      polys.push_back(m.faceToPolygon[c / 3]);
+    }
+    return Status::invalid(name.vertex(m.vertexToObj[v]) + "non-manifold vertex " + objOf(v) + ": its faces form " +
+                           std::to_string(fans[v]) + " separate fans that touch only at this vertex (e.g. " +
+                           name.faceRef(polys[0]) + " and " + name.faceRef(polys[1]) + ")");
+  }
+
+  // Connected components (through edges; vertex-only contacts were refused above).
+  std::vector<int> sizes;
+  for (int f = 0; f < nF; ++f)
+    if (tris.find(f) == f) sizes.push_back(tris.size[f]);
+  if (sizes.size() > 1) {
+    std::sort(sizes.begin(), sizes.end(), std::greater<int>());
+    std::string list;
+    for (size_t i = 0; i < sizes.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(sizes[i]);
+    if (sizes.size() > 10) list += ", ...";
+    return Status::invalid(name.file() + "the mesh has " + std::to_string(sizes.size()) +
+                           " connected components (sizes " + list +
+                           " faces); SpinPaint solves one connected surface: split the file or remove the extra parts");
+  }
+
+  // Topology.
+  m.edges.resize(nE, 2);
+  m.isBoundaryVertex.assign(nV, 0);
+  std::vector<int> nextOnBoundary(nV, -1);
+  int e = 0;
+  for (size_t i = 0; i < nKeys; ++e) {
+    const size_t j = groupEnd(i);
+    m.edges(e, 0) = static_cast<int>(keys[i].key >> 32);
+    m.edges(e, 1) = static_cast<int>(keys[i].key & 0xffffffffu);
+    if (j - i == 1) {
+      const int a = heFrom(keys[i].he), b = heTo(keys[i].he);
+      SPIN_ASSERT(nextOnBoundary[a] < 0, "a manifold vertex has one outgoing boundary half-edge");
+      nextOnBoundary[a] = b;
+      m.isBoundaryVertex[a] = m.isBoundaryVertex[b] = 1;
+    }
+    i = j;
+  }
+  std::vector<char> visited(nV, 0);
+  for (int v = 0; v < nV; ++v) {
+    if (!m.isBoundaryVertex[v] || visited[v]) continue;
+    std::vector<int> loop;
+    for (int w = v; !visited[w]; w = nextOnBoundary[w]) {
+      SPIN_ASSERT(nextOnBoundary[w] >= 0, "boundary loops close");
+      visited[w] = 1;
+      loop.push_back(w);
+    }
+    m.boundaryLoops.push_back(std::move(loop));
+  }
+  m.nComponents = 1;
+  m.eulerCharacteristic = nV - nE + nF;
+  m.genus = (2 - m.nBoundaryLoops() - m.eulerCharacteristic) / 2;
+
+  out = std::move(m);
+  return Status::success();
+}
+
+} // namespace
+
+Status buildTriMesh(const ObjModel& model, TriMesh& out) {
+  try {
+    Namer name;
+    name.path = model.sourcePath;
+    name.polyLine = &model.polyLine;
+    name.positionLine = &model.positionLine;
+    if (model.polyStart.empty()) return Status::invalid(name.file() + "inconsistent model: polyStart is empty");
+    return build(model, name, out);
+  } catch (const std::exception& e) {
+    return Status::fail(StatusCode::InternalError, model.sourcePath + ": " + e.what());
+  }
+}
+
+Status buildTriMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, TriMesh& out) {
+  try {
+    ObjModel model;
+    model.positions.resize(V.rows());
+    for (Eigen::Index i = 0; i < V.rows(); ++i) model.positions[i] = V.row(i).transpose();
+    model.polyStart.resize(F.rows() + 1);
+    model.cornerV.resize(3 * F.rows());
+    model.cornerVT.assign(3 * F.rows(), -1);
+    model.cornerVN.assign(3 * F.rows(), -1);
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      model.polyStart[f + 1] = static_cast<int>(3 * (f + 1));
+      for (int k = 0; k < 3; ++k) model.cornerV[3 * f + k] = F(f, k);
+    }
+    return build(model, Namer(), out);
+  } catch (const std::exception& e) {
+    return Status::fail(StatusCode::InternalError, e.what());
+  }
+}
+
+Status loadMesh(const std::string& path, ObjModel& model, TriMesh& mesh) {
+  ObjModel m;
+  if (Status st = readObj(path, m); !st.ok()) return st;
+  TriMesh t;
+  if (Status st = buildTriMesh(m, t); !st.ok()) return st;
+  model = std::move(m);
+  mesh = std::move(t);
+  return Status::success();
+}
+
+} // namespace spin

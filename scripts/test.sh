@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs the whole test suite (CTest). Exits non-zero when any test fails.
+# Usage: scripts/test.sh [build-dir]   (default: build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=${1:-build}
+bash scripts/setup.sh "$BUILD_DIR"
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900

@@ -1,0 +1,39 @@
+find_package(GTest REQUIRED)
+
+# Reference data of the paper's research code (SpinXForm) lives beside the project, never inside it.
+get_filename_component(SPIN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+add_executable(spin_core_tests
+  core/test_main.cpp
+  core/test_obj_io.cpp
+  core/test_tri_mesh.cpp
+  core/test_geometry.cpp
+  core/test_dirac.cpp
+  core/test_spin_solver.cpp
+  core/test_rho_source.cpp
+  core/test_reference.cpp
+)
+find_package(ZLIB REQUIRED)
+target_link_libraries(spin_core_tests PRIVATE spin::core GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)
+target_include_directories(spin_core_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_compile_definitions(spin_core_tests PRIVATE
+  SPIN_SHARED_DIR="${SPIN_SHARED_DIR}"
+  SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+target_include_directories(spin_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
+spin_warnings(spin_core_tests)
+include(GoogleTest)
+gtest_discover_tests(spin_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+
+# CLI end-to-end tests: exit codes, no partial outputs, JSON keys.
+add_executable(spin_cli_tests cli/test_cli.cpp)
+target_link_libraries(spin_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(spin_cli_tests PRIVATE
+  SPIN_CLI="$<TARGET_FILE:spinpaint-cli>"
+  SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+add_dependencies(spin_cli_tests spinpaint-cli)
+spin_warnings(spin_cli_tests)
+gtest_discover_tests(spin_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+
+if(SPIN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

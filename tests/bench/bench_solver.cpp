@@ -1,0 +1,144 @@
+// Stage-by-stage cost of the core solve on generated cube spheres of about 14k, 55k and 220k vertices:
+// the per-mesh set-up (pattern, symbolic analysis, Laplacian factor) and the per-update work (assembly,
+// numeric factorisation, iterations, Poisson), cold and warm (rho changed on 2 % of the faces), plus the
+// live-preview update and peak memory. Run: build/bin/spin_bench_solver  (README: "Benchmarks").
+
+#include "spin/primitives.h"
+#include "spin/spin_solver.h"
+#include "spin/tri_mesh.h"
+
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+namespace {
+
+using namespace spin;
+
+std::shared_ptr<const TriMesh> cubeSphereMesh(int N) {
+  static std::map<int, std::shared_ptr<const TriMesh>> cache;
+  auto& m = cache[N];
+  if (!m) {
+    Eigen::MatrixX3d V;
+    Eigen::MatrixX3i F;
+    cubeSphere(N, V, F);
+    auto mesh = std::make_shared<TriMesh>();
+    if (!buildTriMesh(V, F, *mesh).ok()) std::abort();
+    m = mesh;
+  }
+  return m;
+}
+
+// Two smooth bumps of rho: what a user paints.
+Eigen::VectorXd paintedRho(const TriMesh& mesh) {
+  Eigen::VectorXd rho(mesh.nFaces());
+  for (int f = 0; f < mesh.nFaces(); ++f) {
+    const Eigen::Vector3d p =
+        ((mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))) / 3.0).transpose();
+    rho[f] = 3.0 * std::exp(-(p - Eigen::Vector3d(0, 0, 1)).squaredNorm() / 0.3) -
+             2.0 * std::exp(-(p - Eigen::Vector3d(1, 0, 0)).squaredNorm() / 0.2);
+  }
+  return rho;
+}
+
+// A brush dab: rho raised on the 2 % of the faces nearest to a point.
+Eigen::VectorXd dab(const TriMesh& mesh, Eigen::VectorXd rho, double amount) {
+  const Eigen::Vector3d c = Eigen::Vector3d(0.3, 0.8, 0.5).normalized();
+  std::vector<std::pair<double, int>> d(mesh.nFaces());
+  for (int f = 0; f < mesh.nFaces(); ++f) d[f] = {(mesh.V.row(mesh.F(f, 0)).transpose() - c).squaredNorm(), f};
+  const int k = mesh.nFaces() / 50;
+  std::nth_element(d.begin(), d.begin() + k, d.end());
+  for (int i = 0; i < k; ++i) rho[d[i].second] += amount;
+  return rho;
+}
+
+void peakMemory(benchmark::State& state) {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  state.counters["peak_MB"] = ru.ru_maxrss / 1024.0;
+}
+
+void setCounters(benchmark::State& state, const std::map<std::string, double>& sums, int n) {
+  for (const auto& [name, value] : sums) state.counters[name] = value / n;
+}
+
+void BM_Setup(benchmark::State& state) {
+  auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
+  std::map<std::string, double> t;
+  int n = 0;
+  for (auto _ : state) {
+    SpinSolver solver(mesh);
+    if (!solver.setupStatus().ok()) state.SkipWithError(solver.setupStatus().message.c_str());
+    t["pattern_s"] += solver.setupTimes().pattern;
+    t["analysis_s"] += solver.setupTimes().analysis;
+    t["laplacian_s"] += solver.setupTimes().laplacian;
+    ++n;
+  }
+  state.counters["vertices"] = mesh->nVertices();
+  setCounters(state, t, n);
+  peakMemory(state);
+}
+
+// mode 0: SpinXForm's work (3 iterations); 1: converged cold; 2: converged warm after a dab; 3: preview after a dab.
+void runUpdate(benchmark::State& state, int mode) {
+  auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
+  SpinSolver solver(mesh);
+  const Eigen::VectorXd rho = paintedRho(*mesh);
+  SpinOptions o;
+  o.variant = mode == 0 ? EigenVariant::SpinXForm : EigenVariant::Standard;
+  o.computeQuality = false;
+  solver.solve(rho, o); // a previous solve: the factor and lambda a stroke would start from
+  std::map<std::string, double> t;
+  int n = 0, flip = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const Eigen::VectorXd next = (mode >= 2) ? dab(*mesh, rho, (flip++ % 2) ? 0.5 : 0.25) : rho;
+    if (mode == 1) solver.resetWarmStart();
+    state.ResumeTiming();
+    const SpinResult r = mode == 3 ? solver.preview(next, o) : solver.solve(next, o);
+    if (!r.status.ok()) state.SkipWithError(r.status.message.c_str());
+    t["assembly_s"] += r.times.assembly;
+    t["factorization_s"] += r.times.factorization;
+    t["iterations_s"] += r.times.iterations;
+    t["poisson_s"] += r.times.poisson;
+    t["solves"] += r.iterations;
+    t["residual"] += r.eigenResidual;
+    ++n;
+    if (mode == 3) { // keep previews relative to the same factor: re-solve outside the timing
+      state.PauseTiming();
+      solver.solve(rho, o);
+      state.ResumeTiming();
+    }
+  }
+  state.counters["vertices"] = mesh->nVertices();
+  setCounters(state, t, n);
+  peakMemory(state);
+}
+
+void BM_UpdateSpinXForm(benchmark::State& s) {
+  runUpdate(s, 0);
+}
+void BM_UpdateConvergedCold(benchmark::State& s) {
+  runUpdate(s, 1);
+}
+void BM_UpdateConvergedWarm(benchmark::State& s) {
+  runUpdate(s, 2);
+}
+void BM_UpdatePreview(benchmark::State& s) {
+  runUpdate(s, 3);
+}
+
+// Cube-sphere resolutions: 6 N^2 + 2 vertices = 13,826 / 55,298 / 221,186.
+#define SPIN_SIZES Arg(48)->Arg(96)->Arg(192)->Unit(benchmark::kMillisecond)->UseRealTime()
+BENCHMARK(BM_Setup)->SPIN_SIZES->Iterations(2);
+BENCHMARK(BM_UpdateSpinXForm)->SPIN_SIZES->Iterations(3);
+BENCHMARK(BM_UpdateConvergedCold)->SPIN_SIZES->Iterations(3);
+BENCHMARK(BM_UpdateConvergedWarm)->SPIN_SIZES->Iterations(3);
+BENCHMARK(BM_UpdatePreview)->SPIN_SIZES->Iterations(3);
+
+} // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,152 @@
+// spinpaint-cli end to end: exit codes, messages on stderr, JSON keys, and no output file on any failure.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+// Each test has its own folder: CTest runs the tests in parallel processes.
+std::string gDir;
+
+CliRun cli(const std::string& args) {
+  const std::string errFile = gDir + "/stderr.txt";
+  const std::string cmd = std::string(SPIN_CLI) + " " + args + " 2>" + errFile;
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(errFile);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  return r;
+}
+
+class Cli : public ::testing::Test {
+protected:
+  void SetUp() override {
+    gDir = std::string(SPIN_TEST_TMP_DIR) + "/cli/" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(gDir);
+    fs::create_directories(gDir);
+    ASSERT_EQ(cli("generate uv-sphere --resolution 12 -o " + out("uv.obj")).code, 0);
+    ASSERT_EQ(cli("generate icosphere --resolution 6 -o " + out("ico.obj")).code, 0);
+  }
+  std::string out(const std::string& name) { return gDir + "/" + name; }
+};
+
+TEST_F(Cli, ApplyWritesMeshAndStableJson) {
+  const CliRun r = cli("apply " + out("uv.obj") + " --rho-const 0 -o " + out("same.obj") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"q_mean", "q_max", "eigenvalue", "eigen_residual", "iterations", "vertices", "faces",
+                          "seconds", "boundary_loops", "genus", "poisson_residual", "converged"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"load", "setup", "update", "write"}) EXPECT_TRUE(j["seconds"].contains(key)) << key;
+  for (const char* key : {"pattern", "analysis", "laplacian"}) EXPECT_TRUE(j["seconds"]["setup"].contains(key));
+  for (const char* key : {"assembly", "factorization", "iterations", "poisson"})
+    EXPECT_TRUE(j["seconds"]["update"].contains(key)) << key;
+  EXPECT_EQ(j["vertices"], 12 * 24 - 24 + 2);
+  EXPECT_NEAR(j["q_mean"].get<double>(), 1.0, 1e-9); // rho = 0: the identity
+  EXPECT_TRUE(fs::exists(out("same.obj")));
+
+  // stats of the input against itself and against the output agree on Q = 1.
+  const CliRun s = cli("stats " + out("uv.obj") + " " + out("same.obj") + " --json");
+  ASSERT_EQ(s.code, 0) << s.err;
+  const nlohmann::json js = nlohmann::json::parse(s.out);
+  EXPECT_NEAR(js["q_mean"].get<double>(), 1.0, 1e-8);
+  EXPECT_NEAR(js["area_change"].get<double>(), 0.0, 1e-8);
+  EXPECT_NEAR(js["volume_change"].get<double>(), 0.0, 1e-8);
+}
+
+TEST_F(Cli, ApplyWithRhoFileDeforms) {
+  // rho file with one value per face: positive on half the faces.
+  const CliRun info = cli("info " + out("ico.obj") + " --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  const int nF = nlohmann::json::parse(info.out)["faces"];
+  {
+    std::ofstream f(out("rho.txt"));
+    for (int i = 0; i < nF; ++i) f << (i < nF / 2 ? 2.0 : 0.0) << "\n";
+  }
+  const CliRun r = cli("apply " + out("ico.obj") + " --rho-file " + out("rho.txt") + " -o " + out("bumped.obj") +
+                       " --json --place unit");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["eigen_residual"].get<double>(), 1e-10);
+  EXPECT_TRUE(j["converged"].get<bool>());
+  const CliRun s = cli("stats " + out("ico.obj") + " " + out("bumped.obj") + " --json");
+  ASSERT_EQ(s.code, 0);
+  const nlohmann::json js = nlohmann::json::parse(s.out);
+  EXPECT_NEAR(js["q_mean"].get<double>(), j["q_mean"].get<double>(), 1e-6); // the file holds what was solved
+  EXPECT_GT(std::abs(js["volume_change"].get<double>()), 1e-3);             // and it changed shape
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(cli("").code, 2);
+  EXPECT_EQ(cli("frobnicate").code, 2);
+  EXPECT_EQ(cli("apply " + out("uv.obj") + " -o " + out("x.obj")).code, 2); // no rho source
+  EXPECT_EQ(cli("apply " + out("uv.obj") + " --rho-const 1 --rho-file f -o " + out("x.obj")).code, 2);
+  EXPECT_EQ(cli("apply " + out("uv.obj") + " --rho-const 1 --variant magic -o " + out("x.obj")).code, 2);
+  EXPECT_EQ(cli("apply " + out("uv.obj") + " --rho-const 1 --bogus -o " + out("x.obj")).code, 2);
+  EXPECT_EQ(cli("apply " + out("uv.obj") + " --rho-const 1 --tolerance -1 -o " + out("x.obj")).code, 2);
+  EXPECT_FALSE(fs::exists(out("x.obj")));
+  EXPECT_EQ(cli("--help").code, 0);
+}
+
+TEST_F(Cli, BadInputExitsThreeAndWritesNothing) {
+  {
+    std::ofstream(out("bad_index.obj")) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n";
+    std::ofstream(out("empty.obj")) << "# nothing\nv 0 0 0\n";
+    std::ofstream(out("short_rho.txt")) << "1\n2\n";
+  }
+  struct Case {
+    std::string args, needle;
+  };
+  const std::vector<Case> cases = {
+      {"apply " + out("missing.obj") + " --rho-const 0", "missing.obj"},
+      {"apply " + out("bad_index.obj") + " --rho-const 0", "bad_index.obj:4"},
+      {"apply " + out("empty.obj") + " --rho-const 0", "no faces"},
+      {"apply " + out("ico.obj") + " --rho-image " + out("nope.png"), "nope.png"},
+      {"apply " + out("ico.obj") + " --rho-file " + out("short_rho.txt"), "2 values"},
+  };
+  for (const Case& c : cases) {
+    fs::remove(out("never.obj"));
+    const CliRun r = cli(c.args + " -o " + out("never.obj"));
+    EXPECT_EQ(r.code, 3) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out("never.obj"))) << c.args;
+  }
+  // An image needs texture coordinates.
+  {
+    std::ofstream f(out("img.pgm"), std::ios::binary);
+    f << "P5\n1 1\n255\n" << static_cast<char>(200);
+  }
+  const CliRun r = cli("apply " + out("ico.obj") + " --rho-image " + out("img.pgm") + " -o " + out("never.obj"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("texture coordinates"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out("never.obj")));
+  // stats needs the same mesh twice.
+  EXPECT_EQ(cli("stats " + out("uv.obj") + " " + out("ico.obj")).code, 3);
+}
+
+TEST_F(Cli, UnwritableOutputExitsFiveAndLeavesNothing) {
+  const CliRun r = cli("apply " + out("ico.obj") + " --rho-const 0 -o " + out("no/such/dir/out.obj"));
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_FALSE(fs::exists(out("no")));
+}
+
+} // namespace

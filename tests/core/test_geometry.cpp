@@ -1,0 +1,96 @@
+// Geometric building blocks: the cotan Laplacian, quasi-conformal error, similarity fitting, generated meshes.
+
+#include "spin/geometry.h"
+#include "spin/primitives.h"
+#include "test_util.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <random>
+
+namespace spin {
+namespace {
+
+TEST(Geometry, LaplacianIsSymmetricPsdWithConstantsInKernel) {
+  auto mesh = test::sphereMesh(4);
+  const Eigen::SparseMatrix<double> L = cotanLaplacian(*mesh);
+  EXPECT_LT((L - Eigen::SparseMatrix<double>(L.transpose())).norm(), 1e-14 * L.norm());
+  EXPECT_LT((L * Eigen::VectorXd::Ones(mesh->nVertices())).norm(), 1e-12 * L.norm());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig{Eigen::MatrixXd(L)};
+  EXPECT_GT(eig.eigenvalues()[0], -1e-12);
+  EXPECT_GT(eig.eigenvalues()[1], 1e-3); // connected: a one-dimensional kernel
+  // On the unit sphere, L x = 2 M x for the coordinate functions (eigenvalue 2 of the Laplace-Beltrami
+  // operator): check it to discretisation accuracy.
+  auto fine = test::sphereMesh(16);
+  const Eigen::MatrixX3d LX = cotanLaplacian(*fine) * fine->V;
+  const Eigen::VectorXd mass = vertexAreas(fine->V, fine->F);
+  const Eigen::MatrixX3d MX = 2.0 * mass.asDiagonal() * fine->V;
+  EXPECT_LT((LX - MX).norm() / MX.norm(), 0.01);
+}
+
+TEST(Geometry, QuasiConformalErrorOfKnownMaps) {
+  auto disk = test::diskMesh(6);
+  // A similarity has Q = 1 everywhere.
+  Similarity s;
+  s.scale = 2.5;
+  s.rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  s.translation = {1, -2, 3};
+  const Eigen::VectorXd q1 = quasiConformalError(disk->V, s.apply(disk->V), disk->F);
+  EXPECT_LT((q1.array() - 1.0).abs().maxCoeff(), 1e-12);
+  // A stretch by 3 along x has Q = 3 on every face.
+  Eigen::MatrixX3d stretched = disk->V;
+  stretched.col(0) *= 3.0;
+  const Eigen::VectorXd q3 = quasiConformalError(disk->V, stretched, disk->F);
+  EXPECT_LT((q3.array() - 3.0).abs().maxCoeff(), 1e-12);
+  const QuasiConformalStats st = quasiConformalStats(q3, faceAreas(disk->V, disk->F));
+  EXPECT_NEAR(st.mean, 3.0, 1e-12);
+  EXPECT_NEAR(st.max, 3.0, 1e-12);
+}
+
+TEST(Geometry, BestSimilarityRecoversAKnownSimilarity) {
+  auto mesh = test::sphereMesh(3);
+  Similarity s;
+  s.scale = 0.3;
+  s.rotation = Eigen::AngleAxisd(2.0, Eigen::Vector3d(-1, 0.5, 2).normalized()).toRotationMatrix();
+  s.translation = {5, 6, -7};
+  const Eigen::MatrixX3d moved = s.apply(mesh->V);
+  const Eigen::VectorXd w = vertexAreas(mesh->V, mesh->F);
+  const Similarity fit = bestSimilarity(mesh->V, moved, w, false);
+  EXPECT_NEAR(fit.scale, 0.3, 1e-12);
+  EXPECT_LT((fit.rotation - s.rotation).norm(), 1e-12);
+  EXPECT_LT((fit.apply(mesh->V) - moved).norm(), 1e-10);
+  const Similarity byArea =
+      bestSimilarity(mesh->V, moved, w, true, totalArea(mesh->V, mesh->F), totalArea(moved, mesh->F));
+  EXPECT_NEAR(byArea.scale, 0.3, 1e-12);
+  EXPECT_LT(similarityAlignedError(moved, mesh->V), 1e-12);
+  Eigen::MatrixX3d bent = mesh->V;
+  bent.col(2) *= 1.5;
+  EXPECT_GT(similarityAlignedError(bent, mesh->V), 0.1);
+}
+
+TEST(Primitives, SpheresAreClosedOutwardAndSized) {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  icosahedralSphere(20, V, F);
+  EXPECT_EQ(F.rows(), 8000);
+  EXPECT_EQ(V.rows(), 4002);
+  TriMesh m;
+  ASSERT_TRUE(buildTriMesh(V, F, m).ok());
+  EXPECT_TRUE(m.closed());
+  EXPECT_EQ(m.genus, 0);
+  EXPECT_NEAR(enclosedVolume(V, F), 4.0 / 3.0 * M_PI, 0.01); // positive: counter-clockwise seen from outside
+  cubeSphere(10, V, F);
+  EXPECT_EQ(V.rows(), 6 * 100 + 2);
+  ASSERT_TRUE(buildTriMesh(V, F, m).ok());
+  EXPECT_EQ(m.genus, 0);
+  EXPECT_NEAR(enclosedVolume(V, F), 4.0 / 3.0 * M_PI, 0.1);
+  const ObjModel uv = uvSphere(24, 12);
+  ASSERT_TRUE(buildTriMesh(uv, m).ok());
+  EXPECT_TRUE(m.hasUV);
+  EXPECT_EQ(m.genus, 0);
+  EXPECT_TRUE(m.closed());
+  EXPECT_GT(enclosedVolume(m.V, m.F), 3.5);
+}
+
+} // namespace
+} // namespace spin

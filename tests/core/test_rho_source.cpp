@@ -1,0 +1,163 @@
+// rho from images (SpinXForm's mapping, 8 and 16 bit, bottom-row origin) and from per-face text files.
+
+#include "spin/primitives.h"
+#include "spin/rho_source.h"
+#include "test_util.h"
+
+#include <fstream>
+#include <stb_image_write.h>
+#include <zlib.h>
+
+namespace spin {
+namespace {
+
+// A 4 x 2 image: bottom row white, top row black (written top row first, as image files store it).
+std::string writeTwoRowPng(const std::string& dir) {
+  const unsigned char pixels[8] = {0, 0, 0, 0, 255, 255, 255, 255};
+  const std::string path = dir + "/rows.png";
+  EXPECT_NE(stbi_write_png(path.c_str(), 4, 2, 1, pixels, 4), 0);
+  return path;
+}
+
+TEST(RhoSource, ImageRowsCountFromTheBottom) {
+  const std::string dir = test::tmpDir("rho_image");
+  GrayImage img;
+  ASSERT_TRUE(loadGrayImage(writeTwoRowPng(dir), img).ok());
+  ASSERT_EQ(img.width, 4);
+  ASSERT_EQ(img.height, 2);
+  EXPECT_EQ(img.at(0, 0), 1.0); // bottom row
+  EXPECT_EQ(img.at(0, 1), 0.0);
+  // Bilinear between the rows, clamped outside.
+  EXPECT_NEAR(img.sampleBilinear(1.0, 0.25), 0.75, 1e-15);
+  EXPECT_EQ(img.sampleBilinear(-3.0, -3.0), 1.0);
+  EXPECT_EQ(img.sampleBilinear(10.0, 10.0), 0.0);
+
+  // On a UV sphere (v = 0 at the south pole) the southern faces get +scale, the northern ones -scale.
+  TriMesh mesh;
+  ASSERT_TRUE(buildTriMesh(uvSphere(16, 8), mesh).ok());
+  Eigen::VectorXd rho;
+  ASSERT_TRUE(rhoFromImage(mesh, img, 5.0, rho).ok());
+  // Rows at pixel y = 0 (white) and y = 1 (black): a corner with texture coordinate v samples y = 2 v, so
+  // its value is 1 - clamp(2 v, 0, 1); rho is (2 mean - 1) 5.
+  for (int f = 0; f < mesh.nFaces(); ++f) {
+    double mean = 0, vMin = 1, vMax = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double v = mesh.cornerUV(f, 2 * c + 1);
+      mean += (1.0 - std::min(1.0, std::max(0.0, 2.0 * v))) / 3;
+      vMin = std::min(vMin, v);
+      vMax = std::max(vMax, v);
+    }
+    EXPECT_NEAR(rho[f], (2 * mean - 1) * 5.0, 1e-12) << f;
+    if (vMax <= 0.125) {
+      EXPECT_GT(rho[f], 3.0) << f; // the south pole sits on the bottom (white) row
+    }
+    if (vMin >= 0.5) {
+      EXPECT_EQ(rho[f], -5.0) << f; // the northern half is clamped to the top (black) row
+    }
+  }
+}
+
+// A minimal 16-bit grayscale PNG (zlib for the deflate stream and the CRCs).
+void writePng16(const std::string& path, int w, int h, const std::vector<unsigned short>& topRowFirst) {
+  auto be32 = [](std::string& s, uint32_t v) {
+    for (int k = 3; k >= 0; --k) s.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
+  };
+  auto chunk = [&](std::string& png, const char* type, const std::string& data) {
+    be32(png, static_cast<uint32_t>(data.size()));
+    const std::string body = std::string(type, 4) + data;
+    png += body;
+    be32(png, static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(body.data()), body.size())));
+  };
+  std::string png = "\x89PNG\r\n\x1a\n", ihdr, raw;
+  be32(ihdr, w);
+  be32(ihdr, h);
+  ihdr += std::string("\x10\x00\x00\x00\x00", 5); // depth 16, gray, deflate, no filter, no interlace
+  for (int y = 0; y < h; ++y) {
+    raw.push_back(0); // filter: none
+    for (int x = 0; x < w; ++x) {
+      raw.push_back(static_cast<char>(topRowFirst[y * w + x] >> 8));
+      raw.push_back(static_cast<char>(topRowFirst[y * w + x] & 0xff));
+    }
+  }
+  uLongf size = compressBound(raw.size());
+  std::string z(size, '\0');
+  ASSERT_EQ(compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(raw.data()), raw.size()),
+            Z_OK);
+  z.resize(size);
+  chunk(png, "IHDR", ihdr);
+  chunk(png, "IDAT", z);
+  chunk(png, "IEND", "");
+  std::ofstream(path, std::ios::binary) << png;
+}
+
+TEST(RhoSource, SixteenBitPngKeepsItsPrecision) {
+  const std::string dir = test::tmpDir("rho_png16");
+  writePng16(dir + "/g16.png", 2, 2, {1, 2, 32769, 65535}); // top row first
+  GrayImage img;
+  const Status s = loadGrayImage(dir + "/g16.png", img);
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(img.at(0, 0), 32769.0 / 65535.0); // bottom row; an 8-bit read could not hold this value
+  EXPECT_EQ(img.at(1, 0), 1.0);
+  EXPECT_EQ(img.at(0, 1), 1.0 / 65535.0);
+}
+
+TEST(RhoSource, SixteenBitImagesKeepTheirPrecision) {
+  const std::string dir = test::tmpDir("rho_16");
+  const std::string path = dir + "/g16.pgm";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "P5\n2 1\n65535\n";
+    const unsigned char px[4] = {0x80, 0x01, 0xff, 0xff}; // 32769 and 65535, big-endian
+    out.write(reinterpret_cast<const char*>(px), 4);
+  }
+  GrayImage img;
+  const Status s = loadGrayImage(path, img);
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_NEAR(img.at(0, 0), 32769.0 / 65535.0, 1e-12); // an 8-bit read could not hold this value
+  EXPECT_EQ(img.at(1, 0), 1.0);
+}
+
+TEST(RhoSource, ClearErrors) {
+  const std::string dir = test::tmpDir("rho_errors");
+  GrayImage img;
+  Status s = loadGrayImage(dir + "/missing.png", img);
+  EXPECT_EQ(s.code, StatusCode::InvalidInput);
+  EXPECT_NE(s.message.find("missing.png"), std::string::npos);
+  { std::ofstream(dir + "/junk.png") << "not an image"; }
+  s = loadGrayImage(dir + "/junk.png", img);
+  EXPECT_EQ(s.code, StatusCode::InvalidInput);
+
+  // An image on a mesh without texture coordinates.
+  auto mesh = test::sphereMesh(2);
+  ASSERT_TRUE(loadGrayImage(writeTwoRowPng(dir), img).ok());
+  Eigen::VectorXd rho;
+  s = rhoFromImage(*mesh, img, 5.0, rho);
+  EXPECT_EQ(s.code, StatusCode::InvalidInput);
+  EXPECT_NE(s.message.find("texture coordinates"), std::string::npos);
+
+  // Per-face files: count, syntax and line numbers.
+  { std::ofstream(dir + "/short.txt") << "1\n2\n"; }
+  s = rhoFromFile(dir + "/short.txt", 5, rho);
+  EXPECT_EQ(s.code, StatusCode::InvalidInput);
+  EXPECT_NE(s.message.find("2 values"), std::string::npos);
+  { std::ofstream(dir + "/bad.txt") << "# comment\n1\n\n2x\n"; }
+  s = rhoFromFile(dir + "/bad.txt", 2, rho);
+  EXPECT_EQ(s.code, StatusCode::InvalidInput);
+  EXPECT_NE(s.message.find(":4:"), std::string::npos);
+  { std::ofstream(dir + "/nan.txt") << "1\nnan\n"; }
+  EXPECT_EQ(rhoFromFile(dir + "/nan.txt", 2, rho).code, StatusCode::InvalidInput);
+}
+
+TEST(RhoSource, FileRoundTripIsExact) {
+  const std::string dir = test::tmpDir("rho_roundtrip");
+  Eigen::VectorXd rho(4);
+  rho << 0.1, -1.0 / 3.0, 1e-300, 12345.678;
+  ASSERT_TRUE(writeRhoFile(dir + "/rho.txt", rho).ok());
+  Eigen::VectorXd back;
+  ASSERT_TRUE(rhoFromFile(dir + "/rho.txt", 4, back).ok());
+  EXPECT_EQ(back, rho);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/rho.txt.tmp-spinpaint"));
+}
+
+} // namespace
+} // namespace spin

@@ -1,0 +1,71 @@
+#pragma once
+// Shared fixtures for the core tests: generated meshes and smooth rho fields.
+
+#include "spin/primitives.h"
+#include "spin/tri_mesh.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace spin::test {
+
+inline std::shared_ptr<TriMesh> sphereMesh(int n) {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  icosahedralSphere(n, V, F);
+  auto mesh = std::make_shared<TriMesh>();
+  const Status s = buildTriMesh(V, F, *mesh);
+  EXPECT_TRUE(s.ok()) << s.message;
+  return mesh;
+}
+
+/// An open square grid in the z = 0 plane, [0,1]^2, n x n quads split alternately.
+inline std::shared_ptr<TriMesh> diskMesh(int n) {
+  Eigen::MatrixX3d V((n + 1) * (n + 1), 3);
+  Eigen::MatrixX3i F(2 * n * n, 3);
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) V.row(i * (n + 1) + j) << double(j) / n, double(i) / n, 0.0;
+  int f = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int a = i * (n + 1) + j, b = a + 1, c = a + n + 2, d = a + n + 1;
+      if ((i + j) % 2) {
+        F.row(f++) << a, b, c;
+        F.row(f++) << a, c, d;
+      } else {
+        F.row(f++) << a, b, d;
+        F.row(f++) << b, c, d;
+      }
+    }
+  auto mesh = std::make_shared<TriMesh>();
+  const Status s = buildTriMesh(V, F, *mesh);
+  EXPECT_TRUE(s.ok()) << s.message;
+  return mesh;
+}
+
+/// A smooth bump of rho around the direction `center`: amplitude * exp(-(angle / width)^2) at face centroids.
+inline Eigen::VectorXd bumpRho(const TriMesh& mesh, const Eigen::Vector3d& center, double amplitude, double width) {
+  Eigen::VectorXd rho(mesh.nFaces());
+  const Eigen::Vector3d c = center.normalized();
+  for (int f = 0; f < mesh.nFaces(); ++f) {
+    const Eigen::Vector3d p =
+        ((mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))) / 3.0).transpose();
+    const double angle = std::acos(std::max(-1.0, std::min(1.0, p.normalized().dot(c))));
+    rho[f] = amplitude * std::exp(-(angle / width) * (angle / width));
+  }
+  return rho;
+}
+
+inline std::string tmpDir(const std::string& name) {
+  const std::string dir = std::string(SPIN_TEST_TMP_DIR) + "/" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+} // namespace spin::test
