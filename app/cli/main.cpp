@@ -210,6 +210,7 @@ int cmdApply(int argc, char** argv) {
             {"tolerance", options.tolerance},
             {"eigenvalue", r.eigenvalue},
             {"eigen_residual", r.eigenResidual},
+            {"residual_floor", r.residualFloor},
             {"iterations", r.iterations},
             {"converged", r.converged},
             {"shift", r.shift},

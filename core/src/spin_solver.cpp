@@ -6,8 +6,10 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <vector>
 
@@ -82,10 +84,31 @@ double meanDiagonal(const ComplexMatrix& upper) {
   return sum / upper.outerSize();
 }
 
+// 1-norm (= infinity norm) of a Hermitian matrix stored as its upper triangle.
+double hermitianNorm1(const ComplexMatrix& upper) {
+  Eigen::VectorXd sums = Eigen::VectorXd::Zero(upper.cols());
+  for (int col = 0; col < upper.outerSize(); ++col)
+    for (int p = upper.outerIndexPtr()[col]; p < upper.outerIndexPtr()[col + 1]; ++p) {
+      const int row = upper.innerIndexPtr()[p];
+      const double a = std::abs(upper.valuePtr()[p]);
+      sums[col] += a;
+      if (row != col) sums[row] += a;
+    }
+  return sums.maxCoeff();
+}
+
+// The smallest relative residual double precision can show for an eigenvalue gamma of E: rounding in E x alone
+// is about eps |E| |x|, so |E x - gamma x| / (|gamma| |x|) cannot fall much below eps |E| / |gamma|. On fine
+// meshes gamma / |E| ~ h^2 is small and this floor can exceed the requested tolerance (2.5e-10 at 220k
+// vertices); a residual at the floor is as converged as the arithmetic allows.
+double residualFloor(double normE, double gamma) {
+  return gamma != 0 ? 8.0 * DBL_EPSILON * normE / std::abs(gamma) : 0.0;
+}
+
 struct EigenRun {
   Status status;
   Eigen::VectorXcd x;
-  double gamma = 0, residual = 0;
+  double gamma = 0, residual = 0, floor = 0;
   int solves = 0;
   bool converged = false;
 };
@@ -108,6 +131,7 @@ EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& E, Eige
                          int maxSolves, double diagScale, const CancelToken& cancel) {
   constexpr int kMaxBasis = 24;
   EigenRun run;
+  const double normE = hermitianNorm1(E);
   std::vector<Eigen::VectorXcd> Q;
   std::vector<double> alpha, beta;
   Eigen::VectorXcd w;
@@ -141,7 +165,9 @@ EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& E, Eige
     run.x = x;
     if (!std::isfinite(run.residual))
       return run.status = Status::fail(StatusCode::NotConverged, "the eigen iteration produced NaN"), run;
-    if (run.residual < tol) return run.converged = true, run;
+    const bool nearZero = std::abs(run.gamma) <= 1e-9 * diagScale; // the backward error is measured then
+    run.floor = nearZero ? 0.0 : residualFloor(normE, run.gamma);
+    if (run.residual < std::max(tol, run.floor)) return run.converged = true, run;
 
     const bool invariant = beta.back() <= 1e-14 * std::abs(tri.eigenvalues()[m - 1]);
     if (invariant || m == kMaxBasis) { // restart from the current Ritz vector
@@ -400,6 +426,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
     lambda = scalePerVertex(run.x, S, false);
     result.eigenvalue = run.gamma;
     result.eigenResidual = run.residual;
+    result.residualFloor = run.floor;
     result.converged = run.converged;
 
     if (variant == EigenVariant::Generalized && run.converged && std::abs(run.gamma) > 1e-9 * diagScale) {
@@ -409,6 +436,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
       Eigen::VectorXcd x = lambda.normalized();
       result.converged = false;
       const int cap = options.maxIterations;
+      const double normL = hermitianNorm1(d.E), normR = hermitianNorm1(d.R);
       for (int it = 0; it < cap; ++it) {
         if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
         const Eigen::VectorXcd Rx = hermitianProduct(d.R, x);
@@ -416,7 +444,9 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
         const double gamma = x.dot(Lx).real() / x.dot(Rx).real();
         result.eigenvalue = gamma;
         result.eigenResidual = (Lx - gamma * Rx).norm() / (std::abs(gamma) * Rx.norm());
-        if (result.eigenResidual < options.tolerance) {
+        // Rounding floor as in residualFloor(): eps (|L| + |gamma| |R|) |x| against |gamma| |R x|.
+        result.residualFloor = 8.0 * DBL_EPSILON * (normL + std::abs(gamma) * normR) / (std::abs(gamma) * Rx.norm());
+        if (result.eigenResidual < std::max(options.tolerance, result.residualFloor)) {
           result.converged = true;
           break;
         }
@@ -425,11 +455,14 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
         ++result.iterations;
       }
       lambda = x;
-      if (!result.converged)
-        result.status =
-            Status::fail(StatusCode::NotConverged,
-                         "the generalized eigen solve (Eq. 6) stopped after " + std::to_string(result.iterations) +
-                             " solves at relative residual " + std::to_string(result.eigenResidual));
+      if (!result.converged) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg,
+                      "the generalized eigen solve (Eq. 6) stopped after %d solves at relative residual %.3g "
+                      "(tolerance %.3g)",
+                      result.iterations, result.eigenResidual, options.tolerance);
+        result.status = Status::fail(StatusCode::NotConverged, msg);
+      }
     }
   }
   result.times.iterations = sw.lap();

@@ -71,7 +71,10 @@ void BM_Setup(benchmark::State& state) {
   int n = 0;
   for (auto _ : state) {
     SpinSolver solver(mesh);
-    if (!solver.setupStatus().ok()) state.SkipWithError(solver.setupStatus().message.c_str());
+    if (!solver.setupStatus().ok()) {
+      state.SkipWithError(solver.setupStatus().message.c_str());
+      break;
+    }
     t["pattern_s"] += solver.setupTimes().pattern;
     t["analysis_s"] += solver.setupTimes().analysis;
     t["laplacian_s"] += solver.setupTimes().laplacian;
@@ -99,7 +102,10 @@ void runUpdate(benchmark::State& state, int mode) {
     if (mode == 1) solver.resetWarmStart();
     state.ResumeTiming();
     const SpinResult r = mode == 3 ? solver.preview(next, o) : solver.solve(next, o);
-    if (!r.status.ok()) state.SkipWithError(r.status.message.c_str());
+    if (!r.status.ok()) {
+      state.SkipWithError(r.status.message.c_str());
+      break;
+    }
     t["assembly_s"] += r.times.assembly;
     t["factorization_s"] += r.times.factorization;
     t["iterations_s"] += r.times.iterations;

@@ -74,8 +74,9 @@ struct SpinResult {
   Eigen::MatrixX4d lambda;          // #V quaternions (w x y z), mean |lambda|^2 = 1
   double eigenvalue = 0;            // gamma
   double eigenResidual = 0;         // relative residual of the eigen equation (see README)
+  double residualFloor = 0;         // the smallest relative residual double precision can show here (README)
   int iterations = 0;               // linear solves with the factor
-  bool converged = false;           // residual below tolerance (always false for spinxform's fixed 3 steps)
+  bool converged = false;           // residual below max(tolerance, residualFloor); spinxform: below tolerance
   double poissonResidual = 0;       // |L f - b| / |b| of the Poisson system
   double integrabilityResidual = 0; // sum w |df - e~|^2 / sum w |e~|^2 (Sec. 5.6's r, relative)
   double shift = 0;                 // diagonal shift used in the factorisation (0 unless E was singular)
