@@ -184,6 +184,36 @@ EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& E, Eige
   return run;
 }
 
+// CHOLMOD's supernodal factor with access to its storage, so set-up can allocate and touch it once per mesh
+// (on this machine the first-touch page faults of L made the first numeric factorisation ~2x slower).
+template <typename Matrix, int UpLo>
+class SupernodalFactor : public Eigen::CholmodSupernodalLLT<Matrix, UpLo> {
+public:
+  explicit SupernodalFactor(bool nestedDissection) {
+    cholmod_common& c = this->cholmod();
+    c.print = 0;                   // failures come back as a Status, not as text on stderr
+    if (!nestedDissection) return; // CHOLMOD's defaults: AMD, METIS when AMD fills in too much
+    // Nested dissection gave 30 % fewer flops than AMD at 14k vertices and matched METIS at 220k; larger relaxed
+    // supernodes (CHOLMOD's defaults are 4/16/48) run BLAS-3 on bigger blocks: 1.3-1.6x faster factorisations
+    // on 2 cores (README, "Benchmarks").
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_NESDIS;
+    c.postorder = 1;
+    c.nrelax[0] = 16;
+    c.nrelax[1] = 48;
+    c.nrelax[2] = 128;
+  }
+  // Turns the symbolic factor into numeric supernodal storage and writes zeros into it.
+  bool allocateNumeric(int xtype) {
+    cholmod_factor* L = this->m_cholmodFactor;
+    if (!L) return false;
+    if (!cholmod_change_factor(xtype, 1, 1, 1, 1, L, &this->cholmod())) return false;
+    const size_t doubles = L->xsize * (xtype == CHOLMOD_COMPLEX ? 2 : 1);
+    std::fill(static_cast<double*>(L->x), static_cast<double*>(L->x) + doubles, 0.0);
+    return true;
+  }
+};
+
 } // namespace
 
 // === Internals
@@ -200,13 +230,13 @@ struct SpinSolver::Internals {
   std::unique_ptr<DiracAssembler> assembler;
 
   ComplexMatrix E, Enew, R; // values of the factored matrix; preview scratch; right side of Eq. 6
-  Eigen::CholmodSupernodalLLT<ComplexMatrix, Eigen::Upper> factor;
+  SupernodalFactor<ComplexMatrix, Eigen::Upper> factor{true};
   bool factorValid = false;
   EigenVariant factorVariant = EigenVariant::Standard;
   double factorShift = 0;
 
-  Eigen::SparseMatrix<double> laplacian;                                      // full, for residuals
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> lap; // last vertex pinned
+  Eigen::SparseMatrix<double> laplacian;                                  // full, for residuals
+  SupernodalFactor<Eigen::SparseMatrix<double>, Eigen::Lower> lap{false}; // last vertex pinned; factored once
 
   bool haveLambda = false;
   Eigen::VectorXcd lastLambda; // complex form of the last lambda (not scaled by V)
@@ -327,10 +357,8 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh) : d_(std::make_uniqu
   d.Enew = d.E;
   d.setupTimes.pattern = sw.lap();
 
-  d.factor.cholmod().print = 0; // failures come back as a Status, not as text on stderr
-  d.lap.cholmod().print = 0;
   d.factor.analyzePattern(d.E);
-  if (d.factor.info() != Eigen::Success) {
+  if (d.factor.info() != Eigen::Success || !d.factor.allocateNumeric(CHOLMOD_COMPLEX)) {
     d.setup = Status::fail(StatusCode::FactorizationFailed, "the symbolic analysis of E failed");
     return;
   }

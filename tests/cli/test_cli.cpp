@@ -116,13 +116,31 @@ TEST_F(Cli, BadInputExitsThreeAndWritesNothing) {
   struct Case {
     std::string args, needle;
   };
-  const std::vector<Case> cases = {
+  // Each malformed mesh: its contents and a word its message must contain.
+  const std::vector<std::pair<std::string, std::string>> meshes = {
+      {"v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n", "bad_nan.obj:3"},
+      {"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "zero-area"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\n", "repeats vertex"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n", "non-manifold edge"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 3 4\n", "inconsistent orientation"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 0 0\nv 6 0 0\nv 5 1 0\nf 1 2 3\nf 4 5 6\n", "connected components"},
+      {"v 0 0 0\nv 1 0 0\nf 1 2\n", "fewer than 3"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n", "texture coordinate"},
+  };
+  std::vector<Case> cases;
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    const std::string name = i == 0 ? "bad_nan.obj" : "bad_" + std::to_string(i) + ".obj";
+    std::ofstream(out(name)) << meshes[i].first;
+    cases.push_back({"apply " + out(name) + " --rho-const 0", meshes[i].second});
+  }
+  const std::vector<Case> more = {
       {"apply " + out("missing.obj") + " --rho-const 0", "missing.obj"},
       {"apply " + out("bad_index.obj") + " --rho-const 0", "bad_index.obj:4"},
       {"apply " + out("empty.obj") + " --rho-const 0", "no faces"},
       {"apply " + out("ico.obj") + " --rho-image " + out("nope.png"), "nope.png"},
       {"apply " + out("ico.obj") + " --rho-file " + out("short_rho.txt"), "2 values"},
   };
+  cases.insert(cases.end(), more.begin(), more.end());
   for (const Case& c : cases) {
     fs::remove(out("never.obj"));
     const CliRun r = cli(c.args + " -o " + out("never.obj"));
