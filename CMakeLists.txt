@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SPIN_BUILD_TESTS "Build the test suite" ON)
 option(SPIN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SPIN_BUILD_GUI "Build the renderer, the editor and the headless (OSMesa) render path" ON)
 
 # === Dependencies: Debian packages only, found, never downloaded
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -42,6 +43,7 @@ add_library(spin_core STATIC
   core/src/spin_solver.cpp
   core/src/rho_source.cpp
   core/src/primitives.cpp
+  core/src/solver_worker.cpp
 )
 add_library(spin::core ALIAS spin_core)
 target_include_directories(spin_core PUBLIC core/include)
@@ -52,10 +54,58 @@ target_link_libraries(spin_core
 target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 spin_warnings(spin_core)
 
+# === render: OpenGL 3.3 core drawing into the current context. No GLFW, ImGui or OSMesa.
+if(SPIN_BUILD_GUI)
+  find_package(PkgConfig REQUIRED)
+  find_package(glm REQUIRED)
+  find_package(OpenGL REQUIRED)
+  pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+  set(SPIN_SHADERS
+    ${PROJECT_SOURCE_DIR}/shaders/colormap.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/mesh.vert
+    ${PROJECT_SOURCE_DIR}/shaders/mesh.frag
+    ${PROJECT_SOURCE_DIR}/shaders/overlay.vert
+    ${PROJECT_SOURCE_DIR}/shaders/overlay.frag)
+  string(REPLACE ";" "|" SPIN_SHADER_LIST "${SPIN_SHADERS}") # a list would split into several arguments
+  add_custom_command(
+    OUTPUT ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp -DSOURCES=${SPIN_SHADER_LIST}
+            -P ${PROJECT_SOURCE_DIR}/render/embed_shaders.cmake
+    VERBATIM
+    DEPENDS ${SPIN_SHADERS} ${PROJECT_SOURCE_DIR}/render/embed_shaders.cmake
+    COMMENT "Embedding shaders")
+  add_library(spin_render STATIC
+    render/src/camera.cpp
+    render/src/renderer.cpp
+    ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp)
+  add_library(spin::render ALIAS spin_render)
+  target_include_directories(spin_render PUBLIC render/include PRIVATE render/src)
+  # Each executable brings its own GL provider (libGL for the editor, libOSMesa headless); never both.
+  target_compile_definitions(spin_render PRIVATE GL_GLEXT_PROTOTYPES)
+  target_link_libraries(spin_render PUBLIC spin::core glm::glm PRIVATE ${STB_LIBRARY})
+  target_include_directories(spin_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+  spin_warnings(spin_render)
+
+  # Headless OpenGL 3.3 core contexts through OSMesa: the CLI's render command and the picture tests.
+  add_library(spin_headless STATIC app/headless/osmesa_context.cpp)
+  target_include_directories(spin_headless PUBLIC app/headless)
+  target_link_libraries(spin_headless PUBLIC PkgConfig::OSMESA)
+  spin_warnings(spin_headless)
+endif()
+
 # === CLI
 add_executable(spinpaint-cli app/cli/main.cpp)
 target_link_libraries(spinpaint-cli PRIVATE spin::core nlohmann_json::nlohmann_json)
+if(SPIN_BUILD_GUI)
+  target_sources(spinpaint-cli PRIVATE app/cli/render_command.cpp)
+  target_link_libraries(spinpaint-cli PRIVATE spin::render spin_headless)
+  target_compile_definitions(spinpaint-cli PRIVATE SPIN_HAVE_RENDER=1)
+endif()
 spin_warnings(spinpaint-cli)
+
 
 # === Tests
 if(SPIN_BUILD_TESTS)

@@ -10,6 +10,7 @@ PACKAGES=(
   libeigen3-dev libspectra-dev libtinyobjloader-dev libstb-dev nlohmann-json3-dev
   libsuitesparse-dev libopenblas0-pthread libopenblas-dev
   libgtest-dev libbenchmark-dev
+  libglfw3-dev libimgui-dev libglm-dev libgl-dev libosmesa6-dev xvfb xauth
 )
 
 missing=()

@@ -12,6 +12,7 @@ add_executable(spin_core_tests
   core/test_spin_solver.cpp
   core/test_rho_source.cpp
   core/test_reference.cpp
+  core/test_solver_worker.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(spin_core_tests PRIVATE spin::core GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)
@@ -31,9 +32,24 @@ target_compile_definitions(spin_cli_tests PRIVATE
   SPIN_CLI="$<TARGET_FILE:spinpaint-cli>"
   SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(spin_cli_tests spinpaint-cli)
+if(SPIN_BUILD_GUI)
+  target_compile_definitions(spin_cli_tests PRIVATE SPIN_HAVE_RENDER=1)
+endif()
 spin_warnings(spin_cli_tests)
 gtest_discover_tests(spin_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 
 if(SPIN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+# Picture tests through OSMesa (headless): golden images with tolerances.
+if(SPIN_BUILD_GUI)
+  add_executable(spin_render_tests render/test_render.cpp)
+  target_link_libraries(spin_render_tests PRIVATE spin::render spin_headless GTest::gtest_main ${STB_LIBRARY})
+  target_include_directories(spin_render_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+  target_compile_definitions(spin_render_tests PRIVATE
+    SPIN_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/golden"
+    SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  spin_warnings(spin_render_tests)
+  gtest_discover_tests(spin_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS headless)
 endif()

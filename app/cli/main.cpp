@@ -10,6 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
+#ifdef SPIN_HAVE_RENDER
+#include "render_command.h"
+#endif
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,6 +37,10 @@ const char* kUsage = R"(usage:
   spinpaint-cli apply IN.obj -o OUT.obj (--rho-image IMG [--scale S] | --rho-file F | --rho-const C)
                 [--variant standard|generalized|spinxform] [--place original|unit] [--tolerance T]
                 [--max-iterations N] [--json]
+  spinpaint-cli render IN.obj -o OUT.png [--deformed-with] [the apply options: --rho-image IMG | --rho-file F |
+                --rho-const C, --scale, --variant, --place, --tolerance] [--view texture|checker|grid|rho|qc|shaded|flat]
+                [--surface original|deformed|both] [--wireframe] [--size WxH] [--azimuth A] [--elevation E]
+                [--ortho] [--uv-scale S] [--clamp] [--transparent]
   spinpaint-cli stats ORIGINAL.obj DEFORMED.obj [--json]
   spinpaint-cli info IN.obj [--json]
   spinpaint-cli generate uv-sphere|icosphere|cube-sphere [--resolution N] -o OUT.obj
@@ -130,62 +138,88 @@ void printWarnings(const ObjModel& model) {
   for (const std::string& w : model.warnings) std::cerr << "spinpaint-cli: warning: " << w << "\n";
 }
 
+// === Shared by apply and render: the solve options, loading and rho.
+const std::set<std::string> kSolveOptions = {"--rho-image", "--scale", "--rho-file",  "--rho-const",
+                                             "--variant",   "--place", "--tolerance", "--max-iterations"};
+
+// Parses the solve options; returns a usage message or "".
+std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale, double& rhoConst) {
+  if (a.has("--scale") && !a.has("--rho-image")) return "--scale applies to --rho-image only";
+  if (a.has("--variant") && !parseVariant(a.get("--variant"), options.variant))
+    return "unknown variant '" + a.get("--variant") + "' (standard, generalized, spinxform)";
+  if (a.has("--place") && !parsePlacement(a.get("--place"), options.placement))
+    return "unknown placement '" + a.get("--place") + "' (original, unit)";
+  if (a.has("--tolerance") && (!parseNumber(a.get("--tolerance"), options.tolerance) || options.tolerance <= 0))
+    return "--tolerance needs a positive number";
+  if (a.has("--max-iterations") && !parseInt(a.get("--max-iterations"), options.maxIterations))
+    return "--max-iterations needs a positive integer";
+  if (a.has("--scale") && !parseNumber(a.get("--scale"), scale)) return "--scale needs a number";
+  if (a.has("--rho-const") && !parseNumber(a.get("--rho-const"), rhoConst)) return "--rho-const needs a finite number";
+  return "";
+}
+
+struct Loaded {
+  ObjModel model;
+  std::shared_ptr<TriMesh> mesh = std::make_shared<TriMesh>();
+  Eigen::VectorXd rho;
+  double tRead = 0, tBuild = 0, tRho = 0;
+};
+
+Status loadInput(const std::string& input, Loaded& l) {
+  double t0 = now();
+  Status s = readObj(input, l.model);
+  l.tRead = now() - t0;
+  if (!s.ok()) return s;
+  printWarnings(l.model);
+  t0 = now();
+  s = buildTriMesh(l.model, *l.mesh);
+  l.tBuild = now() - t0;
+  return s;
+}
+
+Status loadRho(const Args& a, double scale, double rhoConst, Loaded& l) {
+  const double t0 = now();
+  Status s;
+  if (a.has("--rho-image")) {
+    GrayImage image;
+    s = loadGrayImage(a.get("--rho-image"), image);
+    if (s.ok()) s = rhoFromImage(*l.mesh, image, scale, l.rho);
+  } else if (a.has("--rho-file")) {
+    s = rhoFromFile(a.get("--rho-file"), l.mesh->nFaces(), l.rho);
+  } else {
+    l.rho = Eigen::VectorXd::Constant(l.mesh->nFaces(), rhoConst);
+  }
+  l.tRho = now() - t0;
+  return s;
+}
+
 // === apply
 int cmdApply(int argc, char** argv) {
-  const Args a = parseArgs(argc, argv, 2,
-                           {"-o", "--rho-image", "--scale", "--rho-file", "--rho-const", "--variant", "--place",
-                            "--tolerance", "--max-iterations"},
-                           {"--json"});
+  std::set<std::string> valueOptions = kSolveOptions;
+  valueOptions.insert("-o");
+  const Args a = parseArgs(argc, argv, 2, valueOptions, {"--json"});
   if (!a.error.empty()) return usageError(a.error);
   if (a.positional.size() != 1) return usageError("apply takes exactly one input mesh");
   if (!a.has("-o")) return usageError("apply needs -o OUT.obj");
   const int nSources = a.has("--rho-image") + a.has("--rho-file") + a.has("--rho-const");
   if (nSources != 1) return usageError("give exactly one of --rho-image, --rho-file, --rho-const");
-  if (a.has("--scale") && !a.has("--rho-image")) return usageError("--scale applies to --rho-image only");
-
   SpinOptions options;
-  if (a.has("--variant") && !parseVariant(a.get("--variant"), options.variant))
-    return usageError("unknown variant '" + a.get("--variant") + "' (standard, generalized, spinxform)");
-  if (a.has("--place") && !parsePlacement(a.get("--place"), options.placement))
-    return usageError("unknown placement '" + a.get("--place") + "' (original, unit)");
-  if (a.has("--tolerance") && (!parseNumber(a.get("--tolerance"), options.tolerance) || options.tolerance <= 0))
-    return usageError("--tolerance needs a positive number");
-  if (a.has("--max-iterations") && !parseInt(a.get("--max-iterations"), options.maxIterations))
-    return usageError("--max-iterations needs a positive integer");
   double scale = 5.0, rhoConst = 0.0;
-  if (a.has("--scale") && !parseNumber(a.get("--scale"), scale)) return usageError("--scale needs a number");
-  if (a.has("--rho-const") && !parseNumber(a.get("--rho-const"), rhoConst))
-    return usageError("--rho-const needs a finite number");
+  const std::string usage = parseSolveOptions(a, options, scale, rhoConst);
+  if (!usage.empty()) return usageError(usage);
   const bool asJson = a.flags.count("--json") > 0;
   const std::string input = a.positional[0], output = a.get("-o");
 
-  // Load
-  double t0 = now();
-  ObjModel model;
-  auto mesh = std::make_shared<TriMesh>();
-  Status s = readObj(input, model);
-  const double tRead = now() - t0;
+  Loaded l;
+  Status s = loadInput(input, l);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
-  printWarnings(model);
-  t0 = now();
-  s = buildTriMesh(model, *mesh);
-  const double tBuild = now() - t0;
+  s = loadRho(a, scale, rhoConst, l);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
-
-  // rho
-  t0 = now();
-  Eigen::VectorXd rho;
-  if (a.has("--rho-image")) {
-    GrayImage image;
-    s = loadGrayImage(a.get("--rho-image"), image);
-    if (s.ok()) s = rhoFromImage(*mesh, image, scale, rho);
-  } else if (a.has("--rho-file")) {
-    s = rhoFromFile(a.get("--rho-file"), mesh->nFaces(), rho);
-  } else {
-    rho = Eigen::VectorXd::Constant(mesh->nFaces(), rhoConst);
-  }
-  const double tRho = now() - t0;
-  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  ObjModel& model = l.model;
+  const std::shared_ptr<TriMesh>& mesh = l.mesh;
+  const Eigen::VectorXd& rho = l.rho;
+  const double tRead = l.tRead, tBuild = l.tBuild, tRho = l.tRho;
+  double t0 = 0;
 
   // Solve
   SpinSolver solver(mesh);
@@ -255,6 +289,85 @@ int cmdApply(int argc, char** argv) {
   }
   return kExitOk;
 }
+
+#ifdef SPIN_HAVE_RENDER
+// === render: a picture without a display (OSMesa)
+int cmdRender(int argc, char** argv) {
+  std::set<std::string> valueOptions = kSolveOptions;
+  valueOptions.insert({"-o", "--view", "--surface", "--size", "--azimuth", "--elevation", "--uv-scale"});
+  const Args a =
+      parseArgs(argc, argv, 2, valueOptions, {"--deformed-with", "--wireframe", "--ortho", "--transparent", "--clamp"});
+  if (!a.error.empty()) return usageError(a.error);
+  if (a.positional.size() != 1) return usageError("render takes exactly one input mesh");
+  if (!a.has("-o")) return usageError("render needs -o OUT.png");
+  const int nSources = a.has("--rho-image") + a.has("--rho-file") + a.has("--rho-const");
+  if (nSources > 1) return usageError("give at most one of --rho-image, --rho-file, --rho-const");
+  if (a.flags.count("--deformed-with") && nSources == 0) return usageError("--deformed-with needs a rho source");
+  SpinOptions options;
+  double scale = 5.0, rhoConst = 0.0;
+  const std::string usage = parseSolveOptions(a, options, scale, rhoConst);
+  if (!usage.empty()) return usageError(usage);
+
+  cli::RenderRequest req;
+  if (a.has("--view") && !render::parseView(a.get("--view"), req.options.view))
+    return usageError("unknown view '" + a.get("--view") + "' (texture, checker, grid, rho, qc, shaded, flat)");
+  if (a.has("--size") && std::sscanf(a.get("--size").c_str(), "%dx%d", &req.width, &req.height) != 2)
+    return usageError("--size needs WIDTHxHEIGHT");
+  if (req.width <= 0 || req.height <= 0 || req.width > 16384 || req.height > 16384)
+    return usageError("--size must be between 1x1 and 16384x16384");
+  double az = req.azimuth, el = req.elevation, uvScale = req.options.uvScale;
+  if (a.has("--azimuth") && !parseNumber(a.get("--azimuth"), az)) return usageError("--azimuth needs degrees");
+  if (a.has("--elevation") && !parseNumber(a.get("--elevation"), el)) return usageError("--elevation needs degrees");
+  if (a.has("--uv-scale") && (!parseNumber(a.get("--uv-scale"), uvScale) || uvScale <= 0))
+    return usageError("--uv-scale needs a positive number");
+  const std::string surface = a.get("--surface", nSources ? "deformed" : "original");
+  if (surface != "original" && surface != "deformed" && surface != "both")
+    return usageError("--surface is original, deformed or both");
+  if (surface != "original" && nSources == 0) return usageError("--surface " + surface + " needs a rho source");
+  req.azimuth = static_cast<float>(az);
+  req.elevation = static_cast<float>(el);
+  req.options.uvScale = static_cast<float>(uvScale);
+  req.options.wireframe = a.flags.count("--wireframe") > 0;
+  req.options.transparentBackground = a.flags.count("--transparent") > 0;
+  req.options.textureRepeat = a.flags.count("--clamp") == 0;
+  req.orthographic = a.flags.count("--ortho") > 0;
+  req.sideBySide = surface == "both";
+  req.options.surface = surface == "original" ? render::Surface::Original : render::Surface::Deformed;
+
+  Loaded l;
+  Status s = loadInput(a.positional[0], l);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  req.mesh = l.mesh.get();
+  for (const std::string& t : l.model.diffuseTextures)
+    if (!t.empty()) {
+      req.texturePath = t;
+      break;
+    }
+  SpinResult result;
+  if (nSources) {
+    s = loadRho(a, scale, rhoConst, l);
+    if (!s.ok()) return fail(exitCodeFor(s), s.message);
+    req.rho = l.rho;
+    SpinSolver solver(l.mesh);
+    if (!solver.setupStatus().ok()) return fail(exitCodeFor(solver.setupStatus()), solver.setupStatus().message);
+    result = solver.solve(l.rho, options);
+    if (!result.status.ok()) return fail(exitCodeFor(result.status), "solve failed: " + result.status.message);
+    req.deformed = &result.positions;
+    req.quality = result.qcPerFace;
+  }
+  std::string warning;
+  s = cli::renderToPng(req, a.get("-o"), &warning);
+  if (!warning.empty()) std::cerr << "spinpaint-cli: warning: " << warning << "\n";
+  if (!s.ok()) return fail(s.code == StatusCode::IoError ? kExitWriteFailed : kExitSolveFailed, s.message);
+  if (nSources)
+    std::printf("%s: %s view of the %s surface, rho in [%.4g, %.4g], Q_mean %.5f, Q_max %.5f\n", a.get("-o").c_str(),
+                render::viewName(req.options.view), surface.c_str(), l.rho.minCoeff(), l.rho.maxCoeff(), result.qMean,
+                result.qMax);
+  else
+    std::printf("%s: %s view of the original surface\n", a.get("-o").c_str(), render::viewName(req.options.view));
+  return kExitOk;
+}
+#endif
 
 // === stats
 int cmdStats(int argc, char** argv) {
@@ -390,6 +503,9 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "apply") return cmdApply(argc, argv);
     if (cmd == "stats") return cmdStats(argc, argv);
+#ifdef SPIN_HAVE_RENDER
+    if (cmd == "render") return cmdRender(argc, argv);
+#endif
     if (cmd == "info") return cmdInfo(argc, argv);
     if (cmd == "generate") return cmdGenerate(argc, argv);
   } catch (const std::bad_alloc&) {

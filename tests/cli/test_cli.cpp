@@ -168,3 +168,27 @@ TEST_F(Cli, UnwritableOutputExitsFiveAndLeavesNothing) {
 }
 
 } // namespace
+
+#ifdef SPIN_HAVE_RENDER
+namespace {
+TEST_F(Cli, RenderWritesAPictureWithoutADisplay) {
+  const CliRun r = cli("render " + out("uv.obj") + " --rho-const 0.5 --view checker --size 160x120 -o " + out("p.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  // A real PNG of the requested size (IHDR width and height, big-endian at bytes 16..23).
+  std::ifstream in(out("p.png"), std::ios::binary);
+  std::string head(24, '\0');
+  in.read(&head[0], 24);
+  ASSERT_EQ(head.substr(1, 3), "PNG");
+  auto be32 = [&](int at) {
+    return (uint8_t(head[at]) << 24) | (uint8_t(head[at + 1]) << 16) | (uint8_t(head[at + 2]) << 8) |
+           uint8_t(head[at + 3]);
+  };
+  EXPECT_EQ(be32(16), 160u);
+  EXPECT_EQ(be32(20), 120u);
+  EXPECT_EQ(cli("render " + out("uv.obj") + " --view nope -o " + out("q.png")).code, 2);
+  EXPECT_EQ(cli("render " + out("uv.obj") + " --size 0x5 -o " + out("q.png")).code, 2);
+  EXPECT_EQ(cli("render " + out("missing.obj") + " -o " + out("q.png")).code, 3);
+  EXPECT_FALSE(fs::exists(out("q.png")));
+}
+} // namespace
+#endif

@@ -1,0 +1,124 @@
+#pragma once
+// The solver thread between the editor and SpinSolver (STYLE 3.5).
+//
+// - Snapshot in: a SolveJob holds the mesh by shared_ptr<const TriMesh> and its own copy of rho per face, so the
+//   UI may edit its rho while a solve runs.
+// - Latest wins: one pending slot, not a queue. submit() replaces it and bumps an atomic generation; the running
+//   job polls a CancelToken on that generation and quits when it is stale. A stale or cancelled job never
+//   produces an outcome.
+// - The UI polls (takeOutcome(), once per frame); the worker never calls back and never touches GL or ImGui.
+// - One SpinSolver, rebuilt only when the job's meshVersion changes (its per-mesh set-up is reused).
+// - Nothing escapes the thread: exceptions (bad_alloc, ...) become an InternalError outcome.
+// - The destructor cancels the running job, wakes the thread and joins it; nothing is detached.
+
+#include "spin/spin_solver.h"
+#include "spin/status.h"
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace spin {
+
+/// One request to the worker: everything the solve reads, by value or as an immutable snapshot.
+struct SolveJob {
+  std::shared_ptr<const TriMesh> mesh; // must stay the same object for one meshVersion
+  std::uint64_t meshVersion = 0;       // changes whenever the document loads another mesh
+  Eigen::VectorXd rho;                 // #F rho per face (a copy)
+  SpinOptions options;
+  bool preview = false; // SpinSolver::preview (previous factor, few steps) instead of solve
+};
+
+/// The answer to the newest job, taken by the UI thread.
+struct SolveOutcome {
+  std::uint64_t generation = 0;  // what submit() returned for the job
+  std::uint64_t meshVersion = 0; // the job's meshVersion
+  SpinResult result;             // status InternalError when the job threw; never Cancelled
+  bool solverRebuilt = false;    // this job built a new SpinSolver (first job, or a new meshVersion)
+  SetupTimes setupTimes;         // of the solver that did the job (seconds, once per mesh)
+  double seconds = 0;            // wall time of the whole job, set-up included
+};
+
+/// What the worker is doing now.
+enum class SolveStage {
+  Idle,
+  Waiting,   // submitted, not picked up by the thread yet
+  Setup,     // building the SpinSolver for a new mesh (pattern, analysis, Laplacian)
+  Solving,   // SpinSolver::solve
+  Previewing // SpinSolver::preview
+};
+const char* solveStageName(SolveStage stage);
+
+/// A consistent-enough snapshot for a status line ("solving... 0.4 s"); read from atomics, never blocks.
+struct SolveProgress {
+  bool busy = false;                   // a job is pending or running: an outcome may still come
+  SolveStage stage = SolveStage::Idle; // of the running job; Waiting while only a pending one exists
+  std::uint64_t generation = 0;        // of the running job (0 when none runs)
+  double elapsedSeconds = 0;           // since the running job started (0 when none runs)
+};
+
+class SolverWorker {
+public:
+  /// Starts the thread; it sleeps until the first submit().
+  SolverWorker();
+  /// Cancels the running job, drops the pending one and joins the thread.
+  ~SolverWorker();
+  SolverWorker(const SolverWorker&) = delete;
+  SolverWorker& operator=(const SolverWorker&) = delete;
+
+  /// UI thread. Replaces the pending job (latest wins) and makes the running one stale.
+  /// @return the job's generation (1, 2, ...), as found again in its SolveOutcome
+  std::uint64_t submit(SolveJob job);
+
+  /// UI thread. Makes every submitted job stale (the running one stops at its next poll, the pending one is
+  /// dropped) and drops an outcome not yet taken, e.g. before loading another mesh.
+  void cancelAll();
+
+  /// UI thread, non-blocking: the finished outcome, if there is one not taken yet.
+  std::optional<SolveOutcome> takeOutcome();
+
+  /// Any thread, non-blocking.
+  SolveProgress progress() const;
+  /// A job is pending or running (from submit() until its outcome is published or dropped).
+  bool busy() const { return busy_.load(std::memory_order_acquire); }
+  /// The generation of the newest submit() (or cancelAll()).
+  std::uint64_t latestGeneration() const { return latest_.load(std::memory_order_acquire); }
+
+private:
+  struct Pending {
+    SolveJob job;
+    std::uint64_t generation = 0;
+  };
+
+  void run(); // the thread's body
+  SolveOutcome execute(const Pending& pending);
+  void setStage(SolveStage stage) { stage_.store(static_cast<int>(stage), std::memory_order_release); }
+
+  // === Guarded by mutex_
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<Pending> pending_;
+  std::optional<SolveOutcome> finished_;
+  bool stopping_ = false;
+
+  // === Atomics (read without the lock)
+  std::atomic<std::uint64_t> latest_{0};   // the newest generation; CancelTokens point here
+  std::atomic<bool> busy_{false};          // a job is pending or running
+  std::atomic<int> stage_{0};              // SolveStage of the running job
+  std::atomic<std::uint64_t> running_{0};  // generation of the running job
+  std::atomic<std::int64_t> startedNs_{0}; // steady_clock time the running job started, in nanoseconds
+
+  // === Worker thread only
+  std::unique_ptr<SpinSolver> solver_;
+  std::uint64_t solverMeshVersion_ = 0;
+
+  std::thread thread_; // last: started once every member above exists
+};
+
+} // namespace spin

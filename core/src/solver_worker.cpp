@@ -1,0 +1,173 @@
+#include "spin/solver_worker.h"
+
+#include <chrono>
+#include <exception>
+#include <new>
+#include <string>
+#include <utility>
+
+namespace spin {
+
+namespace {
+
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+} // namespace
+
+const char* solveStageName(SolveStage stage) {
+  switch (stage) {
+  case SolveStage::Idle:
+    return "idle";
+  case SolveStage::Waiting:
+    return "waiting";
+  case SolveStage::Setup:
+    return "setting up";
+  case SolveStage::Solving:
+    return "solving";
+  case SolveStage::Previewing:
+    return "previewing";
+  }
+  return "?";
+}
+
+SolverWorker::SolverWorker() : thread_([this] { run(); }) {}
+
+SolverWorker::~SolverWorker() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+    pending_.reset();
+    latest_.fetch_add(1, std::memory_order_acq_rel); // the running job is stale from its next poll on
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+std::uint64_t SolverWorker::submit(SolveJob job) {
+  std::uint64_t generation = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    generation = latest_.fetch_add(1, std::memory_order_acq_rel) + 1;
+    pending_ = Pending{std::move(job), generation}; // replaces; never queues
+    if (running_.load(std::memory_order_acquire) == 0) setStage(SolveStage::Waiting);
+    busy_.store(true, std::memory_order_release);
+  }
+  wake_.notify_one();
+  return generation;
+}
+
+void SolverWorker::cancelAll() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  latest_.fetch_add(1, std::memory_order_acq_rel);
+  pending_.reset();
+  finished_.reset();
+  // A running job stays busy until it notices (at its next poll); it will publish nothing.
+  const bool running = running_.load(std::memory_order_acquire) != 0;
+  if (!running) setStage(SolveStage::Idle);
+  busy_.store(running, std::memory_order_release);
+}
+
+std::optional<SolveOutcome> SolverWorker::takeOutcome() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::optional<SolveOutcome> out = std::move(finished_);
+  finished_.reset();
+  return out;
+}
+
+SolveProgress SolverWorker::progress() const {
+  SolveProgress p;
+  p.busy = busy_.load(std::memory_order_acquire);
+  if (!p.busy) return p;
+  p.stage = static_cast<SolveStage>(stage_.load(std::memory_order_acquire));
+  p.generation = running_.load(std::memory_order_acquire);
+  if (p.generation == 0) return p;
+  p.elapsedSeconds = 1e-9 * static_cast<double>(nowNs() - startedNs_.load(std::memory_order_acquire));
+  if (p.elapsedSeconds < 0) p.elapsedSeconds = 0;
+  return p;
+}
+
+void SolverWorker::run() {
+  for (;;) {
+    Pending pending;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return stopping_ || pending_.has_value(); });
+      if (stopping_) break;
+      pending = std::move(*pending_);
+      pending_.reset();
+      // The start time first: a progress() that sees the generation also sees when the job started.
+      startedNs_.store(nowNs(), std::memory_order_release);
+      running_.store(pending.generation, std::memory_order_release);
+      setStage(pending.job.preview ? SolveStage::Previewing : SolveStage::Solving);
+    }
+
+    SolveOutcome outcome = execute(pending);
+    // The job's snapshot (mesh, rho) is released here, before the outcome becomes visible.
+    pending = Pending{};
+
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Publish only an answer to the newest request: a stale job (a newer submit, cancelAll or the destructor
+    // came while it ran) is dropped even when it got to the end before noticing.
+    const bool current = outcome.generation == latest_.load(std::memory_order_acquire);
+    if (current && outcome.result.status.code != StatusCode::Cancelled && !stopping_) finished_ = std::move(outcome);
+    running_.store(0, std::memory_order_release);
+    const bool more = pending_.has_value();
+    setStage(more ? SolveStage::Waiting : SolveStage::Idle);
+    busy_.store(more, std::memory_order_release);
+  }
+  // Free the solver's factors on this thread, before join() returns.
+  solver_.reset();
+}
+
+SolveOutcome SolverWorker::execute(const Pending& pending) {
+  const SolveJob& job = pending.job;
+  const CancelToken cancel(&latest_, pending.generation);
+  const std::int64_t t0 = nowNs();
+  SolveOutcome outcome;
+  outcome.generation = pending.generation;
+  outcome.meshVersion = job.meshVersion;
+  // Job boundary: an exception leaving a std::thread is std::terminate, so everything is caught here.
+  try {
+    if (!job.mesh) {
+      outcome.result.status = Status::invalid("the solve request has no mesh");
+    } else {
+      if (!solver_ || solverMeshVersion_ != job.meshVersion) {
+        setStage(SolveStage::Setup);
+        solver_.reset(); // free the old factors before allocating the new ones
+        solver_ = std::make_unique<SpinSolver>(job.mesh);
+        solverMeshVersion_ = job.meshVersion;
+        outcome.solverRebuilt = true;
+        setStage(job.preview ? SolveStage::Previewing : SolveStage::Solving);
+      }
+      outcome.setupTimes = solver_->setupTimes();
+      if (cancel.cancelled()) {
+        outcome.result.status = Status::fail(StatusCode::Cancelled, "cancelled");
+      } else if (!solver_->setupStatus().ok()) {
+        outcome.result.status = solver_->setupStatus();
+      } else if (job.preview) {
+        outcome.result = solver_->preview(job.rho, job.options, cancel);
+      } else {
+        outcome.result = solver_->solve(job.rho, job.options, cancel);
+      }
+    }
+  } catch (const std::bad_alloc&) {
+    solver_.reset(); // its state is unknown after a throw; the next job rebuilds it
+    outcome.result = SpinResult{};
+    outcome.result.status = Status::fail(StatusCode::InternalError, "out of memory during the solve");
+  } catch (const std::exception& e) {
+    solver_.reset();
+    outcome.result = SpinResult{};
+    outcome.result.status = Status::fail(StatusCode::InternalError, std::string("the solve failed: ") + e.what());
+  } catch (...) {
+    solver_.reset();
+    outcome.result = SpinResult{};
+    outcome.result.status = Status::fail(StatusCode::InternalError, "the solve failed with an unknown exception");
+  }
+  outcome.seconds = 1e-9 * static_cast<double>(nowNs() - t0);
+  return outcome;
+}
+
+} // namespace spin

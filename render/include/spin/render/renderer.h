@@ -1,0 +1,91 @@
+#pragma once
+// Draws a TriMesh, original or deformed, into whatever OpenGL 3.3 core context is current (a GLFW window in the
+// editor, OSMesa in the CLI and the tests). Knows nothing of GLFW, ImGui or OSMesa.
+//
+// Geometry is uploaded once per mesh, one vertex per face corner (so UV seams, flat shading and per-face
+// scalars are exact). A new solution re-uploads only positions and normals (updatePositions); nothing is
+// rebuilt per frame.
+
+#include "spin/obj_io.h"
+#include "spin/status.h"
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "spin/render/camera.h"
+
+namespace spin::render {
+
+enum class View {
+  Texture,        // the mesh's own map_Kd texture (checker when it has none)
+  Checker,        // a checkerboard in UV space
+  Grid,           // grid lines in UV space
+  Rho,            // rho per face, diverging zero-centred colormap, symmetric range
+  QuasiConformal, // quasi-conformal error per face, clamped to [1, 1.5]
+  Smooth,         // plain smooth shading
+  Flat            // plain flat shading
+};
+const char* viewName(View v);
+bool parseView(const std::string& name, View& out);
+
+enum class Surface { Original, Deformed };
+
+struct DrawOptions {
+  View view = View::Texture;
+  Surface surface = Surface::Deformed;
+  bool wireframe = false;
+  float uvScale = 8.0f;      // checker squares / grid cells per unit of UV
+  float rhoRange = 0.0f;     // symmetric colour range [-r, r] for rho; 0 = max |rho|
+  bool textureRepeat = true; // repeat (else clamp) for UVs outside [0, 1]
+  bool transparentBackground = false;
+  float background[3] = {0.18f, 0.19f, 0.21f};
+  bool colorBar = true; // the rho / quasi-conformal colour bar at the right edge
+};
+
+/// Pixel rectangle to draw into, in the current framebuffer (origin bottom-left, as glViewport).
+struct Viewport {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+
+class Renderer {
+public:
+  /// Compiles the shaders; nullptr and a message when the context lacks OpenGL 3.3 core.
+  static std::unique_ptr<Renderer> create(std::string* error);
+  ~Renderer();
+
+  /// Uploads a new mesh (both surfaces start at the original positions). Clears rho, quality and texture.
+  void setMesh(const TriMesh& mesh);
+  /// Loads the diffuse texture (stb_image; flipped so v = 0 is the image's bottom row). Keeps the previous one
+  /// and returns InvalidInput when the file cannot be read.
+  Status setTexture(const std::string& path);
+  void clearTexture();
+  bool hasTexture() const;
+
+  /// New positions of one surface (#V by 3, TriMesh order): re-uploads positions and normals only.
+  void updatePositions(Surface surface, const Eigen::MatrixX3d& positions);
+  void setRho(const Eigen::VectorXd& rhoPerFace);
+  void setQuality(const Eigen::VectorXd& qPerFace, double qMean, double qMax);
+
+  /// Clears the viewport and draws. The caller owns the camera; the aspect comes from the viewport.
+  void draw(const OrbitCamera& camera, const DrawOptions& options, const Viewport& viewport);
+
+  /// Bounding sphere of a surface (for framing).
+  void bounds(Surface surface, float center[3], float* radius) const;
+
+  /// Reads back RGBA pixels of the current framebuffer, top row first (PNG order).
+  static std::vector<std::uint8_t> readPixels(const Viewport& viewport);
+
+private:
+  Renderer();
+  struct Internals;
+  std::unique_ptr<Internals> d_;
+};
+
+/// Writes RGBA pixels (top row first) as PNG, atomically.
+Status writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgba);
+
+} // namespace spin::render

@@ -1,0 +1,354 @@
+#include "spin/render/renderer.h"
+
+#include "embedded_shaders.h"
+#include "spin/geometry.h"
+
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <glm/gtc/type_ptr.hpp>
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+namespace spin::render {
+
+const char* viewName(View v) {
+  switch (v) {
+  case View::Texture:
+    return "texture";
+  case View::Checker:
+    return "checker";
+  case View::Grid:
+    return "grid";
+  case View::Rho:
+    return "rho";
+  case View::QuasiConformal:
+    return "qc";
+  case View::Smooth:
+    return "shaded";
+  case View::Flat:
+    return "flat";
+  }
+  return "?";
+}
+
+bool parseView(const std::string& name, View& out) {
+  for (View v : {View::Texture, View::Checker, View::Grid, View::Rho, View::QuasiConformal, View::Smooth, View::Flat})
+    if (name == viewName(v)) return out = v, true;
+  if (name == "smooth") return out = View::Smooth, true;
+  return false;
+}
+
+namespace {
+
+GLuint compile(GLenum type, const std::string& source, std::string* error) {
+  const GLuint s = glCreateShader(type);
+  const char* src = source.c_str();
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    if (error) *error = std::string("shader compilation failed: ") + log;
+    glDeleteShader(s);
+    return 0;
+  }
+  return s;
+}
+
+GLuint link(const std::string& vert, const std::string& frag, std::string* error) {
+  const GLuint v = compile(GL_VERTEX_SHADER, vert, error);
+  if (!v) return 0;
+  const GLuint f = compile(GL_FRAGMENT_SHADER, frag, error);
+  if (!f) return glDeleteShader(v), 0;
+  const GLuint p = glCreateProgram();
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    if (error) *error = std::string("shader link failed: ") + log;
+    glDeleteProgram(p);
+    return 0;
+  }
+  return p;
+}
+
+// Fragment shaders get "#version 330 core" and the colour maps in front of their own text.
+std::string fragmentSource(const char* body) {
+  return std::string("#version 330 core\n") + shaders::colormap_glsl + "\n" + body;
+}
+
+} // namespace
+
+struct Renderer::Internals {
+  GLuint meshProgram = 0, overlayProgram = 0;
+  GLuint vao[2] = {0, 0};            // per surface
+  GLuint positionNormal[2] = {0, 0}; // per surface: 6 floats per corner
+  GLuint uvBuffer = 0, rhoBuffer = 0, qualityBuffer = 0;
+  GLuint overlayVao = 0, overlayBuffer = 0;
+  GLuint texture = 0;
+  int nCorners = 0;
+  Eigen::MatrixX3i F;
+  float rhoMaxAbs = 0;
+  bool hasTexture = false;
+  float center[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  float radius[2] = {1, 1};
+
+  void uploadPositions(int s, const Eigen::MatrixX3d& positions) {
+    const Eigen::MatrixX3d N = vertexNormals(positions, F);
+    std::vector<float> data(static_cast<size_t>(nCorners) * 6);
+    for (int f = 0; f < F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) {
+        float* out = &data[(static_cast<size_t>(f) * 3 + c) * 6];
+        const int v = F(f, c);
+        for (int k = 0; k < 3; ++k)
+          out[k] = static_cast<float>(positions(v, k)), out[3 + k] = static_cast<float>(N(v, k));
+      }
+    glBindBuffer(GL_ARRAY_BUFFER, positionNormal[s]);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, data.size() * sizeof(float), data.data());
+    // Bounding sphere: box centre and the largest distance from it.
+    const Eigen::RowVector3d lo = positions.colwise().minCoeff(), hi = positions.colwise().maxCoeff();
+    const Eigen::RowVector3d mid = 0.5 * (lo + hi);
+    for (int k = 0; k < 3; ++k) center[s][k] = static_cast<float>(mid[k]);
+    radius[s] = static_cast<float>((positions.rowwise() - mid).rowwise().norm().maxCoeff());
+  }
+
+  void uploadFaceScalar(GLuint buffer, const Eigen::VectorXd& perFace) {
+    std::vector<float> data(nCorners, 0.0f);
+    for (int f = 0; f < F.rows() && f < perFace.size(); ++f)
+      data[3 * f] = data[3 * f + 1] = data[3 * f + 2] = static_cast<float>(perFace[f]);
+    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, data.size() * sizeof(float), data.data());
+  }
+};
+
+Renderer::Renderer() : d_(std::make_unique<Internals>()) {}
+
+Renderer::~Renderer() {
+  glDeleteProgram(d_->meshProgram);
+  glDeleteProgram(d_->overlayProgram);
+  glDeleteVertexArrays(2, d_->vao);
+  glDeleteBuffers(2, d_->positionNormal);
+  glDeleteBuffers(1, &d_->uvBuffer);
+  glDeleteBuffers(1, &d_->rhoBuffer);
+  glDeleteBuffers(1, &d_->qualityBuffer);
+  glDeleteVertexArrays(1, &d_->overlayVao);
+  glDeleteBuffers(1, &d_->overlayBuffer);
+  if (d_->texture) glDeleteTextures(1, &d_->texture);
+}
+
+std::unique_ptr<Renderer> Renderer::create(std::string* error) {
+  GLint major = 0, minor = 0;
+  glGetIntegerv(GL_MAJOR_VERSION, &major);
+  glGetIntegerv(GL_MINOR_VERSION, &minor);
+  if (major * 10 + minor < 33) {
+    if (error)
+      *error = "OpenGL 3.3 core is needed, the context has " + std::to_string(major) + "." + std::to_string(minor);
+    return nullptr;
+  }
+  std::unique_ptr<Renderer> r(new Renderer());
+  Internals& d = *r->d_;
+  d.meshProgram = link(shaders::mesh_vert, fragmentSource(shaders::mesh_frag), error);
+  if (!d.meshProgram) return nullptr;
+  d.overlayProgram = link(shaders::overlay_vert, fragmentSource(shaders::overlay_frag), error);
+  if (!d.overlayProgram) return nullptr;
+  glGenVertexArrays(2, d.vao);
+  glGenBuffers(2, d.positionNormal);
+  glGenBuffers(1, &d.uvBuffer);
+  glGenBuffers(1, &d.rhoBuffer);
+  glGenBuffers(1, &d.qualityBuffer);
+  glGenVertexArrays(1, &d.overlayVao);
+  glGenBuffers(1, &d.overlayBuffer);
+  glBindVertexArray(d.overlayVao);
+  glBindBuffer(GL_ARRAY_BUFFER, d.overlayBuffer);
+  glBufferData(GL_ARRAY_BUFFER, 4 * 3 * sizeof(float), nullptr, GL_DYNAMIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 3 * sizeof(float), reinterpret_cast<void*>(2 * sizeof(float)));
+  glBindVertexArray(0);
+  return r;
+}
+
+void Renderer::setMesh(const TriMesh& mesh) {
+  Internals& d = *d_;
+  d.F = mesh.F;
+  d.nCorners = 3 * mesh.nFaces();
+  const size_t n = static_cast<size_t>(d.nCorners);
+  std::vector<float> uv(2 * n, 0.0f);
+  if (mesh.hasUV)
+    for (int f = 0; f < mesh.nFaces(); ++f)
+      for (int k = 0; k < 6; ++k) uv[6 * static_cast<size_t>(f) + k] = static_cast<float>(mesh.cornerUV(f, k));
+  glBindBuffer(GL_ARRAY_BUFFER, d.uvBuffer);
+  glBufferData(GL_ARRAY_BUFFER, uv.size() * sizeof(float), uv.data(), GL_STATIC_DRAW);
+  const std::vector<float> zeros(n, 0.0f), ones(n, 1.0f);
+  glBindBuffer(GL_ARRAY_BUFFER, d.rhoBuffer);
+  glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), zeros.data(), GL_DYNAMIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, d.qualityBuffer);
+  glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), ones.data(), GL_DYNAMIC_DRAW);
+  for (int s = 0; s < 2; ++s) {
+    glBindVertexArray(d.vao[s]);
+    glBindBuffer(GL_ARRAY_BUFFER, d.positionNormal[s]);
+    glBufferData(GL_ARRAY_BUFFER, n * 6 * sizeof(float), nullptr, GL_DYNAMIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glBindBuffer(GL_ARRAY_BUFFER, d.uvBuffer);
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, d.rhoBuffer);
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, d.qualityBuffer);
+    glEnableVertexAttribArray(4);
+    glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glBindVertexArray(0);
+    d.uploadPositions(s, mesh.V);
+  }
+  d.rhoMaxAbs = 0;
+  clearTexture();
+}
+
+Status Renderer::setTexture(const std::string& path) {
+  int w = 0, h = 0, channels = 0;
+  stbi_set_flip_vertically_on_load(1); // OpenGL's v = 0 is the image's bottom row
+  stbi_uc* pixels = stbi_load(path.c_str(), &w, &h, &channels, 4);
+  stbi_set_flip_vertically_on_load(0);
+  if (!pixels) return Status::invalid(path + ": cannot read texture (" + stbi_failure_reason() + ")");
+  if (!d_->texture) glGenTextures(1, &d_->texture);
+  glBindTexture(GL_TEXTURE_2D, d_->texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  stbi_image_free(pixels);
+  d_->hasTexture = true;
+  return Status::success();
+}
+
+void Renderer::clearTexture() {
+  d_->hasTexture = false;
+}
+bool Renderer::hasTexture() const {
+  return d_->hasTexture;
+}
+
+void Renderer::updatePositions(Surface surface, const Eigen::MatrixX3d& positions) {
+  SPIN_ASSERT(positions.rows() * 3 <= d_->nCorners || d_->F.rows() == 0, "positions do not match the mesh");
+  d_->uploadPositions(surface == Surface::Original ? 0 : 1, positions);
+}
+
+void Renderer::setRho(const Eigen::VectorXd& rho) {
+  d_->uploadFaceScalar(d_->rhoBuffer, rho);
+  d_->rhoMaxAbs = rho.size() ? static_cast<float>(rho.cwiseAbs().maxCoeff()) : 0.0f;
+}
+
+void Renderer::setQuality(const Eigen::VectorXd& q, double, double) {
+  d_->uploadFaceScalar(d_->qualityBuffer, q);
+}
+
+void Renderer::bounds(Surface surface, float center[3], float* radius) const {
+  const int s = surface == Surface::Original ? 0 : 1;
+  for (int k = 0; k < 3; ++k) center[k] = d_->center[s][k];
+  *radius = d_->radius[s];
+}
+
+void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewport& vp) {
+  Internals& d = *d_;
+  glViewport(vp.x, vp.y, vp.width, vp.height);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(vp.x, vp.y, vp.width, vp.height);
+  glClearColor(o.background[0], o.background[1], o.background[2], o.transparentBackground ? 0.0f : 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glDisable(GL_SCISSOR_TEST);
+  if (d.nCorners == 0 || vp.width <= 0 || vp.height <= 0) return;
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glUseProgram(d.meshProgram);
+  const float aspect = static_cast<float>(vp.width) / static_cast<float>(vp.height);
+  glUniformMatrix4fv(glGetUniformLocation(d.meshProgram, "uView"), 1, GL_FALSE, glm::value_ptr(camera.view()));
+  glUniformMatrix4fv(glGetUniformLocation(d.meshProgram, "uProjection"), 1, GL_FALSE,
+                     glm::value_ptr(camera.projection(aspect)));
+  glUniform1i(glGetUniformLocation(d.meshProgram, "uMode"), static_cast<int>(o.view));
+  glUniform1i(glGetUniformLocation(d.meshProgram, "uHasTexture"), d.hasTexture ? 1 : 0);
+  glUniform1f(glGetUniformLocation(d.meshProgram, "uUVScale"), o.uvScale);
+  const float range = o.rhoRange > 0 ? o.rhoRange : d.rhoMaxAbs;
+  glUniform1f(glGetUniformLocation(d.meshProgram, "uRhoRange"), range);
+  glUniform1i(glGetUniformLocation(d.meshProgram, "uWireframe"), o.wireframe ? 1 : 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, d.texture);
+  if (d.texture) {
+    const GLint wrap = o.textureRepeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
+  }
+  glUniform1i(glGetUniformLocation(d.meshProgram, "uTexture"), 0);
+  glBindVertexArray(d.vao[o.surface == Surface::Original ? 0 : 1]);
+  glDrawArrays(GL_TRIANGLES, 0, d.nCorners);
+  glBindVertexArray(0);
+
+  if (o.colorBar && (o.view == View::Rho || o.view == View::QuasiConformal)) {
+    // A vertical bar at the right edge: bottom = -range (rho) or Q = 1, top = +range or Q = 1.5.
+    const float x0 = 1.0f - 60.0f / vp.width, x1 = 1.0f - 36.0f / vp.width, y0 = -0.7f, y1 = 0.7f;
+    const float t0 = o.view == View::Rho ? -1.0f : 0.0f;
+    const float quad[12] = {x0, y0, t0, x1, y0, t0, x0, y1, 1.0f, x1, y1, 1.0f};
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(d.overlayProgram);
+    glUniform1i(glGetUniformLocation(d.overlayProgram, "uMode"), static_cast<int>(o.view));
+    glBindVertexArray(d.overlayVao);
+    glBindBuffer(GL_ARRAY_BUFFER, d.overlayBuffer);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, sizeof quad, quad);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    glBindVertexArray(0);
+    glEnable(GL_DEPTH_TEST);
+  }
+  glUseProgram(0);
+}
+
+std::vector<std::uint8_t> Renderer::readPixels(const Viewport& vp) {
+  std::vector<std::uint8_t> bottomUp(static_cast<size_t>(vp.width) * vp.height * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(vp.x, vp.y, vp.width, vp.height, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp.data());
+  std::vector<std::uint8_t> topDown(bottomUp.size());
+  const size_t row = static_cast<size_t>(vp.width) * 4;
+  for (int y = 0; y < vp.height; ++y)
+    std::copy_n(&bottomUp[static_cast<size_t>(vp.height - 1 - y) * row], row, &topDown[static_cast<size_t>(y) * row]);
+  return topDown;
+}
+
+Status writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgba) {
+  if (width <= 0 || height <= 0 || rgba.size() != static_cast<size_t>(width) * height * 4)
+    return Status::invalid(path + ": no pixels to write");
+  const std::string tmp = path + ".tmp-spinpaint";
+  if (!stbi_write_png(tmp.c_str(), width, height, 4, rgba.data(), width * 4)) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    return Status::fail(StatusCode::IoError, path + ": cannot write PNG");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
+  }
+  return Status::success();
+}
+
+} // namespace spin::render

@@ -1,0 +1,312 @@
+// The solver thread (STYLE 3.5): latest wins, stale and cancelled jobs never produce an outcome, the solver is
+// rebuilt only for a new meshVersion, failures come back as outcomes, and the destructor joins promptly.
+
+#include "spin/solver_worker.h"
+#include "test_util.h"
+
+#include <chrono>
+#include <thread>
+#include <vector>
+
+namespace spin {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::shared_ptr<TriMesh> cubeSphereMesh(int n) {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  cubeSphere(n, V, F);
+  auto mesh = std::make_shared<TriMesh>();
+  const Status s = buildTriMesh(V, F, *mesh);
+  EXPECT_TRUE(s.ok()) << s.message;
+  return mesh;
+}
+
+SolveJob makeJob(std::shared_ptr<const TriMesh> mesh, std::uint64_t meshVersion, double amplitude = 2.0) {
+  SolveJob job;
+  job.rho = test::bumpRho(*mesh, {0, 0, 1}, amplitude, 0.5);
+  job.mesh = std::move(mesh);
+  job.meshVersion = meshVersion;
+  return job;
+}
+
+/// Polls takeOutcome() like the UI does (once per "frame") until one arrives or the time is up.
+std::optional<SolveOutcome> waitForOutcome(SolverWorker& worker, double timeoutSeconds = 60.0) {
+  const Clock::time_point t0 = Clock::now();
+  while (secondsSince(t0) < timeoutSeconds) {
+    if (std::optional<SolveOutcome> o = worker.takeOutcome()) return o;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return std::nullopt;
+}
+
+/// Waits until the worker's thread has picked up the job of `generation` (not merely pending), false on timeout.
+bool waitUntilRunning(const SolverWorker& worker, std::uint64_t generation, double timeoutSeconds = 10.0) {
+  const Clock::time_point t0 = Clock::now();
+  for (;;) {
+    const SolveProgress p = worker.progress();
+    if (p.generation == generation && p.stage != SolveStage::Waiting && p.stage != SolveStage::Idle) return true;
+    if (secondsSince(t0) > timeoutSeconds) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return true;
+}
+
+/// Waits until the worker is no longer busy (nothing pending or running), collecting every outcome delivered meanwhile;
+/// then polls a little longer.
+std::vector<SolveOutcome> drain(SolverWorker& worker, double timeoutSeconds = 60.0) {
+  std::vector<SolveOutcome> outcomes;
+  const Clock::time_point t0 = Clock::now();
+  while (worker.busy() && secondsSince(t0) < timeoutSeconds) {
+    if (std::optional<SolveOutcome> o = worker.takeOutcome()) outcomes.push_back(std::move(*o));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  if (std::optional<SolveOutcome> o = worker.takeOutcome()) outcomes.push_back(std::move(*o));
+  return outcomes;
+}
+
+TEST(SolverWorker, DeliversTheSameResultAsADirectSolve) {
+  auto mesh = test::sphereMesh(4);
+  SolverWorker worker;
+  EXPECT_FALSE(worker.takeOutcome().has_value());
+  SolveJob job = makeJob(mesh, 1);
+  const Eigen::VectorXd rho = job.rho;
+  const std::uint64_t generation = worker.submit(std::move(job));
+  EXPECT_EQ(generation, 1u);
+
+  const std::optional<SolveOutcome> outcome = waitForOutcome(worker);
+  ASSERT_TRUE(outcome.has_value());
+  EXPECT_EQ(outcome->generation, generation);
+  EXPECT_EQ(outcome->meshVersion, 1u);
+  EXPECT_TRUE(outcome->solverRebuilt);
+  ASSERT_TRUE(outcome->result.status.ok()) << outcome->result.status.message;
+  EXPECT_GT(outcome->seconds, 0.0);
+
+  SpinSolver direct(mesh);
+  const SpinResult expected = direct.solve(rho, SpinOptions());
+  ASSERT_TRUE(expected.status.ok());
+  ASSERT_EQ(outcome->result.positions.rows(), mesh->nVertices());
+  EXPECT_LT((outcome->result.positions - expected.positions).norm(), 1e-8);
+  // Taken once: nothing more until the next submit.
+  EXPECT_FALSE(worker.takeOutcome().has_value());
+  EXPECT_FALSE(worker.busy());
+  EXPECT_EQ(worker.progress().stage, SolveStage::Idle);
+}
+
+TEST(SolverWorker, TwoQuickSubmitsDeliverOnlyTheNewerGeneration) {
+  auto big = cubeSphereMesh(64); // 24,578 vertices: set-up and solve take a good fraction of a second
+  auto small = test::sphereMesh(3);
+  SolverWorker worker;
+  const std::uint64_t g1 = worker.submit(makeJob(big, 1));
+  ASSERT_TRUE(waitUntilRunning(worker, g1)); // the big job is running, not merely pending
+  const std::uint64_t g2 = worker.submit(makeJob(small, 2));
+  EXPECT_GT(g2, g1);
+  EXPECT_EQ(worker.latestGeneration(), g2);
+
+  const std::vector<SolveOutcome> outcomes = drain(worker);
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_EQ(outcomes[0].generation, g2);
+  EXPECT_EQ(outcomes[0].meshVersion, 2u);
+  ASSERT_TRUE(outcomes[0].result.status.ok()) << outcomes[0].result.status.message;
+  EXPECT_EQ(outcomes[0].result.positions.rows(), small->nVertices());
+  // Nothing of the older generation shows up afterwards either.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_FALSE(worker.takeOutcome().has_value());
+}
+
+TEST(SolverWorker, LatestRhoWinsOnTheSameMesh) {
+  auto mesh = test::sphereMesh(20); // 4,002 vertices
+  SolverWorker worker;
+  // Three submits in a row: the first may start, the second is replaced in the pending slot or cancelled.
+  SolveJob last = makeJob(mesh, 7, 3.0);
+  const Eigen::VectorXd lastRho = last.rho;
+  const std::uint64_t g1 = worker.submit(makeJob(mesh, 7, 1.0));
+  worker.submit(makeJob(mesh, 7, 2.0));
+  const std::uint64_t g3 = worker.submit(std::move(last));
+
+  const std::vector<SolveOutcome> outcomes = drain(worker);
+  // Normally just the last one; an older job can only show up if it finished before the next submit (a
+  // descheduled test thread), and then strictly before the newer ones.
+  ASSERT_FALSE(outcomes.empty());
+  for (size_t i = 1; i < outcomes.size(); ++i) EXPECT_GT(outcomes[i].generation, outcomes[i - 1].generation);
+  EXPECT_GE(outcomes.front().generation, g1);
+  EXPECT_EQ(outcomes.back().generation, g3);
+  ASSERT_TRUE(outcomes.back().result.status.ok()) << outcomes.back().result.status.message;
+  SpinSolver direct(mesh);
+  const SpinResult expected = direct.solve(lastRho, SpinOptions());
+  const double radius = expected.positions.rowwise().norm().maxCoeff();
+  EXPECT_LT((outcomes.back().result.positions - expected.positions).rowwise().norm().maxCoeff(), 1e-6 * radius);
+}
+
+TEST(SolverWorker, CancelledJobNeverProducesAnOutcome) {
+  auto big = cubeSphereMesh(64);
+  SolverWorker worker;
+  // Cancelled while running.
+  const std::uint64_t g1 = worker.submit(makeJob(big, 1));
+  ASSERT_TRUE(waitUntilRunning(worker, g1));
+  worker.cancelAll();
+  EXPECT_TRUE(drain(worker).empty());
+  EXPECT_FALSE(worker.takeOutcome().has_value());
+
+  // Cancelled while pending (or just picked up): dropped as well.
+  worker.submit(makeJob(big, 1));
+  worker.cancelAll();
+  EXPECT_TRUE(drain(worker).empty());
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(worker.takeOutcome().has_value());
+
+  // The worker still answers afterwards.
+  auto small = test::sphereMesh(2);
+  const std::uint64_t g = worker.submit(makeJob(small, 2));
+  const std::optional<SolveOutcome> outcome = waitForOutcome(worker);
+  ASSERT_TRUE(outcome.has_value());
+  EXPECT_EQ(outcome->generation, g);
+  EXPECT_TRUE(outcome->result.status.ok()) << outcome->result.status.message;
+}
+
+TEST(SolverWorker, MeshVersionChangeRebuildsTheSolver) {
+  auto a = test::sphereMesh(3); // 92 vertices
+  auto b = cubeSphereMesh(6);   // 218 vertices
+  ASSERT_NE(a->nVertices(), b->nVertices());
+  SolverWorker worker;
+
+  worker.submit(makeJob(a, 1));
+  std::optional<SolveOutcome> o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_TRUE(o->solverRebuilt);
+  ASSERT_TRUE(o->result.status.ok()) << o->result.status.message;
+  EXPECT_EQ(o->result.positions.rows(), a->nVertices());
+  EXPECT_EQ(o->result.qcPerFace.size(), a->nFaces());
+
+  // Same meshVersion: the solver (and its set-up) is reused.
+  worker.submit(makeJob(a, 1, 1.0));
+  o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_FALSE(o->solverRebuilt);
+  EXPECT_TRUE(o->result.status.ok()) << o->result.status.message;
+
+  // A new meshVersion: rebuilt for the new mesh; the result has its vertex count.
+  worker.submit(makeJob(b, 2));
+  o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_TRUE(o->solverRebuilt);
+  EXPECT_EQ(o->meshVersion, 2u);
+  ASSERT_TRUE(o->result.status.ok()) << o->result.status.message;
+  EXPECT_EQ(o->result.positions.rows(), b->nVertices());
+  EXPECT_EQ(o->result.qcPerFace.size(), b->nFaces());
+
+  // And back to the first mesh under yet another version.
+  worker.submit(makeJob(a, 3));
+  o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_TRUE(o->solverRebuilt);
+  ASSERT_TRUE(o->result.status.ok()) << o->result.status.message;
+  EXPECT_EQ(o->result.positions.rows(), a->nVertices());
+}
+
+TEST(SolverWorker, FailuresComeBackAsOutcomes) {
+  auto mesh = test::sphereMesh(2);
+  SolverWorker worker;
+
+  SolveJob noMesh;
+  noMesh.meshVersion = 1;
+  worker.submit(std::move(noMesh));
+  std::optional<SolveOutcome> o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_EQ(o->result.status.code, StatusCode::InvalidInput);
+
+  SolveJob wrongRho = makeJob(mesh, 2);
+  wrongRho.rho = Eigen::VectorXd::Zero(3);
+  worker.submit(std::move(wrongRho));
+  o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_EQ(o->result.status.code, StatusCode::InvalidInput);
+  EXPECT_FALSE(o->result.status.message.empty());
+
+  // A good job on the same meshVersion still works (the solver survives a bad request).
+  worker.submit(makeJob(mesh, 2));
+  o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_TRUE(o->result.status.ok()) << o->result.status.message;
+}
+
+TEST(SolverWorker, PreviewJobsUseThePreviousFactor) {
+  auto mesh = test::sphereMesh(4);
+  SolverWorker worker;
+  worker.submit(makeJob(mesh, 1, 2.0));
+  std::optional<SolveOutcome> o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  ASSERT_TRUE(o->result.status.ok());
+  EXPECT_FALSE(o->result.preview);
+
+  SolveJob preview = makeJob(mesh, 1, 2.2);
+  preview.preview = true;
+  worker.submit(std::move(preview));
+  o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  ASSERT_TRUE(o->result.status.ok()) << o->result.status.message;
+  EXPECT_TRUE(o->result.preview);
+  EXPECT_EQ(o->result.positions.rows(), mesh->nVertices());
+}
+
+TEST(SolverWorker, ProgressShowsTheRunningJob) {
+  auto big = cubeSphereMesh(64);
+  SolverWorker worker;
+  EXPECT_FALSE(worker.progress().busy);
+  const std::uint64_t g = worker.submit(makeJob(big, 1));
+  EXPECT_TRUE(worker.progress().busy); // from the submit on, even before the thread picks it up
+  ASSERT_TRUE(waitUntilRunning(worker, g));
+  // Set-up (~0.5 s here) and solve (~0.3 s) each last long enough to be seen; elapsed time only grows.
+  bool sawSetup = false, sawSolving = false;
+  double lastElapsed = 0;
+  while (worker.busy()) {
+    const SolveProgress q = worker.progress();
+    if (q.generation == g) {
+      EXPECT_GE(q.elapsedSeconds, lastElapsed);
+      EXPECT_LT(q.elapsedSeconds, 30.0);
+      lastElapsed = q.elapsedSeconds;
+      sawSetup |= q.stage == SolveStage::Setup;
+      sawSolving |= q.stage == SolveStage::Solving;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  EXPECT_TRUE(sawSetup);
+  EXPECT_TRUE(sawSolving);
+  EXPECT_GT(lastElapsed, 0.0);
+  const std::optional<SolveOutcome> o = waitForOutcome(worker, 5.0);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_TRUE(o->result.status.ok()) << o->result.status.message;
+  EXPECT_FALSE(worker.progress().busy);
+  EXPECT_EQ(worker.progress().elapsedSeconds, 0.0);
+}
+
+TEST(SolverWorker, DestructorWithARunningJobReturnsPromptly) {
+  auto big = cubeSphereMesh(64);
+  auto worker = std::make_unique<SolverWorker>();
+  const std::uint64_t g = worker->submit(makeJob(big, 1));
+  ASSERT_TRUE(waitUntilRunning(*worker, g));
+  // Wait for the solve proper (past the uninterruptible set-up), then also leave a job pending.
+  const Clock::time_point wait0 = Clock::now();
+  while (worker->progress().stage == SolveStage::Setup && secondsSince(wait0) < 30.0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_TRUE(worker->busy());
+  worker->submit(makeJob(big, 1, 1.0));
+  const Clock::time_point t0 = Clock::now();
+  worker.reset();
+  EXPECT_LT(secondsSince(t0), 3.0);
+}
+
+TEST(SolverWorker, DestructorOfAnIdleWorker) {
+  const Clock::time_point t0 = Clock::now();
+  { SolverWorker worker; }
+  EXPECT_LT(secondsSince(t0), 1.0);
+}
+
+} // namespace
+} // namespace spin

@@ -1,0 +1,217 @@
+// Picture tests through OSMesa: every view of a small mesh against golden PNGs (tests/render/golden), plus
+// checks that would fail on a blank or wrong image. On a mismatch the test writes NAME_actual.png and
+// NAME_diff.png next to the build's test folder. Regenerate the goldens with SPIN_UPDATE_GOLDENS=1 (README).
+
+#include "osmesa_context.h"
+#include "spin/primitives.h"
+#include "spin/render/renderer.h"
+#include "spin/spin_solver.h"
+#include "spin/tri_mesh.h"
+
+#include <GL/gl.h>
+#include <gtest/gtest.h>
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+namespace spin::render {
+namespace {
+
+constexpr int kSize = 128;
+const std::string kGolden = SPIN_GOLDEN_DIR;
+const std::string kOut = std::string(SPIN_TEST_TMP_DIR) + "/render";
+
+struct Image {
+  int w = 0, h = 0;
+  std::vector<std::uint8_t> rgba;
+  const std::uint8_t* at(int x, int y) const { return &rgba[(static_cast<size_t>(y) * w + x) * 4]; }
+};
+
+class RenderTest : public ::testing::Test {
+protected:
+  void SetUp() override {
+    std::filesystem::create_directories(kOut);
+    std::string error;
+    context_ = headless::OsMesaContext::create(kSize, kSize, &error);
+    ASSERT_TRUE(context_) << error;
+    renderer_ = Renderer::create(&error);
+    ASSERT_TRUE(renderer_) << error;
+    ASSERT_TRUE(buildTriMesh(uvSphere(24, 12), mesh_).ok());
+    renderer_->setMesh(mesh_);
+    camera_.frame({0, 0, 0}, 1.0f);
+  }
+
+  Image draw(const DrawOptions& o) {
+    renderer_->draw(camera_, o, {0, 0, kSize, kSize});
+    glFinish();
+    EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+    return {kSize, kSize, Renderer::readPixels({0, 0, kSize, kSize})};
+  }
+
+  // Golden comparison: channel difference <= 2 on all but 0.5 % of the pixels.
+  void compareWithGolden(const std::string& name, const Image& img) {
+    const std::string golden = kGolden + "/" + name + ".png";
+    if (std::getenv("SPIN_UPDATE_GOLDENS")) {
+      ASSERT_TRUE(writePng(golden, img.w, img.h, img.rgba).ok());
+      std::ofstream(kGolden + "/MESA_VERSION.txt") << reinterpret_cast<const char*>(glGetString(GL_VERSION)) << "\n";
+      return;
+    }
+    int w = 0, h = 0, c = 0;
+    stbi_uc* g = stbi_load(golden.c_str(), &w, &h, &c, 4);
+    ASSERT_TRUE(g) << "missing golden " << golden << " (SPIN_UPDATE_GOLDENS=1 makes it)";
+    ASSERT_EQ(w, img.w);
+    ASSERT_EQ(h, img.h);
+    std::vector<std::uint8_t> diff(img.rgba.size(), 255);
+    int bad = 0;
+    for (size_t p = 0; p < img.rgba.size() / 4; ++p) {
+      int worst = 0;
+      for (int k = 0; k < 4; ++k) worst = std::max(worst, std::abs(int(img.rgba[4 * p + k]) - int(g[4 * p + k])));
+      if (worst > 2) ++bad;
+      for (int k = 0; k < 3; ++k) diff[4 * p + k] = static_cast<std::uint8_t>(std::min(255, worst * 8));
+    }
+    stbi_image_free(g);
+    const double fraction = static_cast<double>(bad) / (img.w * img.h);
+    if (fraction > 0.005) {
+      writePng(kOut + "/" + name + "_actual.png", img.w, img.h, img.rgba);
+      writePng(kOut + "/" + name + "_diff.png", img.w, img.h, diff);
+    }
+    EXPECT_LE(fraction, 0.005) << name << ": " << bad << " pixels differ; see " << kOut << "/" << name
+                               << "_actual.png and _diff.png (Mesa " << glGetString(GL_VERSION) << ")";
+  }
+
+  // Not a blank picture: the mesh covers a good part of the frame and shows many colours.
+  static void expectContent(const Image& img, const DrawOptions& o, const std::string& name) {
+    int covered = 0;
+    std::set<int> colours;
+    const int bg[3] = {int(std::lround(o.background[0] * 255)), int(std::lround(o.background[1] * 255)),
+                       int(std::lround(o.background[2] * 255))};
+    for (int y = 0; y < img.h; ++y)
+      for (int x = 0; x < img.w; ++x) {
+        const std::uint8_t* p = img.at(x, y);
+        if (std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) > 6) ++covered;
+        colours.insert((p[0] >> 3) << 10 | (p[1] >> 3) << 5 | (p[2] >> 3));
+      }
+    EXPECT_GT(covered, img.w * img.h / 4) << name;
+    EXPECT_LT(covered, img.w * img.h * 9 / 10) << name;
+    EXPECT_GT(colours.size(), 20u) << name;
+  }
+
+  static int countPixels(const Image& img, const std::function<bool(const std::uint8_t*)>& pred) {
+    int n = 0;
+    for (int y = 0; y < img.h; ++y)
+      for (int x = 0; x < img.w; ++x) n += pred(img.at(x, y));
+    return n;
+  }
+
+  std::unique_ptr<headless::OsMesaContext> context_;
+  std::unique_ptr<Renderer> renderer_;
+  TriMesh mesh_;
+  OrbitCamera camera_;
+};
+
+TEST_F(RenderTest, EveryViewMatchesItsGolden) {
+  // A rho that is positive on the northern half and negative on the southern one, and a fake quality field.
+  Eigen::VectorXd rho(mesh_.nFaces()), q(mesh_.nFaces());
+  for (int f = 0; f < mesh_.nFaces(); ++f) {
+    const double y = (mesh_.V(mesh_.F(f, 0), 2) + mesh_.V(mesh_.F(f, 1), 2) + mesh_.V(mesh_.F(f, 2), 2)) / 3;
+    rho[f] = 2.0 * y;
+    q[f] = 1.0 + 0.5 * std::abs(y);
+  }
+  renderer_->setRho(rho);
+  renderer_->setQuality(q, 1.2, 1.5);
+  for (View v : {View::Texture, View::Checker, View::Grid, View::Rho, View::QuasiConformal, View::Smooth, View::Flat})
+    for (bool wire : {false, true}) {
+      DrawOptions o;
+      o.view = v;
+      o.wireframe = wire;
+      o.surface = Surface::Original;
+      const std::string name = std::string(viewName(v)) + (wire ? "_wire" : "");
+      const Image img = draw(o);
+      expectContent(img, o, name);
+      compareWithGolden(name, img);
+    }
+}
+
+TEST_F(RenderTest, ViewsShowWhatTheyClaim) {
+  Eigen::VectorXd rho(mesh_.nFaces());
+  for (int f = 0; f < mesh_.nFaces(); ++f) rho[f] = mesh_.V(mesh_.F(f, 0), 1) > 0 ? 1.0 : -1.0;
+  renderer_->setRho(rho);
+  DrawOptions o;
+  o.surface = Surface::Original;
+  o.colorBar = false;
+  o.view = View::Rho;
+  const Image img = draw(o);
+  // Positive rho is green (g > r, b), negative purple (r, b > g): both halves are on screen.
+  const int green = countPixels(img, [](const std::uint8_t* p) { return p[1] > p[0] + 30 && p[1] > p[2] + 30; });
+  const int purple = countPixels(img, [](const std::uint8_t* p) { return p[0] > p[1] + 30 && p[2] > p[1] + 30; });
+  EXPECT_GT(green, 500);
+  EXPECT_GT(purple, 500);
+  // The checker has two colours in about equal parts; smooth shading has neither.
+  o.view = View::Checker;
+  const Image checker = draw(o);
+  const int orange = countPixels(checker, [](const std::uint8_t* p) { return p[0] > p[2] + 60; });
+  const int light = countPixels(checker, [](const std::uint8_t* p) { return p[0] > 150 && p[2] > 120; });
+  EXPECT_GT(orange, 1500);
+  EXPECT_GT(light, 1500);
+  o.view = View::Smooth;
+  EXPECT_LT(countPixels(draw(o), [](const std::uint8_t* p) { return p[0] > p[2] + 60; }), 10);
+  // A transparent background has alpha 0 outside the mesh.
+  o.transparentBackground = true;
+  const Image t = draw(o);
+  EXPECT_EQ(t.at(0, 0)[3], 0);
+  EXPECT_EQ(t.at(kSize / 2, kSize / 2)[3], 255);
+}
+
+TEST_F(RenderTest, TextureIsSampledWithTheImageOriginAtTheBottom) {
+  // Top half red, bottom half blue: v = 0 (the south pole, below the camera) must come out blue.
+  std::vector<std::uint8_t> px(64 * 64 * 4, 255);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      std::uint8_t* p = &px[(y * 64 + x) * 4];
+      p[0] = y < 32 ? 230 : 20;
+      p[1] = 20;
+      p[2] = y < 32 ? 20 : 230;
+    }
+  const std::string path = kOut + "/halves.png";
+  ASSERT_TRUE(writePng(path, 64, 64, px).ok());
+  ASSERT_TRUE(renderer_->setTexture(path).ok());
+  EXPECT_FALSE(renderer_->setTexture(kOut + "/missing.png").ok()); // keeps the previous texture
+  EXPECT_TRUE(renderer_->hasTexture());
+  // The UV sphere's poles are on Z. Seen from +X (azimuth 90, elevation 0, +Y up), +Z is on the left: the
+  // north pole (v = 1, the image's top, red) must be left and the south pole (v = 0, blue) right.
+  camera_.elevation = 0;
+  camera_.azimuth = 90;
+  DrawOptions o;
+  o.surface = Surface::Original;
+  o.view = View::Texture;
+  const Image img = draw(o);
+  auto redness = [&](int x) {
+    const std::uint8_t* p = img.at(x, kSize / 2);
+    return int(p[0]) - int(p[2]);
+  };
+  EXPECT_GT(redness(kSize / 4), 50);      // left: north, red
+  EXPECT_LT(redness(3 * kSize / 4), -50); // right: south, blue
+}
+
+TEST_F(RenderTest, NewPositionsMoveTheSurface) {
+  DrawOptions o;
+  o.view = View::Smooth;
+  o.surface = Surface::Deformed;
+  const Image before = draw(o);
+  Eigen::MatrixX3d squashed = mesh_.V;
+  squashed.col(1) *= 0.3; // flatten along the view's up axis
+  renderer_->updatePositions(Surface::Deformed, squashed);
+  const Image after = draw(o);
+  auto covered = [&](const Image& img) { return countPixels(img, [](const std::uint8_t* p) { return p[0] > 80; }); };
+  EXPECT_LT(covered(after), covered(before) * 0.6);
+  o.surface = Surface::Original; // the original surface is untouched
+  EXPECT_EQ(draw(o).rgba, before.rgba);
+}
+
+} // namespace
+} // namespace spin::render
