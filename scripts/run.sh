@@ -5,5 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh build
 mkdir -p out
-./build/bin/spinpaint-cli info assets/demo/sphere.obj
-./build/bin/spinpaint-cli apply assets/demo/sphere.obj --rho-image assets/demo/bumps.png -o out/demo-deformed.obj "$@"
+./build/bin/spinpaint-cli info assets/demo/demo.obj
+./build/bin/spinpaint-cli apply assets/demo/demo.obj --rho-image assets/demo/demo_rho.png -o out/demo-deformed.obj "$@"

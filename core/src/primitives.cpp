@@ -63,7 +63,9 @@ void icosahedralSphere(int n, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
   for (size_t i = 0; i < tris.size(); ++i) F.row(i) = tris[i].transpose();
 }
 
-void cubeSphere(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
+namespace {
+
+void cubeSphereImpl(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
   SPIN_ASSERT(N >= 1, "N must be positive");
   std::map<std::array<int, 3>, int> index;
   std::vector<Eigen::Vector3d> points;
@@ -82,22 +84,28 @@ void cubeSphere(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
       const int u = (axis + 1) % 3, v = (axis + 2) % 3;
       for (int i = 0; i < N; ++i) {
         for (int j = 0; j < N; ++j) {
-          auto g = [&](int a, int b) {
-            std::array<int, 3> p{};
-            p[axis] = side * N;
-            p[u] = a;
-            p[v] = b;
-            return vertex(p);
+          // Quad corners as grid coordinates, counter-clockwise seen from outside.
+          std::array<std::array<int, 2>, 4> q = {{{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}}};
+          if (side == 0) std::swap(q[1], q[3]);
+          auto emit = [&](int c0, int c1, int c2) {
+            Eigen::Vector3i t;
+            const int cs[3] = {c0, c1, c2};
+            for (int k = 0; k < 3; ++k) {
+              std::array<int, 3> p{};
+              p[axis] = side * N;
+              p[u] = q[cs[k]][0];
+              p[v] = q[cs[k]][1];
+              t[k] = vertex(p);
+            }
+            tris.push_back(t);
           };
-          int q[4] = {g(i, j), g(i + 1, j), g(i + 1, j + 1), g(i, j + 1)};
-          if (side == 0) std::swap(q[1], q[3]); // keep counter-clockwise seen from outside
           // Alternate the diagonal so the triangulation has no preferred direction.
           if ((i + j) % 2 == 0) {
-            tris.emplace_back(q[0], q[1], q[2]);
-            tris.emplace_back(q[0], q[2], q[3]);
+            emit(0, 1, 2);
+            emit(0, 2, 3);
           } else {
-            tris.emplace_back(q[0], q[1], q[3]);
-            tris.emplace_back(q[1], q[2], q[3]);
+            emit(0, 1, 3);
+            emit(1, 2, 3);
           }
         }
       }
@@ -107,6 +115,63 @@ void cubeSphere(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
   for (size_t i = 0; i < points.size(); ++i) V.row(i) = points[i].transpose();
   F.resize(tris.size(), 3);
   for (size_t i = 0; i < tris.size(); ++i) F.row(i) = tris[i].transpose();
+}
+
+} // namespace
+
+void cubeSphere(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
+  cubeSphereImpl(N, V, F);
+}
+
+// The stereographic atlas: two discs in the lower half of [0, 1]^2, centred at (0.25, 0.25) (north, y >= 0)
+// and (0.75, 0.25) (south), radius 0.24 at the equator.
+namespace {
+constexpr double kDiscRadius = 0.24;
+}
+
+Eigen::Vector2d stereographicAtlasUV(const Eigen::Vector3d& p, bool north) {
+  // Projection from the opposite pole onto the equatorial plane: conformal, the equator at radius 1.
+  const double denom = north ? 1.0 + p.y() : 1.0 - p.y();
+  // Signs chosen so both discs keep the surface's orientation (u x v along the outward normal).
+  const double x = p.x() / denom, z = (north ? -1.0 : 1.0) * p.z() / denom;
+  return {(north ? 0.25 : 0.75) + kDiscRadius * x, 0.25 + kDiscRadius * z};
+}
+
+bool stereographicAtlasDirection(double u, double v, Eigen::Vector3d& direction) {
+  const bool north = u < 0.5;
+  double x = (u - (north ? 0.25 : 0.75)) / kDiscRadius, z = (v - 0.25) / kDiscRadius;
+  const double r2 = x * x + z * z;
+  const bool inside = r2 <= 1.0 + 1e-9;
+  if (r2 > 1.0) x /= std::sqrt(r2), z /= std::sqrt(r2); // outside the disc: its nearest equator point
+  const double rr = std::min(r2, 1.0);
+  const double y = (1.0 - rr) / (1.0 + rr);
+  const double scale = 2.0 / (1.0 + rr);
+  direction = Eigen::Vector3d(scale * x, north ? y : -y, (north ? -1.0 : 1.0) * scale * z);
+  direction.normalize();
+  return inside;
+}
+
+ObjModel texturedSphere(int N, const std::string& mtllib, const std::string& material) {
+  SPIN_ASSERT(N >= 2 && N % 2 == 0, "N must be even, so the equator is an edge loop");
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  cubeSphereImpl(N, V, F);
+  ObjModel m = modelFromArrays(V, F);
+  m.texcoords.clear();
+  for (int f = 0; f < F.rows(); ++f) {
+    const bool north = (V(F(f, 0), 1) + V(F(f, 1), 1) + V(F(f, 2), 1)) > 0; // the equator is an edge loop
+    for (int c = 0; c < 3; ++c) {
+      m.texcoords.push_back(stereographicAtlasUV(V.row(F(f, c)).transpose(), north));
+      m.cornerVT[3 * f + c] = 3 * f + c;
+    }
+  }
+  if (!mtllib.empty()) {
+    m.mtllibs = {mtllib};
+    m.materialNames = {material};
+    m.diffuseTextures = {""};
+    m.polyMaterial.assign(m.nPolygons(), 0);
+  }
+  return m;
 }
 
 ObjModel modelFromArrays(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {

@@ -61,6 +61,34 @@ Status loadGrayImage(const std::string& path, GrayImage& out) {
   return Status::success();
 }
 
+namespace {
+// Writes with `write` into a temporary file beside `path`, then renames.
+template <typename Write>
+Status writeAtomically(const std::string& path, Write write) {
+  const std::string tmp = path + ".tmp-spinpaint";
+  if (!write(tmp)) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    return Status::fail(StatusCode::IoError, path + ": cannot write");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
+  }
+  return Status::success();
+}
+} // namespace
+
+Status writeRgbPng(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb) {
+  if (width <= 0 || height <= 0 || rgb.size() != static_cast<size_t>(width) * height * 3)
+    return Status::invalid(path + ": the image to write is empty or inconsistent");
+  return writeAtomically(path, [&](const std::string& tmp) {
+    return stbi_write_png(tmp.c_str(), width, height, 3, rgb.data(), width * 3) != 0;
+  });
+}
+
 Status writeGrayPng(const std::string& path, const GrayImage& image) {
   if (image.width <= 0 || image.height <= 0 || image.values.size() != static_cast<size_t>(image.width) * image.height)
     return Status::invalid(path + ": the image to write is empty or inconsistent");
@@ -70,19 +98,9 @@ Status writeGrayPng(const std::string& path, const GrayImage& image) {
       const double v = std::min(1.0, std::max(0.0, image.at(x, image.height - 1 - y)));
       bytes[static_cast<size_t>(y) * image.width + x] = static_cast<unsigned char>(std::lround(v * 255.0));
     }
-  const std::string tmp = path + ".tmp-spinpaint";
-  if (!stbi_write_png(tmp.c_str(), image.width, image.height, 1, bytes.data(), image.width)) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    return Status::fail(StatusCode::IoError, path + ": cannot write PNG");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
-  }
-  return Status::success();
+  return writeAtomically(path, [&](const std::string& tmp) {
+    return stbi_write_png(tmp.c_str(), image.width, image.height, 1, bytes.data(), image.width) != 0;
+  });
 }
 
 Status rhoFromImage(const TriMesh& mesh, const GrayImage& image, double scale, Eigen::VectorXd& rhoPerFace) {

@@ -94,3 +94,40 @@ TEST(Primitives, SpheresAreClosedOutwardAndSized) {
 
 } // namespace
 } // namespace spin
+
+namespace spin {
+namespace {
+// The demo's atlas: every corner's texture coordinate maps back to its vertex's direction, and the
+// stereographic charts make a checkerboard conformal (the UV map's quasi-conformal error is 1 up to the
+// discretisation), with both discs keeping the surface's orientation.
+TEST(Primitives, TexturedSphereAtlasIsConformal) {
+  const ObjModel model = texturedSphere(16, "demo.mtl", "demo");
+  TriMesh mesh;
+  ASSERT_TRUE(buildTriMesh(model, mesh).ok());
+  ASSERT_TRUE(mesh.hasUV);
+  EXPECT_EQ(model.materialNames.size(), 1u);
+  Eigen::MatrixX3d uvAsPositions(3 * mesh.nFaces(), 3), corners(3 * mesh.nFaces(), 3);
+  Eigen::MatrixX3i F(mesh.nFaces(), 3);
+  for (int f = 0; f < mesh.nFaces(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      Eigen::Vector3d d;
+      EXPECT_TRUE(stereographicAtlasDirection(mesh.cornerUV(f, 2 * c), mesh.cornerUV(f, 2 * c + 1), d));
+      EXPECT_LT((d - mesh.V.row(mesh.F(f, c)).transpose()).norm(), 1e-12);
+      uvAsPositions.row(3 * f + c) << mesh.cornerUV(f, 2 * c), mesh.cornerUV(f, 2 * c + 1), 0.0;
+      corners.row(3 * f + c) = mesh.V.row(mesh.F(f, c));
+      F(f, c) = 3 * f + c;
+    }
+  const Eigen::VectorXd q = quasiConformalError(corners, uvAsPositions, F);
+  const QuasiConformalStats st = quasiConformalStats(q, faceAreas(corners, F));
+  EXPECT_LT(st.mean, 1.05); // 1.038 at N = 16 (linear interpolation of a conformal map; halves with h)
+  EXPECT_LT(st.max, 1.1);   // the cube-face charts this replaced had 1.22 and 1.56
+  // Orientation: the UV triangles are counter-clockwise (positive signed area) like the surface's.
+  for (int f = 0; f < mesh.nFaces(); ++f) {
+    const Eigen::Vector2d a(mesh.cornerUV(f, 0), mesh.cornerUV(f, 1)), b(mesh.cornerUV(f, 2), mesh.cornerUV(f, 3)),
+        c(mesh.cornerUV(f, 4), mesh.cornerUV(f, 5));
+    const Eigen::Vector2d e1 = b - a, e2 = c - a;
+    EXPECT_GT(e1.x() * e2.y() - e1.y() * e2.x(), 0) << f;
+  }
+}
+} // namespace
+} // namespace spin

@@ -4,6 +4,7 @@
 #include "spin/obj_io.h"
 
 #include <Eigen/Core>
+#include <string>
 
 namespace spin {
 
@@ -14,6 +15,17 @@ void icosahedralSphere(int n, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F);
 /// Unit sphere from a cube with every face split into an N x N grid of quads (two triangles each) and projected
 /// to the sphere: 6 N^2 + 2 vertices, 12 N^2 faces.
 void cubeSphere(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F);
+
+/// The cube sphere (N even) with conformal texture coordinates: each hemisphere is mapped by stereographic
+/// projection onto a disc of the atlas (north y >= 0 centred at (0.25, 0.25), south at (0.75, 0.25), radius
+/// 0.24; the top half of the atlas is unused), with the seam on the equator, an edge loop of the mesh. A
+/// checkerboard is conformal: its squares stay squares (they grow by 2x from pole to equator). One `vt` per
+/// face corner. With a non-empty mtllib every face uses `material` from it.
+ObjModel texturedSphere(int N, const std::string& mtllib = "", const std::string& material = "");
+/// The atlas coordinates of a unit direction on one hemisphere, and back: the direction of atlas point (u, v)
+/// (false outside the discs, with the nearest equator point).
+Eigen::Vector2d stereographicAtlasUV(const Eigen::Vector3d& direction, bool north);
+bool stereographicAtlasDirection(double u, double v, Eigen::Vector3d& direction);
 
 /// Latitude-longitude unit sphere with texture coordinates (u = longitude / 2 pi, v = latitude from the south
 /// pole), a seam at u = 0 = 1 (its vertices welded, its texture coordinates not) and one vertex per pole.

@@ -26,6 +26,9 @@ Status loadGrayImage(const std::string& path, GrayImage& out);
 /// Writes an 8-bit grayscale PNG (values clamped to [0, 1]; row 0 of the image is the bottom row), atomically.
 Status writeGrayPng(const std::string& path, const GrayImage& image);
 
+/// Writes an 8-bit RGB PNG (rgb: width * height * 3 bytes, top row first), atomically.
+Status writeRgbPng(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb);
+
 /// SpinXForm's mapping: rho per face = mean of three bilinear samples, one at each corner's texture coordinate
 /// (u, v) at pixel coordinates (u w, v h); gray g maps to rho = (2g - 1) * scale (scale 5 in SpinXForm).
 /// @return InvalidInput when the mesh has no texture coordinates.
