@@ -44,6 +44,7 @@ add_library(spin_core STATIC
   core/src/rho_source.cpp
   core/src/primitives.cpp
   core/src/solver_worker.cpp
+  core/src/rho_filters.cpp
 )
 add_library(spin::core ALIAS spin_core)
 target_include_directories(spin_core PUBLIC core/include)

@@ -13,6 +13,7 @@ add_executable(spin_core_tests
   core/test_rho_source.cpp
   core/test_reference.cpp
   core/test_solver_worker.cpp
+  core/test_rho_filters.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(spin_core_tests PRIVATE spin::core GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)

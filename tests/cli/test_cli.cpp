@@ -95,6 +95,27 @@ TEST_F(Cli, ApplyWithRhoFileDeforms) {
   EXPECT_GT(std::abs(js["volume_change"].get<double>()), 1e-3);             // and it changed shape
 }
 
+TEST_F(Cli, FilterSmoothsRhoOverTheSurface) {
+  const int nF = nlohmann::json::parse(cli("info " + out("ico.obj") + " --json").out)["faces"];
+  {
+    std::ofstream f(out("rho.txt"));
+    for (int i = 0; i < nF; ++i) f << (i % 7 == 0 ? 3.0 : -0.5) << "\n";
+  }
+  const CliRun r = cli("filter " + out("ico.obj") + " --rho-file " + out("rho.txt") + " --lowpass 0.05 -o " +
+                       out("low.txt") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["mean_after"].get<double>(), j["mean_before"].get<double>(), 1e-12);
+  EXPECT_LT(j["dirichlet_after"].get<double>(), 0.5 * j["dirichlet_before"].get<double>());
+  // The filtered rho is a valid rho file for apply.
+  EXPECT_EQ(cli("apply " + out("ico.obj") + " --rho-file " + out("low.txt") + " -o " + out("f.obj")).code, 0);
+  EXPECT_EQ(cli("filter " + out("ico.obj") + " --rho-file " + out("rho.txt") + " --lowpass -1 -o " + out("x.txt")).code,
+            2);
+  EXPECT_EQ(cli("filter " + out("ico.obj") + " --rho-file " + out("rho.txt") + " --unsharp 2 -o " + out("x.txt")).code,
+            2);
+  EXPECT_FALSE(fs::exists(out("x.txt")));
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(cli("").code, 2);
   EXPECT_EQ(cli("frobnicate").code, 2);

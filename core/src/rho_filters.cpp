@@ -1,0 +1,102 @@
+#include "spin/rho_filters.h"
+
+#include "spin/geometry.h"
+
+#include <Eigen/CholmodSupport>
+#include <cmath>
+#include <map>
+#include <vector>
+
+namespace spin {
+
+namespace {
+Eigen::Vector3d centroid(const TriMesh& m, int f) {
+  return ((m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3.0).transpose();
+}
+} // namespace
+
+Eigen::SparseMatrix<double> faceLaplacian(const TriMesh& mesh) {
+  // Faces on each undirected edge, from a sorted list of (edge key, face).
+  const long long n = mesh.nVertices();
+  std::vector<std::pair<long long, int>> half;
+  half.reserve(3 * mesh.nFaces());
+  for (int f = 0; f < mesh.nFaces(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = mesh.F(f, c), b = mesh.F(f, (c + 1) % 3);
+      half.emplace_back(std::min(a, b) * n + std::max(a, b), f);
+    }
+  std::sort(half.begin(), half.end());
+  std::vector<Eigen::Triplet<double>> t;
+  for (size_t k = 0; k + 1 < half.size(); ++k) {
+    if (half[k].first != half[k + 1].first) continue;
+    const int i = half[k].second, j = half[k + 1].second;
+    const long long key = half[k].first;
+    const int a = static_cast<int>(key / n), b = static_cast<int>(key % n);
+    const double length = (mesh.V.row(a) - mesh.V.row(b)).norm();
+    const double w = length / std::max((centroid(mesh, i) - centroid(mesh, j)).norm(), 1e-300);
+    t.emplace_back(i, i, w);
+    t.emplace_back(j, j, w);
+    t.emplace_back(i, j, -w);
+    t.emplace_back(j, i, -w);
+    ++k; // a manifold edge has at most two faces
+  }
+  Eigen::SparseMatrix<double> L(mesh.nFaces(), mesh.nFaces());
+  L.setFromTriplets(t.begin(), t.end());
+  return L;
+}
+
+double dirichletEnergy(const TriMesh& mesh, const Eigen::VectorXd& rho) {
+  return rho.dot(faceLaplacian(mesh) * rho);
+}
+
+double areaWeightedMean(const TriMesh& mesh, const Eigen::VectorXd& rho) {
+  const Eigen::VectorXd a = faceAreas(mesh.V, mesh.F);
+  return a.dot(rho) / a.sum();
+}
+
+struct RhoFilter::Internals {
+  Eigen::SparseMatrix<double> L;
+  Eigen::VectorXd area;
+  double factoredTime = -1;
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> factor;
+};
+
+RhoFilter::RhoFilter(const TriMesh& mesh) : d_(std::make_unique<Internals>()) {
+  d_->L = faceLaplacian(mesh);
+  d_->area = faceAreas(mesh.V, mesh.F);
+  d_->factor.cholmod().print = 0;
+}
+RhoFilter::~RhoFilter() = default;
+
+Status RhoFilter::lowPass(const Eigen::VectorXd& rho, double t, Eigen::VectorXd& out) {
+  if (rho.size() != d_->area.size()) return Status::invalid("rho does not have one value per face");
+  if (!(t >= 0) || !std::isfinite(t)) return Status::invalid("the filter time must be a finite number >= 0");
+  if (t == 0) return out = rho, Status::success();
+  if (t != d_->factoredTime) {
+    Eigen::SparseMatrix<double> A = d_->L * t;
+    for (int f = 0; f < A.rows(); ++f) A.coeffRef(f, f) += d_->area[f];
+    d_->factor.compute(A);
+    if (d_->factor.info() != Eigen::Success)
+      return Status::fail(StatusCode::FactorizationFailed, "the heat-diffusion matrix could not be factorised");
+    d_->factoredTime = t;
+  }
+  out = d_->factor.solve(Eigen::VectorXd(d_->area.cwiseProduct(rho)));
+  return Status::success();
+}
+
+Status RhoFilter::highPass(const Eigen::VectorXd& rho, double t, Eigen::VectorXd& out) {
+  Eigen::VectorXd low;
+  Status s = lowPass(rho, t, low);
+  if (s.ok()) out = rho - low;
+  return s;
+}
+
+Status RhoFilter::unsharpMask(const Eigen::VectorXd& rho, double amount, double t, Eigen::VectorXd& out) {
+  if (!std::isfinite(amount)) return Status::invalid("the unsharp amount must be finite");
+  Eigen::VectorXd high;
+  Status s = highPass(rho, t, high);
+  if (s.ok()) out = rho + amount * high;
+  return s;
+}
+
+} // namespace spin

@@ -1,0 +1,79 @@
+// rho filters over the surface (Sec. 7.1, Figure 13) and conformal bumps (Figure 20).
+
+#include "spin/geometry.h"
+#include "spin/rho_filters.h"
+#include "spin/spin_solver.h"
+#include "test_util.h"
+
+#include <Eigen/Dense>
+#include <random>
+
+namespace spin {
+namespace {
+
+Eigen::VectorXd noisyRho(const TriMesh& mesh, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  Eigen::VectorXd rho = test::bumpRho(mesh, {0, 0, 1}, 2.0, 0.5);
+  for (int f = 0; f < rho.size(); ++f) rho[f] += 0.5 * g(rng);
+  return rho;
+}
+
+TEST(RhoFilters, FaceLaplacianIsSymmetricPsdWithConstantsInKernel) {
+  auto mesh = test::sphereMesh(4);
+  const Eigen::SparseMatrix<double> L = faceLaplacian(*mesh);
+  EXPECT_LT((L - Eigen::SparseMatrix<double>(L.transpose())).norm(), 1e-14 * L.norm());
+  EXPECT_LT((L * Eigen::VectorXd::Ones(mesh->nFaces())).norm(), 1e-12 * L.norm());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig{Eigen::MatrixXd(L)};
+  EXPECT_GT(eig.eigenvalues()[0], -1e-10);
+  EXPECT_GT(eig.eigenvalues()[1], 1e-6);
+}
+
+TEST(RhoFilters, LowPassIsLinearKeepsTheMeanAndLowersTheEnergy) {
+  auto mesh = test::sphereMesh(8);
+  RhoFilter filter(*mesh);
+  const Eigen::VectorXd a = noisyRho(*mesh, 1), b = noisyRho(*mesh, 2);
+  Eigen::VectorXd la, lb, lab;
+  ASSERT_TRUE(filter.lowPass(a, 0.01, la).ok());
+  ASSERT_TRUE(filter.lowPass(b, 0.01, lb).ok());
+  ASSERT_TRUE(filter.lowPass(2.0 * a - 3.0 * b, 0.01, lab).ok());
+  EXPECT_LT((lab - (2.0 * la - 3.0 * lb)).norm(), 1e-10 * lab.norm());
+  EXPECT_NEAR(areaWeightedMean(*mesh, la), areaWeightedMean(*mesh, a), 1e-12);
+  // The Dirichlet energy falls with the time, and a long time leaves the mean.
+  double previous = dirichletEnergy(*mesh, a);
+  for (double t : {0.001, 0.01, 0.1, 1.0}) {
+    Eigen::VectorXd l;
+    ASSERT_TRUE(filter.lowPass(a, t, l).ok());
+    const double e = dirichletEnergy(*mesh, l);
+    EXPECT_LT(e, previous) << t;
+    previous = e;
+  }
+  Eigen::VectorXd flat;
+  ASSERT_TRUE(filter.lowPass(a, 100.0, flat).ok());
+  EXPECT_LT((flat.array() - areaWeightedMean(*mesh, a)).abs().maxCoeff(), 1e-2);
+  Eigen::VectorXd same;
+  ASSERT_TRUE(filter.lowPass(a, 0.0, same).ok());
+  EXPECT_EQ(same, a);
+  EXPECT_EQ(filter.lowPass(a, -1.0, same).code, StatusCode::InvalidInput);
+  EXPECT_EQ(filter.lowPass(Eigen::VectorXd::Zero(3), 1.0, same).code, StatusCode::InvalidInput);
+}
+
+TEST(RhoFilters, HighPassAndUnsharpMask) {
+  auto mesh = test::sphereMesh(8);
+  RhoFilter filter(*mesh);
+  Eigen::VectorXd out;
+  ASSERT_TRUE(filter.highPass(Eigen::VectorXd::Constant(mesh->nFaces(), 3.5), 0.05, out).ok());
+  EXPECT_LT(out.cwiseAbs().maxCoeff(), 1e-10); // a constant has no detail
+  const Eigen::VectorXd a = noisyRho(*mesh, 3);
+  ASSERT_TRUE(filter.highPass(a, 0.05, out).ok());
+  EXPECT_NEAR(areaWeightedMean(*mesh, out), 0.0, 1e-12);
+  // Unsharp masking keeps the mean and raises the energy; amount 0 is the identity.
+  ASSERT_TRUE(filter.unsharpMask(a, 1.5, 0.05, out).ok());
+  EXPECT_NEAR(areaWeightedMean(*mesh, out), areaWeightedMean(*mesh, a), 1e-12);
+  EXPECT_GT(dirichletEnergy(*mesh, out), dirichletEnergy(*mesh, a));
+  ASSERT_TRUE(filter.unsharpMask(a, 0.0, 0.05, out).ok());
+  EXPECT_LT((out - a).norm(), 1e-14 * a.norm());
+}
+
+} // namespace
+} // namespace spin
