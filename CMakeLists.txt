@@ -24,6 +24,7 @@ find_library(STB_LIBRARY stb REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+find_package(BLAS REQUIRED) # OpenBLAS through Debian's alternatives: CHOLMOD's and Eigen's (EIGEN_USE_BLAS) BLAS
 add_library(spin_cholmod INTERFACE)
 target_include_directories(spin_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(spin_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
@@ -45,13 +46,14 @@ add_library(spin_core STATIC
   core/src/primitives.cpp
   core/src/solver_worker.cpp
   core/src/rho_filters.cpp
+  core/src/dirac_spectrum.cpp
 )
 add_library(spin::core ALIAS spin_core)
 target_include_directories(spin_core PUBLIC core/include)
 target_compile_features(spin_core PUBLIC cxx_std_17)
 target_link_libraries(spin_core
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE Spectra::Spectra tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY})
+  PRIVATE Spectra::Spectra tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY} BLAS::BLAS)
 target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 spin_warnings(spin_core)
 
@@ -107,6 +109,17 @@ if(SPIN_BUILD_GUI)
 endif()
 spin_warnings(spinpaint-cli)
 
+# === The editor: GLFW + Dear ImGui glue around render and core.
+if(SPIN_BUILD_GUI)
+  # The editor's document and panels, without a window: shared by the executable and the UI tests.
+  add_library(spin_editor STATIC app/src/editor.cpp app/src/file_dialog.cpp)
+  target_include_directories(spin_editor PUBLIC app/src)
+  target_link_libraries(spin_editor PUBLIC spin::render PkgConfig::IMGUI OpenGL::GL)
+  spin_warnings(spin_editor)
+  add_executable(spinpaint app/src/main.cpp)
+  target_link_libraries(spinpaint PRIVATE spin_editor PkgConfig::GLFW)
+  spin_warnings(spinpaint)
+endif()
 
 # === Tests
 if(SPIN_BUILD_TESTS)

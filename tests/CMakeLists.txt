@@ -14,6 +14,7 @@ add_executable(spin_core_tests
   core/test_reference.cpp
   core/test_solver_worker.cpp
   core/test_rho_filters.cpp
+  core/test_dirac_spectrum.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(spin_core_tests PRIVATE spin::core GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)
@@ -53,4 +54,14 @@ if(SPIN_BUILD_GUI)
     SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   spin_warnings(spin_render_tests)
   gtest_discover_tests(spin_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS headless)
+endif()
+
+# The editor driven headless: ImGui frames with synthetic input, no window and no GL context.
+if(SPIN_BUILD_GUI)
+  add_executable(spin_ui_tests ui/test_editor.cpp)
+  target_link_libraries(spin_ui_tests PRIVATE spin_editor GTest::gtest_main)
+  target_compile_definitions(spin_ui_tests PRIVATE SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    SPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  spin_warnings(spin_ui_tests)
+  gtest_discover_tests(spin_ui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ui)
 endif()

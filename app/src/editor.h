@@ -1,0 +1,258 @@
+#pragma once
+// The editor: one document (an OBJ mesh, its rho, the last solution), the solver thread, the camera and the
+// draw options, and the ImGui panels around them.
+//
+// The document methods (openMesh, loadRhoImage, requestSolve, pollSolver, exportDeformed, ...) need no window:
+// without a renderer they skip the GPU uploads, so a UI test can drive the editor with an ImGui context and no
+// GL. drawUi() issues ImGui calls only; drawScene() and screenshot() need the GL context of the renderer.
+// Nothing here calls exit(); failures are Status values, shown in the status line or, for a failed load, in a
+// modal. Scene input comes from ImGui's IO (mouse) and from perform() (keys mapped by the platform layer).
+
+#include "file_dialog.h"
+
+#include "spin/obj_io.h"
+#include "spin/render/camera.h"
+#include "spin/render/renderer.h"
+#include "spin/rho_source.h"
+#include "spin/solver_worker.h"
+#include "spin/spin_solver.h"
+#include "spin/status.h"
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace spin::app {
+
+// === Document
+
+/// What the inspector shows of a loaded mesh (computed once per load).
+struct MeshInfo {
+  int nVertices = 0, nFaces = 0, nEdges = 0, nPolygons = 0;
+  int nBoundaryLoops = 0, genus = 0, nComponents = 0, eulerCharacteristic = 0;
+  int nUnusedVertices = 0; // `v` lines no face uses
+  bool hasUV = false;
+  std::string texturePath; // first non-empty map_Kd of the model, "" when none
+  bool textureMissing = false;
+  int nWarnings = 0; // of the OBJ reader
+};
+
+struct Document {
+  std::string path; // "" until a mesh is loaded
+  ObjModel model;
+  std::shared_ptr<const TriMesh> mesh;
+  std::uint64_t meshVersion = 0; // bumped by every successful load
+  MeshInfo info;
+
+  Eigen::VectorXd rho;               // #F rho per face (zeros without a rho source)
+  Eigen::MatrixX3d deformed;         // #V by 3, the last good solution
+  bool hasDeformed = false;          // deformed holds a solution of this mesh
+  std::uint64_t shownGeneration = 0; // solver generation of `deformed`
+
+  bool loaded() const { return mesh != nullptr; }
+};
+
+/// The last outcome shown (the positions live in Document::deformed).
+struct SolveSummary {
+  bool valid = false;
+  std::uint64_t generation = 0;
+  SpinResult result; // positions and lambda cleared
+  SetupTimes setupTimes;
+  bool solverRebuilt = false;
+  double seconds = 0; // wall time of the job
+  SpinOptions options;
+};
+
+enum class SurfaceMode { Original, Deformed, SideBySide };
+const char* surfaceModeName(SurfaceMode mode);
+
+// === Messages (Polyscope's levels; repeated messages are batched)
+
+enum class MessageLevel { Info, Warning, Error };
+struct Message {
+  MessageLevel level = MessageLevel::Info;
+  std::string text;
+  int count = 1; // how many times in a row
+};
+
+// === Input from the platform layer
+
+/// Keyboard shortcuts and menu commands; main.cpp maps keys onto these (see the Help window).
+enum class Action {
+  Solve,
+  CancelSolve,
+  FrameAll,
+  ToggleOrthographic,
+  ToggleWireframe,
+  CycleSurface,
+  OpenMeshDialog,
+  OpenRhoDialog,
+  ExportDialog,
+  ScreenshotDialog,
+  ToggleHelp,
+  Quit
+};
+
+struct ScreenshotOptions {
+  bool transparentBackground = false;
+  int width = 0, height = 0; // pixels; 0 = the size of the scene view
+};
+
+struct EditorSettings {
+  std::string recentFilesPath; // "" = keep the recent list in memory only
+};
+
+class Editor {
+public:
+  explicit Editor(EditorSettings settings);
+  ~Editor();
+  Editor(const Editor&) = delete;
+  Editor& operator=(const Editor&) = delete;
+
+  // === GL (optional: without a renderer the editor runs headless)
+
+  /// Takes the renderer of the current GL context and uploads the document to it.
+  void attachRenderer(std::unique_ptr<render::Renderer> renderer);
+  /// Destroys the renderer (call while its GL context is still current).
+  void releaseRenderer();
+  bool hasRenderer() const { return renderer_ != nullptr; }
+
+  // === Document
+
+  /// Loads an OBJ. On failure the previous document stays and a modal shows the message.
+  Status openMesh(const std::string& path);
+  /// Loads a grayscale rho image (any stb_image format); rho = (2 g - 1) * scale at the corners' UVs.
+  /// On failure the previous rho stays.
+  Status loadRhoImage(const std::string& path, double scale);
+  /// Recomputes rho from the loaded image with another scale.
+  Status setRhoScale(double scale);
+  /// Forgets the rho image: rho = 0.
+  void clearRho();
+  /// Submits the document to the solver thread (never blocks). @return its generation, 0 when nothing to solve.
+  std::uint64_t requestSolve();
+  void cancelSolve();
+  /// Takes a finished outcome, if any, and shows it when it belongs to this mesh and is not older than what is
+  /// shown. Call once per frame on the GL thread. @return true when the document changed.
+  bool pollSolver();
+  /// Writes the model with the deformed positions (unused `v` keep theirs), atomically.
+  Status exportDeformed(const std::string& path);
+  /// Renders the scene (without the panels) offscreen and writes a PNG. Needs the renderer.
+  Status screenshot(const std::string& path, const ScreenshotOptions& options);
+  /// Opens dropped files: the first .obj as the mesh, an image as the rho image.
+  void openDropped(const std::vector<std::string>& paths);
+
+  // === View
+
+  void frameAll();
+  void setSurfaceMode(SurfaceMode mode) { surfaceMode_ = mode; }
+  render::DrawOptions& drawOptions() { return drawOptions_; }
+  render::OrbitCamera& camera() { return camera_; }
+  SpinOptions& solveOptions() { return solveOptions_; }
+
+  // === Frame
+
+  /// Menus, panels, dialogs, modals (ImGui calls only).
+  void drawUi();
+  /// Orbit, pan, zoom and double-click picking from ImGui's mouse state, unless ImGui wants the mouse.
+  void handleSceneInput();
+  /// Draws the scene into the view left between the panels of a framebuffer of the given size (pixels).
+  void drawScene(int framebufferWidth, int framebufferHeight);
+  void perform(Action action);
+
+  // === State for the platform layer and tests
+
+  const Document& document() const { return doc_; }
+  const SolveSummary& lastSolve() const { return lastSolve_; }
+  const std::string& lastSolveError() const { return lastSolveError_; }
+  const std::vector<Message>& messages() const { return messages_; }
+  int errorCount() const { return errorCount_; }
+  SolveProgress solveProgress() const { return worker_.progress(); }
+  /// A solve is pending or running (or its outcome not polled yet).
+  bool solving() const { return worker_.busy() || awaiting_ != 0; }
+  /// Frames should keep coming (a solve runs, a drag is in progress).
+  bool animating() const { return solving() || dragButton_ >= 0; }
+  bool quitRequested() const { return quit_; }
+  std::string windowTitle() const;
+  const RecentFiles& recentFiles() const { return recent_; }
+  const std::string& rhoImagePath() const { return rhoImagePath_; }
+  double rhoScale() const { return rhoScale_; }
+  SurfaceMode surfaceMode() const { return surfaceMode_; }
+  bool loadErrorShown() const { return !loadError_.empty(); }
+
+private:
+  struct Rect {
+    float x = 0, y = 0, w = 0, h = 0; // window coordinates (points), origin top-left
+    bool contains(float px, float py) const { return px >= x && py >= y && px < x + w && py < y + h; }
+  };
+
+  void message(MessageLevel level, const std::string& text);
+  void showLoadError(const std::string& text);
+  Status recomputeRho();
+  void uploadDocument();
+  void boundsOf(bool deformed, Eigen::Vector3d& center, double& radius) const;
+  std::vector<std::pair<render::Surface, render::Viewport>> sceneLayout(const render::Viewport& area) const;
+  void pickOrbitCenter(float windowX, float windowY, int framebufferHeight);
+  void afterDocumentEdit(); // auto-solve
+
+  // === ImGui pieces
+  void drawMenuBar();
+  void drawToolsPanel();
+  void drawInspectorPanel();
+  void drawStatusBar();
+  void drawSolveSummary(bool detailed);
+  void drawHelpWindow();
+  void drawMessagesWindow();
+  void drawModals();
+  void drawDialogs();
+  void drawSceneOverlay();
+  void openDialog(int purpose);
+
+  // === Document and solver
+  Document doc_;
+  SolverWorker worker_;
+  std::uint64_t awaiting_ = 0; // generation submitted and not answered yet (0 = none)
+  SpinOptions solveOptions_;
+  SolveSummary lastSolve_;
+  std::string lastSolveError_;
+  bool autoSolve_ = false;
+
+  // rho source
+  std::string rhoImagePath_;
+  GrayImage rhoImage_;
+  bool haveRhoImage_ = false;
+  double rhoScale_ = 5.0;
+  std::string rhoPathField_;
+
+  // === View
+  std::unique_ptr<render::Renderer> renderer_;
+  render::OrbitCamera camera_;
+  render::DrawOptions drawOptions_;
+  SurfaceMode surfaceMode_ = SurfaceMode::Deformed;
+
+  // === UI state
+  RecentFiles recent_;
+  FileDialog dialog_;
+  int dialogPurpose_ = 0;
+  ScreenshotOptions screenshotOptions_;
+  std::vector<Message> messages_;
+  int errorCount_ = 0;
+  std::string loadError_; // non-empty: the load-error modal is up
+  bool openLoadErrorPopup_ = false;
+  bool showTools_ = true, showInspector_ = true, showHelp_ = false, showMessages_ = false;
+  bool quit_ = false;
+  bool needsFrame_ = false;           // frame all once the view's size is known (after a load)
+  bool frameOnFirstSolution_ = false; // after a load, until the user moves the camera
+  float toolsWidth_ = 330.0f, inspectorWidth_ = 320.0f;
+  Rect sceneRect_;                 // the 3-D view between the panels, set by drawUi()
+  render::Viewport sceneViewport_; // the same in framebuffer pixels, set by drawScene()
+  float framebufferScaleX_ = 1.0f, framebufferScaleY_ = 1.0f;
+  int dragButton_ = -1; // mouse button of a drag that started in the scene, -1 = none
+  bool dragPans_ = false;
+  std::optional<std::pair<float, float>> pendingPick_; // window coordinates of a double-click
+};
+
+} // namespace spin::app

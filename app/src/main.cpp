@@ -1,0 +1,412 @@
+// spinpaint: the editor's platform layer. GLFW window with an OpenGL 3.3 core context, Dear ImGui with its GLFW
+// and OpenGL 3 backends, key and drop callbacks mapped onto the Editor, and the frame loop. Everything the
+// editor does lives in editor.cpp; this file owns the window and nothing else.
+
+#include "editor.h"
+#include "file_dialog.h"
+
+#include "spin/render/renderer.h"
+#include "spin/spin_solver.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/gl.h>
+
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace spin::app {
+namespace {
+
+constexpr int kUsageError = 2;
+constexpr int kFailure = 1;
+
+struct CommandLine {
+  std::string mesh;
+  std::string rhoImage;
+  double rhoScale = 5.0;
+  bool solve = false;
+  std::string variant;
+  double tolerance = 0;  // 0 = the editor's default
+  int maxIterations = 0; // 0 = the editor's default
+  std::string view;
+  bool sideBySide = false;
+  bool wireframe = false;
+  bool orthographic = false;
+  std::string screenshot; // window framebuffer, after `frames` frames (and the solve, with --solve)
+  int frames = 30;
+  double timeout = 300.0; // seconds to wait for the solve in --screenshot mode
+  int width = 1400, height = 900;
+  bool noRecent = false;
+};
+
+void printUsage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: spinpaint [MESH.obj] [--rho-image IMG] [--rho-scale S] [--variant standard|generalized|"
+               "spinxform]\n"
+               "                 [--tolerance T] [--max-iterations N]\n"
+               "                 [--view texture|checker|grid|rho|qc|shaded|flat] [--side-by-side] [--wireframe]\n"
+               "                 [--orthographic] [--size WxH] [--solve] [--no-recent]\n"
+               "                 [--screenshot OUT.png [--frames N] [--timeout SECONDS]]\n"
+               "\n"
+               "  --solve          press Solve once the mesh is loaded\n"
+               "  --screenshot     render N frames (default 30; with --solve, until the solve is shown), save the\n"
+               "                   window as a PNG and exit: 0 when everything worked, 1 when anything failed\n"
+               "  --no-recent      neither read nor write the recent-files list\n");
+}
+
+int usageError(const char* message) {
+  std::fprintf(stderr, "spinpaint: %s\n", message);
+  return kUsageError;
+}
+
+bool parseNumber(const char* text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text, &end);
+  return end != text && *end == '\0';
+}
+
+/// @return 0 to go on, else the exit code (usage printed).
+int parseCommandLine(int argc, char** argv, CommandLine& cl) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "spinpaint: %s needs a value\n", name);
+        return nullptr;
+      }
+      return argv[++i];
+    };
+    double number = 0;
+    if (a == "-h" || a == "--help") {
+      printUsage(stdout);
+      return -1;
+    } else if (a == "--rho-image") {
+      const char* v = value("--rho-image");
+      if (!v) return kUsageError;
+      cl.rhoImage = v;
+    } else if (a == "--rho-scale" || a == "--scale") {
+      const char* v = value("--rho-scale");
+      if (!v || !parseNumber(v, cl.rhoScale)) return usageError("bad --rho-scale");
+    } else if (a == "--variant") {
+      const char* v = value("--variant");
+      EigenVariant variant;
+      if (!v || !parseVariant(v, variant)) return usageError("--variant is standard, generalized or spinxform");
+      cl.variant = v;
+    } else if (a == "--tolerance") {
+      const char* v = value("--tolerance");
+      if (!v || !parseNumber(v, cl.tolerance) || !(cl.tolerance > 0))
+        return usageError("--tolerance needs a value > 0");
+    } else if (a == "--max-iterations") {
+      const char* v = value("--max-iterations");
+      if (!v || !parseNumber(v, number) || number < 1 || number > 1e6)
+        return usageError("--max-iterations needs a count >= 1");
+      cl.maxIterations = static_cast<int>(number);
+    } else if (a == "--view") {
+      const char* v = value("--view");
+      render::View view;
+      if (!v || !render::parseView(v, view)) return usageError("unknown --view");
+      cl.view = v;
+    } else if (a == "--side-by-side") {
+      cl.sideBySide = true;
+    } else if (a == "--wireframe") {
+      cl.wireframe = true;
+    } else if (a == "--orthographic") {
+      cl.orthographic = true;
+    } else if (a == "--solve") {
+      cl.solve = true;
+    } else if (a == "--no-recent") {
+      cl.noRecent = true;
+    } else if (a == "--screenshot") {
+      const char* v = value("--screenshot");
+      if (!v) return kUsageError;
+      cl.screenshot = v;
+    } else if (a == "--frames") {
+      const char* v = value("--frames");
+      if (!v || !parseNumber(v, number) || number < 1 || number > 1e6) return usageError("--frames needs a count >= 1");
+      cl.frames = static_cast<int>(number);
+    } else if (a == "--timeout") {
+      const char* v = value("--timeout");
+      if (!v || !parseNumber(v, cl.timeout) || !(cl.timeout > 0)) return usageError("--timeout needs seconds > 0");
+    } else if (a == "--size") {
+      const char* v = value("--size");
+      int w = 0, h = 0;
+      if (!v || std::sscanf(v, "%dx%d", &w, &h) != 2 || w < 320 || h < 240 || w > 16384 || h > 16384)
+        return usageError("--size is WIDTHxHEIGHT (at least 320x240)");
+      cl.width = w;
+      cl.height = h;
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "spinpaint: unknown option %s\n", a.c_str());
+      printUsage(stderr);
+      return kUsageError;
+    } else if (cl.mesh.empty()) {
+      cl.mesh = a;
+    } else {
+      std::fprintf(stderr, "spinpaint: one mesh at a time (got %s and %s)\n", cl.mesh.c_str(), a.c_str());
+      return kUsageError;
+    }
+  }
+  return 0;
+}
+
+// === Callbacks: installed before ImGui's, which chain to them.
+
+Editor* editorOf(GLFWwindow* window) {
+  return static_cast<Editor*>(glfwGetWindowUserPointer(window));
+}
+
+void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) {
+  Editor* editor = editorOf(window);
+  if (!editor || action != GLFW_PRESS) return;
+  if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard) return;
+  const bool ctrl = (mods & GLFW_MOD_CONTROL) != 0;
+  if (ctrl) {
+    switch (key) {
+    case GLFW_KEY_O:
+      editor->perform(Action::OpenMeshDialog);
+      break;
+    case GLFW_KEY_I:
+      editor->perform(Action::OpenRhoDialog);
+      break;
+    case GLFW_KEY_E:
+      editor->perform(Action::ExportDialog);
+      break;
+    case GLFW_KEY_P:
+      editor->perform(Action::ScreenshotDialog);
+      break;
+    case GLFW_KEY_Q:
+      editor->perform(Action::Quit);
+      break;
+    default:
+      break;
+    }
+    return;
+  }
+  switch (key) {
+  case GLFW_KEY_SPACE:
+    editor->perform(Action::Solve);
+    break;
+  case GLFW_KEY_ESCAPE:
+    editor->perform(Action::CancelSolve);
+    break;
+  case GLFW_KEY_HOME:
+  case GLFW_KEY_KP_DECIMAL:
+    editor->perform(Action::FrameAll);
+    break;
+  case GLFW_KEY_5:
+  case GLFW_KEY_KP_5:
+    editor->perform(Action::ToggleOrthographic);
+    break;
+  case GLFW_KEY_W:
+    editor->perform(Action::ToggleWireframe);
+    break;
+  case GLFW_KEY_TAB:
+    editor->perform(Action::CycleSurface);
+    break;
+  case GLFW_KEY_F1:
+    editor->perform(Action::ToggleHelp);
+    break;
+  case GLFW_KEY_F12:
+    editor->perform(Action::ScreenshotDialog);
+    break;
+  default:
+    break;
+  }
+}
+
+void onDrop(GLFWwindow* window, int count, const char** paths) {
+  Editor* editor = editorOf(window);
+  if (!editor) return;
+  std::vector<std::string> files(paths, paths + count);
+  editor->openDropped(files);
+}
+
+void onGlfwError(int code, const char* description) {
+  std::fprintf(stderr, "spinpaint: GLFW error %d: %s\n", code, description);
+}
+
+void loadFonts() {
+  ImGuiIO& io = ImGui::GetIO();
+  // Latin-1, Greek (rho, gamma), punctuation, arrows and math operators.
+  static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
+  for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf",
+                           "/usr/share/fonts/dejavu/DejaVuSans.ttf"}) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) continue;
+    if (io.Fonts->AddFontFromFileTTF(path, 15.0f, nullptr, ranges)) return;
+  }
+  io.Fonts->AddFontDefault(); // ProggyClean: ASCII and Latin-1 only (Greek letters show as '?')
+}
+
+/// Reads the window's back buffer (after the UI is drawn) and writes it as an opaque PNG.
+Status saveWindow(const std::string& path, int width, int height) {
+  glReadBuffer(GL_BACK);
+  std::vector<std::uint8_t> pixels = render::Renderer::readPixels({0, 0, width, height});
+  for (std::size_t i = 3; i < pixels.size(); i += 4) pixels[i] = 255;
+  return render::writePng(path, width, height, pixels);
+}
+
+int runEditor(GLFWwindow* window, const CommandLine& cl) {
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr; // the panels are laid out by the editor; nothing to remember in the working folder
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().WindowRounding = 0.0f;
+  loadFonts();
+
+  int rc = 0;
+  {
+    EditorSettings settings;
+    if (!cl.noRecent && !configDirectory().empty()) settings.recentFilesPath = configDirectory() + "/recent.txt";
+    Editor editor(settings);
+
+    glfwSetWindowUserPointer(window, &editor);
+    glfwSetKeyCallback(window, onKey);
+    glfwSetDropCallback(window, onDrop);
+    ImGui_ImplGlfw_InitForOpenGL(window, true); // chains to the callbacks above
+    ImGui_ImplOpenGL3_Init("#version 330");
+
+    std::string error;
+    std::unique_ptr<render::Renderer> renderer = render::Renderer::create(&error);
+    if (!renderer) {
+      std::fprintf(stderr, "spinpaint: cannot start the renderer: %s\n", error.c_str());
+      rc = kFailure;
+    } else {
+      editor.attachRenderer(std::move(renderer));
+
+      // The command line, as if the user had done it.
+      render::View view;
+      if (!cl.view.empty() && render::parseView(cl.view, view)) editor.drawOptions().view = view;
+      EigenVariant variant;
+      if (!cl.variant.empty() && parseVariant(cl.variant, variant)) editor.solveOptions().variant = variant;
+      if (cl.tolerance > 0) editor.solveOptions().tolerance = cl.tolerance;
+      if (cl.maxIterations > 0) editor.solveOptions().maxIterations = cl.maxIterations;
+      editor.drawOptions().wireframe = cl.wireframe;
+      editor.camera().orthographic = cl.orthographic;
+      if (cl.sideBySide) editor.setSurfaceMode(SurfaceMode::SideBySide);
+      if (!cl.mesh.empty()) editor.openMesh(cl.mesh);
+      if (!cl.rhoImage.empty()) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
+      if (cl.solve) editor.requestSolve();
+
+      const bool batch = !cl.screenshot.empty();
+      const auto start = std::chrono::steady_clock::now();
+      std::string title;
+      int frame = 0;
+      bool finished = false;
+      while (!finished && !glfwWindowShouldClose(window) && !editor.quitRequested()) {
+        // Idle: wait for events (at most 50 ms). Solving: keep drawing the progress, but at a rate that leaves
+        // the CPU to the solver (software GL shares it). Batch: as fast as possible unless a solve runs.
+        if (editor.solving())
+          glfwWaitEventsTimeout(1.0 / 20.0);
+        else if (batch)
+          glfwPollEvents();
+        else
+          glfwWaitEventsTimeout(editor.animating() ? 1.0 / 60.0 : 0.05);
+        if (glfwGetWindowAttrib(window, GLFW_ICONIFIED)) {
+          editor.pollSolver();
+          continue;
+        }
+        editor.pollSolver();
+
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        editor.drawUi();
+        editor.handleSceneInput();
+        ImGui::Render();
+
+        if (editor.windowTitle() != title) {
+          title = editor.windowTitle();
+          glfwSetWindowTitle(window, title.c_str());
+        }
+        int width = 0, height = 0;
+        glfwGetFramebufferSize(window, &width, &height);
+        glViewport(0, 0, width, height);
+        const float* bg = editor.drawOptions().background;
+        glClearColor(bg[0] * 0.8f, bg[1] * 0.8f, bg[2] * 0.8f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        editor.drawScene(width, height);
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        ++frame;
+
+        if (batch && frame >= cl.frames) {
+          const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (!editor.solving()) {
+            const Status s = saveWindow(cl.screenshot, width, height);
+            if (!s.ok()) {
+              std::fprintf(stderr, "spinpaint: %s\n", s.message.c_str());
+              rc = kFailure;
+            }
+            finished = true;
+          } else if (waited > cl.timeout) {
+            std::fprintf(stderr, "spinpaint: the solve did not finish within %.0f s\n", cl.timeout);
+            rc = kFailure;
+            finished = true;
+          }
+        }
+        glfwSwapBuffers(window);
+      }
+      if (batch) {
+        // Report what the UI showed, so a script can tell what failed.
+        for (const Message& m : editor.messages())
+          if (m.level != MessageLevel::Info) std::fprintf(stderr, "spinpaint: %s\n", m.text.c_str());
+        if (editor.errorCount() > 0) rc = kFailure;
+        if (cl.solve && !editor.document().hasDeformed) {
+          std::fprintf(stderr, "spinpaint: no solution was shown\n");
+          rc = kFailure;
+        }
+      }
+      editor.releaseRenderer(); // while the context is current
+    }
+    glfwSetWindowUserPointer(window, nullptr);
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+  } // the editor's solver thread is joined here
+  ImGui::DestroyContext();
+  return rc;
+}
+
+} // namespace
+} // namespace spin::app
+
+int main(int argc, char** argv) {
+  using namespace spin::app;
+  CommandLine cl;
+  const int parsed = parseCommandLine(argc, argv, cl);
+  if (parsed < 0) return 0;
+  if (parsed > 0) return parsed;
+
+  glfwSetErrorCallback(onGlfwError);
+  if (!glfwInit()) {
+    std::fprintf(stderr, "spinpaint: cannot initialise GLFW (is there a display?)\n");
+    return kFailure;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_DEPTH_BITS, 24);
+  const std::string title = cl.mesh.empty() ? "SpinPaint" : "SpinPaint - " + fileName(cl.mesh);
+  GLFWwindow* window = glfwCreateWindow(cl.width, cl.height, title.c_str(), nullptr, nullptr);
+  if (!window) {
+    std::fprintf(stderr, "spinpaint: cannot open a window with an OpenGL 3.3 core context\n");
+    glfwTerminate();
+    return kFailure;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(cl.screenshot.empty() ? 1 : 0);
+  const int rc = runEditor(window, cl);
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return rc;
+}

@@ -1,0 +1,30 @@
+#pragma once
+// The spectrum of the discrete Dirac operator (paper Sec. 6.2, Figure 8): the eigenvalues of smallest |gamma| of
+// the generalized problem D*D lambda = gamma B*D lambda (Eq. 6 with rho = 0), and their eigenvectors.
+//
+// Constants are in the kernel of both sides (D 1 = 0), so the pencil is singular there: the constant eigenspace
+// is reported as gamma = 0 and deflated, and block Lanczos in the D*D inner product finds the rest as the
+// largest |theta| = 1/|gamma| of (D*D)^{-1} B*D. Every quaternionic eigenvalue is 4 real ones (lambda q is an
+// eigenvector for every quaternion q); the block size covers the exact degeneracies a symmetric mesh keeps.
+
+#include "spin/status.h"
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace spin {
+
+struct DiracSpectrum {
+  Status status;
+  std::vector<double> eigenvalues;       // K quaternionic eigenvalues, ascending by |gamma| (constants first)
+  std::vector<Eigen::MatrixX4d> vectors; // their eigenvectors, #V quaternions each
+  std::vector<double> residuals;         // |D*D l - gamma B*D l| / (|gamma| |B*D l|); 0 for the constants
+  int solves = 0;                        // linear solves with the factor of D*D
+  double seconds = 0;
+};
+
+/// The K quaternionic eigenvalues of smallest |gamma| (K >= 1). Needs a closed mesh (B*D is Hermitian there).
+DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance = 1e-8);
+
+} // namespace spin

@@ -1,0 +1,64 @@
+// The Dirac spectrum on the unit sphere (Sec. 6.2, Figure 8): integers n with quaternionic multiplicity n + 1,
+// no -1, signs flipped by reversing the orientation.
+
+#include "spin/dirac_spectrum.h"
+#include "test_util.h"
+
+#include <map>
+
+namespace spin {
+namespace {
+
+// The expected clusters: n >= 0 with multiplicity n + 1, -n for n >= 2 with multiplicity n - 1.
+std::map<int, int> expectedMultiplicities(int maxAbs) {
+  std::map<int, int> m;
+  for (int n = 0; n <= maxAbs; ++n) m[n] = n + 1;
+  for (int n = 2; n <= maxAbs; ++n) m[-n] = n - 1;
+  return m;
+}
+
+TEST(DiracSpectrum, SphereEigenvaluesAreIntegersWithTheRightMultiplicity) {
+  auto sphere = test::sphereMesh(20); // the icosahedral sphere of 8000 faces
+  const DiracSpectrum s = diracSpectrum(*sphere, 120);
+  ASSERT_TRUE(s.status.ok()) << s.status.message;
+  ASSERT_EQ(s.eigenvalues.size(), 120u);
+  std::printf("  120 quaternionic eigenvalues in %.2f s, %d solves\n", s.seconds, s.solves);
+  for (size_t i = 1; i < s.residuals.size(); ++i) EXPECT_LT(s.residuals[i], 1e-8) << i;
+  // Every eigenvalue sits near an integer (within 3 %, 1 % for |n| <= 5), and none near -1.
+  std::map<int, int> counted;
+  for (double g : s.eigenvalues) {
+    const int n = static_cast<int>(std::lround(g));
+    EXPECT_NE(n, -1) << g;
+    if (std::abs(n) > 10) continue;
+    EXPECT_NEAR(g, n, (std::abs(n) <= 5 ? 0.01 : 0.03) * std::max(1, std::abs(n))) << g;
+    ++counted[n];
+  }
+  EXPECT_EQ(counted, expectedMultiplicities(10));
+  EXPECT_EQ(s.eigenvalues[0], 0.0); // the constants
+}
+
+TEST(DiracSpectrum, ReversedOrientationFlipsEverySign) {
+  auto sphere = test::sphereMesh(8);
+  Eigen::MatrixX3i flipped = sphere->F;
+  flipped.col(1).swap(flipped.col(2));
+  TriMesh reversed;
+  ASSERT_TRUE(buildTriMesh(sphere->V, flipped, reversed).ok());
+  // 13 = the clusters 0, 1, -2, 2, -3, 3 (1 + 2 + 1 + 3 + 2 + 4): no cluster is cut.
+  const DiracSpectrum a = diracSpectrum(*sphere, 13), b = diracSpectrum(reversed, 13);
+  ASSERT_TRUE(a.status.ok()) << a.status.message;
+  ASSERT_TRUE(b.status.ok()) << b.status.message;
+  std::vector<double> ea = a.eigenvalues, eb = b.eigenvalues;
+  for (double& g : eb) g = -g;
+  std::sort(ea.begin(), ea.end());
+  std::sort(eb.begin(), eb.end());
+  // The last one may differ where |gamma| ties across signs at the cut: compare all but the extremes.
+  for (size_t i = 0; i < ea.size(); ++i) EXPECT_NEAR(ea[i], eb[i], 1e-6 * std::max(1.0, std::abs(ea[i]))) << i;
+}
+
+TEST(DiracSpectrum, RefusesOpenMeshes) {
+  auto disk = test::diskMesh(6);
+  EXPECT_EQ(diracSpectrum(*disk, 5).status.code, StatusCode::InvalidInput);
+}
+
+} // namespace
+} // namespace spin

@@ -1,0 +1,256 @@
+// The editor without a window: document operations (open, rho, solve, export) with no renderer, and the ImGui
+// panels driven by a bare ImGui context (no backend, no GL), the idea of ImGui's example_null.
+
+#include "editor.h"
+#include "file_dialog.h"
+
+#include "spin/obj_io.h"
+#include "spin/primitives.h"
+#include "spin/rho_source.h"
+
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace spin::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string tmpDir(const std::string& name) {
+  const std::string dir = std::string(SPIN_TEST_TMP_DIR) + "/ui/" + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+/// A textured sphere OBJ and a rho image with one bright bump, written into `dir`.
+void writeAssets(const std::string& dir, int resolution = 8) {
+  ObjModel model = uvSphere(4 * resolution, 2 * resolution);
+  std::vector<Eigen::Vector3d> positions = model.positions;
+  ASSERT_TRUE(writeObj(dir + "/sphere.obj", model, positions).ok());
+  GrayImage image;
+  image.width = 64;
+  image.height = 32;
+  image.values.resize(64 * 32);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const double dx = (x - 20) / 8.0, dy = (y - 16) / 6.0;
+      image.values[y * 64 + x] = 0.5 + 0.45 * std::exp(-(dx * dx + dy * dy));
+    }
+  ASSERT_TRUE(writeGrayPng(dir + "/rho.png", image).ok());
+  std::ofstream(dir + "/broken.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 3\n";
+}
+
+/// Polls like the frame loop until the editor has no solve in flight.
+bool waitForSolve(Editor& editor, double timeoutSeconds = 60) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (editor.solving()) {
+    editor.pollSolver();
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeoutSeconds) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  editor.pollSolver();
+  return true;
+}
+
+TEST(Editor, FailedOpenKeepsTheDocumentAndShowsTheMessage) {
+  const std::string dir = tmpDir("open");
+  writeAssets(dir);
+  Editor editor(EditorSettings{dir + "/recent.txt"});
+  EXPECT_FALSE(editor.document().loaded());
+  const Status missing = editor.openMesh(dir + "/nothing.obj");
+  EXPECT_FALSE(missing.ok());
+  EXPECT_TRUE(editor.loadErrorShown());
+  EXPECT_FALSE(editor.document().loaded());
+
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  const std::uint64_t version = editor.document().meshVersion;
+  const int nVertices = editor.document().info.nVertices;
+  EXPECT_GT(nVertices, 0);
+  EXPECT_TRUE(editor.document().info.hasUV);
+  EXPECT_EQ(editor.windowTitle(), "SpinPaint - sphere.obj");
+
+  const Status broken = editor.openMesh(dir + "/broken.obj");
+  ASSERT_FALSE(broken.ok());
+  EXPECT_NE(broken.message.find("broken.obj"), std::string::npos);
+  EXPECT_EQ(editor.document().meshVersion, version);
+  EXPECT_EQ(editor.document().info.nVertices, nVertices);
+  EXPECT_EQ(fs::path(editor.document().path).filename(), "sphere.obj");
+  EXPECT_GE(editor.errorCount(), 2);
+
+  // The recent list holds the one good file, newest first, and survives a reload.
+  ASSERT_EQ(editor.recentFiles().paths().size(), 1u);
+  RecentFiles reread(dir + "/recent.txt");
+  ASSERT_TRUE(reread.load().ok());
+  ASSERT_EQ(reread.paths().size(), 1u);
+  EXPECT_EQ(fs::path(reread.paths()[0]).filename(), "sphere.obj");
+}
+
+TEST(Editor, SolveExportAndAFailedSolveKeepsTheLastGoodSurface) {
+  const std::string dir = tmpDir("solve");
+  writeAssets(dir);
+  Editor editor(EditorSettings{""});
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  EXPECT_GT(editor.document().rho.maxCoeff(), 1.0);
+  EXPECT_FALSE(editor.exportDeformed(dir + "/early.obj").ok()); // nothing solved yet
+  EXPECT_FALSE(fs::exists(dir + "/early.obj"));
+
+  const std::uint64_t generation = editor.requestSolve();
+  EXPECT_GT(generation, 0u);
+  EXPECT_TRUE(editor.solving());
+  ASSERT_TRUE(waitForSolve(editor));
+  ASSERT_TRUE(editor.document().hasDeformed) << editor.lastSolveError();
+  EXPECT_EQ(editor.document().shownGeneration, generation);
+  EXPECT_TRUE(editor.lastSolve().valid);
+  EXPECT_TRUE(editor.lastSolve().result.converged);
+  EXPECT_GT((editor.document().deformed - editor.document().mesh->V).norm(), 1e-3); // the bump moved it
+  const Eigen::MatrixX3d good = editor.document().deformed;
+
+  ASSERT_TRUE(editor.exportDeformed(dir + "/out.obj").ok());
+  ObjModel written;
+  ASSERT_TRUE(readObj(dir + "/out.obj", written).ok());
+  ASSERT_EQ(written.positions.size(), editor.document().model.positions.size());
+  const int v0 = editor.document().mesh->vertexToObj[0];
+  EXPECT_LT((written.positions[v0] - good.row(0).transpose()).norm(), 1e-12);
+
+  editor.solveOptions().maxIterations = 1; // cannot converge to a new rho in one solve
+  ASSERT_TRUE(editor.setRhoScale(10.0).ok());
+  editor.requestSolve();
+  ASSERT_TRUE(waitForSolve(editor));
+  EXPECT_FALSE(editor.lastSolveError().empty());
+  EXPECT_EQ(editor.document().shownGeneration, generation);
+  EXPECT_EQ((editor.document().deformed - good).norm(), 0.0);
+}
+
+TEST(Editor, DroppedFilesOpenTheMeshAndTheRhoImage) {
+  const std::string dir = tmpDir("drop");
+  writeAssets(dir);
+  std::ofstream(dir + "/notes.txt") << "not a mesh";
+  Editor editor(EditorSettings{""});
+  editor.openDropped({dir + "/notes.txt", dir + "/sphere.obj", dir + "/rho.png"});
+  ASSERT_TRUE(editor.document().loaded());
+  EXPECT_EQ(fs::path(editor.rhoImagePath()).filename(), "rho.png");
+  EXPECT_GT(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(editor.errorCount(), 0); // the text file is a warning
+  ASSERT_FALSE(editor.messages().empty());
+}
+
+TEST(Editor, AnOutcomeForAClosedMeshIsDropped) {
+  const std::string dir = tmpDir("stale");
+  writeAssets(dir, 16);
+  Editor editor(EditorSettings{""});
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  editor.requestSolve();
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok()); // a new meshVersion while the solve runs
+  ASSERT_TRUE(waitForSolve(editor));
+  EXPECT_FALSE(editor.document().hasDeformed);
+  EXPECT_EQ(editor.document().shownGeneration, 0u);
+}
+
+TEST(Editor, PanelsDrawWithABareImGuiContext) {
+  const std::string dir = tmpDir("panels");
+  writeAssets(dir);
+  IMGUI_CHECKVERSION();
+  ImGuiContext* context = ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.DisplaySize = ImVec2(1280, 800);
+  io.DeltaTime = 1.0f / 60.0f;
+  unsigned char* pixels = nullptr;
+  int w = 0, h = 0;
+  io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+  {
+    Editor editor(EditorSettings{""});
+    auto frame = [&] {
+      ImGui::NewFrame();
+      editor.drawUi();
+      editor.handleSceneInput();
+      ImGui::Render();
+      editor.drawScene(1280, 800); // no renderer: a no-op
+    };
+    for (int i = 0; i < 3; ++i) frame();
+    ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+    ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+    editor.requestSolve();
+    for (int i = 0; i < 3; ++i) frame(); // progress while solving
+    ASSERT_TRUE(waitForSolve(editor));
+    for (int i = 0; i < 3; ++i) frame();
+    // Side by side, help, the file dialog and the load-error modal all draw.
+    editor.perform(Action::CycleSurface);
+    editor.perform(Action::ToggleHelp);
+    editor.perform(Action::OpenMeshDialog);
+    for (int i = 0; i < 3; ++i) frame();
+    editor.openMesh(dir + "/broken.obj");
+    for (int i = 0; i < 3; ++i) frame();
+    EXPECT_TRUE(editor.loadErrorShown());
+    EXPECT_EQ(editor.surfaceMode(), SurfaceMode::SideBySide);
+    editor.perform(Action::Quit);
+    EXPECT_TRUE(editor.quitRequested());
+  }
+  ImGui::DestroyContext(context);
+}
+
+TEST(FileDialog, ListsFoldersFirstAndFiltersByExtension) {
+  const std::string dir = tmpDir("dialog");
+  fs::create_directories(dir + "/sub");
+  std::ofstream(dir + "/b.OBJ") << "";
+  std::ofstream(dir + "/a.obj") << "";
+  std::ofstream(dir + "/c.png") << "";
+  std::ofstream(dir + "/.hidden.obj") << "";
+  std::vector<DirEntry> entries;
+  ASSERT_TRUE(listDirectory(dir, {".obj"}, false, entries).ok());
+  ASSERT_EQ(entries.size(), 3u);
+  EXPECT_TRUE(entries[0].isDirectory);
+  EXPECT_EQ(entries[0].name, "sub");
+  EXPECT_EQ(entries[1].name, "a.obj");
+  EXPECT_EQ(entries[2].name, "b.OBJ");
+  EXPECT_FALSE(listDirectory(dir + "/missing", {}, false, entries).ok());
+
+  FileDialog dialog;
+  dialog.open("Open", FileDialogMode::Open, {".obj"}, dir);
+  EXPECT_EQ(dialog.directory(), fs::path(dir).lexically_normal().string());
+  EXPECT_FALSE(dialog.submitPath("sub")); // a folder navigates
+  EXPECT_EQ(fs::path(dialog.directory()).filename(), "sub");
+  EXPECT_TRUE(dialog.goToParent());
+  EXPECT_FALSE(dialog.submitPath("nothing.obj"));
+  EXPECT_FALSE(dialog.error().empty());
+  EXPECT_TRUE(dialog.submitPath("a.obj"));
+  EXPECT_EQ(fs::path(dialog.path()).filename(), "a.obj");
+  EXPECT_FALSE(dialog.isOpen());
+
+  // Save: the extension is added, an existing file needs a second confirmation.
+  dialog.open("Save", FileDialogMode::Save, {".obj"}, dir + "/a.obj");
+  dialog.fileNameField() = "new";
+  EXPECT_TRUE(dialog.accept());
+  EXPECT_EQ(fs::path(dialog.path()).filename(), "new.obj");
+  dialog.open("Save", FileDialogMode::Save, {".obj"}, dir + "/a.obj");
+  EXPECT_FALSE(dialog.accept());
+  EXPECT_TRUE(dialog.accept());
+  EXPECT_EQ(fs::path(dialog.path()).filename(), "a.obj");
+}
+
+TEST(RecentFiles, KeepsEightNewestFirstWithoutDuplicates) {
+  const std::string dir = tmpDir("recent");
+  RecentFiles recent(dir + "/config/recent.txt");
+  ASSERT_TRUE(recent.load().ok()); // missing file: empty
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(recent.add(dir + "/m" + std::to_string(i) + ".obj").ok());
+  ASSERT_TRUE(recent.add(dir + "/m5.obj").ok());
+  RecentFiles reread(dir + "/config/recent.txt");
+  ASSERT_TRUE(reread.load().ok());
+  ASSERT_EQ(reread.paths().size(), 8u);
+  EXPECT_EQ(fs::path(reread.paths()[0]).filename(), "m5.obj");
+  EXPECT_EQ(fs::path(reread.paths()[1]).filename(), "m9.obj");
+  EXPECT_EQ(std::count(reread.paths().begin(), reread.paths().end(), reread.paths()[0]), 1);
+  EXPECT_FALSE(fs::exists(dir + "/config/recent.txt.tmp-spinpaint"));
+}
+
+} // namespace
+} // namespace spin::app
