@@ -1,6 +1,7 @@
 // spinpaint-cli: headless spin transformations (Crane, Pinkall, Schröder 2011) of OBJ meshes.
 // Exit codes: 0 ok, 2 usage, 3 bad input, 4 solve failed, 5 output could not be written.
 
+#include "spin/dirac_spectrum.h"
 #include "spin/geometry.h"
 #include "spin/obj_io.h"
 #include "spin/primitives.h"
@@ -47,6 +48,7 @@ const char* kUsage = R"(usage:
                 [--ortho] [--uv-scale S] [--clamp] [--transparent]
   spinpaint-cli filter IN.obj (--rho-image IMG [--scale S] | --rho-file F) -o RHO.txt
                 [--lowpass T | --highpass T | --unsharp AMOUNT,T] [--clamp MIN,MAX] [--gain G] [--invert] [--json]
+  spinpaint-cli spectrum IN.obj [--count K] [--spheres PREFIX] [--json]
   spinpaint-cli stats ORIGINAL.obj DEFORMED.obj [--json]
   spinpaint-cli info IN.obj [--json]
   spinpaint-cli generate uv-sphere|icosphere|cube-sphere [--resolution N] -o OUT.obj
@@ -434,6 +436,57 @@ int cmdFilter(int argc, char** argv) {
   return kExitOk;
 }
 
+// === spectrum: the Dirac operator's smallest eigenvalues (Sec. 6.2, Figure 8) and the Dirac spheres (Figure 9)
+int cmdSpectrum(int argc, char** argv) {
+  const Args a = parseArgs(argc, argv, 2, {"--count", "--spheres"}, {"--json"});
+  if (!a.error.empty()) return usageError(a.error);
+  if (a.positional.size() != 1) return usageError("spectrum takes exactly one input mesh");
+  int K = 20;
+  if (a.has("--count") && !parseInt(a.get("--count"), K)) return usageError("--count needs a positive integer");
+  Loaded l;
+  Status s = loadInput(a.positional[0], l);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  const DiracSpectrum spec = diracSpectrum(*l.mesh, K);
+  if (!spec.status.ok()) return fail(exitCodeFor(spec.status), spec.status.message);
+  std::vector<double> real;
+  for (double g : spec.eigenvalues) real.insert(real.end(), 4, g); // lambda q for every quaternion q
+  json j = {{"command", "spectrum"}, {"input", a.positional[0]},         {"count", K},
+            {"eigenvalues", real},   {"quaternionic", spec.eigenvalues}, {"residuals", spec.residuals},
+            {"solves", spec.solves}, {"seconds", spec.seconds}};
+  j.update(meshJson(*l.mesh));
+  if (a.has("--spheres")) {
+    // Each eigenvector (its constant part removed) as a spin transformation of the input: the Dirac spheres.
+    SpinSolver solver(l.mesh);
+    if (!solver.setupStatus().ok()) return fail(exitCodeFor(solver.setupStatus()), solver.setupStatus().message);
+    SpinOptions o;
+    o.placement = Placement::Unit;
+    std::vector<std::string> files;
+    for (size_t k = 1; k < spec.vectors.size(); ++k) {
+      Eigen::MatrixX4d lambda = spec.vectors[k];
+      lambda.rowwise() -= lambda.colwise().mean();
+      const SpinResult r = solver.reconstruct(lambda, o);
+      if (!r.status.ok()) return fail(exitCodeFor(r.status), r.status.message);
+      std::vector<Eigen::Vector3d> positions = l.model.positions;
+      for (int v = 0; v < l.mesh->nVertices(); ++v) positions[l.mesh->vertexToObj[v]] = r.positions.row(v).transpose();
+      char name[32];
+      std::snprintf(name, sizeof name, "_%03zu.obj", k);
+      files.push_back(a.get("--spheres") + name);
+      s = writeObj(files.back(), l.model, positions);
+      if (!s.ok()) return fail(exitCodeFor(s), s.message);
+    }
+    j["spheres"] = files;
+  }
+  if (a.flags.count("--json")) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%d quaternionic eigenvalues in %.2f s (%d solves), ascending by |gamma|:\n", K, spec.seconds,
+                spec.solves);
+    for (size_t k = 0; k < spec.eigenvalues.size(); ++k)
+      std::printf("  %3zu  %+.6f  (residual %.1e)\n", k, spec.eigenvalues[k], spec.residuals[k]);
+  }
+  return kExitOk;
+}
+
 // === stats
 int cmdStats(int argc, char** argv) {
   const Args a = parseArgs(argc, argv, 2, {}, {"--json"});
@@ -653,6 +706,7 @@ int main(int argc, char** argv) {
     if (cmd == "apply") return cmdApply(argc, argv);
     if (cmd == "stats") return cmdStats(argc, argv);
     if (cmd == "filter") return cmdFilter(argc, argv);
+    if (cmd == "spectrum") return cmdSpectrum(argc, argv);
 #ifdef SPIN_HAVE_RENDER
     if (cmd == "render") return cmdRender(argc, argv);
 #endif

@@ -502,6 +502,21 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
   return result;
 }
 
+SpinResult SpinSolver::reconstruct(const Eigen::MatrixX4d& lambda, const SpinOptions& options) {
+  Internals& d = *d_;
+  SpinResult result;
+  if (!d.setup.ok()) return result.status = d.setup, result;
+  if (lambda.rows() != d.mesh->nVertices() || !lambda.allFinite())
+    return result.status = Status::invalid("lambda needs one finite quaternion per vertex"), result;
+  Stopwatch sw;
+  const bool had = d.haveLambda;
+  const Eigen::VectorXcd keep = d.lastLambda;
+  d.finish(toComplexForm(lambda), options, result, sw);
+  d.haveLambda = had;
+  d.lastLambda = keep;
+  return result;
+}
+
 SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel) {
   Internals& d = *d_;
   const bool usable = d.setup.ok() && d.factorValid && d.haveLambda && rho.size() == d.mesh->nFaces() &&

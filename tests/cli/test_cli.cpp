@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -114,6 +115,25 @@ TEST_F(Cli, FilterSmoothsRhoOverTheSurface) {
   EXPECT_EQ(cli("filter " + out("ico.obj") + " --rho-file " + out("rho.txt") + " --unsharp 2 -o " + out("x.txt")).code,
             2);
   EXPECT_FALSE(fs::exists(out("x.txt")));
+}
+
+TEST_F(Cli, SpectrumListsRealEigenvaluesInGroupsOfFourAndWritesDiracSpheres) {
+  const CliRun r = cli("spectrum " + out("ico.obj") + " --count 7 --spheres " + out("dirac") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const std::vector<double> e = j["eigenvalues"];
+  ASSERT_EQ(e.size(), 28u);
+  for (size_t i = 0; i < e.size(); ++i) {
+    EXPECT_EQ(e[i], e[i - i % 4]); // groups of 4
+    if (i) {
+      EXPECT_LE(std::abs(e[i - 1]), std::abs(e[i]) + 1e-12); // ascending by |gamma|
+    }
+  }
+  EXPECT_EQ(e[0], 0.0);
+  EXPECT_NEAR(e[4], 1.0, 0.05); // the coarse sphere's first non-constant eigenvalue
+  EXPECT_EQ(j["spheres"].size(), 6u);
+  EXPECT_TRUE(fs::exists(out("dirac_006.obj")));
+  EXPECT_EQ(cli("spectrum " + out("ico.obj") + " --count 0").code, 2);
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {

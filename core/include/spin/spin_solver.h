@@ -108,6 +108,10 @@ public:
   SpinResult preview(const Eigen::VectorXd& rhoPerFace, const SpinOptions& options,
                      const CancelToken& cancel = CancelToken());
 
+  /// The surface of a given similarity field (#V quaternions): Poisson reconstruction (Eq. 8, Sec. 5.6),
+  /// placement and quality only (e.g. the Dirac spheres of Figure 9). Leaves the warm start alone.
+  SpinResult reconstruct(const Eigen::MatrixX4d& lambda, const SpinOptions& options);
+
   /// Forgets the previous lambda (the next solve starts from lambda = 1).
   void resetWarmStart();
 
