@@ -1,6 +1,7 @@
 // spinpaint-cli: headless spin transformations (Crane, Pinkall, Schröder 2011) of OBJ meshes.
 // Exit codes: 0 ok, 2 usage, 3 bad input, 4 solve failed, 5 output could not be written.
 
+#include "spin/atomic_write.h"
 #include "spin/dirac_spectrum.h"
 #include "spin/geometry.h"
 #include "spin/obj_io.h"
@@ -566,18 +567,6 @@ int cmdInfo(int argc, char** argv) {
 
 // === generate demo: a textured sphere, its texture (a graticule) and a rho image of bumps, both painted on
 // the sphere through the stereographic atlas.
-Status writeTextFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp-spinpaint";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out.flush()) return std::filesystem::remove(tmp), Status::fail(StatusCode::IoError, path + ": cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return std::filesystem::remove(tmp), Status::fail(StatusCode::IoError, path + ": " + ec.message());
-  return Status::success();
-}
 
 Status generateDemo(const std::string& folder, int N) {
   std::error_code ec;
@@ -586,9 +575,9 @@ Status generateDemo(const std::string& folder, int N) {
   const ObjModel model = texturedSphere(N, "demo.mtl", "demo");
   Status s = writeObj(folder + "/demo.obj", model, model.positions);
   if (!s.ok()) return s;
-  s = writeTextFileAtomically(folder + "/demo.mtl", "# SpinPaint demo material (spinpaint-cli generate demo)\n"
-                                                    "newmtl demo\nKa 0 0 0\nKd 1 1 1\nKs 0 0 0\n"
-                                                    "map_Kd demo_texture.png\n");
+  s = writeTextAtomically(folder + "/demo.mtl", "# SpinPaint demo material (spinpaint-cli generate demo)\n"
+                                                "newmtl demo\nKa 0 0 0\nKd 1 1 1\nKs 0 0 0\n"
+                                                "map_Kd demo_texture.png\n");
   if (!s.ok()) return s;
   const int cell = 768, w = 2 * cell, h = 2 * cell; // two discs in the lower half; the top half is unused
   std::vector<unsigned char> rgb(static_cast<size_t>(w) * h * 3);

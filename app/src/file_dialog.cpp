@@ -1,5 +1,7 @@
 #include "file_dialog.h"
 
+#include "spin/atomic_write.h"
+
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
@@ -71,25 +73,7 @@ Status writeTextAtomically(const std::string& path, const std::string& text) {
   const fs::path target(path);
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
   if (ec) return Status::fail(StatusCode::IoError, path + ": cannot create the folder (" + ec.message() + ")");
-  const std::string tmp = path + ".tmp-spinpaint";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Status::fail(StatusCode::IoError, path + ": cannot write");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(tmp, ec);
-      return Status::fail(StatusCode::IoError, path + ": write failed");
-    }
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
-  }
-  return Status::success();
+  return spin::writeTextAtomically(path, text);
 }
 
 // === Recent files

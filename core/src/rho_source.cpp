@@ -1,5 +1,7 @@
 #include "spin/rho_source.h"
 
+#include "spin/atomic_write.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -60,26 +62,6 @@ Status loadGrayImage(const std::string& path, GrayImage& out) {
   out = std::move(img);
   return Status::success();
 }
-
-namespace {
-// Writes with `write` into a temporary file beside `path`, then renames.
-template <typename Write>
-Status writeAtomically(const std::string& path, Write write) {
-  const std::string tmp = path + ".tmp-spinpaint";
-  if (!write(tmp)) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    return Status::fail(StatusCode::IoError, path + ": cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
-  }
-  return Status::success();
-}
-} // namespace
 
 Status writeRgbPng(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb) {
   if (width <= 0 || height <= 0 || rgb.size() != static_cast<size_t>(width) * height * 3)
@@ -149,29 +131,13 @@ Status rhoFromFile(const std::string& path, int nFaces, Eigen::VectorXd& rhoPerF
 }
 
 Status writeRhoFile(const std::string& path, const Eigen::VectorXd& rhoPerFace) {
-  const std::string tmp = path + ".tmp-spinpaint";
-  {
-    std::ofstream out(tmp);
-    if (!out) return Status::fail(StatusCode::IoError, path + ": cannot write (" + std::strerror(errno) + ")");
-    char buf[64];
-    for (int f = 0; f < rhoPerFace.size(); ++f) {
-      std::snprintf(buf, sizeof buf, "%.17g\n", rhoPerFace[f]);
-      out << buf;
-    }
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      return Status::fail(StatusCode::IoError, path + ": write failed");
-    }
+  std::string text;
+  char buf[64];
+  for (int f = 0; f < rhoPerFace.size(); ++f) {
+    std::snprintf(buf, sizeof buf, "%.17g\n", rhoPerFace[f]);
+    text += buf;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
-  }
-  return Status::success();
+  return writeTextAtomically(path, text);
 }
 
 } // namespace spin

@@ -1,6 +1,7 @@
 #include "spin/render/renderer.h"
 
 #include "embedded_shaders.h"
+#include "spin/atomic_write.h"
 #include "spin/geometry.h"
 
 #include <GL/gl.h>
@@ -336,19 +337,9 @@ std::vector<std::uint8_t> Renderer::readPixels(const Viewport& vp) {
 Status writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgba) {
   if (width <= 0 || height <= 0 || rgba.size() != static_cast<size_t>(width) * height * 4)
     return Status::invalid(path + ": no pixels to write");
-  const std::string tmp = path + ".tmp-spinpaint";
-  if (!stbi_write_png(tmp.c_str(), width, height, 4, rgba.data(), width * 4)) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    return Status::fail(StatusCode::IoError, path + ": cannot write PNG");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
-  }
-  return Status::success();
+  return writeAtomically(path, [&](const std::string& tmp) {
+    return stbi_write_png(tmp.c_str(), width, height, 4, rgba.data(), width * 4) != 0;
+  });
 }
 
 } // namespace spin::render
