@@ -231,6 +231,11 @@ int cmdApply(int argc, char** argv) {
   const double tRead = l.tRead, tBuild = l.tBuild, tRho = l.tRho;
   double t0 = 0;
 
+  if (!mesh->closed())
+    std::cerr << "spinpaint-cli: warning: the mesh has " << mesh->nBoundaryLoops()
+              << " boundary loop(s); with the free (natural) boundary the smallest eigenvalue is not isolated, so "
+                 "the result may not be conformal near the boundary (README, \"Boundaries\")\n";
+
   // Solve
   SpinSolver solver(mesh);
   if (!solver.setupStatus().ok()) return fail(exitCodeFor(solver.setupStatus()), solver.setupStatus().message);
