@@ -42,7 +42,7 @@ constexpr int kExitOk = 0, kExitUsage = 2, kExitBadInput = 3, kExitSolveFailed =
 const char* kUsage = R"(usage:
   spinpaint-cli apply IN.obj -o OUT.obj (--rho-image IMG [--scale S] | --rho-file F | --rho-const C)
                 [--variant standard|generalized|spinxform] [--place original|unit] [--tolerance T]
-                [--max-iterations N] [--json]
+                [--max-iterations N] [--boundary free|keep|rotate:DEGREES|file:PATH] [--json]
   spinpaint-cli render IN.obj -o OUT.png [--deformed-with] [the apply options: --rho-image IMG | --rho-file F |
                 --rho-const C, --scale, --variant, --place, --tolerance] [--view texture|checker|grid|rho|qc|shaded|flat]
                 [--surface original|deformed|both] [--wireframe] [--size WxH] [--azimuth A] [--elevation E]
@@ -149,8 +149,9 @@ void printWarnings(const ObjModel& model) {
 }
 
 // === Shared by apply and render: the solve options, loading and rho.
-const std::set<std::string> kSolveOptions = {"--rho-image", "--scale", "--rho-file",  "--rho-const",
-                                             "--variant",   "--place", "--tolerance", "--max-iterations"};
+const std::set<std::string> kSolveOptions = {"--rho-image", "--scale",          "--rho-file",
+                                             "--rho-const", "--variant",        "--place",
+                                             "--tolerance", "--max-iterations", "--boundary"};
 
 // Parses the solve options; returns a usage message or "".
 std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale, double& rhoConst) {
@@ -165,7 +166,52 @@ std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale
     return "--max-iterations needs a positive integer";
   if (a.has("--scale") && !parseNumber(a.get("--scale"), scale)) return "--scale needs a number";
   if (a.has("--rho-const") && !parseNumber(a.get("--rho-const"), rhoConst)) return "--rho-const needs a finite number";
+  if (a.has("--boundary")) {
+    const std::string b = a.get("--boundary");
+    if (b == "free") {
+      options.boundary = BoundaryCondition::Free;
+    } else if (b == "keep") {
+      options.boundary = BoundaryCondition::Keep;
+    } else if (b.rfind("rotate:", 0) == 0 && parseNumber(b.substr(7), options.rotateDegrees)) {
+      options.boundary = BoundaryCondition::Rotate;
+    } else if (b.rfind("file:", 0) == 0 && b.size() > 5) {
+      options.boundary = BoundaryCondition::Given; // the file is read once the mesh is loaded
+    } else {
+      return "--boundary is free, keep, rotate:DEGREES or file:PATH";
+    }
+  }
   return "";
+}
+
+// Target tangents from `vertex tx ty tz` lines (vertex numbered as in the OBJ file, 1-based); boundary vertices
+// without a line keep their tangent. Non-unit tangents are normalised; zero or non-finite ones are errors.
+Status loadTangents(const std::string& path, const TriMesh& mesh, const Eigen::MatrixX3d& current,
+                    std::vector<Eigen::Vector3d>& out) {
+  std::ifstream in(path);
+  if (!in) return Status::invalid(path + ": cannot open the tangent file");
+  out.assign(mesh.nVertices(), Eigen::Vector3d::Zero());
+  for (int v = 0; v < mesh.nVertices(); ++v) out[v] = current.row(v).transpose();
+  std::string line;
+  for (int lineNo = 1; std::getline(in, line); ++lineNo) {
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    long vertex = 0;
+    double t[3];
+    char extra = 0;
+    if (std::sscanf(line.c_str(), "%ld %lf %lf %lf %c", &vertex, &t[0], &t[1], &t[2], &extra) != 4)
+      return Status::invalid(path + ":" + std::to_string(lineNo) + ": expected 'vertex tx ty tz'");
+    const std::string where = path + ":" + std::to_string(lineNo) + ": ";
+    if (vertex < 1 || vertex > static_cast<long>(mesh.objToVertex.size()) || mesh.objToVertex[vertex - 1] < 0)
+      return Status::invalid(where + "vertex " + std::to_string(vertex) + " is not a vertex of the mesh");
+    const int v = mesh.objToVertex[vertex - 1];
+    if (!mesh.isBoundaryVertex[v])
+      return Status::invalid(where + "vertex " + std::to_string(vertex) + " is not on the boundary");
+    const Eigen::Vector3d tangent(t[0], t[1], t[2]);
+    if (!tangent.allFinite() || tangent.norm() < 1e-12)
+      return Status::invalid(where + "the tangent of vertex " + std::to_string(vertex) + " is zero or not finite");
+    out[v] = tangent.normalized();
+  }
+  return Status::success();
 }
 
 struct Loaded {
@@ -231,14 +277,18 @@ int cmdApply(int argc, char** argv) {
   const double tRead = l.tRead, tBuild = l.tBuild, tRho = l.tRho;
   double t0 = 0;
 
-  if (!mesh->closed())
+  if (!mesh->closed() && options.boundary == BoundaryCondition::Free)
     std::cerr << "spinpaint-cli: warning: the mesh has " << mesh->nBoundaryLoops()
               << " boundary loop(s); with the free (natural) boundary the smallest eigenvalue is not isolated, so "
-                 "the result may not be conformal near the boundary (README, \"Boundaries\")\n";
+                 "the result may not be conformal near the boundary: try --boundary keep (README, \"Boundaries\")\n";
 
   // Solve
   SpinSolver solver(mesh);
   if (!solver.setupStatus().ok()) return fail(exitCodeFor(solver.setupStatus()), solver.setupStatus().message);
+  if (options.boundary == BoundaryCondition::Given) {
+    s = loadTangents(a.get("--boundary").substr(5), *mesh, solver.boundaryTangents(), options.targetTangents);
+    if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  }
   const SpinResult r = solver.solve(rho, options);
   if (!r.status.ok()) return fail(exitCodeFor(r.status), "solve failed: " + r.status.message);
 
@@ -256,6 +306,7 @@ int cmdApply(int argc, char** argv) {
             {"output", output},
             {"variant", variantName(options.variant)},
             {"placement", placementName(options.placement)},
+            {"boundary", a.get("--boundary", "free")},
             {"tolerance", options.tolerance},
             {"eigenvalue", r.eigenvalue},
             {"eigen_residual", r.eigenResidual},
@@ -365,6 +416,10 @@ int cmdRender(int argc, char** argv) {
     req.rho = l.rho;
     SpinSolver solver(l.mesh);
     if (!solver.setupStatus().ok()) return fail(exitCodeFor(solver.setupStatus()), solver.setupStatus().message);
+    if (options.boundary == BoundaryCondition::Given) {
+      s = loadTangents(a.get("--boundary").substr(5), *l.mesh, solver.boundaryTangents(), options.targetTangents);
+      if (!s.ok()) return fail(exitCodeFor(s), s.message);
+    }
     result = solver.solve(l.rho, options);
     if (!result.status.ok()) return fail(exitCodeFor(result.status), "solve failed: " + result.status.message);
     req.deformed = &result.positions;

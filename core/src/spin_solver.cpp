@@ -244,6 +244,8 @@ struct SpinSolver::Internals {
   const Eigen::VectorXd& scaleFor(EigenVariant v) const { return v == EigenVariant::Standard ? standardScale : ones; }
 
   Status factorize(EigenVariant variant);
+  void solveWithBoundary(const SpinOptions& options, const CancelToken& cancel, SpinResult& result, Stopwatch& sw);
+  Eigen::MatrixX3d tangents() const;
   Status reconstruct(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result);
   void finish(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result, Stopwatch& sw);
 };
@@ -265,6 +267,142 @@ Status SpinSolver::Internals::factorize(EigenVariant variant) {
   factorValid = false;
   return Status::fail(StatusCode::FactorizationFailed,
                       "the Cholesky factorisation of E failed even with a diagonal shift (is rho finite?)");
+}
+
+Eigen::MatrixX3d SpinSolver::Internals::tangents() const {
+  Eigen::MatrixX3d T = Eigen::MatrixX3d::Zero(mesh->nVertices(), 3);
+  for (const std::vector<int>& loop : mesh->boundaryLoops)
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const int a = loop[i], b = loop[(i + 1) % loop.size()];
+      T.row(a) = (mesh->V.row(b) - mesh->V.row(a)).normalized();
+    }
+  return T;
+}
+
+// Sec. 5.7: at a boundary vertex lambda = W (a + b T~) with real a, b, where W = cos(theta/2) + w sin(theta/2)
+// turns T into T~. U maps the reduced unknowns (4 per interior vertex, 2 per boundary vertex) to lambda, and
+// Eq. 7 becomes (AVU)*(AVU) l^ = gamma l^ with lambda = V U l^. The pair (a, b) is real, which the complex form
+// cannot express, so this path works on the real 4|V| form (stored as complex with zero imaginary parts to
+// reuse the Lanczos solver); it is correct rather than fast.
+void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const CancelToken& cancel, SpinResult& result,
+                                              Stopwatch& sw) {
+  const TriMesh& m = *mesh;
+  const int nV = m.nVertices();
+  const Eigen::MatrixX3d T = tangents();
+  const Eigen::MatrixX3d N = vertexNormals(m.V, m.F);
+  // Unknown offsets: 4 per interior vertex, 2 per boundary vertex.
+  std::vector<int> offset(nV + 1, 0);
+  for (int v = 0; v < nV; ++v) offset[v + 1] = offset[v] + (m.isBoundaryVertex[v] ? 2 : 4);
+  const int nDof = offset[nV];
+  std::vector<Eigen::Triplet<double>> u;
+  for (int v = 0; v < nV; ++v) {
+    if (!m.isBoundaryVertex[v]) {
+      for (int k = 0; k < 4; ++k) u.emplace_back(4 * v + k, offset[v] + k, 1.0);
+      continue;
+    }
+    const Eigen::Vector3d t = T.row(v).transpose();
+    Eigen::Vector3d target = t;
+    if (options.boundary == BoundaryCondition::Rotate) {
+      const double angle = options.rotateDegrees * M_PI / 180.0;
+      const Eigen::Vector3d n = N.row(v).transpose();
+      target = std::cos(angle) * t + std::sin(angle) * n.cross(t) + (1 - std::cos(angle)) * n.dot(t) * n;
+    } else if (options.boundary == BoundaryCondition::Given) {
+      if (static_cast<int>(options.targetTangents.size()) != nV) {
+        result.status = Status::invalid("target tangents: one per vertex is needed");
+        return;
+      }
+      target = options.targetTangents[v];
+      if (!target.allFinite() || target.norm() < 1e-12) {
+        result.status = Status::invalid("the target tangent at vertex " + std::to_string(m.vertexToObj[v] + 1) +
+                                        " is zero or not finite");
+        return;
+      }
+    }
+    target.normalize();
+    // W with conj(W) T W = T~ (the rotation taking T to T~); for T~ = -T any axis orthogonal to T.
+    const double c = std::max(-1.0, std::min(1.0, t.dot(target)));
+    const double theta = std::acos(c);
+    Eigen::Vector3d w = t.cross(target);
+    if (w.norm() < 1e-12) w = N.row(v).transpose().cross(t); // parallel or opposite tangents
+    if (w.norm() < 1e-12) w = t.unitOrthogonal();
+    w.normalize();
+    Quaternion W(std::cos(theta / 2), -w.x() * std::sin(theta / 2), -w.y() * std::sin(theta / 2),
+                 -w.z() * std::sin(theta / 2));
+    const Quaternion c1 = W, c2 = W * Quaternion::imaginary(target);
+    const double col1[4] = {c1.w, c1.x, c1.y, c1.z}, col2[4] = {c2.w, c2.x, c2.y, c2.z};
+    for (int k = 0; k < 4; ++k) {
+      u.emplace_back(4 * v + k, offset[v], col1[k]);
+      u.emplace_back(4 * v + k, offset[v] + 1, col2[k]);
+    }
+  }
+  Eigen::SparseMatrix<double> U(4 * nV, nDof);
+  U.setFromTriplets(u.begin(), u.end());
+
+  // The real symmetric 4|V| form of E = V A^H M_F A V from the complex upper triangle.
+  std::vector<Eigen::Triplet<double>> e;
+  for (int col = 0; col < E.outerSize(); col += 2) {
+    const int k = col / 2;
+    for (int p = E.outerIndexPtr()[col]; p < E.outerIndexPtr()[col + 1]; p += 2) {
+      const int j = E.innerIndexPtr()[p] / 2;
+      const Quaternion q = j == k ? Quaternion::real(E.valuePtr()[p].real())
+                                  : Quaternion::fromComplex(E.valuePtr()[p], E.valuePtr()[p + 1]);
+      const Eigen::Matrix4d block = q.leftMatrix();
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) {
+          if (block(r, c) == 0.0) continue;
+          e.emplace_back(4 * j + r, 4 * k + c, block(r, c));
+          if (j != k) e.emplace_back(4 * k + c, 4 * j + r, block(r, c));
+        }
+      if (j == k) break; // the diagonal block is the last of its column
+    }
+  }
+  Eigen::SparseMatrix<double> Er(4 * nV, 4 * nV);
+  Er.setFromTriplets(e.begin(), e.end());
+  const Eigen::SparseMatrix<double> Ut = U.transpose();
+  const Eigen::SparseMatrix<double> Ered = Ut * Er * U;
+  ComplexMatrix Ec = ComplexMatrix(Ered.cast<std::complex<double>>()).triangularView<Eigen::Upper>();
+  Ec.makeCompressed();
+  result.times.assembly += sw.lap();
+  if (cancel.cancelled()) return void(result.status = Status::fail(StatusCode::Cancelled, "cancelled"));
+
+  Eigen::CholmodSupernodalLLT<ComplexMatrix, Eigen::Upper> f;
+  f.cholmod().print = 0;
+  double diag = 0;
+  for (int i = 0; i < Ered.rows(); ++i) diag += Ered.coeff(i, i);
+  diag /= Ered.rows();
+  for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
+    f.setShift(relative * diag);
+    f.compute(Ec);
+    result.shift = relative * diag;
+    if (f.info() == Eigen::Success) break;
+  }
+  result.times.factorization = sw.lap();
+  if (f.info() != Eigen::Success) {
+    result.status = Status::fail(StatusCode::FactorizationFailed, "the boundary-constrained E could not be factorised");
+    return;
+  }
+  // Start from lambda = 1: (1, 0, 0, 0) inside, (a, b) = (1, 0) at the boundary (exact when T~ = T).
+  Eigen::VectorXcd x0 = Eigen::VectorXcd::Zero(nDof);
+  for (int v = 0; v < nV; ++v) x0[offset[v]] = 1.0;
+  const Apply applyInverse = [&](const Eigen::VectorXcd& in, Eigen::VectorXcd& out) { out = f.solve(in); };
+  EigenRun run = lanczosSmallest(applyInverse, Ec, x0, options.tolerance, options.maxIterations, diag, cancel);
+  result.iterations = run.solves;
+  result.eigenvalue = run.gamma;
+  result.eigenResidual = run.residual;
+  result.residualFloor = run.floor;
+  result.converged = run.converged;
+  result.times.iterations = sw.lap();
+  if (run.status.code == StatusCode::Cancelled) return void(result.status = run.status);
+  // The eigenvector of a real matrix up to a complex phase: rotate its largest entry to the real axis.
+  Eigen::Index big = 0;
+  run.x.cwiseAbs().maxCoeff(&big);
+  const Eigen::VectorXd xr = (run.x * (std::conj(run.x[big]) / std::abs(run.x[big]))).real();
+  const Eigen::VectorXd lam = U * xr;
+  Eigen::MatrixX4d q(nV, 4);
+  for (int v = 0; v < nV; ++v) q.row(v) = lam.segment<4>(4 * v).transpose() * standardScale[v];
+  const Status keep = run.status;
+  finish(toComplexForm(q), options, result, sw);
+  if (result.status.ok() && !keep.ok()) result.status = keep;
 }
 
 Status SpinSolver::Internals::reconstruct(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options,
@@ -386,6 +524,9 @@ const SetupTimes& SpinSolver::setupTimes() const {
 const TriMesh& SpinSolver::mesh() const {
   return *d_->mesh;
 }
+Eigen::MatrixX3d SpinSolver::boundaryTangents() const {
+  return d_->tangents();
+}
 void SpinSolver::resetWarmStart() {
   d_->haveLambda = false;
 }
@@ -413,6 +554,12 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
   }
   result.times.assembly = sw.lap();
   if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+  if (!m.closed() && options.boundary != BoundaryCondition::Free) {
+    if (variant != EigenVariant::Standard)
+      return result.status = Status::invalid("boundary conditions are implemented for the standard variant"), result;
+    d.solveWithBoundary(options, cancel, result, sw);
+    return result;
+  }
 
   result.status = d.factorize(variant);
   result.shift = d.factorShift;

@@ -136,6 +136,40 @@ TEST_F(Cli, SpectrumListsRealEigenvaluesInGroupsOfFourAndWritesDiracSpheres) {
   EXPECT_EQ(cli("spectrum " + out("ico.obj") + " --count 0").code, 2);
 }
 
+TEST_F(Cli, BoundaryConditionsFromTheCommandLine) {
+  // An open grid: 3 x 3 vertices, the middle one inside.
+  {
+    std::ofstream f(out("grid.obj"));
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) f << "v " << j << " " << i << " 0\n";
+    f << "f 1 2 5\nf 1 5 4\nf 2 3 6\nf 2 6 5\nf 4 5 8\nf 4 8 7\nf 5 6 9\nf 5 9 8\n";
+    std::ofstream(out("tangents.txt")) << "# vertex tx ty tz\n1 1 0 0.2\n3 0 2 0\n";
+    std::ofstream(out("bad_tangents.txt")) << "5 1 0 0\n";
+    std::ofstream(out("zero_tangents.txt")) << "1 0 0 0\n";
+  }
+  CliRun r = cli("apply " + out("grid.obj") + " --rho-const 0 --boundary keep -o " + out("k.obj") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["q_mean"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(r.err.find("warning"), std::string::npos); // no free-boundary warning with a condition
+  r = cli("apply " + out("grid.obj") + " --rho-const 0 -o " + out("f.obj"));
+  EXPECT_NE(r.err.find("boundary loop"), std::string::npos);
+  EXPECT_EQ(cli("apply " + out("grid.obj") + " --rho-const 0 --boundary rotate:15 -o " + out("r.obj")).code, 0);
+  EXPECT_EQ(
+      cli("apply " + out("grid.obj") + " --rho-const 0 --boundary file:" + out("tangents.txt") + " -o " + out("t.obj"))
+          .code,
+      0);
+  r = cli("apply " + out("grid.obj") + " --rho-const 0 --boundary file:" + out("bad_tangents.txt") + " -o " +
+          out("x.obj"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("not on the boundary"), std::string::npos) << r.err;
+  r = cli("apply " + out("grid.obj") + " --rho-const 0 --boundary file:" + out("zero_tangents.txt") + " -o " +
+          out("x.obj"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find(":1:"), std::string::npos) << r.err;
+  EXPECT_EQ(cli("apply " + out("grid.obj") + " --rho-const 0 --boundary sideways -o " + out("x.obj")).code, 2);
+  EXPECT_FALSE(fs::exists(out("x.obj")));
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(cli("").code, 2);
   EXPECT_EQ(cli("frobnicate").code, 2);

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace spin {
 
@@ -34,8 +35,19 @@ const char* placementName(Placement p);
 bool parseVariant(const std::string& name, EigenVariant& out);
 bool parsePlacement(const std::string& name, Placement& out);
 
+/// Boundary conditions on meshes with boundary (paper Sec. 4.3 and 5.7).
+enum class BoundaryCondition {
+  Free,   // the natural boundary (no condition): the smallest eigenvalue is not isolated on a disk, see README
+  Keep,   // the new boundary keeps the direction of its tangents
+  Rotate, // every boundary tangent turned by rotateDegrees about the surface normal
+  Given   // targetTangents: a unit target tangent per boundary vertex
+};
+
 struct SpinOptions {
   EigenVariant variant = EigenVariant::Standard;
+  BoundaryCondition boundary = BoundaryCondition::Free;
+  double rotateDegrees = 0;                    // for Rotate
+  std::vector<Eigen::Vector3d> targetTangents; // for Given: #V (TriMesh order), used at boundary vertices
   Placement placement = Placement::Original;
   double tolerance = 1e-10;   // relative eigen residual |E l - gamma l| / (|gamma| |l|) to stop at
   int maxIterations = 100;    // linear solves before NotConverged
@@ -111,6 +123,9 @@ public:
   /// The surface of a given similarity field (#V quaternions): Poisson reconstruction (Eq. 8, Sec. 5.6),
   /// placement and quality only (e.g. the Dirac spheres of Figure 9). Leaves the warm start alone.
   SpinResult reconstruct(const Eigen::MatrixX4d& lambda, const SpinOptions& options);
+
+  /// The unit tangents T of the boundary vertices (#V, zero inside): the outgoing boundary edge (Sec. 7.4).
+  Eigen::MatrixX3d boundaryTangents() const;
 
   /// Forgets the previous lambda (the next solve starts from lambda = 1).
   void resetWarmStart();

@@ -1,0 +1,110 @@
+// Boundary conditions (Sec. 4.3, 5.7) and boundary prescription (Sec. 7.4).
+
+#include "spin/geometry.h"
+#include "spin/primitives.h"
+#include "spin/spin_solver.h"
+#include "test_util.h"
+
+namespace spin {
+namespace {
+
+// The part of the unit sphere above z = 0.2: an open cap with one boundary loop.
+std::shared_ptr<TriMesh> capMesh() {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  icosahedralSphere(24, V, F);
+  std::vector<Eigen::Vector3i> kept;
+  for (int f = 0; f < F.rows(); ++f)
+    if ((V(F(f, 0), 2) + V(F(f, 1), 2) + V(F(f, 2), 2)) / 3 > 0.2) kept.push_back(F.row(f).transpose());
+  Eigen::MatrixX3i Fc(kept.size(), 3);
+  for (size_t i = 0; i < kept.size(); ++i) Fc.row(i) = kept[i].transpose();
+  auto cap = std::make_shared<TriMesh>();
+  EXPECT_TRUE(buildTriMesh(V, Fc, *cap).ok());
+  EXPECT_EQ(cap->nBoundaryLoops(), 1);
+  return cap;
+}
+
+Eigen::VectorXd capBump(const TriMesh& m, double amplitude) {
+  Eigen::VectorXd rho(m.nFaces());
+  for (int f = 0; f < m.nFaces(); ++f) {
+    const Eigen::Vector3d c = ((m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3.0).transpose();
+    rho[f] = amplitude * std::exp(-(c - Eigen::Vector3d(0.3, 0, 0.95)).squaredNorm() / 0.05);
+  }
+  return rho;
+}
+
+// The largest angle (degrees) between a new boundary edge and the prescribed tangent at its start.
+double worstBoundaryAngle(const TriMesh& m, const Eigen::MatrixX3d& positions, const Eigen::MatrixX3d& target) {
+  double worst = 0;
+  for (const auto& loop : m.boundaryLoops)
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const int a = loop[i], b = loop[(i + 1) % loop.size()];
+      const Eigen::Vector3d e = (positions.row(b) - positions.row(a)).transpose().normalized();
+      worst = std::max(worst, std::acos(std::min(1.0, e.dot(target.row(a).transpose().normalized()))) * 180 / M_PI);
+    }
+  return worst;
+}
+
+TEST(Boundary, KeptTangentsAndZeroRhoGiveBackTheInput) {
+  auto cap = capMesh();
+  SpinSolver solver(cap);
+  SpinOptions o;
+  o.boundary = BoundaryCondition::Keep;
+  const SpinResult r = solver.solve(Eigen::VectorXd::Zero(cap->nFaces()), o);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  EXPECT_LT((r.positions - cap->V).rowwise().norm().maxCoeff(), 1e-8);
+}
+
+// With the free boundary a bump on the cap is far from conformal and turns the boundary wildly (the smallest
+// eigenvalue is not isolated); kept tangents make it conformal and the boundary follows its old directions.
+TEST(Boundary, KeptTangentsMakeABumpOnACapConformal) {
+  auto cap = capMesh();
+  SpinSolver solver(cap);
+  const Eigen::VectorXd rho = capBump(*cap, 5.0);
+  SpinOptions free, keep;
+  free.placement = keep.placement = Placement::Unit; // unit placement does not rotate: angles are comparable
+  keep.boundary = BoundaryCondition::Keep;
+  const SpinResult rf = solver.solve(rho, free), rk = solver.solve(rho, keep);
+  ASSERT_TRUE(rf.status.ok() && rk.status.ok()) << rk.status.message;
+  const Eigen::MatrixX3d T = solver.boundaryTangents();
+  const double angleFree = worstBoundaryAngle(*cap, rf.positions, T),
+               angleKeep = worstBoundaryAngle(*cap, rk.positions, T);
+  std::printf("  free: Q_mean %.4f, worst boundary angle %.2f deg; keep: Q_mean %.4f, %.2f deg\n", rf.qMean, angleFree,
+              rk.qMean, angleKeep);
+  EXPECT_TRUE(rk.converged);
+  EXPECT_LT(rk.qMean, 1.04);
+  EXPECT_LT(rk.qMean - 1.0, 0.5 * (rf.qMean - 1.0));
+  EXPECT_LT(angleKeep, 10.0); // edges vs vertex tangents: the discretisation of Eq. 8 mixes neighbours
+  EXPECT_LT(angleKeep, 0.2 * angleFree);
+}
+
+// Figure 16, bottom: a flat square with new boundary tangents (tilted out of the plane by 25 sin 2phi degrees)
+// and rho = 0 becomes a saddle, conformally.
+TEST(Boundary, GivenTangentsLiftAFlatSquareIntoASaddle) {
+  auto disk = test::diskMesh(30);
+  SpinSolver solver(disk);
+  const Eigen::MatrixX3d T = solver.boundaryTangents();
+  SpinOptions o;
+  o.boundary = BoundaryCondition::Given;
+  o.targetTangents.assign(disk->nVertices(), Eigen::Vector3d::Zero());
+  for (int v = 0; v < disk->nVertices(); ++v)
+    if (disk->isBoundaryVertex[v]) {
+      const double phi = std::atan2(disk->V(v, 1) - 0.5, disk->V(v, 0) - 0.5);
+      const double tilt = 25 * M_PI / 180 * std::sin(2 * phi);
+      o.targetTangents[v] = std::cos(tilt) * T.row(v).transpose() + std::sin(tilt) * Eigen::Vector3d::UnitZ();
+    }
+  const SpinResult r = solver.solve(Eigen::VectorXd::Zero(disk->nFaces()), o);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const double height = r.positions.col(2).maxCoeff() - r.positions.col(2).minCoeff();
+  std::printf("  saddle: height %.3f, Q_mean %.4f, Q_max %.4f\n", height, r.qMean, r.qMax);
+  EXPECT_GT(height, 0.1);
+  EXPECT_LT(r.qMean, 1.054); // the paper's figure: 1.054
+  // Bad tangents get a clear error.
+  o.targetTangents[disk->boundaryLoops[0][0]] = Eigen::Vector3d::Zero();
+  EXPECT_EQ(solver.solve(Eigen::VectorXd::Zero(disk->nFaces()), o).status.code, StatusCode::InvalidInput);
+  o.targetTangents.resize(3);
+  EXPECT_EQ(solver.solve(Eigen::VectorXd::Zero(disk->nFaces()), o).status.code, StatusCode::InvalidInput);
+}
+
+} // namespace
+} // namespace spin
