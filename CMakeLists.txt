@@ -37,6 +37,7 @@ endfunction()
 # === core: numerics, mesh, I/O, solver thread. No GL, GLM, GLFW or ImGui.
 add_library(spin_core STATIC
   core/src/status.cpp
+  core/src/atomic_write.cpp
   core/src/obj_io.cpp
   core/src/tri_mesh.cpp
   core/src/geometry.cpp
@@ -47,6 +48,7 @@ add_library(spin_core STATIC
   core/src/solver_worker.cpp
   core/src/rho_filters.cpp
   core/src/dirac_spectrum.cpp
+  core/src/projection.cpp
 )
 add_library(spin::core ALIAS spin_core)
 target_include_directories(spin_core PUBLIC core/include)

@@ -16,6 +16,7 @@ add_executable(spin_core_tests
   core/test_rho_filters.cpp
   core/test_dirac_spectrum.cpp
   core/test_boundary.cpp
+  core/test_projection.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(spin_core_tests PRIVATE spin::core GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)

@@ -170,6 +170,31 @@ TEST_F(Cli, BoundaryConditionsFromTheCommandLine) {
   EXPECT_FALSE(fs::exists(out("x.obj")));
 }
 
+TEST_F(Cli, ProjectFindsTheNearestSpinTransformation) {
+  // The deformed copy: the icosphere stretched along x (not conformal).
+  {
+    std::ifstream in(out("ico.obj"));
+    std::ofstream o(out("stretched.obj"));
+    std::string line;
+    while (std::getline(in, line)) {
+      double x, y, z;
+      if (std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z) == 3)
+        o << "v " << 1.6 * x << " " << y << " " << z << "\n";
+      else
+        o << line << "\n";
+    }
+  }
+  const CliRun r = cli("project " + out("ico.obj") + " " + out("stretched.obj") + " -o " + out("p.obj") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["q_mean_target"].get<double>(), 1.2);
+  EXPECT_LT(j["q_mean"].get<double>(), 1.05); // far more conformal than the stretch it approximates
+  EXPECT_TRUE(fs::exists(out("p.obj")));
+  EXPECT_EQ(cli("project " + out("ico.obj") + " " + out("uv.obj") + " -o " + out("x.obj")).code, 3);
+  EXPECT_EQ(cli("project " + out("ico.obj") + " " + out("stretched.obj") + " --blend 2 -o " + out("x.obj")).code, 2);
+  EXPECT_FALSE(fs::exists(out("x.obj")));
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(cli("").code, 2);
   EXPECT_EQ(cli("frobnicate").code, 2);
