@@ -49,6 +49,7 @@ add_library(spin_core STATIC
   core/src/rho_filters.cpp
   core/src/dirac_spectrum.cpp
   core/src/projection.cpp
+  core/src/willmore.cpp
 )
 add_library(spin::core ALIAS spin_core)
 target_include_directories(spin_core PUBLIC core/include)

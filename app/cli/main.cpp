@@ -11,6 +11,7 @@
 #include "spin/rho_source.h"
 #include "spin/spin_solver.h"
 #include "spin/tri_mesh.h"
+#include "spin/willmore.h"
 
 #include <nlohmann/json.hpp>
 
@@ -52,6 +53,7 @@ const char* kUsage = R"(usage:
                 [--lowpass T | --highpass T | --unsharp AMOUNT,T] [--clamp MIN,MAX] [--gain G] [--invert] [--json]
   spinpaint-cli spectrum IN.obj [--count K] [--spheres PREFIX] [--json]
   spinpaint-cli project ORIGINAL.obj DEFORMED.obj -o OUT.obj [--blend T] [--variant V] [--json]
+  spinpaint-cli flow IN.obj --steps N --dt T -o PREFIX [--boundary B] [--json]
   spinpaint-cli stats ORIGINAL.obj DEFORMED.obj [--json]
   spinpaint-cli info IN.obj [--json]
   spinpaint-cli generate uv-sphere|icosphere|cube-sphere [--resolution N] -o OUT.obj
@@ -606,6 +608,56 @@ int cmdProject(int argc, char** argv) {
   return kExitOk;
 }
 
+// === flow: the conformal Willmore flow rho(t) = -t H (Sec. 7.3), one OBJ per step
+int cmdFlow(int argc, char** argv) {
+  const Args a = parseArgs(argc, argv, 2, {"-o", "--steps", "--dt", "--boundary", "--tolerance"}, {"--json"});
+  if (!a.error.empty()) return usageError(a.error);
+  if (a.positional.size() != 1) return usageError("flow takes exactly one input mesh");
+  if (!a.has("-o") || !a.has("--steps") || !a.has("--dt")) return usageError("flow needs --steps N --dt T -o PREFIX");
+  int steps = 0;
+  double dt = 0;
+  if (!parseInt(a.get("--steps"), steps) || steps > 100000) return usageError("--steps needs a positive integer");
+  if (!parseNumber(a.get("--dt"), dt) || dt <= 0) return usageError("--dt needs a positive number");
+  SpinOptions options;
+  double unusedScale = 5, unusedConst = 0;
+  const std::string usage = parseSolveOptions(a, options, unusedScale, unusedConst);
+  if (!usage.empty()) return usageError(usage);
+  Loaded l;
+  Status s = loadInput(a.positional[0], l);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  SpinSolver solver(l.mesh);
+  if (!solver.setupStatus().ok()) return fail(exitCodeFor(solver.setupStatus()), solver.setupStatus().message);
+  if (options.boundary == BoundaryCondition::Given) {
+    s = loadTangents(a.get("--boundary").substr(5), *l.mesh, solver.boundaryTangents(), options.targetTangents);
+    if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  }
+  const Eigen::VectorXd H = meanCurvaturePerFace(*l.mesh, l.mesh->V);
+  json j = {{"command", "flow"}, {"steps", steps}, {"dt", dt}, {"willmore", {willmoreEnergy(*l.mesh, l.mesh->V)}}};
+  json files = json::array(), qMean = json::array();
+  for (int k = 1; k <= steps; ++k) {
+    const SpinResult r = solver.solve(-(k * dt) * H, options); // the disk's closed form, warm-started
+    if (!r.status.ok()) return fail(exitCodeFor(r.status), "step " + std::to_string(k) + ": " + r.status.message);
+    std::vector<Eigen::Vector3d> positions = l.model.positions;
+    for (int v = 0; v < l.mesh->nVertices(); ++v) positions[l.mesh->vertexToObj[v]] = r.positions.row(v).transpose();
+    char name[32];
+    std::snprintf(name, sizeof name, "_%03d.obj", k);
+    const std::string file = a.get("-o") + name;
+    s = writeObj(file, l.model, positions);
+    if (!s.ok()) return fail(exitCodeFor(s), s.message);
+    const double w = willmoreEnergy(*l.mesh, r.positions);
+    j["willmore"].push_back(w);
+    files.push_back(file);
+    qMean.push_back(r.qMean);
+    if (!a.flags.count("--json"))
+      std::printf("%s: t = %.4g, Willmore energy %.6g, Q_mean %.5f\n", file.c_str(), k * dt, w, r.qMean);
+  }
+  j["files"] = files;
+  j["q_mean"] = qMean;
+  j.update(meshJson(*l.mesh));
+  if (a.flags.count("--json")) std::cout << j.dump(2) << "\n";
+  return kExitOk;
+}
+
 // === stats
 int cmdStats(int argc, char** argv) {
   const Args a = parseArgs(argc, argv, 2, {}, {"--json"});
@@ -815,6 +867,7 @@ int main(int argc, char** argv) {
     if (cmd == "filter") return cmdFilter(argc, argv);
     if (cmd == "spectrum") return cmdSpectrum(argc, argv);
     if (cmd == "project") return cmdProject(argc, argv);
+    if (cmd == "flow") return cmdFlow(argc, argv);
 #ifdef SPIN_HAVE_RENDER
     if (cmd == "render") return cmdRender(argc, argv);
 #endif

@@ -195,6 +195,35 @@ TEST_F(Cli, ProjectFindsTheNearestSpinTransformation) {
   EXPECT_FALSE(fs::exists(out("x.obj")));
 }
 
+TEST_F(Cli, FlowWritesEachStepWithFallingWillmoreEnergy) {
+  // A curved cap: the upper part of the icosphere.
+  {
+    std::ifstream in(out("ico.obj"));
+    std::vector<std::array<double, 3>> v;
+    std::vector<std::string> faces;
+    std::string line;
+    while (std::getline(in, line)) {
+      double x, y, z;
+      if (std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z) == 3) v.push_back({x, y, z});
+      if (line.rfind("f ", 0) == 0) faces.push_back(line);
+    }
+    std::ofstream o(out("cap.obj"));
+    for (const auto& p : v) o << "v " << p[0] << " " << p[1] << " " << p[2] << "\n";
+    for (const std::string& f : faces) {
+      int a, b, c;
+      if (std::sscanf(f.c_str(), "f %d%*[^ ] %d%*[^ ] %d", &a, &b, &c) != 3) continue;
+      if (v[a - 1][2] + v[b - 1][2] + v[c - 1][2] > 0.9) o << "f " << a << " " << b << " " << c << "\n";
+    }
+  }
+  const CliRun r = cli("flow " + out("cap.obj") + " --steps 3 --dt 0.3 -o " + out("flow") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<double> w = nlohmann::json::parse(r.out)["willmore"];
+  ASSERT_EQ(w.size(), 4u);
+  for (size_t i = 1; i < w.size(); ++i) EXPECT_LT(w[i], w[i - 1]) << i;
+  EXPECT_TRUE(fs::exists(out("flow_003.obj")));
+  EXPECT_EQ(cli("flow " + out("cap.obj") + " --steps 0 --dt 0.3 -o " + out("x")).code, 2);
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(cli("").code, 2);
   EXPECT_EQ(cli("frobnicate").code, 2);
