@@ -224,6 +224,28 @@ TEST_F(Cli, FlowWritesEachStepWithFallingWillmoreEnergy) {
   EXPECT_EQ(cli("flow " + out("cap.obj") + " --steps 0 --dt 0.3 -o " + out("x")).code, 2);
 }
 
+TEST_F(Cli, ValidateReproducesFigures8And12AsCsv) {
+  const CliRun r = cli("validate -o " + out("validate") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j["figure12_slope"].get<double>(), 0.9);
+  std::ifstream fig8(out("validate/figure8_spectrum.csv")), fig12(out("validate/figure12_convergence.csv"));
+  std::string line;
+  int rows8 = 0, rows12 = 0;
+  double worst = 0;
+  while (std::getline(fig8, line))
+    if (rows8++ > 0) {
+      double g = 0, err = 0;
+      int idx = 0, n = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%d,%lf,%d,%lf", &idx, &g, &n, &err), 4) << line;
+      if (std::abs(n) <= 5) worst = std::max(worst, err);
+    }
+  while (std::getline(fig12, line)) ++rows12;
+  EXPECT_EQ(rows8, 121); // header + 120 quaternionic eigenvalues
+  EXPECT_EQ(rows12, 6);  // header + 5 refinements
+  EXPECT_LT(worst, 0.01);
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(cli("").code, 2);
   EXPECT_EQ(cli("frobnicate").code, 2);
