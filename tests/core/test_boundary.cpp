@@ -99,6 +99,16 @@ TEST(Boundary, GivenTangentsLiftAFlatSquareIntoASaddle) {
   std::printf("  saddle: height %.3f, Q_mean %.4f, Q_max %.4f\n", height, r.qMean, r.qMax);
   EXPECT_GT(height, 0.1);
   EXPECT_LT(r.qMean, 1.054); // the paper's figure: 1.054
+  // Reversed tangents (T~ = -T, where the rotation axis is not defined by T x T~) on the flat square: the square
+  // turned by 180 degrees in its plane, still flat and conformal.
+  SpinOptions reversed;
+  reversed.boundary = BoundaryCondition::Given;
+  reversed.targetTangents.assign(disk->nVertices(), Eigen::Vector3d::Zero());
+  for (int v = 0; v < disk->nVertices(); ++v) reversed.targetTangents[v] = -T.row(v).transpose();
+  const SpinResult flipped = solver.solve(Eigen::VectorXd::Zero(disk->nFaces()), reversed);
+  ASSERT_TRUE(flipped.status.ok()) << flipped.status.message;
+  EXPECT_LT(flipped.qMean - 1.0, 1e-6);
+  EXPECT_LT(flipped.positions.col(2).cwiseAbs().maxCoeff(), 1e-6);
   // Bad tangents get a clear error.
   o.targetTangents[disk->boundaryLoops[0][0]] = Eigen::Vector3d::Zero();
   EXPECT_EQ(solver.solve(Eigen::VectorXd::Zero(disk->nFaces()), o).status.code, StatusCode::InvalidInput);
