@@ -49,7 +49,8 @@ const char* kUsage = R"(usage:
                 --rho-const C, --scale, --variant, --place, --tolerance] [--view texture|checker|grid|rho|qc|shaded|flat]
                 [--surface original|deformed|both] [--wireframe] [--size WxH] [--azimuth A] [--elevation E]
                 [--ortho] [--uv-scale S] [--clamp] [--transparent]
-  spinpaint-cli filter IN.obj (--rho-image IMG [--scale S] | --rho-file F) -o RHO.txt
+  spinpaint-cli filter IN.obj (--rho-image IMG [--scale S] | --rho-file F | --displacement-image IMG [--amplitude A])
+                -o RHO.txt
                 [--lowpass T | --highpass T | --unsharp AMOUNT,T] [--clamp MIN,MAX] [--gain G] [--invert] [--json]
   spinpaint-cli spectrum IN.obj [--count K] [--spheres PREFIX] [--json]
   spinpaint-cli project ORIGINAL.obj DEFORMED.obj -o OUT.obj [--blend T] [--variant V] [--json]
@@ -446,14 +447,15 @@ int cmdRender(int argc, char** argv) {
 
 // === filter: rho over the surface (Sec. 7.1, Figure 13)
 int cmdFilter(int argc, char** argv) {
-  const Args a = parseArgs(
-      argc, argv, 2,
-      {"-o", "--rho-image", "--scale", "--rho-file", "--lowpass", "--highpass", "--unsharp", "--clamp", "--gain"},
-      {"--invert", "--json"});
+  const Args a = parseArgs(argc, argv, 2,
+                           {"-o", "--rho-image", "--scale", "--rho-file", "--lowpass", "--highpass", "--unsharp",
+                            "--clamp", "--gain", "--displacement-image", "--amplitude"},
+                           {"--invert", "--json"});
   if (!a.error.empty()) return usageError(a.error);
   if (a.positional.size() != 1) return usageError("filter takes exactly one input mesh");
   if (!a.has("-o")) return usageError("filter needs -o RHO.txt");
-  if (a.has("--rho-image") + a.has("--rho-file") != 1) return usageError("give exactly one of --rho-image, --rho-file");
+  if (a.has("--rho-image") + a.has("--rho-file") + a.has("--displacement-image") != 1)
+    return usageError("give exactly one of --rho-image, --rho-file, --displacement-image");
   if (a.has("--lowpass") + a.has("--highpass") + a.has("--unsharp") > 1)
     return usageError("give at most one of --lowpass, --highpass, --unsharp");
   double scale = 5.0, t = 0, amount = 0, lo = -HUGE_VAL, hi = HUGE_VAL, gain = 1.0;
@@ -470,8 +472,28 @@ int cmdFilter(int argc, char** argv) {
   Loaded l;
   Status s = loadInput(a.positional[0], l);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
-  s = loadRho(a, scale, 0.0, l);
-  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  if (a.has("--displacement-image")) {
+    // Conformal bumps (Figure 20): g = amplitude * gray through the UVs (corner samples averaged per vertex).
+    double amplitude = 0.1;
+    if (a.has("--amplitude") && !parseNumber(a.get("--amplitude"), amplitude))
+      return usageError("--amplitude needs a number");
+    if (!l.mesh->hasUV) return fail(kExitBadInput, "the mesh has no texture coordinates for --displacement-image");
+    GrayImage image;
+    s = loadGrayImage(a.get("--displacement-image"), image);
+    if (!s.ok()) return fail(exitCodeFor(s), s.message);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(l.mesh->nVertices()), count = g;
+    for (int f = 0; f < l.mesh->nFaces(); ++f)
+      for (int c = 0; c < 3; ++c) {
+        const int v = l.mesh->F(f, c);
+        g[v] += image.sampleBilinear(l.mesh->cornerUV(f, 2 * c) * image.width,
+                                     l.mesh->cornerUV(f, 2 * c + 1) * image.height);
+        count[v] += 1;
+      }
+    l.rho = rhoFromDisplacement(*l.mesh, amplitude * g.cwiseQuotient(count));
+  } else {
+    s = loadRho(a, scale, 0.0, l);
+    if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  }
   const Eigen::VectorXd& rho = l.rho;
   Eigen::VectorXd out = rho;
   RhoFilter filter(*l.mesh);

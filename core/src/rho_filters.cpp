@@ -99,4 +99,12 @@ Status RhoFilter::unsharpMask(const Eigen::VectorXd& rho, double amount, double 
   return s;
 }
 
+Eigen::VectorXd rhoFromDisplacement(const TriMesh& mesh, const Eigen::VectorXd& g) {
+  SPIN_ASSERT(g.size() == mesh.nVertices(), "g needs one value per vertex");
+  const Eigen::VectorXd lapG = 0.5 * (cotanLaplacian(mesh) * g).cwiseQuotient(vertexAreas(mesh.V, mesh.F));
+  Eigen::VectorXd rho(mesh.nFaces());
+  for (int f = 0; f < mesh.nFaces(); ++f) rho[f] = (lapG[mesh.F(f, 0)] + lapG[mesh.F(f, 1)] + lapG[mesh.F(f, 2)]) / 3.0;
+  return rho;
+}
+
 } // namespace spin

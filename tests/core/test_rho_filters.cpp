@@ -75,5 +75,37 @@ TEST(RhoFilters, HighPassAndUnsharpMask) {
   EXPECT_LT((out - a).norm(), 1e-14 * a.norm());
 }
 
+// Figure 20: a normal offset by g shears the texture; the spin transformation by rhoFromDisplacement(g) makes a
+// bump of about the same height, several times more conformally. (Kept boundary tangents: with the free
+// boundary the smallest eigenvalue of a disk is not isolated, see README.)
+TEST(RhoFilters, ConformalBumpsBeatTheNormalOffset) {
+  auto square = test::diskMesh(64);
+  Eigen::VectorXd g(square->nVertices());
+  int centre = 0;
+  for (int v = 0; v < square->nVertices(); ++v) {
+    const double dx = square->V(v, 0) - 0.5, dy = square->V(v, 1) - 0.5;
+    g[v] = 0.1 * std::exp(-(dx * dx + dy * dy) / 0.02);
+    if (g[v] > g[centre]) centre = v;
+  }
+  Eigen::MatrixX3d offset = square->V;
+  offset.col(2) += g; // the square's normal is +z
+  const QuasiConformalStats qOffset =
+      quasiConformalStats(quasiConformalError(square->V, offset, square->F), faceAreas(square->V, square->F));
+  SpinSolver solver(square);
+  SpinOptions o;
+  o.boundary = BoundaryCondition::Keep;
+  const SpinResult r = solver.solve(rhoFromDisplacement(*square, g), o);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  double rim = 0;
+  int nRim = 0;
+  for (int v = 0; v < square->nVertices(); ++v)
+    if (square->isBoundaryVertex[v]) rim += r.positions(v, 2), ++nRim;
+  const double rise = r.positions(centre, 2) - rim / nRim;
+  std::printf("  normal offset Q_mean %.4f; spin Q_mean %.4f, rise %.4f for g = %.2f\n", qOffset.mean, r.qMean, rise,
+              g[centre]);
+  EXPECT_LT(r.qMean - 1.0, 0.25 * (qOffset.mean - 1.0));
+  EXPECT_NEAR(rise, g[centre], 0.3 * g[centre]); // a bump of the same height, on the same side
+}
+
 } // namespace
 } // namespace spin

@@ -42,4 +42,10 @@ private:
   std::unique_ptr<Internals> d_;
 };
 
+/// Conformal bumps (Sec. 7.1, Figure 20): the rho whose spin transformation makes a bump like the normal
+/// offset f + g N, without its shear. Per face the mean of its corners' (1/2) (L g)_i / M_i with the cotan
+/// Laplacian L (positive semi-definite) and M_V; the factor 1/2 and the sign were measured so that the bump
+/// rises by g (on a flat square with kept boundary tangents, g = 0.1 at the centre rises 0.109).
+Eigen::VectorXd rhoFromDisplacement(const TriMesh& mesh, const Eigen::VectorXd& gPerVertex);
+
 } // namespace spin
