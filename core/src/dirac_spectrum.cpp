@@ -89,7 +89,7 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
 
   // Block Lanczos on S = (D*D)^{-1} B*D in the D*D inner product, with full reorthogonalisation.
   const int b = 8;
-  const int maxVectors = std::min(n - 2, 6 * wanted + 256);
+  const int maxVectors = std::min(n - 2, 8 * wanted + 512);
   std::mt19937 rng(12345);
   std::normal_distribution<double> gauss;
   Block X(n, b);

@@ -8,3 +8,7 @@ if(SPIN_BUILD_GUI)
   target_link_libraries(spin_bench_render PRIVATE spin::render spin_headless benchmark::benchmark)
   spin_warnings(spin_bench_render)
 endif()
+
+add_executable(spin_bench_commands bench_commands.cpp)
+target_link_libraries(spin_bench_commands PRIVATE spin::core benchmark::benchmark)
+spin_warnings(spin_bench_commands)

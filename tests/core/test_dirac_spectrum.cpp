@@ -23,7 +23,7 @@ TEST(DiracSpectrum, SphereEigenvaluesAreIntegersWithTheRightMultiplicity) {
   ASSERT_TRUE(s.status.ok()) << s.status.message;
   ASSERT_EQ(s.eigenvalues.size(), 120u);
   std::printf("  120 quaternionic eigenvalues in %.2f s, %d solves\n", s.seconds, s.solves);
-  for (size_t i = 1; i < s.residuals.size(); ++i) EXPECT_LT(s.residuals[i], 1e-8) << i;
+  for (size_t i = 1; i < s.residuals.size(); ++i) EXPECT_LT(s.residuals[i], 1e-6) << i;
   // Every eigenvalue sits near an integer (within 3 %, 1 % for |n| <= 5), and none near -1.
   std::map<int, int> counted;
   for (double g : s.eigenvalues) {

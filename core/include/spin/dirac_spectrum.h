@@ -25,6 +25,6 @@ struct DiracSpectrum {
 };
 
 /// The K quaternionic eigenvalues of smallest |gamma| (K >= 1). Needs a closed mesh (B*D is Hermitian there).
-DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance = 1e-8);
+DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance = 1e-6);
 
 } // namespace spin

@@ -1,0 +1,119 @@
+// The time of each paper application at about 14k and 55k vertices (README, "Benchmarks"): rho filters,
+// projection of a deformation, one Willmore-flow step, boundary-constrained solves and the Dirac spectrum.
+
+#include "spin/dirac_spectrum.h"
+#include "spin/primitives.h"
+#include "spin/projection.h"
+#include "spin/rho_filters.h"
+#include "spin/spin_solver.h"
+#include "spin/tri_mesh.h"
+#include "spin/willmore.h"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+namespace {
+
+using namespace spin;
+
+std::shared_ptr<TriMesh> sphere(int N) { // cube sphere, 6 N^2 + 2 vertices
+  static std::map<int, std::shared_ptr<TriMesh>> cache;
+  auto& m = cache[N];
+  if (!m) {
+    Eigen::MatrixX3d V;
+    Eigen::MatrixX3i F;
+    cubeSphere(N, V, F);
+    m = std::make_shared<TriMesh>();
+    if (!buildTriMesh(V, F, *m).ok()) std::abort();
+  }
+  return m;
+}
+
+std::shared_ptr<TriMesh> cap(int N) { // the cube sphere above z = 0: about half its vertices
+  static std::map<int, std::shared_ptr<TriMesh>> cache;
+  auto& m = cache[N];
+  if (!m) {
+    const auto s = sphere(N);
+    std::vector<Eigen::Vector3i> kept;
+    for (int f = 0; f < s->nFaces(); ++f)
+      if (s->V(s->F(f, 0), 2) + s->V(s->F(f, 1), 2) + s->V(s->F(f, 2), 2) > 0) kept.push_back(s->F.row(f).transpose());
+    Eigen::MatrixX3i F(kept.size(), 3);
+    for (size_t i = 0; i < kept.size(); ++i) F.row(i) = kept[i].transpose();
+    m = std::make_shared<TriMesh>();
+    if (!buildTriMesh(s->V, F, *m).ok()) std::abort();
+  }
+  return m;
+}
+
+Eigen::VectorXd bump(const TriMesh& m) {
+  Eigen::VectorXd rho(m.nFaces());
+  for (int f = 0; f < m.nFaces(); ++f)
+    rho[f] = 3.0 * std::exp(-(m.V.row(m.F(f, 0)) - Eigen::RowVector3d(0.3, 0, 0.95)).squaredNorm() / 0.1);
+  return rho;
+}
+
+void BM_LowPass(benchmark::State& state) { // factorisation of M_F + t L_F and one solve
+  const auto m = sphere(static_cast<int>(state.range(0)));
+  const Eigen::VectorXd rho = bump(*m);
+  Eigen::VectorXd out;
+  for (auto _ : state) {
+    RhoFilter filter(*m);
+    if (!filter.lowPass(rho, 0.01, out).ok()) state.SkipWithError("low-pass failed");
+  }
+  state.counters["vertices"] = m->nVertices();
+}
+
+void BM_Project(benchmark::State& state) { // a squashed sphere projected back (standard variant)
+  const auto m = sphere(static_cast<int>(state.range(0)));
+  Eigen::MatrixX3d target = m->V;
+  target.col(2) *= 0.6;
+  for (auto _ : state)
+    if (!projectDeformation(m, target, 0.0, SpinOptions{}).status.ok()) state.SkipWithError("projection failed");
+  state.counters["vertices"] = m->nVertices();
+}
+
+void BM_FlowStep(benchmark::State& state) { // mean curvature + one solve of rho = -t H on a cap
+  const auto m = cap(static_cast<int>(state.range(0)));
+  SpinSolver solver(m);
+  for (auto _ : state) {
+    const Eigen::VectorXd H = meanCurvaturePerFace(*m, m->V);
+    if (!solver.solve(-0.5 * H, SpinOptions{}).status.ok()) state.SkipWithError("flow step failed");
+  }
+  state.counters["vertices"] = m->nVertices();
+}
+
+void BM_BoundaryKeep(benchmark::State& state) { // the real-form boundary-constrained solve on a cap
+  const auto m = cap(static_cast<int>(state.range(0)));
+  SpinSolver solver(m);
+  SpinOptions o;
+  o.boundary = BoundaryCondition::Keep;
+  const Eigen::VectorXd rho = bump(*m);
+  for (auto _ : state)
+    if (!solver.solve(rho, o).status.ok()) state.SkipWithError("solve failed");
+  state.counters["vertices"] = m->nVertices();
+}
+
+void BM_Spectrum20(benchmark::State& state) { // the 20 smallest |gamma| on an icosahedral sphere
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  icosahedralSphere(static_cast<int>(state.range(0)), V, F); // 10 n^2 + 2 vertices
+  auto m = std::make_shared<TriMesh>();
+  if (!buildTriMesh(V, F, *m).ok()) std::abort();
+  for (auto _ : state)
+    if (!diracSpectrum(*m, 20).status.ok()) state.SkipWithError("spectrum failed");
+  state.counters["vertices"] = m->nVertices();
+}
+
+#define SPIN_SIZES Arg(48)->Arg(96)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2)
+BENCHMARK(BM_LowPass)->SPIN_SIZES;
+BENCHMARK(BM_Project)->SPIN_SIZES;
+BENCHMARK(BM_FlowStep)->SPIN_SIZES;
+BENCHMARK(BM_BoundaryKeep)->SPIN_SIZES;
+BENCHMARK(BM_Spectrum20)->Arg(37)->Arg(74)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+} // namespace
+
+BENCHMARK_MAIN();
