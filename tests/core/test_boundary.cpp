@@ -118,3 +118,32 @@ TEST(Boundary, GivenTangentsLiftAFlatSquareIntoASaddle) {
 
 } // namespace
 } // namespace spin
+
+namespace spin {
+namespace {
+// Figure 7: rho = 0 and a new boundary shape — the rim's tangents turned about the normal by 20 sin(3 phi)
+// degrees, a wavy rim (a uniform turn would make the rim climb and never close) — and the surface follows
+// conformally.
+TEST(Boundary, ANewBoundaryShapeKeepsTheSurfaceConformal) {
+  auto cap = capMesh();
+  SpinSolver solver(cap);
+  const Eigen::MatrixX3d T = solver.boundaryTangents();
+  const Eigen::MatrixX3d N = vertexNormals(cap->V, cap->F);
+  SpinOptions o;
+  o.boundary = BoundaryCondition::Given;
+  o.targetTangents.assign(cap->nVertices(), Eigen::Vector3d::Zero());
+  for (int v = 0; v < cap->nVertices(); ++v) {
+    if (!cap->isBoundaryVertex[v]) continue;
+    const double a = 20 * M_PI / 180 * std::sin(3 * std::atan2(cap->V(v, 1), cap->V(v, 0)));
+    const Eigen::Vector3d t = T.row(v).transpose(), n = N.row(v).transpose();
+    o.targetTangents[v] = std::cos(a) * t + std::sin(a) * n.cross(t);
+  }
+  const SpinResult r = solver.solve(Eigen::VectorXd::Zero(cap->nFaces()), o);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  std::printf("  rotated rim: Q_mean %.4f, Q_max %.4f, moved %.3f\n", r.qMean, r.qMax,
+              similarityAlignedError(r.positions, cap->V));
+  EXPECT_LE(r.qMean, 1.05);
+  EXPECT_GT(similarityAlignedError(r.positions, cap->V), 0.02); // the shape did change
+}
+} // namespace
+} // namespace spin
