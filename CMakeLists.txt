@@ -50,6 +50,7 @@ add_library(spin_core STATIC
   core/src/dirac_spectrum.cpp
   core/src/projection.cpp
   core/src/willmore.cpp
+  core/src/brush.cpp
 )
 add_library(spin::core ALIAS spin_core)
 target_include_directories(spin_core PUBLIC core/include)

@@ -1,0 +1,61 @@
+#pragma once
+// Painting rho (paper Sec. 7.1, issue 4): picking the surface under the cursor and brushing rho per face with a
+// falloff over distance on the surface. Pure data: no GL, testable without a window.
+
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace spin {
+
+struct Ray {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ(); // need not be unit
+};
+
+struct SurfaceHit {
+  bool hit = false;
+  int face = -1;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();       // on the surface that was hit
+  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero(); // of `point` in `face` (maps the hit to any surface)
+  double t = 0;                                          // origin + t direction
+};
+
+/// The nearest triangle of positions V on faces F that the ray hits (Moeller-Trumbore). With frontFacesOnly,
+/// triangles whose counter-clockwise side faces away from the ray are skipped. O(F) per ray.
+SurfaceHit raycast(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Ray& ray, bool frontFacesOnly = true);
+
+enum class BrushMode { Raise, Lower, Smooth, Erase, Set };
+enum class Falloff { Smooth, Linear, Constant, Sharp };
+
+struct Brush {
+  BrushMode mode = BrushMode::Raise;
+  Falloff falloff = Falloff::Smooth;
+  double radius = 0.1;   // in the mesh's units, on the original surface
+  double strength = 0.5; // rho units per dab for Raise/Lower; a fraction in [0, 1] for Smooth/Erase/Set
+  double value = 0.0;    // the target of Set
+};
+
+/// Falloff weight at distance fraction s = d / radius in [0, 1] (1 at the centre, 0 at the rim except Constant).
+double falloffWeight(Falloff falloff, double s);
+
+/// Brushes rho on one mesh: face adjacency, centroids and areas are computed once.
+class BrushPainter {
+public:
+  explicit BrushPainter(const TriMesh& mesh);
+
+  /// One dab centred at the point of `hit` mapped to the original surface (so a hit on the deformed surface
+  /// paints the same faces). The region grows from the hit face across shared edges while face centroids are
+  /// within the radius, so it follows the surface and never jumps to a nearby separate sheet.
+  /// @return the faces whose rho changed
+  std::vector<int> dab(const SurfaceHit& hit, const Brush& brush, Eigen::VectorXd& rhoPerFace) const;
+
+private:
+  const TriMesh& mesh_;
+  std::vector<std::vector<int>> adjacent_; // faces sharing an edge
+  Eigen::MatrixX3d centroid_;
+  Eigen::VectorXd area_;
+};
+
+} // namespace spin

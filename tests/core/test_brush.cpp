@@ -1,0 +1,126 @@
+// Picking and brushing rho (issue 4): ray casts, falloffs, every brush mode, and regions that follow the surface.
+
+#include "spin/brush.h"
+#include "test_util.h"
+
+#include <random>
+
+namespace spin {
+namespace {
+
+TEST(Brush, RaycastHitsTheNearestFrontFace) {
+  auto sphere = test::sphereMesh(12);
+  const Ray down{{0.05, 0.02, 5}, {0, 0, -1}};
+  const SurfaceHit h = raycast(sphere->V, sphere->F, down);
+  ASSERT_TRUE(h.hit);
+  EXPECT_NEAR(h.point.z(), 1.0, 0.01); // the top of the unit sphere, not the bottom
+  EXPECT_NEAR(h.t, 4.0, 0.01);
+  const Eigen::Vector3d fromBary = h.barycentric[0] * sphere->V.row(sphere->F(h.face, 0)).transpose() +
+                                   h.barycentric[1] * sphere->V.row(sphere->F(h.face, 1)).transpose() +
+                                   h.barycentric[2] * sphere->V.row(sphere->F(h.face, 2)).transpose();
+  EXPECT_LT((fromBary - h.point).norm(), 1e-12);
+  // From inside, every face looks away: only with back faces allowed is there a hit.
+  const Ray up{{0, 0, 0}, {0, 0, 1}};
+  EXPECT_FALSE(raycast(sphere->V, sphere->F, up).hit);
+  EXPECT_TRUE(raycast(sphere->V, sphere->F, up, false).hit);
+  EXPECT_FALSE(raycast(sphere->V, sphere->F, Ray{{0, 0, 5}, {0, 0, 1}}).hit); // pointing away
+}
+
+TEST(Brush, FalloffsAreMonotone) {
+  for (Falloff f : {Falloff::Smooth, Falloff::Linear, Falloff::Sharp}) {
+    EXPECT_DOUBLE_EQ(falloffWeight(f, 0), 1.0);
+    EXPECT_NEAR(falloffWeight(f, 1), 0.0, 1e-15);
+    for (double s = 0; s < 1; s += 0.1) EXPECT_GE(falloffWeight(f, s), falloffWeight(f, s + 0.1));
+  }
+  EXPECT_EQ(falloffWeight(Falloff::Constant, 0.7), 1.0);
+}
+
+TEST(Brush, ModesChangeRhoInsideTheRadiusOnly) {
+  auto sphere = test::sphereMesh(16);
+  BrushPainter painter(*sphere);
+  const SurfaceHit h = raycast(sphere->V, sphere->F, Ray{{0, 0, 5}, {0, 0, -1}});
+  ASSERT_TRUE(h.hit);
+  Brush brush;
+  brush.radius = 0.4;
+  brush.strength = 1.0;
+  Eigen::VectorXd rho = Eigen::VectorXd::Zero(sphere->nFaces());
+  const std::vector<int> changed = painter.dab(h, brush, rho);
+  ASSERT_GT(changed.size(), 10u);
+  for (int f = 0; f < sphere->nFaces(); ++f) {
+    const Eigen::Vector3d c =
+        ((sphere->V.row(sphere->F(f, 0)) + sphere->V.row(sphere->F(f, 1)) + sphere->V.row(sphere->F(f, 2))) / 3.0)
+            .transpose();
+    const double d = (c - h.point).norm();
+    if (d > brush.radius) {
+      EXPECT_EQ(rho[f], 0.0) << f;
+    } else if (d < 0.5 * brush.radius) {
+      EXPECT_GT(rho[f], 0.4) << f; // the smooth falloff is 0.5 at half the radius
+    }
+    EXPECT_LE(rho[f], 1.0);
+  }
+  EXPECT_NEAR(rho[h.face], 1.0, 0.05);
+  // Lower undoes Raise exactly.
+  Eigen::VectorXd back = rho;
+  brush.mode = BrushMode::Lower;
+  painter.dab(h, brush, back);
+  EXPECT_LT(back.cwiseAbs().maxCoeff(), 1e-15);
+  // Set pulls towards the value, erase towards 0, by the weight.
+  Eigen::VectorXd set = Eigen::VectorXd::Constant(sphere->nFaces(), 2.0);
+  brush.mode = BrushMode::Set;
+  brush.value = -1.0;
+  painter.dab(h, brush, set);
+  EXPECT_NEAR(set[h.face], -1.0, 0.15); // the hit face's centroid is a little off the hit point
+  Eigen::VectorXd erased = Eigen::VectorXd::Constant(sphere->nFaces(), 2.0);
+  brush.mode = BrushMode::Erase;
+  painter.dab(h, brush, erased);
+  EXPECT_NEAR(erased[h.face], 0.0, 0.1);
+  EXPECT_EQ(erased.maxCoeff(), 2.0); // outside the radius untouched
+  // Smooth lowers the spread of a noisy rho in the brushed region.
+  Eigen::VectorXd noisy(sphere->nFaces());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uniform(0, 1);
+  for (int f = 0; f < noisy.size(); ++f) noisy[f] = uniform(rng);
+  Eigen::VectorXd smoothed = noisy;
+  brush.mode = BrushMode::Smooth;
+  const std::vector<int> region = painter.dab(h, brush, smoothed);
+  double before = 0, after = 0;
+  for (int f : region) {
+    for (int g : region) before += (noisy[f] - noisy[g]) * (noisy[f] - noisy[g]);
+    for (int g : region) after += (smoothed[f] - smoothed[g]) * (smoothed[f] - smoothed[g]);
+  }
+  EXPECT_LT(after, 0.7 * before);
+}
+
+// A flattened sphere: its top and bottom sheets are 0.02 apart. A dab on the top must not leak to the bottom,
+// although the bottom is well within the radius in space.
+TEST(Brush, TheRegionFollowsTheSurface) {
+  auto sphere = test::sphereMesh(16);
+  TriMesh flat;
+  Eigen::MatrixX3d V = sphere->V;
+  V.col(2) *= 0.01;
+  ASSERT_TRUE(buildTriMesh(V, sphere->F, flat).ok());
+  BrushPainter painter(flat);
+  const SurfaceHit h = raycast(flat.V, flat.F, Ray{{0, 0, 5}, {0, 0, -1}});
+  ASSERT_TRUE(h.hit);
+  Brush brush;
+  brush.radius = 0.3;
+  Eigen::VectorXd rho = Eigen::VectorXd::Zero(flat.nFaces());
+  painter.dab(h, brush, rho);
+  int top = 0, bottom = 0;
+  for (int f = 0; f < flat.nFaces(); ++f) {
+    if (rho[f] == 0) continue;
+    const double z = flat.V(flat.F(f, 0), 2) + flat.V(flat.F(f, 1), 2) + flat.V(flat.F(f, 2), 2);
+    (z > 0 ? top : bottom)++;
+  }
+  EXPECT_GT(top, 5);
+  EXPECT_EQ(bottom, 0);
+  // Hitting the deformed surface paints the same faces: the dab goes through the barycentric coordinates.
+  SurfaceHit moved = h;
+  moved.point += Eigen::Vector3d(10, 10, 10);
+  Eigen::VectorXd again = Eigen::VectorXd::Zero(flat.nFaces());
+  painter.dab(moved, brush, again);
+  EXPECT_EQ(again, rho);
+}
+
+} // namespace
+} // namespace spin
