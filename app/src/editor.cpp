@@ -154,6 +154,8 @@ Status Editor::openMesh(const std::string& path) {
   auto shared = std::make_shared<TriMesh>(std::move(mesh));
   doc_.mesh = shared;
   ++doc_.meshVersion;
+  painter_ = std::make_unique<BrushPainter>(*shared);
+  stroking_ = false;
   doc_.deformed = shared->V;
   doc_.hasDeformed = false;
   doc_.shownGeneration = 0;
@@ -525,6 +527,7 @@ void Editor::drawScene(int framebufferWidth, int framebufferHeight) {
   area.y = framebufferHeight - static_cast<int>(std::lround(sceneRect_.y * framebufferScaleY_)) - area.height;
   area.width = std::min(area.width, framebufferWidth - area.x);
   sceneViewport_ = area;
+  framebufferHeight_ = framebufferHeight;
   if (!renderer_ || area.width <= 0 || area.height <= 0) {
     pendingPick_.reset();
     return;
@@ -564,11 +567,62 @@ void Editor::pickOrbitCenter(float windowX, float windowY, int framebufferHeight
   }
 }
 
+bool Editor::paintAt(float windowX, float windowY) {
+  if (!doc_.loaded() || !painter_ || framebufferHeight_ <= 0) return false;
+  const int px = static_cast<int>(windowX * framebufferScaleX_);
+  const int py = framebufferHeight_ - 1 - static_cast<int>(windowY * framebufferScaleY_);
+  for (const auto& [surface, vp] : sceneLayout(sceneViewport_)) {
+    if (px < vp.x || py < vp.y || px >= vp.x + vp.width || py >= vp.y + vp.height) continue;
+    // The ray through the pixel, from the near to the far plane.
+    const float aspect = static_cast<float>(vp.width) / static_cast<float>(vp.height);
+    const glm::mat4 inverse = glm::inverse(camera_.projection(aspect) * camera_.view());
+    const float nx = (px + 0.5f - vp.x) / vp.width * 2.0f - 1.0f, ny = (py + 0.5f - vp.y) / vp.height * 2.0f - 1.0f;
+    glm::vec4 a = inverse * glm::vec4(nx, ny, -1.0f, 1.0f), b = inverse * glm::vec4(nx, ny, 1.0f, 1.0f);
+    a /= a.w;
+    b /= b.w;
+    Ray ray;
+    ray.origin = Eigen::Vector3d(a.x, a.y, a.z);
+    ray.direction = Eigen::Vector3d(b.x - a.x, b.y - a.y, b.z - a.z);
+    const bool deformed = surface == render::Surface::Deformed && doc_.hasDeformed;
+    const SurfaceHit hit = raycast(deformed ? doc_.deformed : doc_.mesh->V, doc_.mesh->F, ray);
+    if (!hit.hit) return false;
+    if (doc_.rho.size() != doc_.mesh->nFaces()) doc_.rho = Eigen::VectorXd::Zero(doc_.mesh->nFaces());
+    if (painter_->dab(hit, brush_, doc_.rho).empty()) return false;
+    if (renderer_) renderer_->setRho(doc_.rho);
+    stroking_ = true;
+    SolveJob job; // the live preview: the previous factor, a few steps; the newest dab wins
+    job.mesh = doc_.mesh;
+    job.meshVersion = doc_.meshVersion;
+    job.rho = doc_.rho;
+    job.options = solveOptions_;
+    job.preview = true;
+    awaiting_ = worker_.submit(std::move(job));
+    return true;
+  }
+  return false;
+}
+
+void Editor::endStroke() {
+  if (!stroking_) return;
+  stroking_ = false;
+  requestSolve(); // converge when the stroke ends
+}
+
 void Editor::handleSceneInput() {
   ImGuiIO& io = ImGui::GetIO();
   framebufferScaleX_ = io.DisplayFramebufferScale.x > 0 ? io.DisplayFramebufferScale.x : 1.0f;
   framebufferScaleY_ = io.DisplayFramebufferScale.y > 0 ? io.DisplayFramebufferScale.y : 1.0f;
   const bool overScene = !io.WantCaptureMouse && sceneRect_.contains(io.MousePos.x, io.MousePos.y);
+
+  // Painting: left button with the brush on (Shift+left still pans, middle still pans, Alt+left orbits).
+  if (brushEnabled_ && dragButton_ < 0) {
+    if (overScene && io.MouseDown[0] && !io.KeyShift && !io.KeyAlt) {
+      if (ImGui::IsMouseClicked(0) || io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)
+        paintAt(io.MousePos.x, io.MousePos.y);
+      return;
+    }
+    if (stroking_ && !io.MouseDown[0]) endStroke();
+  }
 
   if (dragButton_ < 0 && overScene) {
     for (int button : {0, 2}) {
@@ -804,6 +858,26 @@ void Editor::drawToolsPanel() {
                             rhoImage_.height);
       else
         ImGui::TextDisabled("no ρ image: ρ = 0 (the identity)");
+    }
+
+    // --- brush
+    if (ImGui::CollapsingHeader("Brush (paint ρ)", ImGuiTreeNodeFlags_DefaultOpen)) {
+      ImGui::Checkbox("paint with the left button (B)", &brushEnabled_);
+      const char* modes[] = {"raise", "lower", "smooth", "erase", "set"};
+      int mode = static_cast<int>(brush_.mode);
+      if (ImGui::Combo("mode", &mode, modes, 5)) brush_.mode = static_cast<BrushMode>(mode);
+      const char* falloffs[] = {"smooth", "linear", "constant", "sharp"};
+      int falloff = static_cast<int>(brush_.falloff);
+      if (ImGui::Combo("falloff", &falloff, falloffs, 4)) brush_.falloff = static_cast<Falloff>(falloff);
+      float radius = static_cast<float>(brush_.radius), strength = static_cast<float>(brush_.strength);
+      if (ImGui::SliderFloat("radius", &radius, 0.005f, 1.0f, "%.3f", ImGuiSliderFlags_Logarithmic))
+        brush_.radius = radius;
+      if (ImGui::SliderFloat("strength", &strength, 0.0f, 2.0f, "%.2f")) brush_.strength = strength;
+      if (brush_.mode == BrushMode::Set) {
+        float value = static_cast<float>(brush_.value);
+        if (ImGui::SliderFloat("value", &value, -5.0f, 5.0f, "%.2f")) brush_.value = value;
+      }
+      ImGui::TextDisabled("live preview while stroking, converged solve on release");
     }
 
     // --- solver

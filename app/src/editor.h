@@ -9,6 +9,7 @@
 // modal. Scene input comes from ImGui's IO (mouse) and from perform() (keys mapped by the platform layer).
 
 #include "file_dialog.h"
+#include "spin/brush.h"
 
 #include "spin/obj_io.h"
 #include "spin/render/camera.h"
@@ -176,6 +177,16 @@ public:
   /// Frames should keep coming (a solve runs, a drag is in progress).
   bool animating() const { return solving() || dragButton_ >= 0; }
   bool quitRequested() const { return quit_; }
+
+  // === Painting rho (issue 4, first step): with the brush on, left-drag paints on the surface under the cursor
+  /// The brush tool and its settings.
+  bool& brushEnabled() { return brushEnabled_; }
+  Brush& brush() { return brush_; }
+  /// One dab at window coordinates (the surface under them, original or deformed view): updates rho, the
+  /// renderer and submits a live-preview solve. @return false when nothing was hit. Needs a drawn scene.
+  bool paintAt(float windowX, float windowY);
+  /// Ends a stroke: the full, converged solve.
+  void endStroke();
   std::string windowTitle() const;
   const RecentFiles& recentFiles() const { return recent_; }
   const std::string& rhoImagePath() const { return rhoImagePath_; }
@@ -253,6 +264,11 @@ private:
   int dragButton_ = -1; // mouse button of a drag that started in the scene, -1 = none
   bool dragPans_ = false;
   std::optional<std::pair<float, float>> pendingPick_; // window coordinates of a double-click
+  bool brushEnabled_ = false;
+  Brush brush_;
+  std::unique_ptr<BrushPainter> painter_; // per mesh
+  bool stroking_ = false;
+  int framebufferHeight_ = 0;
 };
 
 } // namespace spin::app

@@ -17,6 +17,7 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -211,6 +212,15 @@ void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) 
     break;
   case GLFW_KEY_TAB:
     editor->perform(Action::CycleSurface);
+    break;
+  case GLFW_KEY_B:
+    editor->brushEnabled() = !editor->brushEnabled();
+    break;
+  case GLFW_KEY_LEFT_BRACKET:
+    editor->brush().radius = std::max(0.005, editor->brush().radius / 1.2);
+    break;
+  case GLFW_KEY_RIGHT_BRACKET:
+    editor->brush().radius = std::min(5.0, editor->brush().radius * 1.2);
     break;
   case GLFW_KEY_F1:
     editor->perform(Action::ToggleHelp);

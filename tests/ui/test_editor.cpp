@@ -155,6 +155,71 @@ TEST(Editor, AnOutcomeForAClosedMeshIsDropped) {
   EXPECT_EQ(editor.document().shownGeneration, 0u);
 }
 
+// A stroke with the brush: pressing and dragging the left button over the surface paints rho around the
+// surface point under the cursor, sends live previews, and the release converges the solve.
+TEST(Editor, BrushStrokePaintsRhoAndConvergesOnRelease) {
+  const std::string dir = tmpDir("brush");
+  writeAssets(dir);
+  IMGUI_CHECKVERSION();
+  ImGuiContext* context = ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.DisplaySize = ImVec2(1280, 800);
+  io.DeltaTime = 1.0f / 60.0f;
+  unsigned char* pixels = nullptr;
+  int w = 0, h = 0;
+  io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+  {
+    Editor editor(EditorSettings{""});
+    auto frame = [&] {
+      ImGui::NewFrame();
+      editor.drawUi();
+      editor.handleSceneInput();
+      ImGui::Render();
+      editor.drawScene(1280, 800); // no renderer: lays out the view only
+      editor.pollSolver();
+    };
+    ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+    editor.setSurfaceMode(SurfaceMode::Original);
+    for (int i = 0; i < 3; ++i) frame();
+    editor.brushEnabled() = true;
+    editor.brush().radius = 0.5;
+    editor.brush().strength = 1.5;
+    EXPECT_EQ(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
+    // Press and drag across the middle of the view (the sphere is framed there).
+    io.MousePos = ImVec2(620, 400);
+    io.MouseDown[0] = true;
+    frame();
+    for (int i = 0; i < 5; ++i) {
+      io.MousePos.x += 6;
+      frame();
+    }
+    const Eigen::VectorXd painted = editor.document().rho;
+    EXPECT_GT(painted.maxCoeff(), 1.0);                              // painted where the cursor was
+    EXPECT_GT((painted.array() == 0.0).count(), painted.size() / 2); // and only there
+    io.MouseDown[0] = false;
+    frame(); // the release ends the stroke: the converged solve
+    ASSERT_TRUE(waitForSolve(editor));
+    frame();
+    ASSERT_TRUE(editor.document().hasDeformed) << editor.lastSolveError();
+    EXPECT_TRUE(editor.lastSolve().result.converged);
+    EXPECT_FALSE(editor.lastSolve().result.preview);
+    EXPECT_GT((editor.document().deformed - editor.document().mesh->V).norm(), 1e-3);
+    // The brush off: a drag orbits instead of painting.
+    editor.brushEnabled() = false;
+    const float azimuth = editor.camera().azimuth;
+    io.MouseDown[0] = true;
+    frame();
+    io.MousePos.x += 30;
+    frame();
+    io.MouseDown[0] = false;
+    frame();
+    EXPECT_NE(editor.camera().azimuth, azimuth);
+    EXPECT_EQ(editor.document().rho, painted);
+  }
+  ImGui::DestroyContext(context);
+}
+
 TEST(Editor, PanelsDrawWithABareImGuiContext) {
   const std::string dir = tmpDir("panels");
   writeAssets(dir);
