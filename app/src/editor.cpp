@@ -156,6 +156,8 @@ Status Editor::openMesh(const std::string& path) {
   ++doc_.meshVersion;
   painter_ = std::make_unique<BrushPainter>(*shared);
   stroking_ = false;
+  undo_.clear(); // rho of another mesh cannot come back
+  redo_.clear();
   doc_.deformed = shared->V;
   doc_.hasDeformed = false;
   doc_.shownGeneration = 0;
@@ -263,6 +265,7 @@ Status Editor::loadRhoImage(const std::string& path, double scale) {
     message(MessageLevel::Error, s.message);
     return s;
   }
+  pushHistory();
   rhoImage_ = std::move(image);
   haveRhoImage_ = true;
   rhoImagePath_ = absoluteOrSame(path);
@@ -284,6 +287,7 @@ Status Editor::loadRhoImage(const std::string& path, double scale) {
 
 Status Editor::setRhoScale(double scale) {
   if (!std::isfinite(scale)) return Status::invalid("the rho scale must be a finite number");
+  pushHistory();
   rhoScale_ = scale;
   const Status r = recomputeRho();
   if (!r.ok())
@@ -294,6 +298,7 @@ Status Editor::setRhoScale(double scale) {
 }
 
 void Editor::clearRho() {
+  pushHistory();
   haveRhoImage_ = false;
   rhoImage_ = GrayImage{};
   rhoImagePath_.clear();
@@ -587,6 +592,7 @@ bool Editor::paintAt(float windowX, float windowY) {
     const SurfaceHit hit = raycast(deformed ? doc_.deformed : doc_.mesh->V, doc_.mesh->F, ray);
     if (!hit.hit) return false;
     if (doc_.rho.size() != doc_.mesh->nFaces()) doc_.rho = Eigen::VectorXd::Zero(doc_.mesh->nFaces());
+    if (!stroking_) pushHistory(); // one undo step per stroke
     if (painter_->dab(hit, brush_, doc_.rho).empty()) return false;
     if (renderer_) renderer_->setRho(doc_.rho);
     stroking_ = true;
@@ -600,6 +606,42 @@ bool Editor::paintAt(float windowX, float windowY) {
     return true;
   }
   return false;
+}
+
+void Editor::pushHistory() {
+  if (!doc_.loaded()) return;
+  undo_.push_back(doc_.rho);
+  redo_.clear();
+  std::size_t bytes = 0;
+  for (const Eigen::VectorXd& r : undo_) bytes += static_cast<std::size_t>(r.size()) * sizeof(double);
+  while (bytes > kHistoryBytes && undo_.size() > 1) {
+    bytes -= static_cast<std::size_t>(undo_.front().size()) * sizeof(double);
+    undo_.erase(undo_.begin());
+  }
+}
+
+void Editor::restoreRho(Eigen::VectorXd rho) {
+  doc_.rho = std::move(rho);
+  if (renderer_) renderer_->setRho(doc_.rho);
+  requestSolve();
+}
+
+bool Editor::undo() {
+  if (undo_.empty() || !doc_.loaded()) return false;
+  redo_.push_back(doc_.rho);
+  Eigen::VectorXd previous = std::move(undo_.back());
+  undo_.pop_back();
+  restoreRho(std::move(previous));
+  return true;
+}
+
+bool Editor::redo() {
+  if (redo_.empty() || !doc_.loaded()) return false;
+  undo_.push_back(doc_.rho);
+  Eigen::VectorXd next = std::move(redo_.back());
+  redo_.pop_back();
+  restoreRho(std::move(next));
+  return true;
 }
 
 void Editor::endStroke() {
@@ -688,6 +730,12 @@ void Editor::perform(Action action) {
     break;
   case Action::ToggleHelp:
     showHelp_ = !showHelp_;
+    break;
+  case Action::Undo:
+    if (!undo()) message(MessageLevel::Info, "nothing to undo");
+    break;
+  case Action::Redo:
+    if (!redo()) message(MessageLevel::Info, "nothing to redo");
     break;
   case Action::Quit:
     quit_ = true;
@@ -878,6 +926,13 @@ void Editor::drawToolsPanel() {
         if (ImGui::SliderFloat("value", &value, -5.0f, 5.0f, "%.2f")) brush_.value = value;
       }
       ImGui::TextDisabled("live preview while stroking, converged solve on release");
+      ImGui::BeginDisabled(undo_.empty());
+      if (ImGui::Button("Undo (Ctrl+Z)")) undo();
+      ImGui::EndDisabled();
+      ImGui::SameLine();
+      ImGui::BeginDisabled(redo_.empty());
+      if (ImGui::Button("Redo (Ctrl+Y)")) redo();
+      ImGui::EndDisabled();
     }
 
     // --- solver
@@ -1133,6 +1188,10 @@ void Editor::drawHelpWindow() {
         {"5, numpad 5", "perspective / orthographic"},
         {"W", "wireframe"},
         {"Tab", "original / deformed / side by side"},
+        {"B", "brush on / off (left-drag paints rho)"},
+        {"[  ]", "brush radius smaller / larger"},
+        {"Ctrl+Z", "undo the last rho edit"},
+        {"Ctrl+Y, Ctrl+Shift+Z", "redo"},
         {"Space", "solve"},
         {"Esc", "cancel the solve"},
         {"Ctrl+O", "open a mesh"},

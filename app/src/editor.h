@@ -95,6 +95,8 @@ enum class Action {
   ExportDialog,
   ScreenshotDialog,
   ToggleHelp,
+  Undo,
+  Redo,
   Quit
 };
 
@@ -187,6 +189,14 @@ public:
   bool paintAt(float windowX, float windowY);
   /// Ends a stroke: the full, converged solve.
   void endStroke();
+
+  // === History of rho (strokes, image loads, scale changes, clears), bounded in memory
+  /// Restores rho as it was before the last edit (and solves). @return false when there is nothing to undo.
+  bool undo();
+  bool redo();
+  std::size_t undoDepth() const { return undo_.size(); }
+  std::size_t redoDepth() const { return redo_.size(); }
+  static constexpr std::size_t kHistoryBytes = 512u << 20; // the oldest entries go first beyond this
   std::string windowTitle() const;
   const RecentFiles& recentFiles() const { return recent_; }
   const std::string& rhoImagePath() const { return rhoImagePath_; }
@@ -269,6 +279,9 @@ private:
   std::unique_ptr<BrushPainter> painter_; // per mesh
   bool stroking_ = false;
   int framebufferHeight_ = 0;
+  std::vector<Eigen::VectorXd> undo_, redo_; // rho before each edit / after each undone edit
+  void pushHistory();
+  void restoreRho(Eigen::VectorXd rho);
 };
 
 } // namespace spin::app

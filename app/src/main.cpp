@@ -187,6 +187,12 @@ void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) 
     case GLFW_KEY_Q:
       editor->perform(Action::Quit);
       break;
+    case GLFW_KEY_Z:
+      editor->perform((mods & GLFW_MOD_SHIFT) ? Action::Redo : Action::Undo);
+      break;
+    case GLFW_KEY_Y:
+      editor->perform(Action::Redo);
+      break;
     default:
       break;
     }

@@ -205,6 +205,36 @@ TEST(Editor, BrushStrokePaintsRhoAndConvergesOnRelease) {
     EXPECT_TRUE(editor.lastSolve().result.converged);
     EXPECT_FALSE(editor.lastSolve().result.preview);
     EXPECT_GT((editor.document().deformed - editor.document().mesh->V).norm(), 1e-3);
+    // Undo and redo restore rho exactly, one step per stroke; a new stroke clears the redo list.
+    io.MousePos = ImVec2(600, 380);
+    io.MouseDown[0] = true;
+    frame();
+    io.MousePos.y += 10;
+    frame();
+    io.MouseDown[0] = false;
+    frame();
+    const Eigen::VectorXd twice = editor.document().rho;
+    EXPECT_NE(twice, painted);
+    EXPECT_EQ(editor.undoDepth(), 2u);
+    ASSERT_TRUE(editor.undo());
+    EXPECT_EQ(editor.document().rho, painted);
+    ASSERT_TRUE(editor.undo());
+    EXPECT_EQ(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_FALSE(editor.undo());
+    ASSERT_TRUE(editor.redo());
+    EXPECT_EQ(editor.document().rho, painted);
+    ASSERT_TRUE(waitForSolve(editor));
+    EXPECT_EQ(editor.redoDepth(), 1u);
+    io.MousePos = ImVec2(640, 420);
+    io.MouseDown[0] = true;
+    frame();
+    io.MouseDown[0] = false;
+    frame();
+    EXPECT_EQ(editor.redoDepth(), 0u);
+    ASSERT_TRUE(editor.undo());
+    EXPECT_EQ(editor.document().rho, painted);
+    ASSERT_TRUE(waitForSolve(editor));
+    frame();
     // The brush off: a drag orbits instead of painting.
     editor.brushEnabled() = false;
     const float azimuth = editor.camera().azimuth;
