@@ -8,20 +8,8 @@
 namespace spin {
 namespace {
 
-// The part of the unit sphere above z = 0.2: an open cap with one boundary loop.
 std::shared_ptr<TriMesh> capMesh() {
-  Eigen::MatrixX3d V;
-  Eigen::MatrixX3i F;
-  icosahedralSphere(24, V, F);
-  std::vector<Eigen::Vector3i> kept;
-  for (int f = 0; f < F.rows(); ++f)
-    if ((V(F(f, 0), 2) + V(F(f, 1), 2) + V(F(f, 2), 2)) / 3 > 0.2) kept.push_back(F.row(f).transpose());
-  Eigen::MatrixX3i Fc(kept.size(), 3);
-  for (size_t i = 0; i < kept.size(); ++i) Fc.row(i) = kept[i].transpose();
-  auto cap = std::make_shared<TriMesh>();
-  EXPECT_TRUE(buildTriMesh(V, Fc, *cap).ok());
-  EXPECT_EQ(cap->nBoundaryLoops(), 1);
-  return cap;
+  return test::capMesh(24, 0.2);
 }
 
 Eigen::VectorXd capBump(const TriMesh& m, double amplitude) {

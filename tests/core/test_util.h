@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace spin::test {
 
@@ -46,6 +47,24 @@ inline std::shared_ptr<TriMesh> diskMesh(int n) {
   const Status s = buildTriMesh(V, F, *mesh);
   EXPECT_TRUE(s.ok()) << s.message;
   return mesh;
+}
+
+/// The part of the icosahedral unit sphere (edges split into n) whose faces' centroids lie above z = zMin: an
+/// open cap with one boundary loop.
+inline std::shared_ptr<TriMesh> capMesh(int n = 24, double zMin = 0.2) {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  icosahedralSphere(n, V, F);
+  std::vector<Eigen::Vector3i> kept;
+  for (int f = 0; f < F.rows(); ++f)
+    if ((V(F(f, 0), 2) + V(F(f, 1), 2) + V(F(f, 2), 2)) / 3 > zMin) kept.push_back(F.row(f).transpose());
+  Eigen::MatrixX3i Fc(kept.size(), 3);
+  for (size_t i = 0; i < kept.size(); ++i) Fc.row(i) = kept[i].transpose();
+  auto cap = std::make_shared<TriMesh>();
+  const Status s = buildTriMesh(V, Fc, *cap);
+  EXPECT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(cap->nBoundaryLoops(), 1);
+  return cap;
 }
 
 /// A smooth bump of rho around the direction `center`: amplitude * exp(-(angle / width)^2) at face centroids.

@@ -22,16 +22,7 @@ TEST(Willmore, MeanCurvatureOfTheUnitSphereIsOne) {
 // Figure 16 top: on a cap (a disk), rho(t) = -t H lowers the Willmore energy monotonically, conformally, and
 // rho = -H removes the mean curvature in one step.
 TEST(Willmore, FlowOnACapLowersTheEnergyMonotonicallyToAMinimalSurface) {
-  Eigen::MatrixX3d V;
-  Eigen::MatrixX3i F;
-  icosahedralSphere(24, V, F);
-  std::vector<Eigen::Vector3i> kept;
-  for (int f = 0; f < F.rows(); ++f)
-    if ((V(F(f, 0), 2) + V(F(f, 1), 2) + V(F(f, 2), 2)) / 3 > 0.3) kept.push_back(F.row(f).transpose());
-  Eigen::MatrixX3i Fc(kept.size(), 3);
-  for (size_t i = 0; i < kept.size(); ++i) Fc.row(i) = kept[i].transpose();
-  auto cap = std::make_shared<TriMesh>();
-  ASSERT_TRUE(buildTriMesh(V, Fc, *cap).ok());
+  auto cap = test::capMesh(24, 0.3);
   const Eigen::VectorXd H = meanCurvaturePerFace(*cap, cap->V);
   SpinSolver solver(cap);
   double previous = willmoreEnergy(*cap, cap->V);

@@ -47,6 +47,23 @@ void writeAssets(const std::string& dir, int resolution = 8) {
   std::ofstream(dir + "/broken.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 3\n";
 }
 
+/// An ImGui context with no backend (ImGui's example_null): display size, a built font atlas, no ini file.
+struct HeadlessImGui {
+  HeadlessImGui() {
+    IMGUI_CHECKVERSION();
+    context = ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;
+    io.DisplaySize = ImVec2(1280, 800);
+    io.DeltaTime = 1.0f / 60.0f;
+    unsigned char* pixels = nullptr;
+    int w = 0, h = 0;
+    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+  }
+  ~HeadlessImGui() { ImGui::DestroyContext(context); }
+  ImGuiContext* context = nullptr;
+};
+
 /// Polls like the frame loop until the editor has no solve in flight.
 bool waitForSolve(Editor& editor, double timeoutSeconds = 60) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -160,15 +177,8 @@ TEST(Editor, AnOutcomeForAClosedMeshIsDropped) {
 TEST(Editor, BrushStrokePaintsRhoAndConvergesOnRelease) {
   const std::string dir = tmpDir("brush");
   writeAssets(dir);
-  IMGUI_CHECKVERSION();
-  ImGuiContext* context = ImGui::CreateContext();
+  HeadlessImGui imgui;
   ImGuiIO& io = ImGui::GetIO();
-  io.IniFilename = nullptr;
-  io.DisplaySize = ImVec2(1280, 800);
-  io.DeltaTime = 1.0f / 60.0f;
-  unsigned char* pixels = nullptr;
-  int w = 0, h = 0;
-  io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
   {
     Editor editor(EditorSettings{""});
     auto frame = [&] {
@@ -247,21 +257,12 @@ TEST(Editor, BrushStrokePaintsRhoAndConvergesOnRelease) {
     EXPECT_NE(editor.camera().azimuth, azimuth);
     EXPECT_EQ(editor.document().rho, painted);
   }
-  ImGui::DestroyContext(context);
 }
 
 TEST(Editor, PanelsDrawWithABareImGuiContext) {
   const std::string dir = tmpDir("panels");
   writeAssets(dir);
-  IMGUI_CHECKVERSION();
-  ImGuiContext* context = ImGui::CreateContext();
-  ImGuiIO& io = ImGui::GetIO();
-  io.IniFilename = nullptr;
-  io.DisplaySize = ImVec2(1280, 800);
-  io.DeltaTime = 1.0f / 60.0f;
-  unsigned char* pixels = nullptr;
-  int w = 0, h = 0;
-  io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+  HeadlessImGui imgui;
   {
     Editor editor(EditorSettings{""});
     auto frame = [&] {
@@ -290,7 +291,6 @@ TEST(Editor, PanelsDrawWithABareImGuiContext) {
     editor.perform(Action::Quit);
     EXPECT_TRUE(editor.quitRequested());
   }
-  ImGui::DestroyContext(context);
 }
 
 TEST(FileDialog, ListsFoldersFirstAndFiltersByExtension) {
