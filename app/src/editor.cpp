@@ -25,7 +25,7 @@ namespace spin::app {
 namespace {
 
 // What the open file dialog is for.
-enum DialogPurpose { kNone = 0, kOpenMesh, kOpenRho, kExport, kScreenshot };
+enum DialogPurpose { kNone = 0, kOpenMesh, kOpenRho, kExport, kScreenshot, kImportRhoFile, kExportRhoFile };
 
 constexpr std::size_t kMaxMessages = 200;
 const ImVec4 kErrorColor(1.0f, 0.42f, 0.38f, 1.0f);
@@ -608,6 +608,29 @@ bool Editor::paintAt(float windowX, float windowY) {
   return false;
 }
 
+Status Editor::importRhoFile(const std::string& path) {
+  if (!doc_.loaded()) return Status::invalid("open a mesh first");
+  Eigen::VectorXd rho;
+  const Status s = rhoFromFile(path, doc_.mesh->nFaces(), rho);
+  if (!s.ok()) {
+    message(MessageLevel::Error, s.message); // rho stays as it was
+    return s;
+  }
+  pushHistory();
+  doc_.rho = std::move(rho);
+  if (renderer_) renderer_->setRho(doc_.rho);
+  message(MessageLevel::Info, "ρ from " + fileName(path));
+  afterDocumentEdit();
+  return Status::success();
+}
+
+Status Editor::exportRhoFile(const std::string& path) {
+  if (!doc_.loaded()) return Status::invalid("open a mesh first");
+  const Status s = writeRhoFile(path, doc_.rho);
+  message(s.ok() ? MessageLevel::Info : MessageLevel::Error, s.ok() ? "ρ written to " + fileName(path) : s.message);
+  return s;
+}
+
 void Editor::pushHistory() {
   if (!doc_.loaded()) return;
   undo_.push_back(doc_.rho);
@@ -765,6 +788,14 @@ void Editor::openDialog(int purpose) {
     dialog_.open("Export deformed OBJ", FileDialogMode::Save, kMeshExtensions,
                  (fs::path(folder.empty() ? "." : folder) / (stem + "-deformed.obj")).string());
     break;
+  case kImportRhoFile:
+    dialog_.open("Import ρ (one value per face)", FileDialogMode::Open, {".txt"}, folder);
+    break;
+  case kExportRhoFile:
+    if (!doc_.loaded()) return;
+    dialog_.open("Export ρ (one value per face)", FileDialogMode::Save, {".txt"},
+                 (fs::path(folder.empty() ? "." : folder) / (stem + "-rho.txt")).string());
+    break;
   case kScreenshot:
     if (!renderer_) {
       message(MessageLevel::Warning, "screenshots need a window");
@@ -819,6 +850,8 @@ void Editor::drawMenuBar() {
     }
     if (ImGui::MenuItem("Open ρ image...", "Ctrl+I")) openDialog(kOpenRho);
     ImGui::Separator();
+    if (ImGui::MenuItem("Import ρ file...", nullptr, false, doc_.loaded())) openDialog(kImportRhoFile);
+    if (ImGui::MenuItem("Export ρ file...", nullptr, false, doc_.loaded())) openDialog(kExportRhoFile);
     if (ImGui::MenuItem("Export deformed OBJ...", "Ctrl+E", false, doc_.hasDeformed)) openDialog(kExport);
     if (ImGui::MenuItem("Screenshot...", "Ctrl+P", false, renderer_ != nullptr)) openDialog(kScreenshot);
     ImGui::Separator();
@@ -1252,6 +1285,12 @@ void Editor::drawDialogs() {
     break;
   case kScreenshot:
     screenshot(path, screenshotOptions_);
+    break;
+  case kImportRhoFile:
+    importRhoFile(path);
+    break;
+  case kExportRhoFile:
+    exportRhoFile(path);
     break;
   default:
     break;

@@ -141,6 +141,10 @@ public:
   /// Takes a finished outcome, if any, and shows it when it belongs to this mesh and is not older than what is
   /// shown. Call once per frame on the GL thread. @return true when the document changed.
   bool pollSolver();
+  /// Reads rho from a per-face text file (one value per face); an undoable edit. On failure rho stays.
+  Status importRhoFile(const std::string& path);
+  /// Writes rho, one value per face (%.17g), atomically.
+  Status exportRhoFile(const std::string& path);
   /// Writes the model with the deformed positions (unused `v` keep theirs), atomically.
   Status exportDeformed(const std::string& path);
   /// Renders the scene (without the panels) offscreen and writes a PNG. Needs the renderer.

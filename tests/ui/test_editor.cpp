@@ -245,6 +245,17 @@ TEST(Editor, BrushStrokePaintsRhoAndConvergesOnRelease) {
     EXPECT_EQ(editor.document().rho, painted);
     ASSERT_TRUE(waitForSolve(editor));
     frame();
+    // rho round-trips through a per-face file; a bad file keeps rho.
+    ASSERT_TRUE(editor.exportRhoFile(dir + "/rho.txt").ok());
+    editor.clearRho();
+    EXPECT_EQ(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
+    ASSERT_TRUE(editor.importRhoFile(dir + "/rho.txt").ok());
+    EXPECT_EQ(editor.document().rho, painted);
+    std::ofstream(dir + "/short.txt") << "1\n2\n";
+    EXPECT_FALSE(editor.importRhoFile(dir + "/short.txt").ok());
+    EXPECT_EQ(editor.document().rho, painted);
+    ASSERT_TRUE(waitForSolve(editor));
+    frame();
     // The brush off: a drag orbits instead of painting.
     editor.brushEnabled() = false;
     const float azimuth = editor.camera().azimuth;
