@@ -954,6 +954,11 @@ void Editor::drawToolsPanel() {
       if (ImGui::SliderFloat("radius", &radius, 0.005f, 1.0f, "%.3f", ImGuiSliderFlags_Logarithmic))
         brush_.radius = radius;
       if (ImGui::SliderFloat("strength", &strength, 0.0f, 2.0f, "%.2f")) brush_.strength = strength;
+      ImGui::Checkbox("mirror x", &brush_.mirror[0]);
+      ImGui::SameLine();
+      ImGui::Checkbox("y", &brush_.mirror[1]);
+      ImGui::SameLine();
+      ImGui::Checkbox("z", &brush_.mirror[2]);
       if (brush_.mode == BrushMode::Set) {
         float value = static_cast<float>(brush_.value);
         if (ImGui::SliderFloat("value", &value, -5.0f, 5.0f, "%.2f")) brush_.value = value;

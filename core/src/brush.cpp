@@ -86,20 +86,45 @@ std::vector<int> BrushPainter::dab(const SurfaceHit& hit, const Brush& brush, Ei
   const Eigen::Vector3d centre = hit.barycentric[0] * mesh_.V.row(mesh_.F(hit.face, 0)).transpose() +
                                  hit.barycentric[1] * mesh_.V.row(mesh_.F(hit.face, 1)).transpose() +
                                  hit.barycentric[2] * mesh_.V.row(mesh_.F(hit.face, 2)).transpose();
+  // The centre and its mirror images (every combination of the chosen planes), each painted once.
+  std::vector<Eigen::Vector3d> centres = {centre};
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!brush.mirror[axis]) continue;
+    const size_t n = centres.size();
+    for (size_t i = 0; i < n; ++i) {
+      Eigen::Vector3d m = centres[i];
+      m[axis] = -m[axis];
+      centres.push_back(m);
+    }
+  }
+  const Eigen::VectorXd before = rho; // every dab of this call reads the values before it
+  std::vector<char> done(mesh_.nFaces(), 0);
+  for (size_t i = 0; i < centres.size(); ++i) {
+    if (i > 0 && (centres[i] - centre).norm() < 1e-12 * (1 + centre.norm())) continue; // on the plane itself
+    const int seed = i == 0 ? hit.face : nearestFace(centres[i]);
+    for (int f : dabAt(seed, centres[i], brush, rho, before))
+      if (!done[f]) done[f] = 1, changed.push_back(f);
+  }
+  return changed;
+}
+
+std::vector<int> BrushPainter::dabAt(int seedFace, const Eigen::Vector3d& centre, const Brush& brush,
+                                     Eigen::VectorXd& rho, const Eigen::VectorXd& before) const {
+  std::vector<int> changed;
   // Grow the region across edges while centroids stay within the radius.
-  std::vector<int> region = {hit.face};
+  std::vector<int> region = {seedFace};
   std::vector<char> seen(mesh_.nFaces(), 0);
-  seen[hit.face] = 1;
+  seen[seedFace] = 1;
   for (size_t k = 0; k < region.size(); ++k)
     for (int g : adjacent_[region[k]])
       if (!seen[g] && (centroid_.row(g).transpose() - centre).norm() <= brush.radius) {
         seen[g] = 1;
         region.push_back(g);
       }
-  const Eigen::VectorXd before = rho;
   for (int f : region) {
     const double w = falloffWeight(brush.falloff, (centroid_.row(f).transpose() - centre).norm() / brush.radius);
     const double s = std::min(1.0, std::max(0.0, brush.strength)) * w;
+    const double old = rho[f];
     switch (brush.mode) {
     case BrushMode::Raise:
       rho[f] += brush.strength * w;
@@ -122,9 +147,48 @@ std::vector<int> BrushPainter::dab(const SurfaceHit& hit, const Brush& brush, Ei
       break;
     }
     }
-    if (rho[f] != before[f]) changed.push_back(f);
+    if (rho[f] != old) changed.push_back(f);
   }
   return changed;
+}
+
+void BrushPainter::buildGrid() const {
+  const Eigen::Vector3d lo = centroid_.colwise().minCoeff().transpose(),
+                        hi = centroid_.colwise().maxCoeff().transpose();
+  const double extent = std::max((hi - lo).maxCoeff(), 1e-12);
+  // About two centroids per cell on a surface: cells of the mean spacing.
+  cell_ = std::max(extent / std::max(1.0, std::sqrt(static_cast<double>(mesh_.nFaces()) / 2.0)), 1e-12);
+  origin_ = lo;
+  for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, static_cast<int>(std::ceil((hi[k] - lo[k]) / cell_)) + 1);
+  grid_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2], {});
+  for (int f = 0; f < mesh_.nFaces(); ++f) {
+    const Eigen::Vector3i c = ((centroid_.row(f).transpose() - origin_) / cell_).cast<int>();
+    grid_[(static_cast<size_t>(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0]].push_back(f);
+  }
+}
+
+int BrushPainter::nearestFace(const Eigen::Vector3d& p) const {
+  if (grid_.empty()) buildGrid();
+  Eigen::Vector3i c;
+  for (int k = 0; k < 3; ++k)
+    c[k] = std::min(dims_[k] - 1, std::max(0, static_cast<int>(std::floor((p[k] - origin_[k]) / cell_))));
+  int best = -1;
+  double bestD = std::numeric_limits<double>::infinity();
+  // Grow the searched shell of cells until a found face cannot be beaten by a farther shell.
+  for (int r = 0; r <= std::max({dims_[0], dims_[1], dims_[2]}); ++r) {
+    for (int z = c[2] - r; z <= c[2] + r; ++z)
+      for (int y = c[1] - r; y <= c[1] + r; ++y)
+        for (int x = c[0] - r; x <= c[0] + r; ++x) {
+          if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) continue;
+          if (std::max({std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2])}) != r) continue;
+          for (int f : grid_[(static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x]) {
+            const double d = (centroid_.row(f).transpose() - p).squaredNorm();
+            if (d < bestD) bestD = d, best = f;
+          }
+        }
+    if (best >= 0 && std::sqrt(bestD) <= r * cell_) break;
+  }
+  return best;
 }
 
 } // namespace spin

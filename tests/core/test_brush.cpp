@@ -122,5 +122,27 @@ TEST(Brush, TheRegionFollowsTheSurface) {
   EXPECT_EQ(again, rho);
 }
 
+// Symmetry: a dab with the x mirror paints the mirror image too, with the same values on mirrored faces.
+TEST(Brush, MirroredDabsPaintBothSides) {
+  auto sphere = test::sphereMesh(16);
+  BrushPainter painter(*sphere);
+  const SurfaceHit h = raycast(sphere->V, sphere->F, Ray{{5, 0.3, 0.2}, {-1, 0, 0}});
+  ASSERT_TRUE(h.hit);
+  Brush brush;
+  brush.radius = 0.3;
+  brush.mirror[0] = true;
+  Eigen::VectorXd rho = Eigen::VectorXd::Zero(sphere->nFaces());
+  painter.dab(h, brush, rho);
+  double left = 0, right = 0;
+  for (int f = 0; f < sphere->nFaces(); ++f) {
+    const double x = sphere->V(sphere->F(f, 0), 0) + sphere->V(sphere->F(f, 1), 0) + sphere->V(sphere->F(f, 2), 0);
+    (x > 0 ? right : left) += rho[f];
+  }
+  EXPECT_GT(right, 1.0);
+  EXPECT_NEAR(left, right, 0.05 * right); // the icosahedral sphere is symmetric across x = 0
+  // nearestFace finds the face of a point on the surface.
+  EXPECT_EQ(painter.nearestFace(h.point), h.face);
+}
+
 } // namespace
 } // namespace spin

@@ -35,6 +35,7 @@ struct Brush {
   double radius = 0.1;   // in the mesh's units, on the original surface
   double strength = 0.5; // rho units per dab for Raise/Lower; a fraction in [0, 1] for Smooth/Erase/Set
   double value = 0.0;    // the target of Set
+  bool mirror[3] = {false, false, false}; // also paint the mirror images across the planes x = 0, y = 0, z = 0
 };
 
 /// Falloff weight at distance fraction s = d / radius in [0, 1] (1 at the centre, 0 at the rim except Constant).
@@ -49,13 +50,26 @@ public:
   /// paints the same faces). The region grows from the hit face across shared edges while face centroids are
   /// within the radius, so it follows the surface and never jumps to a nearby separate sheet.
   /// @return the faces whose rho changed
+  /// With brush.mirror set, the dab is repeated at the mirror images of the centre (in the original frame),
+  /// starting from the face nearest to each image (the mirror map is computed once per mesh, on first use).
   std::vector<int> dab(const SurfaceHit& hit, const Brush& brush, Eigen::VectorXd& rhoPerFace) const;
 
+  /// The face whose centroid is nearest to p (a uniform grid over the centroids).
+  int nearestFace(const Eigen::Vector3d& p) const;
+
 private:
+  std::vector<int> dabAt(int seedFace, const Eigen::Vector3d& centre, const Brush& brush, Eigen::VectorXd& rho,
+                         const Eigen::VectorXd& before) const;
+  void buildGrid() const;
   const TriMesh& mesh_;
   std::vector<std::vector<int>> adjacent_; // faces sharing an edge
   Eigen::MatrixX3d centroid_;
   Eigen::VectorXd area_;
+  // Uniform grid of face centroids for nearestFace (built lazily).
+  mutable double cell_ = 0;
+  mutable Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  mutable Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
+  mutable std::vector<std::vector<int>> grid_;
 };
 
 } // namespace spin
