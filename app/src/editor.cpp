@@ -1163,6 +1163,16 @@ void Editor::drawStatusBar() {
 void Editor::drawSceneOverlay() {
   ImDrawList* draw = ImGui::GetBackgroundDrawList();
   const ImU32 textColor = IM_COL32(235, 235, 235, 220), dimColor = IM_COL32(200, 200, 200, 160);
+  // The brush ring at the cursor: the radius at the orbit target's depth, green to raise, purple to lower, white
+  // otherwise (the colours of the rho view).
+  const ImGuiIO& io = ImGui::GetIO();
+  if (brushEnabled_ && doc_.loaded() && sceneRect_.contains(io.MousePos.x, io.MousePos.y)) {
+    const float pixels = static_cast<float>(brush_.radius) / std::max(camera_.viewHeight(), 1e-12f) * sceneRect_.h;
+    const ImU32 ring = brush_.mode == BrushMode::Raise   ? IM_COL32(40, 170, 80, 230)
+                       : brush_.mode == BrushMode::Lower ? IM_COL32(140, 60, 180, 230)
+                                                         : IM_COL32(240, 240, 240, 200);
+    draw->AddCircle(io.MousePos, std::max(pixels, 3.0f), ring, 48, 2.0f);
+  }
   if (!doc_.loaded()) {
     const char* hint = "Open a mesh: File > Open..., Open Recent, or drop an .obj here";
     const ImVec2 size = ImGui::CalcTextSize(hint);
