@@ -97,59 +97,69 @@ std::vector<int> BrushPainter::dab(const SurfaceHit& hit, const Brush& brush, Ei
       centres.push_back(m);
     }
   }
-  const Eigen::VectorXd before = rho; // every dab of this call reads the values before it
-  std::vector<char> done(mesh_.nFaces(), 0);
+  // Every image reads rho as it was before this call: all updates are computed first, then applied (the
+  // additive modes add up where mirror images overlap, the others take the last image's value).
+  std::vector<std::pair<int, double>> updates;
+  const bool additive = brush.mode == BrushMode::Raise || brush.mode == BrushMode::Lower;
   for (size_t i = 0; i < centres.size(); ++i) {
     if (i > 0 && (centres[i] - centre).norm() < 1e-12 * (1 + centre.norm())) continue; // on the plane itself
     const int seed = i == 0 ? hit.face : nearestFace(centres[i]);
-    for (int f : dabAt(seed, centres[i], brush, rho, before))
-      if (!done[f]) done[f] = 1, changed.push_back(f);
+    const size_t first = updates.size();
+    dabAt(seed, centres[i], brush, rho, updates);
+    if (additive)
+      for (size_t k = first; k < updates.size(); ++k) updates[k].second -= rho[updates[k].first]; // as deltas
   }
+  for (const auto& [f, value] : updates) {
+    const double old = rho[f];
+    rho[f] = additive ? rho[f] + value : value;
+    if (rho[f] != old) changed.push_back(f);
+  }
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
   return changed;
 }
 
-std::vector<int> BrushPainter::dabAt(int seedFace, const Eigen::Vector3d& centre, const Brush& brush,
-                                     Eigen::VectorXd& rho, const Eigen::VectorXd& before) const {
-  std::vector<int> changed;
-  // Grow the region across edges while centroids stay within the radius.
-  std::vector<int> region = {seedFace};
-  std::vector<char> seen(mesh_.nFaces(), 0);
-  seen[seedFace] = 1;
-  for (size_t k = 0; k < region.size(); ++k)
-    for (int g : adjacent_[region[k]])
-      if (!seen[g] && (centroid_.row(g).transpose() - centre).norm() <= brush.radius) {
-        seen[g] = 1;
-        region.push_back(g);
+void BrushPainter::dabAt(int seedFace, const Eigen::Vector3d& centre, const Brush& brush, const Eigen::VectorXd& rho,
+                         std::vector<std::pair<int, double>>& updates) const {
+  // Grow the region across edges while centroids stay within the radius (stamps instead of an O(F) clear).
+  if (stamp_.size() != static_cast<size_t>(mesh_.nFaces())) stamp_.assign(mesh_.nFaces(), 0), currentStamp_ = 0;
+  if (++currentStamp_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), currentStamp_ = 1;
+  region_.assign(1, seedFace);
+  stamp_[seedFace] = currentStamp_;
+  for (size_t k = 0; k < region_.size(); ++k)
+    for (int g : adjacent_[region_[k]])
+      if (stamp_[g] != currentStamp_ && (centroid_.row(g).transpose() - centre).norm() <= brush.radius) {
+        stamp_[g] = currentStamp_;
+        region_.push_back(g);
       }
-  for (int f : region) {
+  for (int f : region_) {
     const double w = falloffWeight(brush.falloff, (centroid_.row(f).transpose() - centre).norm() / brush.radius);
     const double s = std::min(1.0, std::max(0.0, brush.strength)) * w;
-    const double old = rho[f];
+    double value = rho[f];
     switch (brush.mode) {
     case BrushMode::Raise:
-      rho[f] += brush.strength * w;
+      value += brush.strength * w;
       break;
     case BrushMode::Lower:
-      rho[f] -= brush.strength * w;
+      value -= brush.strength * w;
       break;
     case BrushMode::Erase:
-      rho[f] = before[f] * (1 - s);
+      value = rho[f] * (1 - s);
       break;
     case BrushMode::Set:
-      rho[f] = before[f] + s * (brush.value - before[f]);
+      value = rho[f] + s * (brush.value - rho[f]);
       break;
     case BrushMode::Smooth: {
       double sum = 0, weight = 0; // area-weighted mean over the face and its edge neighbours
-      for (int g : adjacent_[f]) sum += area_[g] * before[g], weight += area_[g];
-      sum += area_[f] * before[f];
+      for (int g : adjacent_[f]) sum += area_[g] * rho[g], weight += area_[g];
+      sum += area_[f] * rho[f];
       weight += area_[f];
-      rho[f] = before[f] + s * (sum / weight - before[f]);
+      value = rho[f] + s * (sum / weight - rho[f]);
       break;
     }
     }
-    if (rho[f] != old) changed.push_back(f);
+    updates.emplace_back(f, value);
   }
-  return changed;
 }
 
 void BrushPainter::buildGrid() const {

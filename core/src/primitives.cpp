@@ -63,9 +63,7 @@ void icosahedralSphere(int n, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
   for (size_t i = 0; i < tris.size(); ++i) F.row(i) = tris[i].transpose();
 }
 
-namespace {
-
-void cubeSphereImpl(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
+void cubeSphere(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
   SPIN_ASSERT(N >= 1, "N must be positive");
   std::map<std::array<int, 3>, int> index;
   std::vector<Eigen::Vector3d> points;
@@ -117,12 +115,6 @@ void cubeSphereImpl(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
   for (size_t i = 0; i < tris.size(); ++i) F.row(i) = tris[i].transpose();
 }
 
-} // namespace
-
-void cubeSphere(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
-  cubeSphereImpl(N, V, F);
-}
-
 // The stereographic atlas: two discs in the lower half of [0, 1]^2, centred at (0.25, 0.25) (north, y >= 0)
 // and (0.75, 0.25) (south), radius 0.24 at the equator.
 namespace {
@@ -155,7 +147,7 @@ ObjModel texturedSphere(int N, const std::string& mtllib, const std::string& mat
   SPIN_ASSERT(N >= 2 && N % 2 == 0, "N must be even, so the equator is an edge loop");
   Eigen::MatrixX3d V;
   Eigen::MatrixX3i F;
-  cubeSphereImpl(N, V, F);
+  cubeSphere(N, V, F);
   ObjModel m = modelFromArrays(V, F);
   m.texcoords.clear();
   for (int f = 0; f < F.rows(); ++f) {

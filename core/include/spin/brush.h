@@ -58,8 +58,9 @@ public:
   int nearestFace(const Eigen::Vector3d& p) const;
 
 private:
-  std::vector<int> dabAt(int seedFace, const Eigen::Vector3d& centre, const Brush& brush, Eigen::VectorXd& rho,
-                         const Eigen::VectorXd& before) const;
+  // One dab: the new values of the region's faces, computed from rho as it is (applied by the caller).
+  void dabAt(int seedFace, const Eigen::Vector3d& centre, const Brush& brush, const Eigen::VectorXd& rho,
+             std::vector<std::pair<int, double>>& updates) const;
   void buildGrid() const;
   const TriMesh& mesh_;
   std::vector<std::vector<int>> adjacent_; // faces sharing an edge
@@ -70,6 +71,10 @@ private:
   mutable Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   mutable Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
   mutable std::vector<std::vector<int>> grid_;
+  // Scratch of dabAt, kept so a dab costs its region, not the mesh: visit stamps per face.
+  mutable std::vector<unsigned> stamp_;
+  mutable unsigned currentStamp_ = 0;
+  mutable std::vector<int> region_;
 };
 
 } // namespace spin
