@@ -94,7 +94,7 @@ const char* surfaceModeName(SurfaceMode mode) {
 
 // === Construction
 
-Editor::Editor(EditorSettings settings) : recent_(std::move(settings.recentFilesPath)) {
+Editor::Editor(EditorSettings settings) : autoSolve_(settings.autoSolve), recent_(std::move(settings.recentFilesPath)) {
   const Status s = recent_.load();
   if (!s.ok()) message(MessageLevel::Warning, s.message);
 }
@@ -229,7 +229,7 @@ void Editor::uploadDocument() {
       message(MessageLevel::Warning, t.message);
     }
   }
-  if (doc_.rho.size() == doc_.mesh->nFaces()) renderer_->setRho(doc_.rho);
+  if (doc_.rho.size() == doc_.mesh->nFaces()) showRho();
   if (doc_.hasDeformed) {
     renderer_->updatePositions(render::Surface::Deformed, doc_.deformed);
     if (lastSolve_.result.qcPerFace.size() == doc_.mesh->nFaces())
@@ -249,8 +249,30 @@ Status Editor::recomputeRho() {
     else
       s.message = fileName(doc_.path) + ": " + s.message + " (ρ = 0)";
   }
-  if (renderer_) renderer_->setRho(doc_.rho);
+  showRho();
   return s;
+}
+
+Eigen::VectorXd Editor::effectiveRho() const {
+  return rhoGain_ == 1.0 ? doc_.rho : Eigen::VectorXd(rhoGain_ * doc_.rho);
+}
+
+void Editor::showRho() {
+  if (renderer_ && doc_.loaded() && doc_.rho.size() == doc_.mesh->nFaces()) renderer_->setRho(effectiveRho());
+}
+
+Status Editor::setRhoGain(double gain) {
+  if (!std::isfinite(gain) || std::abs(gain) > 1e6) {
+    const Status s = Status::invalid("the rho gain must be a finite number of at most 1e6 in size");
+    message(MessageLevel::Error, s.message);
+    return s;
+  }
+  if (gain == rhoGain_) return Status::success();
+  pushHistory();
+  rhoGain_ = gain;
+  showRho();
+  afterDocumentEdit();
+  return Status::success();
 }
 
 Status Editor::loadRhoImage(const std::string& path, double scale) {
@@ -319,7 +341,7 @@ std::uint64_t Editor::requestSolve() {
   SolveJob job;
   job.mesh = doc_.mesh;
   job.meshVersion = doc_.meshVersion;
-  job.rho = doc_.rho;
+  job.rho = effectiveRho();
   job.options = solveOptions_;
   job.preview = false;
   awaiting_ = worker_.submit(std::move(job));
@@ -572,8 +594,8 @@ void Editor::pickOrbitCenter(float windowX, float windowY, int framebufferHeight
   }
 }
 
-bool Editor::paintAt(float windowX, float windowY) {
-  if (!doc_.loaded() || !painter_ || framebufferHeight_ <= 0) return false;
+std::optional<SurfaceHit> Editor::pick(float windowX, float windowY) const {
+  if (!doc_.loaded() || framebufferHeight_ <= 0) return std::nullopt;
   const int px = static_cast<int>(windowX * framebufferScaleX_);
   const int py = framebufferHeight_ - 1 - static_cast<int>(windowY * framebufferScaleY_);
   for (const auto& [surface, vp] : sceneLayout(sceneViewport_)) {
@@ -589,23 +611,64 @@ bool Editor::paintAt(float windowX, float windowY) {
     ray.origin = Eigen::Vector3d(a.x, a.y, a.z);
     ray.direction = Eigen::Vector3d(b.x - a.x, b.y - a.y, b.z - a.z);
     const bool deformed = surface == render::Surface::Deformed && doc_.hasDeformed;
-    const SurfaceHit hit = raycast(deformed ? doc_.deformed : doc_.mesh->V, doc_.mesh->F, ray);
-    if (!hit.hit) return false;
-    if (doc_.rho.size() != doc_.mesh->nFaces()) doc_.rho = Eigen::VectorXd::Zero(doc_.mesh->nFaces());
-    if (!stroking_) pushHistory(); // one undo step per stroke
-    if (painter_->dab(hit, brush_, doc_.rho).empty()) return false;
-    if (renderer_) renderer_->setRho(doc_.rho);
-    stroking_ = true;
-    SolveJob job; // the live preview: the previous factor, a few steps; the newest dab wins
-    job.mesh = doc_.mesh;
-    job.meshVersion = doc_.meshVersion;
-    job.rho = doc_.rho;
-    job.options = solveOptions_;
-    job.preview = true;
-    awaiting_ = worker_.submit(std::move(job));
-    return true;
+    SurfaceHit hit = raycast(deformed ? doc_.deformed : doc_.mesh->V, doc_.mesh->F, ray);
+    if (!hit.hit) return std::nullopt;
+    if (painter_) hit.point = painter_->originalPoint(hit);
+    return hit;
   }
-  return false;
+  return std::nullopt;
+}
+
+Brush Editor::strokeBrush() const {
+  Brush b = brush_;
+  if (!ImGui::GetCurrentContext()) return b;
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.KeyShift)
+    b.mode = BrushMode::Smooth;
+  else if (io.KeyCtrl && b.mode == BrushMode::Raise)
+    b.mode = BrushMode::Lower;
+  else if (io.KeyCtrl && b.mode == BrushMode::Lower)
+    b.mode = BrushMode::Raise;
+  return b;
+}
+
+bool Editor::paintAt(float windowX, float windowY) {
+  if (!painter_) return false;
+  const std::optional<SurfaceHit> hit = pick(windowX, windowY);
+  if (!hit) return false;
+  return strokeTo(hit->point, hit->face);
+}
+
+bool Editor::paintAtSurface(const Eigen::Vector3d& point) {
+  if (!doc_.loaded() || !painter_ || !point.allFinite()) return false;
+  return strokeTo(point, -1);
+}
+
+bool Editor::strokeTo(const Eigen::Vector3d& point, int seedFace) {
+  if (doc_.rho.size() != doc_.mesh->nFaces()) doc_.rho = Eigen::VectorXd::Zero(doc_.mesh->nFaces());
+  if (!stroking_) {
+    stroke_ = strokeBrush(); // the modifiers at the start of a stroke hold for all of it
+    spacer_.reset();
+  }
+  const double step = std::max(stroke_.spacing, 0.01) * stroke_.radius;
+  const std::vector<Eigen::Vector3d> centres = spacer_.next(point, step);
+  if (centres.empty()) return stroking_; // too close to the last dab: nothing to do yet
+  if (!stroking_) pushHistory();         // one undo step per stroke
+  stroking_ = true;
+  bool changed = false;
+  for (const Eigen::Vector3d& c : centres)
+    changed |= !painter_->dabAt(c, (c - point).norm() == 0 ? seedFace : -1, stroke_, doc_.rho).empty();
+  if (!changed) return true;
+  showRho();
+  if (!autoSolve_) return true;
+  SolveJob job; // the live preview: the previous factor, a few steps; the newest dab wins
+  job.mesh = doc_.mesh;
+  job.meshVersion = doc_.meshVersion;
+  job.rho = effectiveRho();
+  job.options = solveOptions_;
+  job.preview = true;
+  awaiting_ = worker_.submit(std::move(job));
+  return true;
 }
 
 Status Editor::importRhoFile(const std::string& path) {
@@ -618,41 +681,46 @@ Status Editor::importRhoFile(const std::string& path) {
   }
   pushHistory();
   doc_.rho = std::move(rho);
-  if (renderer_) renderer_->setRho(doc_.rho);
-  message(MessageLevel::Info, "ρ from " + fileName(path));
+  const bool gainReset = rhoGain_ != 1.0;
+  rhoGain_ = 1.0; // what was imported is what the solver gets
+  showRho();
+  message(MessageLevel::Info, "ρ from " + fileName(path) + (gainReset ? " (gain reset to 1)" : ""));
   afterDocumentEdit();
   return Status::success();
 }
 
 Status Editor::exportRhoFile(const std::string& path) {
   if (!doc_.loaded()) return Status::invalid("open a mesh first");
-  const Status s = writeRhoFile(path, doc_.rho);
+  const Status s = writeRhoFile(path, effectiveRho());
   message(s.ok() ? MessageLevel::Info : MessageLevel::Error, s.ok() ? "ρ written to " + fileName(path) : s.message);
   return s;
 }
 
 void Editor::pushHistory() {
   if (!doc_.loaded()) return;
-  undo_.push_back(doc_.rho);
+  undo_.push_back(currentRhoState());
   redo_.clear();
   std::size_t bytes = 0;
-  for (const Eigen::VectorXd& r : undo_) bytes += static_cast<std::size_t>(r.size()) * sizeof(double);
+  for (const RhoState& r : undo_) bytes += static_cast<std::size_t>(r.rho.size()) * sizeof(double);
   while (bytes > kHistoryBytes && undo_.size() > 1) {
-    bytes -= static_cast<std::size_t>(undo_.front().size()) * sizeof(double);
+    bytes -= static_cast<std::size_t>(undo_.front().rho.size()) * sizeof(double);
     undo_.erase(undo_.begin());
   }
 }
 
-void Editor::restoreRho(Eigen::VectorXd rho) {
-  doc_.rho = std::move(rho);
-  if (renderer_) renderer_->setRho(doc_.rho);
+void Editor::restoreRho(RhoState state) {
+  doc_.rho = std::move(state.rho);
+  rhoGain_ = state.gain;
+  rhoScale_ = state.scale;
+  showRho();
   requestSolve();
 }
 
 bool Editor::undo() {
   if (undo_.empty() || !doc_.loaded()) return false;
-  redo_.push_back(doc_.rho);
-  Eigen::VectorXd previous = std::move(undo_.back());
+  if (stroking_) endStroke();
+  redo_.push_back(currentRhoState());
+  RhoState previous = std::move(undo_.back());
   undo_.pop_back();
   restoreRho(std::move(previous));
   return true;
@@ -660,8 +728,9 @@ bool Editor::undo() {
 
 bool Editor::redo() {
   if (redo_.empty() || !doc_.loaded()) return false;
-  undo_.push_back(doc_.rho);
-  Eigen::VectorXd next = std::move(redo_.back());
+  if (stroking_) endStroke();
+  undo_.push_back(currentRhoState());
+  RhoState next = std::move(redo_.back());
   redo_.pop_back();
   restoreRho(std::move(next));
   return true;
@@ -670,7 +739,8 @@ bool Editor::redo() {
 void Editor::endStroke() {
   if (!stroking_) return;
   stroking_ = false;
-  requestSolve(); // converge when the stroke ends
+  spacer_.reset();
+  if (autoSolve_) requestSolve(); // converge when the stroke ends
 }
 
 void Editor::handleSceneInput() {
@@ -679,9 +749,21 @@ void Editor::handleSceneInput() {
   framebufferScaleY_ = io.DisplayFramebufferScale.y > 0 ? io.DisplayFramebufferScale.y : 1.0f;
   const bool overScene = !io.WantCaptureMouse && sceneRect_.contains(io.MousePos.x, io.MousePos.y);
 
-  // Painting: left button with the brush on (Shift+left still pans, middle still pans, Alt+left orbits).
+  // F: the radius follows the mouse (right = larger) until a click; Esc or the right button restores it.
+  if (adjustingRadius_) {
+    brush_.radius = std::clamp(adjustStartRadius_ * std::exp((io.MousePos.x - adjustStartX_) / 150.0), 0.001, 10.0);
+    if (ImGui::IsMouseClicked(0) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter))) {
+      adjustingRadius_ = false;
+    } else if (ImGui::IsMouseClicked(1) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
+      brush_.radius = adjustStartRadius_;
+      adjustingRadius_ = false;
+    }
+    return;
+  }
+
+  // Painting: left button with the brush on (Ctrl inverts, Shift smooths; middle pans, Alt+left orbits).
   if (brushEnabled_ && dragButton_ < 0) {
-    if (overScene && io.MouseDown[0] && !io.KeyShift && !io.KeyAlt) {
+    if (overScene && io.MouseDown[0] && !io.KeyAlt) {
       if (ImGui::IsMouseClicked(0) || io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)
         paintAt(io.MousePos.x, io.MousePos.y);
       return;
@@ -725,6 +807,11 @@ void Editor::perform(Action action) {
     requestSolve();
     break;
   case Action::CancelSolve:
+    if (adjustingRadius_) { // Esc ends the radius drag first
+      brush_.radius = adjustStartRadius_;
+      adjustingRadius_ = false;
+      break;
+    }
     cancelSolve();
     break;
   case Action::FrameAll:
@@ -753,6 +840,28 @@ void Editor::perform(Action action) {
     break;
   case Action::ToggleHelp:
     showHelp_ = !showHelp_;
+    break;
+  case Action::ToggleBrush:
+    brushEnabled_ = !brushEnabled_;
+    break;
+  case Action::BrushSmaller:
+    brush_.radius = std::max(0.001, brush_.radius / 1.2);
+    break;
+  case Action::BrushLarger:
+    brush_.radius = std::min(10.0, brush_.radius * 1.2);
+    break;
+  case Action::AdjustBrushRadius:
+    if (adjustingRadius_) {
+      adjustingRadius_ = false; // F again keeps the radius
+    } else if (ImGui::GetCurrentContext()) {
+      adjustingRadius_ = true;
+      adjustStartX_ = ImGui::GetIO().MousePos.x;
+      adjustStartRadius_ = brush_.radius;
+      brushEnabled_ = true;
+    }
+    break;
+  case Action::ResetRho:
+    clearRho();
     break;
   case Action::Undo:
     if (!undo()) message(MessageLevel::Info, "nothing to undo");
@@ -928,13 +1037,34 @@ void Editor::drawToolsPanel() {
           scale != rhoScale_)
         setRhoScale(scale);
       ImGui::SameLine();
-      ImGui::BeginDisabled(!haveRhoImage_);
-      if (ImGui::Button("Clear ρ")) clearRho();
+      ImGui::BeginDisabled(!haveRhoImage_ && !(doc_.rho.size() > 0 && doc_.rho.cwiseAbs().maxCoeff() > 0));
+      if (ImGui::Button("Reset ρ")) clearRho();
       ImGui::EndDisabled();
-      if (doc_.loaded() && doc_.rho.size() > 0 && haveRhoImage_)
-        ImGui::Text("ρ in [%.3g, %.3g] on %d faces", doc_.rho.minCoeff(), doc_.rho.maxCoeff(),
-                    static_cast<int>(doc_.rho.size()));
-      else if (haveRhoImage_)
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("ρ = 0 everywhere: forgets the image and the paint (undoable)");
+      // The global gain: one undo step per drag of the slider.
+      float gain = static_cast<float>(rhoGain_);
+      ImGui::SetNextItemWidth(120);
+      const bool gainChanged = ImGui::DragFloat("gain", &gain, 0.01f, -100.0f, 100.0f, "%.3f");
+      if (ImGui::IsItemActivated()) gainDragStart_ = rhoGain_;
+      if (gainChanged) {
+        rhoGain_ = gain;
+        showRho();
+      }
+      if (ImGui::IsItemDeactivatedAfterEdit()) {
+        const double finalGain = rhoGain_;
+        rhoGain_ = gainDragStart_;
+        setRhoGain(finalGain);
+      }
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("the solver gets gain x the painted ρ; ρ is in 1 / (mesh length unit)");
+      if (doc_.loaded() && doc_.rho.size() > 0) {
+        const Eigen::VectorXd e = effectiveRho();
+        double radius = 1;
+        Eigen::Vector3d centre;
+        boundsOf(false, centre, radius);
+        ImGui::Text("ρ in [%.3g, %.3g] / unit; x radius: [%.3g, %.3g]", e.minCoeff(), e.maxCoeff(),
+                    e.minCoeff() * radius, e.maxCoeff() * radius);
+      } else if (haveRhoImage_)
         ImGui::TextDisabled("%s (%d x %d), no mesh yet", fileName(rhoImagePath_).c_str(), rhoImage_.width,
                             rhoImage_.height);
       else
@@ -959,6 +1089,9 @@ void Editor::drawToolsPanel() {
       ImGui::Checkbox("y", &brush_.mirror[1]);
       ImGui::SameLine();
       ImGui::Checkbox("z", &brush_.mirror[2]);
+      float spacing = static_cast<float>(brush_.spacing);
+      if (ImGui::SliderFloat("spacing", &spacing, 0.02f, 2.0f, "%.2f x radius", ImGuiSliderFlags_Logarithmic))
+        brush_.spacing = spacing;
       if (brush_.mode == BrushMode::Set) {
         float value = static_cast<float>(brush_.value);
         if (ImGui::SliderFloat("value", &value, -5.0f, 5.0f, "%.2f")) brush_.value = value;
@@ -1228,8 +1361,10 @@ void Editor::drawHelpWindow() {
   ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_FirstUseEver, ImVec2(0.5f, 0.5f));
   if (ImGui::Begin("Keys and mouse", &showHelp_, ImGuiWindowFlags_NoSavedSettings)) {
     static const char* const kRows[][2] = {
-        {"Left drag", "orbit"},
-        {"Middle drag, Shift + left drag", "pan"},
+        {"Left drag", "orbit (with the brush on: paint)"},
+        {"Middle drag, Shift + left drag", "pan (with the brush on: middle only)"},
+        {"Ctrl / Shift + left drag", "brush: inverted (raise <-> lower) / smooth"},
+        {"Alt + left drag", "orbit with the brush on"},
         {"Wheel", "zoom"},
         {"Double-click", "orbit about the surface point under the cursor"},
         {"Home, numpad .", "frame all"},
@@ -1238,6 +1373,7 @@ void Editor::drawHelpWindow() {
         {"Tab", "original / deformed / side by side"},
         {"B", "brush on / off (left-drag paints rho)"},
         {"[  ]", "brush radius smaller / larger"},
+        {"F", "brush radius follows the mouse; click sets it, Esc restores it"},
         {"Ctrl+Z", "undo the last rho edit"},
         {"Ctrl+Y, Ctrl+Shift+Z", "redo"},
         {"Space", "solve"},

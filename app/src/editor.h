@@ -49,7 +49,8 @@ struct Document {
   std::uint64_t meshVersion = 0; // bumped by every successful load
   MeshInfo info;
 
-  Eigen::VectorXd rho;               // #F rho per face (zeros without a rho source)
+  Eigen::VectorXd rho;               // #F painted rho per face (zeros without a rho source); the solver sees
+                                     // rhoGain * rho (Editor::effectiveRho)
   Eigen::MatrixX3d deformed;         // #V by 3, the last good solution
   bool hasDeformed = false;          // deformed holds a solution of this mesh
   std::uint64_t shownGeneration = 0; // solver generation of `deformed`
@@ -95,6 +96,11 @@ enum class Action {
   ExportDialog,
   ScreenshotDialog,
   ToggleHelp,
+  ToggleBrush,
+  BrushSmaller,
+  BrushLarger,
+  AdjustBrushRadius, // F: the mouse sets the radius until a click (Esc or right click restores it)
+  ResetRho,
   Undo,
   Redo,
   Quit
@@ -107,6 +113,7 @@ struct ScreenshotOptions {
 
 struct EditorSettings {
   std::string recentFilesPath; // "" = keep the recent list in memory only
+  bool autoSolve = true;       // solve after every edit of rho (a live preview while stroking)
 };
 
 class Editor {
@@ -133,8 +140,14 @@ public:
   Status loadRhoImage(const std::string& path, double scale);
   /// Recomputes rho from the loaded image with another scale.
   Status setRhoScale(double scale);
-  /// Forgets the rho image: rho = 0.
+  /// Forgets the rho image and the paint: rho = 0 (undoable).
   void clearRho();
+  /// The global gain: the solver, the rho view and the exported rho see gain * the painted rho (undoable).
+  /// rho is in units of 1 / length of the mesh file (a change of mean curvature per unit length, Sec. 4).
+  Status setRhoGain(double gain);
+  double rhoGain() const { return rhoGain_; }
+  /// rhoGain * the painted rho: what the solver gets.
+  Eigen::VectorXd effectiveRho() const;
   /// Submits the document to the solver thread (never blocks). @return its generation, 0 when nothing to solve.
   std::uint64_t requestSolve();
   void cancelSolve();
@@ -190,9 +203,15 @@ public:
   Brush& brush() { return brush_; }
   /// One dab at window coordinates (the surface under them, original or deformed view): updates rho, the
   /// renderer and submits a live-preview solve. @return false when nothing was hit. Needs a drawn scene.
+  /// Dabs are spaced along the stroke's path (Brush::spacing); Ctrl inverts raise/lower, Shift smooths.
   bool paintAt(float windowX, float windowY);
+  /// A dab at a point on (or near) the original surface, e.g. a scripted stroke in surface coordinates.
+  bool paintAtSurface(const Eigen::Vector3d& point);
   /// Ends a stroke: the full, converged solve.
   void endStroke();
+  bool stroking() const { return stroking_; }
+  /// The surface point under window coordinates (original or deformed view), mapped to the original surface.
+  std::optional<SurfaceHit> pick(float windowX, float windowY) const;
 
   // === History of rho (strokes, image loads, scale changes, clears), bounded in memory
   /// Restores rho as it was before the last edit (and solves). @return false when there is nothing to undo.
@@ -222,6 +241,9 @@ private:
   std::vector<std::pair<render::Surface, render::Viewport>> sceneLayout(const render::Viewport& area) const;
   void pickOrbitCenter(float windowX, float windowY, int framebufferHeight);
   void afterDocumentEdit(); // auto-solve
+  void showRho();           // the effective rho to the renderer
+  bool strokeTo(const Eigen::Vector3d& point, int seedFace);
+  Brush strokeBrush() const; // the brush with the modifier keys applied
 
   // === ImGui pieces
   void drawMenuBar();
@@ -243,7 +265,9 @@ private:
   SpinOptions solveOptions_;
   SolveSummary lastSolve_;
   std::string lastSolveError_;
-  bool autoSolve_ = false;
+  bool autoSolve_ = true;
+  double rhoGain_ = 1.0;
+  double gainDragStart_ = 1.0;
 
   // rho source
   std::string rhoImagePath_;
@@ -282,10 +306,21 @@ private:
   Brush brush_;
   std::unique_ptr<BrushPainter> painter_; // per mesh
   bool stroking_ = false;
+  Brush stroke_; // the brush of the stroke in progress (modifiers applied at its start)
+  StrokeSpacer spacer_;
+  bool adjustingRadius_ = false; // F: radius follows the mouse
+  float adjustStartX_ = 0;
+  double adjustStartRadius_ = 0;
   int framebufferHeight_ = 0;
-  std::vector<Eigen::VectorXd> undo_, redo_; // rho before each edit / after each undone edit
+  struct RhoState {
+    Eigen::VectorXd rho;
+    double gain = 1.0;
+    double scale = 5.0;
+  };
+  std::vector<RhoState> undo_, redo_; // before each edit / after each undone edit
+  RhoState currentRhoState() const { return {doc_.rho, rhoGain_, rhoScale_}; }
   void pushHistory();
-  void restoreRho(Eigen::VectorXd rho);
+  void restoreRho(RhoState state);
 };
 
 } // namespace spin::app

@@ -220,13 +220,16 @@ void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) 
     editor->perform(Action::CycleSurface);
     break;
   case GLFW_KEY_B:
-    editor->brushEnabled() = !editor->brushEnabled();
+    editor->perform(Action::ToggleBrush);
     break;
   case GLFW_KEY_LEFT_BRACKET:
-    editor->brush().radius = std::max(0.005, editor->brush().radius / 1.2);
+    editor->perform(Action::BrushSmaller);
     break;
   case GLFW_KEY_RIGHT_BRACKET:
-    editor->brush().radius = std::min(5.0, editor->brush().radius * 1.2);
+    editor->perform(Action::BrushLarger);
+    break;
+  case GLFW_KEY_F:
+    editor->perform(Action::AdjustBrushRadius);
     break;
   case GLFW_KEY_F1:
     editor->perform(Action::ToggleHelp);

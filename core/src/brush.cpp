@@ -78,14 +78,23 @@ BrushPainter::BrushPainter(const TriMesh& mesh) : mesh_(mesh) {
     }
 }
 
+Eigen::Vector3d BrushPainter::originalPoint(const SurfaceHit& hit) const {
+  if (hit.face < 0 || hit.face >= mesh_.nFaces()) return hit.point;
+  return hit.barycentric[0] * mesh_.V.row(mesh_.F(hit.face, 0)).transpose() +
+         hit.barycentric[1] * mesh_.V.row(mesh_.F(hit.face, 1)).transpose() +
+         hit.barycentric[2] * mesh_.V.row(mesh_.F(hit.face, 2)).transpose();
+}
+
 std::vector<int> BrushPainter::dab(const SurfaceHit& hit, const Brush& brush, Eigen::VectorXd& rho) const {
+  if (!hit.hit || hit.face < 0 || hit.face >= mesh_.nFaces()) return {};
+  return dabAt(originalPoint(hit), hit.face, brush, rho);
+}
+
+std::vector<int> BrushPainter::dabAt(const Eigen::Vector3d& centre, int seedFace, const Brush& brush,
+                                     Eigen::VectorXd& rho) const {
   std::vector<int> changed;
-  if (!hit.hit || hit.face < 0 || hit.face >= mesh_.nFaces() || !(brush.radius > 0) || rho.size() != mesh_.nFaces())
-    return changed;
-  // The hit on the original surface, through the barycentric coordinates.
-  const Eigen::Vector3d centre = hit.barycentric[0] * mesh_.V.row(mesh_.F(hit.face, 0)).transpose() +
-                                 hit.barycentric[1] * mesh_.V.row(mesh_.F(hit.face, 1)).transpose() +
-                                 hit.barycentric[2] * mesh_.V.row(mesh_.F(hit.face, 2)).transpose();
+  if (!(brush.radius > 0) || rho.size() != mesh_.nFaces() || mesh_.nFaces() == 0 || !centre.allFinite()) return changed;
+  if (seedFace < 0 || seedFace >= mesh_.nFaces()) seedFace = nearestFace(centre);
   // The centre and its mirror images (every combination of the chosen planes), each painted once.
   std::vector<Eigen::Vector3d> centres = {centre};
   for (int axis = 0; axis < 3; ++axis) {
@@ -103,9 +112,9 @@ std::vector<int> BrushPainter::dab(const SurfaceHit& hit, const Brush& brush, Ei
   const bool additive = brush.mode == BrushMode::Raise || brush.mode == BrushMode::Lower;
   for (size_t i = 0; i < centres.size(); ++i) {
     if (i > 0 && (centres[i] - centre).norm() < 1e-12 * (1 + centre.norm())) continue; // on the plane itself
-    const int seed = i == 0 ? hit.face : nearestFace(centres[i]);
+    const int seed = i == 0 ? seedFace : nearestFace(centres[i]);
     const size_t first = updates.size();
-    dabAt(seed, centres[i], brush, rho, updates);
+    grow(seed, centres[i], brush, rho, updates);
     if (additive)
       for (size_t k = first; k < updates.size(); ++k) updates[k].second -= rho[updates[k].first]; // as deltas
   }
@@ -119,8 +128,8 @@ std::vector<int> BrushPainter::dab(const SurfaceHit& hit, const Brush& brush, Ei
   return changed;
 }
 
-void BrushPainter::dabAt(int seedFace, const Eigen::Vector3d& centre, const Brush& brush, const Eigen::VectorXd& rho,
-                         std::vector<std::pair<int, double>>& updates) const {
+void BrushPainter::grow(int seedFace, const Eigen::Vector3d& centre, const Brush& brush, const Eigen::VectorXd& rho,
+                        std::vector<std::pair<int, double>>& updates) const {
   // Grow the region across edges while centroids stay within the radius (stamps instead of an O(F) clear).
   if (stamp_.size() != static_cast<size_t>(mesh_.nFaces())) stamp_.assign(mesh_.nFaces(), 0), currentStamp_ = 0;
   if (++currentStamp_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), currentStamp_ = 1;
@@ -199,6 +208,29 @@ int BrushPainter::nearestFace(const Eigen::Vector3d& p) const {
     if (best >= 0 && std::sqrt(bestD) <= r * cell_) break;
   }
   return best;
+}
+
+std::vector<Eigen::Vector3d> StrokeSpacer::next(const Eigen::Vector3d& p, double step) {
+  std::vector<Eigen::Vector3d> dabs;
+  if (!p.allFinite() || !(step > 0)) return dabs;
+  if (!started_) {
+    started_ = true;
+    last_ = p;
+    carried_ = 0;
+    dabs.push_back(p);
+    return dabs;
+  }
+  const Eigen::Vector3d d = p - last_;
+  const double length = d.norm();
+  // Dabs at path lengths step - carried, 2 step - carried, ... along the segment (at most 10000 per sample).
+  double at = step - carried_;
+  while (at <= length && dabs.size() < 10000) {
+    dabs.push_back(last_ + (at / length) * d);
+    at += step;
+  }
+  carried_ = length - (at - step);
+  last_ = p;
+  return dabs;
 }
 
 } // namespace spin

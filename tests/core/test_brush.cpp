@@ -144,5 +144,45 @@ TEST(Brush, MirroredDabsPaintBothSides) {
   EXPECT_EQ(painter.nearestFace(h.point), h.face);
 }
 
+// Stroke spacing: however the cursor samples fall along a path, the dabs sit one step apart along it.
+TEST(Brush, StrokeSpacerPlacesDabsOneStepApart) {
+  StrokeSpacer spacer;
+  const double step = 0.1;
+  std::vector<Eigen::Vector3d> dabs;
+  // Irregular samples along the x axis from 0 to 1.03: tiny moves, then a jump over several steps.
+  for (double x : {0.0, 0.01, 0.02, 0.05, 0.31, 0.32, 0.33, 0.9, 1.03}) {
+    const std::vector<Eigen::Vector3d> d = spacer.next(Eigen::Vector3d(x, 0, 0), step);
+    dabs.insert(dabs.end(), d.begin(), d.end());
+  }
+  ASSERT_EQ(dabs.size(), 11u); // 0, 0.1, ..., 1.0
+  for (size_t i = 0; i < dabs.size(); ++i) EXPECT_NEAR(dabs[i].x(), 0.1 * static_cast<double>(i), 1e-12);
+  // The spacing follows the path, not the straight line: a turn keeps the step along both legs.
+  spacer.reset();
+  dabs.clear();
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.25, 0, 0), Eigen::Vector3d(0.25, 0.25, 0)}) {
+    const std::vector<Eigen::Vector3d> d = spacer.next(p, step);
+    dabs.insert(dabs.end(), d.begin(), d.end());
+  }
+  ASSERT_EQ(dabs.size(), 5u); // path lengths 0, 0.1, 0.2, 0.3, 0.4
+  EXPECT_NEAR((dabs[3] - Eigen::Vector3d(0.25, 0.05, 0)).norm(), 0, 1e-12);
+  EXPECT_TRUE(spacer.next(Eigen::Vector3d(1, 1, 1), 0).empty()); // a zero step places nothing
+}
+
+// A dab at a point off the face list (a spaced dab between samples) paints like a dab from a ray hit there.
+TEST(Brush, DabAtAPointMatchesTheDabOfAHit) {
+  auto sphere = test::sphereMesh(16);
+  BrushPainter painter(*sphere);
+  const SurfaceHit h = raycast(sphere->V, sphere->F, Ray{{0.2, 0.1, 5}, {0, 0, -1}});
+  ASSERT_TRUE(h.hit);
+  Brush brush;
+  brush.radius = 0.25;
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(sphere->nFaces()), b = a;
+  painter.dab(h, brush, a);
+  painter.dabAt(painter.originalPoint(h), -1, brush, b);
+  EXPECT_GT(a.sum(), 0.1);
+  EXPECT_EQ(a, b);
+}
+
 } // namespace
 } // namespace spin

@@ -162,7 +162,7 @@ TEST(Editor, DroppedFilesOpenTheMeshAndTheRhoImage) {
 TEST(Editor, AnOutcomeForAClosedMeshIsDropped) {
   const std::string dir = tmpDir("stale");
   writeAssets(dir, 16);
-  Editor editor(EditorSettings{""});
+  Editor editor(EditorSettings{"", /*autoSolve=*/false}); // the second open must not solve again
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
   ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
   editor.requestSolve();

@@ -36,6 +36,22 @@ struct Brush {
   double strength = 0.5; // rho units per dab for Raise/Lower; a fraction in [0, 1] for Smooth/Erase/Set
   double value = 0.0;    // the target of Set
   bool mirror[3] = {false, false, false}; // also paint the mirror images across the planes x = 0, y = 0, z = 0
+  double spacing = 0.25;                  // distance between the dabs of a stroke, as a fraction of the radius (> 0)
+};
+
+/// Places the dabs of a stroke at even spacing along the path of cursor samples (on the original surface), the
+/// way a paint program spaces its stamps: the first sample gets a dab, then one every `step` of path length, so
+/// a fast drag leaves no gaps and a slow one does not pile dabs onto one spot.
+class StrokeSpacer {
+public:
+  void reset() { started_ = false, carried_ = 0; }
+  /// @return the dab centres for the next sample p (possibly none), step > 0.
+  std::vector<Eigen::Vector3d> next(const Eigen::Vector3d& p, double step);
+
+private:
+  bool started_ = false;
+  Eigen::Vector3d last_ = Eigen::Vector3d::Zero(); // the previous sample
+  double carried_ = 0;                             // path length since the last dab
 };
 
 /// Falloff weight at distance fraction s = d / radius in [0, 1] (1 at the centre, 0 at the rim except Constant).
@@ -53,14 +69,20 @@ public:
   /// With brush.mirror set, the dab is repeated at the mirror images of the centre (in the original frame),
   /// starting from the face nearest to each image (the mirror map is computed once per mesh, on first use).
   std::vector<int> dab(const SurfaceHit& hit, const Brush& brush, Eigen::VectorXd& rhoPerFace) const;
+  /// The same dab centred at a point of (or near) the original surface, growing from seedFace (-1: the face
+  /// nearest to the centre): the dabs a StrokeSpacer places between two cursor samples.
+  std::vector<int> dabAt(const Eigen::Vector3d& centre, int seedFace, const Brush& brush,
+                         Eigen::VectorXd& rhoPerFace) const;
+  /// The point of `hit` on the original surface (through its barycentric coordinates).
+  Eigen::Vector3d originalPoint(const SurfaceHit& hit) const;
 
   /// The face whose centroid is nearest to p (a uniform grid over the centroids).
   int nearestFace(const Eigen::Vector3d& p) const;
 
 private:
   // One dab: the new values of the region's faces, computed from rho as it is (applied by the caller).
-  void dabAt(int seedFace, const Eigen::Vector3d& centre, const Brush& brush, const Eigen::VectorXd& rho,
-             std::vector<std::pair<int, double>>& updates) const;
+  void grow(int seedFace, const Eigen::Vector3d& centre, const Brush& brush, const Eigen::VectorXd& rho,
+            std::vector<std::pair<int, double>>& updates) const;
   void buildGrid() const;
   const TriMesh& mesh_;
   std::vector<std::vector<int>> adjacent_; // faces sharing an edge
