@@ -116,9 +116,9 @@ spin_warnings(spinpaint-cli)
 # === The editor: GLFW + Dear ImGui glue around render and core.
 if(SPIN_BUILD_GUI)
   # The editor's document and panels, without a window: shared by the executable and the UI tests.
-  add_library(spin_editor STATIC app/src/editor.cpp app/src/file_dialog.cpp)
+  add_library(spin_editor STATIC app/src/editor.cpp app/src/file_dialog.cpp app/src/session.cpp)
   target_include_directories(spin_editor PUBLIC app/src)
-  target_link_libraries(spin_editor PUBLIC spin::render PkgConfig::IMGUI OpenGL::GL)
+  target_link_libraries(spin_editor PUBLIC spin::render PkgConfig::IMGUI OpenGL::GL PRIVATE nlohmann_json::nlohmann_json)
   spin_warnings(spin_editor)
   add_executable(spinpaint app/src/main.cpp)
   target_link_libraries(spinpaint PRIVATE spin_editor PkgConfig::GLFW)

@@ -25,7 +25,17 @@ namespace spin::app {
 namespace {
 
 // What the open file dialog is for.
-enum DialogPurpose { kNone = 0, kOpenMesh, kOpenRho, kExport, kScreenshot, kImportRhoFile, kExportRhoFile };
+enum DialogPurpose {
+  kNone = 0,
+  kOpenMesh,
+  kOpenRho,
+  kExport,
+  kScreenshot,
+  kImportRhoFile,
+  kExportRhoFile,
+  kSaveSession,
+  kExportRhoImage
+};
 
 constexpr std::size_t kMaxMessages = 200;
 const ImVec4 kErrorColor(1.0f, 0.42f, 0.38f, 1.0f);
@@ -33,6 +43,7 @@ const ImVec4 kWarningColor(1.0f, 0.8f, 0.35f, 1.0f);
 const ImVec4 kOkColor(0.55f, 0.9f, 0.55f, 1.0f);
 
 const std::vector<std::string> kMeshExtensions = {".obj"};
+const std::vector<std::string> kOpenExtensions = {".obj", ".spinpaint"};
 const std::vector<std::string> kImageExtensions = {".png", ".jpg", ".jpeg", ".tga", ".bmp", ".psd",
                                                    ".gif", ".hdr", ".pic",  ".pnm", ".pgm", ".ppm"};
 
@@ -94,12 +105,19 @@ const char* surfaceModeName(SurfaceMode mode) {
 
 // === Construction
 
-Editor::Editor(EditorSettings settings) : autoSolve_(settings.autoSolve), recent_(std::move(settings.recentFilesPath)) {
+Editor::Editor(EditorSettings settings)
+    : autoSolve_(settings.autoSolve), recent_(settings.recentFilesPath), settings_(std::move(settings)) {
   const Status s = recent_.load();
   if (!s.ok()) message(MessageLevel::Warning, s.message);
 }
 
-Editor::~Editor() = default;
+Editor::~Editor() {
+  // A clean exit: the recovery file this run wrote has served its purpose (a crash leaves it for the next run).
+  if (wroteRecovery_ && !settings_.recoveryPath.empty()) {
+    std::error_code ec;
+    fs::remove(settings_.recoveryPath, ec);
+  }
+}
 
 void Editor::attachRenderer(std::unique_ptr<render::Renderer> renderer) {
   renderer_ = std::move(renderer);
@@ -129,7 +147,8 @@ void Editor::showLoadError(const std::string& text) {
 
 std::string Editor::windowTitle() const {
   if (!doc_.loaded()) return "SpinPaint";
-  return "SpinPaint - " + fileName(doc_.path);
+  const std::string name = sessionPath_.empty() ? fileName(doc_.path) : fileName(sessionPath_);
+  return std::string(dirty_ ? "* " : "") + "SpinPaint - " + name;
 }
 
 // === Document
@@ -146,7 +165,11 @@ Status Editor::openMesh(const std::string& path) {
     if (!fs::exists(path, ec)) recent_.remove(path);
     return s;
   }
+  sessionPath_.clear();
+  return adoptMesh(path, std::move(model), std::move(mesh));
+}
 
+Status Editor::adoptMesh(const std::string& path, ObjModel model, TriMesh mesh) {
   worker_.cancelAll(); // a solve of the old mesh must not land on the new one
   awaiting_ = 0;
   doc_.path = absoluteOrSame(path);
@@ -156,6 +179,8 @@ Status Editor::openMesh(const std::string& path) {
   ++doc_.meshVersion;
   painter_ = std::make_unique<BrushPainter>(*shared);
   stroking_ = false;
+  dirty_ = false;
+  autosavePending_ = false;
   undo_.clear(); // rho of another mesh cannot come back
   redo_.clear();
   doc_.deformed = shared->V;
@@ -345,6 +370,7 @@ std::uint64_t Editor::requestSolve() {
   job.options = solveOptions_;
   job.preview = false;
   awaiting_ = worker_.submit(std::move(job));
+  previewInFlight_ = previewWanted_ = false;
   return awaiting_;
 }
 
@@ -352,10 +378,18 @@ void Editor::cancelSolve() {
   if (!solving()) return;
   worker_.cancelAll();
   awaiting_ = 0;
+  previewInFlight_ = previewWanted_ = false;
   message(MessageLevel::Info, "solve cancelled");
 }
 
 bool Editor::pollSolver() {
+  const bool changed = takeOutcome();
+  if (!worker_.busy()) previewInFlight_ = false;
+  if (previewWanted_ && !previewInFlight_ && stroking_ && doc_.loaded()) submitPreview(); // dabs since the last
+  return changed;
+}
+
+bool Editor::takeOutcome() {
   const bool busy = worker_.busy(); // read before taking: a job publishes its outcome before it stops being busy
   std::optional<SolveOutcome> outcome = worker_.takeOutcome();
   if (!outcome) {
@@ -407,7 +441,7 @@ bool Editor::pollSolver() {
   return true;
 }
 
-Status Editor::exportDeformed(const std::string& path) {
+Status Editor::exportDeformed(const std::string& path, ExportFrame frame) {
   Status s;
   if (!doc_.loaded())
     s = Status::invalid("nothing to export: open a mesh first");
@@ -418,6 +452,12 @@ Status Editor::exportDeformed(const std::string& path) {
     std::vector<Eigen::Vector3d> positions = doc_.model.positions; // unused `v` keep theirs
     for (std::size_t i = 0; i < positions.size() && i < m.objToVertex.size(); ++i)
       if (m.objToVertex[i] >= 0) positions[i] = doc_.deformed.row(m.objToVertex[i]).transpose();
+    if (frame == ExportFrame::Normalised) {
+      Eigen::Vector3d centre;
+      double radius = 1;
+      boundsOf(true, centre, radius);
+      for (Eigen::Vector3d& p : positions) p = (p - centre) / radius;
+    }
     s = writeObj(path, doc_.model, positions);
   }
   if (s.ok())
@@ -484,18 +524,233 @@ Status Editor::screenshot(const std::string& path, const ScreenshotOptions& opti
 void Editor::openDropped(const std::vector<std::string>& paths) {
   bool meshOpened = false;
   for (const std::string& p : paths) {
-    if (lowerExtension(p) == ".obj") {
+    if (lowerExtension(p) == ".obj" || lowerExtension(p) == kSessionExtension) {
       if (meshOpened) {
         message(MessageLevel::Warning, "one mesh at a time: ignored " + fileName(p));
         continue;
       }
-      openMesh(p);
+      requestOpen(p);
       meshOpened = true;
     } else if (isImagePath(p)) {
       loadRhoImage(p, rhoScale_);
     } else {
       message(MessageLevel::Warning, "cannot open " + fileName(p) + ": drop an .obj mesh or a ρ image");
     }
+  }
+}
+
+// === Sessions, autosave, recovery
+
+Status Editor::open(const std::string& path) {
+  return lowerExtension(path) == kSessionExtension ? openSession(path) : openMesh(path);
+}
+
+void Editor::requestOpen(const std::string& path) {
+  confirmThen([this, path] { open(path); });
+}
+
+void Editor::markEdited() {
+  dirty_ = true;
+  if (!autosavePending_) editedAt_ = std::chrono::steady_clock::now();
+  autosavePending_ = true;
+}
+
+SessionData Editor::sessionData() const {
+  SessionData d;
+  d.meshPath = doc_.path;
+  d.nVertices = doc_.mesh ? doc_.mesh->nVertices() : 0;
+  d.nFaces = doc_.mesh ? doc_.mesh->nFaces() : 0;
+  d.rho = doc_.rho.size() == d.nFaces ? doc_.rho : Eigen::VectorXd::Zero(d.nFaces);
+  d.rhoGain = rhoGain_;
+  d.rhoImagePath = haveRhoImage_ ? rhoImagePath_ : std::string();
+  d.rhoScale = rhoScale_;
+  d.brush = brush_;
+  d.brushEnabled = brushEnabled_;
+  d.solver = solveOptions_;
+  d.autoSolve = autoSolve_;
+  d.camera = camera_;
+  d.draw = drawOptions_;
+  d.surfaceMode = static_cast<int>(surfaceMode_);
+  return d;
+}
+
+Status Editor::saveSession(const std::string& path) {
+  Status s = doc_.loaded() ? Status::success() : Status::invalid("nothing to save: open a mesh first");
+  if (s.ok() && solveOptions_.boundary == BoundaryCondition::Given)
+    message(MessageLevel::Warning, "the session keeps no tangent file: its boundary condition is saved as free");
+  if (s.ok()) s = writeSession(path, sessionData());
+  if (!s.ok()) {
+    message(MessageLevel::Error, s.message);
+    return s;
+  }
+  sessionPath_ = absoluteOrSame(path);
+  dirty_ = false;
+  autosavePending_ = false;
+  discardRecovery(); // everything is in the session now
+  const Status recent = recent_.add(sessionPath_);
+  if (!recent.ok()) message(MessageLevel::Warning, recent.message);
+  message(MessageLevel::Info, "session saved to " + path);
+  return s;
+}
+
+Status Editor::openSession(const std::string& path) {
+  SessionData d;
+  Status s = readSession(path, d);
+  ObjModel model;
+  TriMesh mesh;
+  if (s.ok()) {
+    s = loadMesh(d.meshPath, model, mesh);
+    if (!s.ok()) s.message = fileName(path) + ": its mesh cannot be opened: " + s.message;
+  }
+  if (s.ok() && (mesh.nFaces() != d.nFaces || mesh.nVertices() != d.nVertices))
+    s = Status::invalid(fileName(path) + ": its mesh " + d.meshPath + " has " + std::to_string(mesh.nVertices()) +
+                        " vertices and " + std::to_string(mesh.nFaces()) + " faces, the session was saved with " +
+                        std::to_string(d.nVertices) + " and " + std::to_string(d.nFaces));
+  if (!s.ok()) {
+    message(MessageLevel::Error, s.message); // the open document stays as it was
+    showLoadError(s.message);
+    return s;
+  }
+  // Settings first (adoptMesh solves with them when auto-solve is on), then the mesh, then rho.
+  brush_ = d.brush;
+  brushEnabled_ = d.brushEnabled;
+  solveOptions_ = d.solver;
+  autoSolve_ = false; // one solve below, after rho is in place
+  drawOptions_ = d.draw;
+  surfaceMode_ = static_cast<SurfaceMode>(std::clamp(d.surfaceMode, 0, 2));
+  haveRhoImage_ = false;
+  rhoImage_ = GrayImage{};
+  rhoImagePath_.clear();
+  rhoPathField_.clear();
+  adoptMesh(d.meshPath, std::move(model), std::move(mesh));
+  autoSolve_ = d.autoSolve;
+  doc_.rho = d.rho;
+  rhoGain_ = d.rhoGain;
+  rhoScale_ = d.rhoScale;
+  if (!d.rhoImagePath.empty()) {
+    // The image is remembered (and watched) but not re-applied: the session's rho is what was painted.
+    GrayImage image;
+    if (loadGrayImage(d.rhoImagePath, image).ok()) {
+      rhoImage_ = std::move(image);
+      haveRhoImage_ = true;
+      rhoImagePath_ = d.rhoImagePath;
+      rhoPathField_ = rhoImagePath_;
+      std::error_code ec;
+      rhoImageTime_ = fs::last_write_time(rhoImagePath_, ec);
+    } else {
+      message(MessageLevel::Warning, "the session's ρ image " + d.rhoImagePath + " is gone (ρ is kept)");
+    }
+  }
+  showRho();
+  camera_ = d.camera;
+  frameOnFirstSolution_ = false;
+  needsFrame_ = false;
+  sessionPath_ = absoluteOrSame(path);
+  dirty_ = false;
+  autosavePending_ = false;
+  const Status recent = recent_.add(sessionPath_);
+  if (!recent.ok()) message(MessageLevel::Warning, recent.message);
+  message(MessageLevel::Info, "session " + fileName(path) + " opened");
+  requestSolve();
+  return Status::success();
+}
+
+Status Editor::autosaveNow() {
+  if (settings_.recoveryPath.empty() || !doc_.loaded() || !dirty_) return Status::success();
+  std::error_code ec;
+  fs::create_directories(fs::path(settings_.recoveryPath).parent_path(), ec);
+  const Status s = writeSession(settings_.recoveryPath, sessionData());
+  autosavedAt_ = std::chrono::steady_clock::now();
+  if (s.ok()) {
+    wroteRecovery_ = true;
+    autosavePending_ = false;
+  } else {
+    message(MessageLevel::Warning, "autosave failed: " + s.message);
+  }
+  return s;
+}
+
+void Editor::tick() {
+  const auto now = std::chrono::steady_clock::now();
+  const auto seconds = [&](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(now - t).count();
+  };
+  // Autosave: the edit is at most autosaveSeconds old when it reaches the disk; a failed write retries later.
+  if (autosavePending_ && !stroking_ && !settings_.recoveryPath.empty() &&
+      seconds(editedAt_) >= settings_.autosaveSeconds && seconds(autosavedAt_) >= settings_.autosaveSeconds / 2)
+    autosaveNow();
+  // The rho image: reloaded (an undoable edit) when its file changes, checked twice a second.
+  if (haveRhoImage_ && !rhoImagePath_.empty() && !stroking_ && seconds(watchedAt_) >= 0.5) {
+    watchedAt_ = now;
+    std::error_code ec;
+    const fs::file_time_type t = fs::last_write_time(rhoImagePath_, ec);
+    if (!ec && t != rhoImageTime_) {
+      GrayImage image;
+      const Status s = loadGrayImage(rhoImagePath_, image);
+      if (s.ok()) {
+        rhoImageTime_ = t;
+        pushHistory();
+        rhoImage_ = std::move(image);
+        const Status r = recomputeRho();
+        message(r.ok() ? MessageLevel::Info : MessageLevel::Warning,
+                r.ok() ? "ρ image " + fileName(rhoImagePath_) + " changed on disk: reloaded" : r.message);
+        afterDocumentEdit();
+      } // else: a half-written file; the next check tries again
+    }
+  }
+}
+
+void Editor::checkForRecovery() {
+  std::error_code ec;
+  if (settings_.recoveryPath.empty() || !fs::is_regular_file(settings_.recoveryPath, ec)) return;
+  recoveryOffered_ = true;
+  openRecoveryPopup_ = true;
+}
+
+Status Editor::recover() {
+  recoveryOffered_ = false;
+  const Status s = openSession(settings_.recoveryPath);
+  if (!s.ok()) return s;
+  sessionPath_.clear(); // the recovered work belongs to no file yet
+  dirty_ = true;
+  markEdited();
+  message(MessageLevel::Info, "recovered the unsaved work of the last run");
+  return s;
+}
+
+void Editor::discardRecovery() {
+  recoveryOffered_ = false;
+  if (settings_.recoveryPath.empty()) return;
+  std::error_code ec;
+  fs::remove(settings_.recoveryPath, ec);
+  wroteRecovery_ = false;
+}
+
+void Editor::confirmThen(std::function<void()> then) {
+  if (!dirty_) {
+    then();
+    return;
+  }
+  unsavedPrompt_ = std::make_unique<std::function<void()>>(std::move(then));
+  openUnsavedPopup_ = true;
+}
+
+void Editor::answerUnsavedPrompt(int answer) {
+  if (!unsavedPrompt_) return;
+  std::function<void()> then = std::move(*unsavedPrompt_);
+  unsavedPrompt_.reset();
+  if (answer == 0) {
+    if (!sessionPath_.empty()) {
+      if (saveSession(sessionPath_).ok()) then();
+    } else {
+      afterSave_ = std::move(then);
+      openDialog(kSaveSession);
+    }
+  } else if (answer == 1) {
+    discardRecovery();
+    dirty_ = false;
+    autosavePending_ = false;
+    then();
   }
 }
 
@@ -661,14 +916,25 @@ bool Editor::strokeTo(const Eigen::Vector3d& point, int seedFace) {
   if (!changed) return true;
   showRho();
   if (!autoSolve_) return true;
-  SolveJob job; // the live preview: the previous factor, a few steps; the newest dab wins
+  // One preview in flight at a time: a dab during a running preview waits for it (pollSolver submits the
+  // newest rho then), so previews keep landing while the cursor moves instead of cancelling each other.
+  if (previewInFlight_ && worker_.busy())
+    previewWanted_ = true;
+  else
+    submitPreview();
+  return true;
+}
+
+void Editor::submitPreview() {
+  SolveJob job; // the live preview: the previous factor, a few steps
   job.mesh = doc_.mesh;
   job.meshVersion = doc_.meshVersion;
   job.rho = effectiveRho();
   job.options = solveOptions_;
   job.preview = true;
   awaiting_ = worker_.submit(std::move(job));
-  return true;
+  previewInFlight_ = true;
+  previewWanted_ = false;
 }
 
 Status Editor::importRhoFile(const std::string& path) {
@@ -698,6 +964,7 @@ Status Editor::exportRhoFile(const std::string& path) {
 
 void Editor::pushHistory() {
   if (!doc_.loaded()) return;
+  markEdited();
   undo_.push_back(currentRhoState());
   redo_.clear();
   std::size_t bytes = 0;
@@ -709,6 +976,7 @@ void Editor::pushHistory() {
 }
 
 void Editor::restoreRho(RhoState state) {
+  markEdited();
   doc_.rho = std::move(state.rho);
   rhoGain_ = state.gain;
   rhoScale_ = state.scale;
@@ -870,7 +1138,19 @@ void Editor::perform(Action action) {
     if (!redo()) message(MessageLevel::Info, "nothing to redo");
     break;
   case Action::Quit:
-    quit_ = true;
+    confirmThen([this] { quit_ = true; });
+    break;
+  case Action::OpenSessionDialog:
+    openDialog(kOpenMesh);
+    break;
+  case Action::SaveSession:
+    if (!sessionPath_.empty())
+      saveSession(sessionPath_);
+    else
+      openDialog(kSaveSession);
+    break;
+  case Action::SaveSessionAs:
+    openDialog(kSaveSession);
     break;
   }
 }
@@ -883,7 +1163,14 @@ void Editor::openDialog(int purpose) {
   const std::string stem = doc_.loaded() ? fs::path(doc_.path).stem().string() : std::string("spinpaint");
   switch (purpose) {
   case kOpenMesh:
-    dialog_.open("Open mesh", FileDialogMode::Open, kMeshExtensions, doc_.path);
+    dialog_.open("Open mesh or session", FileDialogMode::Open, kOpenExtensions,
+                 sessionPath_.empty() ? doc_.path : sessionPath_);
+    break;
+  case kSaveSession:
+    if (!doc_.loaded()) return;
+    dialog_.open("Save session", FileDialogMode::Save, {kSessionExtension},
+                 sessionPath_.empty() ? (fs::path(folder.empty() ? "." : folder) / (stem + kSessionExtension)).string()
+                                      : sessionPath_);
     break;
   case kOpenRho:
     dialog_.open("Open ρ image", FileDialogMode::Open, kImageExtensions,
@@ -955,16 +1242,19 @@ void Editor::drawMenuBar() {
       ImGui::Separator();
       if (ImGui::MenuItem("Clear list")) recent_.clear();
       ImGui::EndMenu();
-      if (!chosen.empty()) openMesh(chosen);
+      if (!chosen.empty()) requestOpen(chosen);
     }
     if (ImGui::MenuItem("Open ρ image...", "Ctrl+I")) openDialog(kOpenRho);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Save session", "Ctrl+S", false, doc_.loaded())) perform(Action::SaveSession);
+    if (ImGui::MenuItem("Save session as...", "Ctrl+Shift+S", false, doc_.loaded())) openDialog(kSaveSession);
     ImGui::Separator();
     if (ImGui::MenuItem("Import ρ file...", nullptr, false, doc_.loaded())) openDialog(kImportRhoFile);
     if (ImGui::MenuItem("Export ρ file...", nullptr, false, doc_.loaded())) openDialog(kExportRhoFile);
     if (ImGui::MenuItem("Export deformed OBJ...", "Ctrl+E", false, doc_.hasDeformed)) openDialog(kExport);
     if (ImGui::MenuItem("Screenshot...", "Ctrl+P", false, renderer_ != nullptr)) openDialog(kScreenshot);
     ImGui::Separator();
-    if (ImGui::MenuItem("Quit", "Ctrl+Q")) quit_ = true;
+    if (ImGui::MenuItem("Quit", "Ctrl+Q")) perform(Action::Quit);
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
@@ -1426,7 +1716,11 @@ void Editor::drawDialogs() {
   dialogPurpose_ = kNone;
   switch (purpose) {
   case kOpenMesh:
-    openMesh(path);
+    requestOpen(path);
+    break;
+  case kSaveSession:
+    if (saveSession(path).ok() && afterSave_) afterSave_();
+    afterSave_ = nullptr;
     break;
   case kOpenRho:
     loadRhoImage(path, rhoScale_);
@@ -1468,6 +1762,55 @@ void Editor::drawModals() {
     }
     ImGui::SameLine();
     if (ImGui::Button("Copy message")) ImGui::SetClipboardText(loadError_.c_str());
+    ImGui::EndPopup();
+  }
+
+  const char* unsavedTitle = "Unsaved changes";
+  if (openUnsavedPopup_) {
+    ImGui::OpenPopup(unsavedTitle);
+    openUnsavedPopup_ = false;
+  }
+  ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (ImGui::BeginPopupModal(unsavedTitle, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("The painted ρ of %s has changes that no session holds.", fileName(doc_.path).c_str());
+    ImGui::TextDisabled(sessionPath_.empty() ? "Save asks for a session file." : "Save writes %s.",
+                        fileName(sessionPath_).c_str());
+    int answer = -1;
+    if (ImGui::Button("Save", ImVec2(120, 0))) answer = 0;
+    ImGui::SameLine();
+    if (ImGui::Button("Don't save", ImVec2(120, 0))) answer = 1;
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) answer = 2;
+    if (answer >= 0) {
+      ImGui::CloseCurrentPopup();
+      answerUnsavedPrompt(answer);
+    }
+    ImGui::EndPopup();
+  }
+
+  const char* recoveryTitle = "Recover unsaved work?";
+  if (openRecoveryPopup_) {
+    ImGui::OpenPopup(recoveryTitle);
+    openRecoveryPopup_ = false;
+  }
+  ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (ImGui::BeginPopupModal(recoveryTitle, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::TextUnformatted("The last run of SpinPaint ended with unsaved changes; they were autosaved.");
+    ImGui::TextDisabled("%s", settings_.recoveryPath.c_str());
+    if (ImGui::Button("Recover", ImVec2(120, 0))) {
+      ImGui::CloseCurrentPopup();
+      recover();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Discard", ImVec2(120, 0))) {
+      ImGui::CloseCurrentPopup();
+      discardRecovery();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Later", ImVec2(120, 0))) {
+      ImGui::CloseCurrentPopup();
+      recoveryOffered_ = false; // the file stays for the next start
+    }
     ImGui::EndPopup();
   }
 }

@@ -9,6 +9,7 @@
 // modal. Scene input comes from ImGui's IO (mouse) and from perform() (keys mapped by the platform layer).
 
 #include "file_dialog.h"
+#include "session.h"
 #include "spin/brush.h"
 
 #include "spin/obj_io.h"
@@ -21,7 +22,10 @@
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
+#include <chrono>
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -94,6 +98,9 @@ enum class Action {
   OpenMeshDialog,
   OpenRhoDialog,
   ExportDialog,
+  OpenSessionDialog,
+  SaveSession, // to the session's file, or a dialog when there is none yet
+  SaveSessionAs,
   ScreenshotDialog,
   ToggleHelp,
   ToggleBrush,
@@ -114,7 +121,13 @@ struct ScreenshotOptions {
 struct EditorSettings {
   std::string recentFilesPath; // "" = keep the recent list in memory only
   bool autoSolve = true;       // solve after every edit of rho (a live preview while stroking)
+  std::string recoveryPath;    // autosave target while there are unsaved changes; "" = no autosave
+  double autosaveSeconds = 30; // at most this long between an edit and its autosave
 };
+
+/// Export in the original frame and units, or normalised: the bounding box centred at the origin and the
+/// largest distance from that centre 1 (the same similarity for every vertex, so the shape is the same).
+enum class ExportFrame { Original, Normalised };
 
 class Editor {
 public:
@@ -158,8 +171,40 @@ public:
   Status importRhoFile(const std::string& path);
   /// Writes rho, one value per face (%.17g), atomically.
   Status exportRhoFile(const std::string& path);
-  /// Writes the model with the deformed positions (unused `v` keep theirs), atomically.
-  Status exportDeformed(const std::string& path);
+  /// Writes the model with the deformed positions (unused `v` keep theirs), atomically: UVs, normals' indices,
+  /// materials, groups and the face order as read; the MTL and the texture beside it when they are not there.
+  Status exportDeformed(const std::string& path, ExportFrame frame = ExportFrame::Original);
+  /// Opens a mesh (.obj) or a session (.spinpaint) by its extension.
+  Status open(const std::string& path);
+  /// Like open() from the UI: asks about unsaved changes first.
+  void requestOpen(const std::string& path);
+
+  // === Sessions (session.h), autosave and recovery
+  Status saveSession(const std::string& path);
+  /// Opens the session's mesh and restores rho, gain, brush, solver, camera and display. On failure nothing
+  /// changes.
+  Status openSession(const std::string& path);
+  const std::string& sessionPath() const { return sessionPath_; }
+  /// There are edits of rho that no session file holds.
+  bool unsavedChanges() const { return dirty_; }
+  /// Call once per frame: autosaves when due and reloads a rho image that changed on disk.
+  void tick();
+  /// Writes the recovery file now (when there are unsaved changes). @return its status.
+  Status autosaveNow();
+  /// A recovery file from an earlier run that did not end cleanly (offered in a modal).
+  bool recoveryOffered() const { return recoveryOffered_; }
+  /// Looks for a recovery file (call once at start); shows the offer when there is one.
+  void checkForRecovery();
+  /// Opens the recovery file as an unsaved document.
+  Status recover();
+  /// Deletes the recovery file.
+  void discardRecovery();
+  /// Runs `then` now when there are no unsaved changes, else after the unsaved-changes prompt (Save, Don't
+  /// save, Cancel). The platform layer routes the window's close button through perform(Action::Quit).
+  void confirmThen(std::function<void()> then);
+  bool unsavedPromptShown() const { return unsavedPrompt_ != nullptr; }
+  /// Answers the unsaved-changes prompt (as its buttons do): 0 save, 1 don't save, 2 cancel.
+  void answerUnsavedPrompt(int answer);
   /// Renders the scene (without the panels) offscreen and writes a PNG. Needs the renderer.
   Status screenshot(const std::string& path, const ScreenshotOptions& options);
   /// Opens dropped files: the first .obj as the mesh, an image as the rho image.
@@ -243,6 +288,9 @@ private:
   void afterDocumentEdit(); // auto-solve
   void showRho();           // the effective rho to the renderer
   bool strokeTo(const Eigen::Vector3d& point, int seedFace);
+  void submitPreview();
+  bool takeOutcome(); // pollSolver's part that shows a finished outcome
+  bool previewInFlight_ = false, previewWanted_ = false;
   Brush strokeBrush() const; // the brush with the modifier keys applied
 
   // === ImGui pieces
@@ -321,6 +369,24 @@ private:
   RhoState currentRhoState() const { return {doc_.rho, rhoGain_, rhoScale_}; }
   void pushHistory();
   void restoreRho(RhoState state);
+
+  // === Sessions
+  Status adoptMesh(const std::string& path, ObjModel model, TriMesh mesh);
+  SessionData sessionData() const;
+  std::string sessionPath_;
+  bool dirty_ = false;
+  EditorSettings settings_;
+  std::chrono::steady_clock::time_point editedAt_{}, autosavedAt_{};
+  bool autosavePending_ = false; // edits since the last autosave
+  bool wroteRecovery_ = false;   // this run wrote the recovery file (a clean exit removes it)
+  bool recoveryOffered_ = false, openRecoveryPopup_ = false;
+  std::unique_ptr<std::function<void()>> unsavedPrompt_; // the action waiting on the prompt
+  bool openUnsavedPopup_ = false;
+  std::function<void()> afterSave_; // run when the Save dialog of the prompt saves
+  // rho image watching
+  std::filesystem::file_time_type rhoImageTime_{};
+  std::chrono::steady_clock::time_point watchedAt_{};
+  void markEdited();
 };
 
 } // namespace spin::app

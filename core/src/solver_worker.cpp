@@ -52,6 +52,7 @@ std::uint64_t SolverWorker::submit(SolveJob job) {
     std::lock_guard<std::mutex> lock(mutex_);
     generation = latest_.fetch_add(1, std::memory_order_acq_rel) + 1;
     pending_ = Pending{std::move(job), generation}; // replaces; never queues
+    finished_.reset(); // an outcome not taken yet is superseded: only the newest generation is delivered
     if (running_.load(std::memory_order_acquire) == 0) setStage(SolveStage::Waiting);
     busy_.store(true, std::memory_order_release);
   }

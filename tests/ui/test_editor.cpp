@@ -47,6 +47,15 @@ void writeAssets(const std::string& dir, int resolution = 8) {
   std::ofstream(dir + "/broken.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 3\n";
 }
 
+/// Settings of a test editor: no autosave unless asked.
+EditorSettings testSettings(const std::string& recent = "", bool autoSolve = true, const std::string& recovery = "") {
+  EditorSettings s;
+  s.recentFilesPath = recent;
+  s.autoSolve = autoSolve;
+  s.recoveryPath = recovery;
+  return s;
+}
+
 /// An ImGui context with no backend (ImGui's example_null): display size, a built font atlas, no ini file.
 struct HeadlessImGui {
   HeadlessImGui() {
@@ -79,7 +88,7 @@ bool waitForSolve(Editor& editor, double timeoutSeconds = 60) {
 TEST(Editor, FailedOpenKeepsTheDocumentAndShowsTheMessage) {
   const std::string dir = tmpDir("open");
   writeAssets(dir);
-  Editor editor(EditorSettings{dir + "/recent.txt"});
+  Editor editor(testSettings(dir + "/recent.txt"));
   EXPECT_FALSE(editor.document().loaded());
   const Status missing = editor.openMesh(dir + "/nothing.obj");
   EXPECT_FALSE(missing.ok());
@@ -112,7 +121,7 @@ TEST(Editor, FailedOpenKeepsTheDocumentAndShowsTheMessage) {
 TEST(Editor, SolveExportAndAFailedSolveKeepsTheLastGoodSurface) {
   const std::string dir = tmpDir("solve");
   writeAssets(dir);
-  Editor editor(EditorSettings{""});
+  Editor editor(testSettings());
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
   ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
   EXPECT_GT(editor.document().rho.maxCoeff(), 1.0);
@@ -150,7 +159,7 @@ TEST(Editor, DroppedFilesOpenTheMeshAndTheRhoImage) {
   const std::string dir = tmpDir("drop");
   writeAssets(dir);
   std::ofstream(dir + "/notes.txt") << "not a mesh";
-  Editor editor(EditorSettings{""});
+  Editor editor(testSettings());
   editor.openDropped({dir + "/notes.txt", dir + "/sphere.obj", dir + "/rho.png"});
   ASSERT_TRUE(editor.document().loaded());
   EXPECT_EQ(fs::path(editor.rhoImagePath()).filename(), "rho.png");
@@ -162,7 +171,7 @@ TEST(Editor, DroppedFilesOpenTheMeshAndTheRhoImage) {
 TEST(Editor, AnOutcomeForAClosedMeshIsDropped) {
   const std::string dir = tmpDir("stale");
   writeAssets(dir, 16);
-  Editor editor(EditorSettings{"", /*autoSolve=*/false}); // the second open must not solve again
+  Editor editor(testSettings("", /*autoSolve=*/false)); // the second open must not solve again
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
   ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
   editor.requestSolve();
@@ -180,7 +189,7 @@ TEST(Editor, BrushStrokePaintsRhoAndConvergesOnRelease) {
   HeadlessImGui imgui;
   ImGuiIO& io = ImGui::GetIO();
   {
-    Editor editor(EditorSettings{""});
+    Editor editor(testSettings());
     auto frame = [&] {
       ImGui::NewFrame();
       editor.drawUi();
@@ -275,7 +284,7 @@ TEST(Editor, PanelsDrawWithABareImGuiContext) {
   writeAssets(dir);
   HeadlessImGui imgui;
   {
-    Editor editor(EditorSettings{""});
+    Editor editor(testSettings());
     auto frame = [&] {
       ImGui::NewFrame();
       editor.drawUi();
@@ -299,9 +308,218 @@ TEST(Editor, PanelsDrawWithABareImGuiContext) {
     for (int i = 0; i < 3; ++i) frame();
     EXPECT_TRUE(editor.loadErrorShown());
     EXPECT_EQ(editor.surfaceMode(), SurfaceMode::SideBySide);
+    // The rho image is an unsaved change: Quit asks first; Cancel keeps the editor, Don't save quits.
+    ASSERT_TRUE(editor.unsavedChanges());
     editor.perform(Action::Quit);
+    EXPECT_FALSE(editor.quitRequested());
+    EXPECT_TRUE(editor.unsavedPromptShown());
+    for (int i = 0; i < 3; ++i) frame(); // the prompt draws
+    editor.answerUnsavedPrompt(2);
+    EXPECT_FALSE(editor.quitRequested());
+    EXPECT_FALSE(editor.unsavedPromptShown());
+    editor.perform(Action::Quit);
+    editor.answerUnsavedPrompt(1);
     EXPECT_TRUE(editor.quitRequested());
   }
+}
+
+// Sessions: what was painted, the gain, the brush, the solver and the camera come back exactly, and the solve
+// of the reopened session gives the same surface. Malformed sessions get a message and change nothing.
+TEST(Editor, SessionRoundTripRestoresTheSameResult) {
+  const std::string dir = tmpDir("session");
+  writeAssets(dir);
+  Eigen::VectorXd rho;
+  Eigen::MatrixX3d deformed;
+  {
+    Editor editor(testSettings());
+    ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+    editor.brush().radius = 0.4;
+    editor.brush().strength = 1.25;
+    editor.brush().falloff = Falloff::Linear;
+    editor.brush().mirror[1] = true;
+    ASSERT_TRUE(editor.paintAtSurface(Eigen::Vector3d(0, 0, 1)));
+    ASSERT_TRUE(editor.paintAtSurface(Eigen::Vector3d(0.3, 0, 0.95)));
+    editor.endStroke();
+    ASSERT_TRUE(editor.setRhoGain(1.5).ok());
+    editor.camera().azimuth = 71.5f;
+    editor.solveOptions().tolerance = 1e-11;
+    ASSERT_TRUE(waitForSolve(editor));
+    ASSERT_TRUE(editor.document().hasDeformed);
+    EXPECT_TRUE(editor.unsavedChanges());
+    EXPECT_EQ(editor.windowTitle().rfind("* ", 0), 0u); // the title says so
+    ASSERT_TRUE(editor.saveSession(dir + "/work.spinpaint").ok());
+    EXPECT_FALSE(editor.unsavedChanges());
+    rho = editor.document().rho;
+    deformed = editor.document().deformed;
+    EXPECT_GT(rho.maxCoeff(), 0.5);
+  }
+  Editor editor(testSettings());
+  ASSERT_TRUE(editor.openSession(dir + "/work.spinpaint").ok());
+  EXPECT_EQ(editor.document().rho, rho); // exact doubles
+  EXPECT_EQ(editor.rhoGain(), 1.5);
+  EXPECT_EQ(editor.brush().radius, 0.4);
+  EXPECT_EQ(editor.brush().strength, 1.25);
+  EXPECT_EQ(editor.brush().falloff, Falloff::Linear);
+  EXPECT_TRUE(editor.brush().mirror[1]);
+  EXPECT_EQ(editor.camera().azimuth, 71.5f);
+  EXPECT_EQ(editor.solveOptions().tolerance, 1e-11);
+  EXPECT_FALSE(editor.unsavedChanges());
+  ASSERT_TRUE(waitForSolve(editor));
+  ASSERT_TRUE(editor.document().hasDeformed);
+  EXPECT_LT((editor.document().deformed - deformed).cwiseAbs().maxCoeff(), 1e-8);
+
+  // Hostile or stale sessions: each a clear message, and the open session stays.
+  const std::string good = [&] {
+    std::ifstream in(dir + "/work.spinpaint");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  auto variant = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = good;
+    EXPECT_NE(text.find(from), std::string::npos) << from;
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+      text.replace(at, from.size(), to);
+    std::ofstream(dir + "/" + name) << text;
+    return dir + "/" + name;
+  };
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {variant("truncated.spinpaint", good.substr(good.size() / 2), ""), "JSON"},
+      {variant("faces.spinpaint", "\"mesh_faces\":", "\"mesh_faces\": 7, \"x\":"), "rho"},
+      {variant("nan.spinpaint", "\"rho\": [", "\"rho\": [\"a\","), "rho"},
+      {variant("gain.spinpaint", "\"rho_gain\":", "\"rho_gain\": 1e300, \"y\":"), "rho_gain"},
+      {variant("mode.spinpaint", "\"mode\": \"raise\"", "\"mode\": \"explode\""), "brush.mode"},
+      {variant("mesh.spinpaint", "sphere.obj", "gone.obj"), "gone.obj"}, // both the relative and absolute path
+      {variant("version.spinpaint", "\"version\": 1", "\"version\": 99"), "newer"}};
+  for (const auto& [path, expected] : bad) {
+    const Status s = editor.openSession(path);
+    EXPECT_FALSE(s.ok()) << path;
+    EXPECT_NE(s.message.find(expected), std::string::npos) << s.message;
+    EXPECT_EQ(editor.document().rho, rho) << path;
+    EXPECT_EQ(fileName(editor.sessionPath()), "work.spinpaint");
+  }
+}
+
+// Autosave: an edit reaches the recovery file; a later editor finds it, offers it, and recovers the same rho as
+// unsaved work. A clean exit removes the file.
+TEST(Editor, AutosaveWritesARecoveryFileThatALaterRunRecovers) {
+  const std::string dir = tmpDir("recovery");
+  writeAssets(dir);
+  const std::string recovery = dir + "/recovery" + kSessionExtension;
+  const std::string kept = dir + "/kept" + kSessionExtension;
+  Eigen::VectorXd rho;
+  {
+    EditorSettings settings = testSettings("", false, recovery);
+    settings.autosaveSeconds = 0; // due at once
+    Editor editor(settings);
+    ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+    editor.tick();
+    EXPECT_FALSE(fs::exists(recovery)); // nothing unsaved yet
+    ASSERT_TRUE(editor.paintAtSurface(Eigen::Vector3d(0, 1, 0)));
+    editor.endStroke();
+    editor.tick();
+    ASSERT_TRUE(fs::exists(recovery));
+    rho = editor.document().rho;
+    fs::copy_file(recovery, kept); // what a crash would have left
+  }
+  EXPECT_FALSE(fs::exists(recovery)); // the clean exit removed it
+  Editor editor(testSettings("", false, kept));
+  editor.checkForRecovery();
+  ASSERT_TRUE(editor.recoveryOffered());
+  ASSERT_TRUE(editor.recover().ok());
+  EXPECT_EQ(editor.document().rho, rho);
+  EXPECT_TRUE(editor.unsavedChanges()); // recovered work belongs to no file yet
+  EXPECT_TRUE(editor.sessionPath().empty());
+  editor.discardRecovery();
+  EXPECT_FALSE(fs::exists(kept));
+}
+
+// The rho image is watched: a new version on disk is reloaded (an undoable edit).
+TEST(Editor, ARhoImageThatChangesOnDiskIsReloaded) {
+  const std::string dir = tmpDir("watch");
+  writeAssets(dir);
+  Editor editor(testSettings("", false));
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  const Eigen::VectorXd before = editor.document().rho;
+  editor.tick();
+  GrayImage flat;
+  flat.width = 8;
+  flat.height = 4;
+  flat.values.assign(32, 0.75); // rho = (2 * 0.75 - 1) * 5 = 2.5 everywhere
+  ASSERT_TRUE(writeGrayPng(dir + "/rho.png", flat).ok());
+  fs::last_write_time(dir + "/rho.png", fs::last_write_time(dir + "/rho.png") + std::chrono::seconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  editor.tick();
+  EXPECT_NEAR(editor.document().rho.minCoeff(), 2.5, 0.02);
+  EXPECT_NEAR(editor.document().rho.maxCoeff(), 2.5, 0.02);
+  ASSERT_TRUE(editor.undo());
+  EXPECT_EQ(editor.document().rho, before);
+  ASSERT_TRUE(waitForSolve(editor));
+}
+
+// The gain scales what the solver and the exported rho see, not what was painted; gain changes are undoable.
+// Ctrl inverts the brush for a stroke.
+TEST(Editor, GainAndInvertedStrokes) {
+  const std::string dir = tmpDir("gain");
+  writeAssets(dir);
+  HeadlessImGui imgui;
+  Editor editor(testSettings("", false));
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  editor.brush().radius = 0.3;
+  ImGui::GetIO().KeyCtrl = true; // read at the start of the stroke
+  ASSERT_TRUE(editor.paintAtSurface(Eigen::Vector3d(1, 0, 0)));
+  ImGui::GetIO().KeyCtrl = false;
+  editor.endStroke();
+  const Eigen::VectorXd painted = editor.document().rho;
+  EXPECT_LT(painted.minCoeff(), -0.2); // raise inverted: lowered
+  EXPECT_EQ(painted.maxCoeff(), 0.0);
+  ASSERT_TRUE(editor.setRhoGain(-2.0).ok());
+  EXPECT_EQ(editor.document().rho, painted);
+  EXPECT_TRUE(editor.effectiveRho().isApprox(-2.0 * painted));
+  ASSERT_TRUE(editor.exportRhoFile(dir + "/rho.txt").ok());
+  Eigen::VectorXd written;
+  ASSERT_TRUE(rhoFromFile(dir + "/rho.txt", static_cast<int>(painted.size()), written).ok());
+  EXPECT_TRUE(written.isApprox(-2.0 * painted));
+  EXPECT_FALSE(editor.setRhoGain(std::nan("")).ok());
+  EXPECT_EQ(editor.rhoGain(), -2.0);
+  ASSERT_TRUE(editor.undo());
+  EXPECT_EQ(editor.rhoGain(), 1.0);
+  EXPECT_EQ(editor.document().rho, painted);
+  ASSERT_TRUE(waitForSolve(editor));
+}
+
+// A burst of dabs without the UI polling in between: only the newest generation is delivered, and it is the
+// solution of the final rho.
+TEST(Editor, ABurstOfDabsDeliversOnlyTheNewestGeneration) {
+  const std::string dir = tmpDir("burst");
+  writeAssets(dir, 16);
+  Editor editor(testSettings());
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  ASSERT_TRUE(waitForSolve(editor)); // the identity, and the worker's set-up
+  const std::uint64_t before = editor.document().shownGeneration;
+  editor.brush().radius = 0.3;
+  editor.brush().spacing = 0.1;
+  for (int i = 0; i < 40; ++i)
+    editor.paintAtSurface(Eigen::Vector3d(std::cos(0.05 * i), std::sin(0.05 * i), 0.0)); // 40 previews
+  editor.endStroke();                                                                    // the converged solve
+  int shown = 0;
+  std::uint64_t last = before;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (editor.solving() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    if (editor.pollSolver()) {
+      ++shown;
+      EXPECT_GT(editor.document().shownGeneration, last); // never an older one after a newer
+      last = editor.document().shownGeneration;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  editor.pollSolver();
+  EXPECT_EQ(shown, 1); // the converged solve; the previews it superseded never arrive
+  EXPECT_FALSE(editor.lastSolve().result.preview);
+  // The shown surface is the converged solve of the final rho.
+  SpinSolver solver(editor.document().mesh);
+  const SpinResult fresh = solver.solve(editor.effectiveRho(), editor.solveOptions());
+  ASSERT_TRUE(fresh.status.ok());
+  EXPECT_LT((fresh.positions - editor.document().deformed).cwiseAbs().maxCoeff(), 1e-6);
 }
 
 TEST(FileDialog, ListsFoldersFirstAndFiltersByExtension) {

@@ -72,7 +72,8 @@ public:
   SolverWorker(const SolverWorker&) = delete;
   SolverWorker& operator=(const SolverWorker&) = delete;
 
-  /// UI thread. Replaces the pending job (latest wins) and makes the running one stale.
+  /// UI thread. Replaces the pending job (latest wins), makes the running one stale and drops a finished
+  /// outcome not taken yet (it is older than this job).
   /// @return the job's generation (1, 2, ...), as found again in its SolveOutcome
   std::uint64_t submit(SolveJob job);
 

@@ -1,0 +1,47 @@
+#pragma once
+// Session files: everything needed to pick up work where it was left (issue 4). JSON (nlohmann), one object:
+//
+//   format "spinpaint-session", version 1,
+//   mesh (absolute path) and mesh_relative (from the session's folder; tried first, so a moved folder works),
+//   mesh_vertices / mesh_faces (checked on load: rho is per face and must fit the mesh),
+//   rho (painted, per face, exact doubles), rho_gain, rho_image / rho_scale (the image rho came from, if any),
+//   brush, solver, camera and display settings.
+//
+// Writing is atomic (temporary file, then rename). Reading validates every field before anything is used: a
+// malformed or hostile file gets a message naming the file and the field, never a partial session.
+
+#include "spin/brush.h"
+#include "spin/render/camera.h"
+#include "spin/render/renderer.h"
+#include "spin/spin_solver.h"
+#include "spin/status.h"
+
+#include <Eigen/Core>
+#include <string>
+
+namespace spin::app {
+
+struct SessionData {
+  std::string meshPath; // absolute when written by the editor
+  int nVertices = 0, nFaces = 0;
+  Eigen::VectorXd rho; // #F, painted
+  double rhoGain = 1.0;
+  std::string rhoImagePath; // "" when rho did not come from an image
+  double rhoScale = 5.0;
+  Brush brush;
+  bool brushEnabled = false;
+  SpinOptions solver; // variant, placement, tolerance, maxIterations, boundary, rotateDegrees
+  bool autoSolve = true;
+  render::OrbitCamera camera;
+  render::DrawOptions draw; // view, wireframe, uvScale, rhoRange, textureRepeat, colorBar, background
+  int surfaceMode = 1;      // SurfaceMode as an int (0 original, 1 deformed, 2 side by side)
+};
+
+/// File extension of sessions.
+inline const char* kSessionExtension = ".spinpaint";
+
+Status writeSession(const std::string& path, const SessionData& session);
+/// On failure `out` is left as it was.
+Status readSession(const std::string& path, SessionData& out);
+
+} // namespace spin::app
