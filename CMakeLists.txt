@@ -17,6 +17,8 @@ find_package(spectra REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# libpng for 16-bit grayscale PNGs of rho (stb_image_write writes 8 bits only; stb_image reads 16).
+find_package(PNG REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
 
@@ -57,7 +59,7 @@ target_include_directories(spin_core PUBLIC core/include)
 target_compile_features(spin_core PUBLIC cxx_std_17)
 target_link_libraries(spin_core
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE Spectra::Spectra tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY} BLAS::BLAS)
+  PRIVATE Spectra::Spectra tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY} BLAS::BLAS PNG::PNG)
 target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 spin_warnings(spin_core)
 
@@ -116,7 +118,7 @@ spin_warnings(spinpaint-cli)
 # === The editor: GLFW + Dear ImGui glue around render and core.
 if(SPIN_BUILD_GUI)
   # The editor's document and panels, without a window: shared by the executable and the UI tests.
-  add_library(spin_editor STATIC app/src/editor.cpp app/src/file_dialog.cpp app/src/session.cpp)
+  add_library(spin_editor STATIC app/src/editor.cpp app/src/file_dialog.cpp app/src/session.cpp app/src/script.cpp)
   target_include_directories(spin_editor PUBLIC app/src)
   target_link_libraries(spin_editor PUBLIC spin::render PkgConfig::IMGUI OpenGL::GL PRIVATE nlohmann_json::nlohmann_json)
   spin_warnings(spin_editor)

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 BUILD_DIR=${1:-build}
 
 PACKAGES=(
-  cmake ninja-build g++ pkg-config zlib1g-dev
+  cmake ninja-build g++ pkg-config zlib1g-dev libpng-dev
   libeigen3-dev libspectra-dev libtinyobjloader-dev libstb-dev nlohmann-json3-dev
   libsuitesparse-dev libopenblas0-pthread libopenblas-dev
   libgtest-dev libbenchmark-dev

@@ -71,7 +71,7 @@ if(SPIN_BUILD_GUI)
 endif()
 if(SPIN_BUILD_GUI)
   add_executable(spin_window_tests ui/test_editor_window.cpp)
-  target_link_libraries(spin_window_tests PRIVATE GTest::gtest_main ${STB_LIBRARY})
+  target_link_libraries(spin_window_tests PRIVATE spin::core GTest::gtest_main ${STB_LIBRARY})
   target_include_directories(spin_window_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
   target_compile_definitions(spin_window_tests PRIVATE SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
     SPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPIN_EDITOR="$<TARGET_FILE:spinpaint>")

@@ -955,6 +955,26 @@ Status Editor::importRhoFile(const std::string& path) {
   return Status::success();
 }
 
+Status Editor::exportRhoImage(const std::string& path, int bits) {
+  Status s = doc_.loaded() ? Status::success() : Status::invalid("open a mesh first");
+  GrayImage image;
+  if (s.ok()) {
+    const int w = haveRhoImage_ ? rhoImage_.width : 1024, h = haveRhoImage_ ? rhoImage_.height : 1024;
+    s = rhoToImage(*doc_.mesh, effectiveRho(), rhoScale_, w, h, image);
+  }
+  if (s.ok()) s = writeGrayPng(path, image, bits);
+  if (s.ok() && doc_.rho.size() && effectiveRho().cwiseAbs().maxCoeff() > std::abs(rhoScale_))
+    message(MessageLevel::Warning, "|ρ| exceeds the scale " + format("%.3g", rhoScale_) + ": the image clips it");
+  message(s.ok() ? MessageLevel::Info : MessageLevel::Error,
+          s.ok() ? "ρ image written to " + fileName(path) + " (" + std::to_string(bits) + " bit)" : s.message);
+  return s;
+}
+
+std::optional<Eigen::Vector3d> Editor::snapToSurface(const Eigen::Vector3d& p) const {
+  if (!painter_ || !p.allFinite()) return std::nullopt;
+  return painter_->snap(p);
+}
+
 Status Editor::exportRhoFile(const std::string& path) {
   if (!doc_.loaded()) return Status::invalid("open a mesh first");
   const Status s = writeRhoFile(path, effectiveRho());
@@ -1183,9 +1203,27 @@ void Editor::openDialog(int purpose) {
     }
     dialog_.open("Export deformed OBJ", FileDialogMode::Save, kMeshExtensions,
                  (fs::path(folder.empty() ? "." : folder) / (stem + "-deformed.obj")).string());
+    dialog_.setExtraWidgets([this] {
+      ImGui::Checkbox("normalised (centred, radius 1)", &exportNormalised_);
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("off: the original frame and units (the solve's placement); on: the bounding box centred "
+                          "at the origin, the farthest vertex at distance 1");
+    });
     break;
   case kImportRhoFile:
     dialog_.open("Import ρ (one value per face)", FileDialogMode::Open, {".txt"}, folder);
+    break;
+  case kExportRhoImage:
+    if (!doc_.loaded()) return;
+    dialog_.open("Export ρ image (through the UVs)", FileDialogMode::Save, {".png"},
+                 (fs::path(folder.empty() ? "." : folder) / (stem + "-rho.png")).string());
+    dialog_.setExtraWidgets([this] {
+      ImGui::RadioButton("16 bit", &rhoImageBits_, 16);
+      ImGui::SameLine();
+      ImGui::RadioButton("8 bit", &rhoImageBits_, 8);
+      ImGui::SameLine();
+      ImGui::TextDisabled("gray = (ρ / %.3g + 1) / 2", rhoScale_);
+    });
     break;
   case kExportRhoFile:
     if (!doc_.loaded()) return;
@@ -1251,6 +1289,8 @@ void Editor::drawMenuBar() {
     ImGui::Separator();
     if (ImGui::MenuItem("Import ρ file...", nullptr, false, doc_.loaded())) openDialog(kImportRhoFile);
     if (ImGui::MenuItem("Export ρ file...", nullptr, false, doc_.loaded())) openDialog(kExportRhoFile);
+    if (ImGui::MenuItem("Export ρ image...", nullptr, false, doc_.loaded() && doc_.mesh->hasUV))
+      openDialog(kExportRhoImage);
     if (ImGui::MenuItem("Export deformed OBJ...", "Ctrl+E", false, doc_.hasDeformed)) openDialog(kExport);
     if (ImGui::MenuItem("Screenshot...", "Ctrl+P", false, renderer_ != nullptr)) openDialog(kScreenshot);
     ImGui::Separator();
@@ -1726,7 +1766,7 @@ void Editor::drawDialogs() {
     loadRhoImage(path, rhoScale_);
     break;
   case kExport:
-    exportDeformed(path);
+    exportDeformed(path, exportNormalised_ ? ExportFrame::Normalised : ExportFrame::Original);
     break;
   case kScreenshot:
     screenshot(path, screenshotOptions_);
@@ -1736,6 +1776,9 @@ void Editor::drawDialogs() {
     break;
   case kExportRhoFile:
     exportRhoFile(path);
+    break;
+  case kExportRhoImage:
+    exportRhoImage(path, rhoImageBits_);
     break;
   default:
     break;

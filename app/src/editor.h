@@ -171,6 +171,13 @@ public:
   Status importRhoFile(const std::string& path);
   /// Writes rho, one value per face (%.17g), atomically.
   Status exportRhoFile(const std::string& path);
+  /// Writes rho as a grayscale PNG through the UVs (SpinXForm's mapping with the current scale: gray
+  /// g = (rho / scale + 1) / 2), 8 or 16 bits, the size of the loaded rho image or 1024 x 1024. Reading it back
+  /// as the rho image gives rho again (up to the pixels' resolution).
+  Status exportRhoImage(const std::string& path, int bits = 16);
+  /// The closest point of the original surface to p (scripted strokes are snapped with it).
+  std::optional<Eigen::Vector3d> snapToSurface(const Eigen::Vector3d& p) const;
+  bool& autoSolve() { return autoSolve_; }
   /// Writes the model with the deformed positions (unused `v` keep theirs), atomically: UVs, normals' indices,
   /// materials, groups and the face order as read; the MTL and the texture beside it when they are not there.
   Status exportDeformed(const std::string& path, ExportFrame frame = ExportFrame::Original);
@@ -335,6 +342,8 @@ private:
   FileDialog dialog_;
   int dialogPurpose_ = 0;
   ScreenshotOptions screenshotOptions_;
+  int rhoImageBits_ = 16;
+  bool exportNormalised_ = false;
   std::vector<Message> messages_;
   int errorCount_ = 0;
   std::string loadError_; // non-empty: the load-error modal is up

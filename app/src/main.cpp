@@ -4,6 +4,7 @@
 
 #include "editor.h"
 #include "file_dialog.h"
+#include "script.h"
 
 #include "spin/render/renderer.h"
 #include "spin/spin_solver.h"
@@ -48,17 +49,26 @@ struct CommandLine {
   double timeout = 300.0; // seconds to wait for the solve in --screenshot mode
   int width = 1400, height = 900;
   bool noRecent = false;
+  std::string script;   // --script FILE: run editor actions, exit 0 when all worked
+  bool recover = false; // --recover: reopen the autosaved work of a run that did not end cleanly, unasked
+  bool noAutosave = false;
+  double autosaveSeconds = 30;
 };
 
 void printUsage(std::FILE* out) {
   std::fprintf(out,
-               "usage: spinpaint [MESH.obj] [--rho-image IMG] [--rho-scale S] [--variant standard|generalized|"
-               "spinxform]\n"
+               "usage: spinpaint [MESH.obj | SESSION.spinpaint] [--rho-image IMG] [--rho-scale S]\n"
+               "                 [--variant standard|generalized|spinxform]\n"
                "                 [--tolerance T] [--max-iterations N]\n"
                "                 [--view texture|checker|grid|rho|qc|shaded|flat] [--side-by-side] [--wireframe]\n"
                "                 [--orthographic] [--size WxH] [--solve] [--no-recent]\n"
                "                 [--screenshot OUT.png [--frames N] [--timeout SECONDS]]\n"
+               "                 [--script FILE] [--recover] [--no-autosave] [--autosave-seconds S]\n"
                "\n"
+               "  --script FILE    run the editor actions in FILE (see the README), then exit: 0 when every\n"
+               "                   command worked, 1 when one failed (its line is printed), 2 for a bad script\n"
+               "  --recover        reopen the autosaved work of a run that did not end cleanly without asking\n"
+               "  --no-autosave    do not write the recovery file (default: 30 s after an unsaved edit)\n"
                "  --solve          press Solve once the mesh is loaded\n"
                "  --screenshot     render N frames (default 30; with --solve, until the solve is shown), save the\n"
                "                   window as a PNG and exit: 0 when everything worked, 1 when anything failed\n"
@@ -127,6 +137,18 @@ int parseCommandLine(int argc, char** argv, CommandLine& cl) {
       cl.solve = true;
     } else if (a == "--no-recent") {
       cl.noRecent = true;
+    } else if (a == "--script") {
+      const char* v = value("--script");
+      if (!v) return kUsageError;
+      cl.script = v;
+    } else if (a == "--recover") {
+      cl.recover = true;
+    } else if (a == "--no-autosave") {
+      cl.noAutosave = true;
+    } else if (a == "--autosave-seconds") {
+      const char* v = value("--autosave-seconds");
+      if (!v || !parseNumber(v, cl.autosaveSeconds) || cl.autosaveSeconds < 0)
+        return usageError("--autosave-seconds needs seconds >= 0");
     } else if (a == "--screenshot") {
       const char* v = value("--screenshot");
       if (!v) return kUsageError;
@@ -186,6 +208,9 @@ void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) 
       break;
     case GLFW_KEY_Q:
       editor->perform(Action::Quit);
+      break;
+    case GLFW_KEY_S:
+      editor->perform((mods & GLFW_MOD_SHIFT) ? Action::SaveSessionAs : Action::SaveSession);
       break;
     case GLFW_KEY_Z:
       editor->perform((mods & GLFW_MOD_SHIFT) ? Action::Redo : Action::Undo);
@@ -287,6 +312,9 @@ int runEditor(GLFWwindow* window, const CommandLine& cl) {
   {
     EditorSettings settings;
     if (!cl.noRecent && !configDirectory().empty()) settings.recentFilesPath = configDirectory() + "/recent.txt";
+    if (!cl.noAutosave && !configDirectory().empty())
+      settings.recoveryPath = configDirectory() + "/recovery" + kSessionExtension;
+    settings.autosaveSeconds = cl.autosaveSeconds;
     Editor editor(settings);
 
     glfwSetWindowUserPointer(window, &editor);
@@ -313,29 +341,47 @@ int runEditor(GLFWwindow* window, const CommandLine& cl) {
       editor.drawOptions().wireframe = cl.wireframe;
       editor.camera().orthographic = cl.orthographic;
       if (cl.sideBySide) editor.setSurfaceMode(SurfaceMode::SideBySide);
-      if (!cl.mesh.empty()) editor.openMesh(cl.mesh);
+      if (cl.recover) {
+        editor.checkForRecovery();
+        if (editor.recoveryOffered() && !editor.recover().ok()) rc = kFailure;
+      } else if (cl.mesh.empty() && cl.script.empty()) {
+        editor.checkForRecovery(); // offered in a modal
+      }
+      if (!cl.mesh.empty()) editor.open(cl.mesh);
       if (!cl.rhoImage.empty()) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
       if (cl.solve) editor.requestSolve();
 
-      const bool batch = !cl.screenshot.empty();
+      std::unique_ptr<ScriptRunner> script;
+      if (!cl.script.empty()) {
+        std::vector<ScriptCommand> commands;
+        parseScript(cl.script, commands); // checked before the window opened
+        script = std::make_unique<ScriptRunner>(std::move(commands), cl.script,
+                                                std::filesystem::absolute(cl.script).parent_path().string());
+      }
+      const bool batch = !cl.screenshot.empty() || script;
       const auto start = std::chrono::steady_clock::now();
       std::string title;
       int frame = 0;
       bool finished = false;
-      while (!finished && !glfwWindowShouldClose(window) && !editor.quitRequested()) {
+      while (!finished && !(batch && glfwWindowShouldClose(window)) && !editor.quitRequested()) {
         // Idle: wait for events (at most 50 ms). Solving: keep drawing the progress, but at a rate that leaves
         // the CPU to the solver (software GL shares it). Batch: as fast as possible unless a solve runs.
         if (editor.solving())
           glfwWaitEventsTimeout(1.0 / 20.0);
-        else if (batch)
+        else if (batch && !script)
           glfwPollEvents();
         else
-          glfwWaitEventsTimeout(editor.animating() ? 1.0 / 60.0 : 0.05);
+          glfwWaitEventsTimeout(editor.animating() || script ? 1.0 / 60.0 : 0.05);
         if (glfwGetWindowAttrib(window, GLFW_ICONIFIED)) {
           editor.pollSolver();
           continue;
         }
         editor.pollSolver();
+        editor.tick();
+        if (glfwWindowShouldClose(window) && !batch) {
+          glfwSetWindowShouldClose(window, GLFW_FALSE); // the close button asks about unsaved changes
+          editor.perform(Action::Quit);
+        }
 
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
@@ -358,7 +404,18 @@ int runEditor(GLFWwindow* window, const CommandLine& cl) {
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         ++frame;
 
-        if (batch && frame >= cl.frames) {
+        if (script && frame >= 2) { // the panels have laid out the view
+          const ScriptRunner::State state = script->step(editor);
+          if (state == ScriptRunner::State::Failed) {
+            std::fprintf(stderr, "spinpaint: %s\n", script->error().c_str());
+            rc = kFailure;
+            finished = true;
+          } else if (state == ScriptRunner::State::Done) {
+            finished = true;
+          }
+        }
+
+        if (!cl.screenshot.empty() && frame >= cl.frames) {
           const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           if (!editor.solving()) {
             const Status s = saveWindow(cl.screenshot, width, height);
@@ -404,6 +461,14 @@ int main(int argc, char** argv) {
   const int parsed = parseCommandLine(argc, argv, cl);
   if (parsed < 0) return 0;
   if (parsed > 0) return parsed;
+  if (!cl.script.empty()) { // a bad script fails before a window opens
+    std::vector<ScriptCommand> commands;
+    const spin::Status s = parseScript(cl.script, commands);
+    if (!s.ok()) {
+      std::fprintf(stderr, "spinpaint: %s\n", s.message.c_str());
+      return kUsageError;
+    }
+  }
 
   glfwSetErrorCallback(onGlfwError);
   if (!glfwInit()) {

@@ -233,4 +233,49 @@ std::vector<Eigen::Vector3d> StrokeSpacer::next(const Eigen::Vector3d& p, double
   return dabs;
 }
 
+Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c) {
+  // Ericson, Real-Time Collision Detection, 5.1.5: the Voronoi regions of the vertices, edges and the face.
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = va + vb + vc;
+  if (!(std::abs(denom) > 0)) return a; // a degenerate triangle
+  return a + ab * (vb / denom) + ac * (vc / denom);
+}
+
+Eigen::Vector3d BrushPainter::snap(const Eigen::Vector3d& p, int* face) const {
+  const int seed = nearestFace(p);
+  if (face) *face = seed;
+  if (seed < 0) return p;
+  Eigen::Vector3d best = p;
+  double bestDistance = std::numeric_limits<double>::infinity();
+  auto consider = [&](int f) {
+    const Eigen::Vector3d q =
+        closestPointOnTriangle(p, mesh_.V.row(mesh_.F(f, 0)).transpose(), mesh_.V.row(mesh_.F(f, 1)).transpose(),
+                               mesh_.V.row(mesh_.F(f, 2)).transpose());
+    const double d = (q - p).squaredNorm();
+    if (d < bestDistance) {
+      bestDistance = d;
+      best = q;
+      if (face) *face = f;
+    }
+  };
+  consider(seed);
+  for (int f : adjacent_[seed]) consider(f);
+  return best;
+}
+
 } // namespace spin

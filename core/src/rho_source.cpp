@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <png.h>
 #include <stb_image.h>
 #include <stb_image_write.h>
 
@@ -71,9 +72,34 @@ Status writeRgbPng(const std::string& path, int width, int height, const std::ve
   });
 }
 
-Status writeGrayPng(const std::string& path, const GrayImage& image) {
+namespace {
+
+/// A 16-bit grayscale PNG through libpng's simplified API (rows top to bottom, big-endian as PNG wants).
+bool writePng16(const std::string& path, const GrayImage& image) {
+  std::vector<png_uint_16> rows(image.values.size());
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const double v = std::min(1.0, std::max(0.0, image.at(x, image.height - 1 - y)));
+      rows[static_cast<size_t>(y) * image.width + x] = static_cast<png_uint_16>(std::lround(v * 65535.0));
+    }
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  png.width = static_cast<png_uint_32>(image.width);
+  png.height = static_cast<png_uint_32>(image.height);
+  png.format = PNG_FORMAT_LINEAR_Y; // 16-bit linear gray: stored as is, no gamma conversion
+  const int ok = png_image_write_to_file(&png, path.c_str(), 0, rows.data(), 0, nullptr);
+  png_image_free(&png);
+  return ok != 0;
+}
+
+} // namespace
+
+Status writeGrayPng(const std::string& path, const GrayImage& image, int bits) {
   if (image.width <= 0 || image.height <= 0 || image.values.size() != static_cast<size_t>(image.width) * image.height)
     return Status::invalid(path + ": the image to write is empty or inconsistent");
+  if (bits != 8 && bits != 16) return Status::invalid(path + ": a PNG is written with 8 or 16 bits per pixel");
+  if (bits == 16) return writeAtomically(path, [&](const std::string& tmp) { return writePng16(tmp, image); });
   std::vector<unsigned char> bytes(image.values.size());
   for (int y = 0; y < image.height; ++y) // PNG rows run top to bottom
     for (int x = 0; x < image.width; ++x) {
@@ -101,6 +127,72 @@ Status rhoFromImage(const TriMesh& mesh, const GrayImage& image, double scale, E
     rho[f] = (2.0 * (sum / 3.0) - 1.0) * scale;
   }
   rhoPerFace = std::move(rho);
+  return Status::success();
+}
+
+Status rhoToImage(const TriMesh& mesh, const Eigen::VectorXd& rho, double scale, int width, int height, GrayImage& out,
+                  int pad) {
+  if (!mesh.hasUV) return Status::invalid("the mesh has no texture coordinates, so rho cannot be written as an image");
+  if (width < 1 || height < 1 || width > 16384 || height > 16384)
+    return Status::invalid("the rho image size must be between 1 and 16384 pixels a side");
+  if (!std::isfinite(scale) || scale == 0) return Status::invalid("the rho scale must be a finite number other than 0");
+  if (rho.size() != mesh.nFaces()) return Status::invalid("rho does not have one value per face");
+  const size_t n = static_cast<size_t>(width) * height;
+  std::vector<double> value(n, 0.0);
+  std::vector<int> owner(n, -1); // the face that covers the pixel
+  for (int f = 0; f < mesh.nFaces(); ++f) {
+    // The UV triangle in pixel coordinates; pixels whose point (x, y) it covers (edges included).
+    double px[3], py[3];
+    for (int c = 0; c < 3; ++c) px[c] = mesh.cornerUV(f, 2 * c) * width, py[c] = mesh.cornerUV(f, 2 * c + 1) * height;
+    const double area = (px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]);
+    if (!(std::abs(area) > 1e-300)) continue;
+    const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({px[0], px[1], px[2]}))));
+    const int x1 = std::min(width - 1, static_cast<int>(std::floor(std::max({px[0], px[1], px[2]}))));
+    const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({py[0], py[1], py[2]}))));
+    const int y1 = std::min(height - 1, static_cast<int>(std::floor(std::max({py[0], py[1], py[2]}))));
+    const double g = std::min(1.0, std::max(0.0, 0.5 * (rho[f] / scale + 1.0)));
+    const double eps = -1e-9 * std::abs(area);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double w0 = (px[1] - x) * (py[2] - y) - (px[2] - x) * (py[1] - y);
+        const double w1 = (px[2] - x) * (py[0] - y) - (px[0] - x) * (py[2] - y);
+        const double w2 = (px[0] - x) * (py[1] - y) - (px[1] - x) * (py[0] - y);
+        const bool inside = area > 0 ? (w0 >= eps && w1 >= eps && w2 >= eps) : (w0 <= -eps && w1 <= -eps && w2 <= -eps);
+        if (!inside) continue;
+        const size_t i = static_cast<size_t>(y) * width + x;
+        value[i] = g;
+        owner[i] = f;
+      }
+  }
+  // Pad: uncovered pixels take a covered neighbour's value, one ring per pass.
+  std::vector<int> next = owner;
+  std::vector<double> nextValue = value;
+  for (int pass = 0; pass < pad; ++pass) {
+    bool grew = false;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const size_t i = static_cast<size_t>(y) * width + x;
+        if (owner[i] >= 0) continue;
+        for (const auto& [dx, dy] : {std::pair{-1, 0}, std::pair{1, 0}, std::pair{0, -1}, std::pair{0, 1}}) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
+          const size_t j = static_cast<size_t>(ny) * width + nx;
+          if (owner[j] < 0) continue;
+          next[i] = owner[j];
+          nextValue[i] = value[j];
+          grew = true;
+          break;
+        }
+      }
+    owner = next;
+    value = nextValue;
+    if (!grew) break;
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (owner[i] < 0) value[i] = 0.5; // rho = 0
+  out.width = width;
+  out.height = height;
+  out.values = std::move(value);
   return Status::success();
 }
 

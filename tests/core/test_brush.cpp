@@ -184,5 +184,25 @@ TEST(Brush, DabAtAPointMatchesTheDabOfAHit) {
   EXPECT_EQ(a, b);
 }
 
+// Snapping: the closest point of a triangle in each Voronoi region, and points off a sphere land on it.
+TEST(Brush, SnapFindsTheClosestSurfacePoint) {
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  EXPECT_TRUE(closestPointOnTriangle({0.2, 0.3, 5}, a, b, c).isApprox(Eigen::Vector3d(0.2, 0.3, 0)));
+  EXPECT_TRUE(closestPointOnTriangle({-1, -1, 0}, a, b, c).isApprox(a));
+  EXPECT_TRUE(closestPointOnTriangle({2, -0.5, 1}, a, b, c).isApprox(b));
+  EXPECT_TRUE(closestPointOnTriangle({0.5, -2, 0}, a, b, c).isApprox(Eigen::Vector3d(0.5, 0, 0)));
+  EXPECT_TRUE(closestPointOnTriangle({1, 1, 0}, a, b, c).isApprox(Eigen::Vector3d(0.5, 0.5, 0)));
+  auto sphere = test::sphereMesh(16);
+  BrushPainter painter(*sphere);
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0.3, 0.4, 0.87), Eigen::Vector3d(1.1, 0.05, 0), Eigen::Vector3d(0, -0.95, 0.1)}) {
+    int face = -1;
+    const Eigen::Vector3d q = painter.snap(p, &face);
+    ASSERT_GE(face, 0);
+    EXPECT_NEAR(q.norm(), 1.0, 0.01);                                      // on the (inscribed) sphere
+    EXPECT_LT((q - p.normalized()).norm(), 0.02 + std::abs(p.norm() - 1)); // under the point
+  }
+}
+
 } // namespace
 } // namespace spin

@@ -117,6 +117,39 @@ TEST(RhoSource, SixteenBitImagesKeepTheirPrecision) {
   EXPECT_EQ(img.at(1, 0), 1.0);
 }
 
+// rho -> image through the UVs -> 16-bit PNG -> rho: a constant comes back to the PNG's precision, a smooth rho
+// to the raster's resolution; 8 bits round to 1/255 of the range.
+TEST(RhoSource, RhoImageRoundTripThroughTheUVs) {
+  const std::string dir = test::tmpDir("rho_image_roundtrip");
+  TriMesh mesh;
+  ASSERT_TRUE(buildTriMesh(texturedSphere(12), mesh).ok());
+  ASSERT_TRUE(mesh.hasUV);
+  const double scale = 5.0;
+  auto roundTrip = [&](const Eigen::VectorXd& rho, int bits, int size) {
+    GrayImage image, back;
+    EXPECT_TRUE(rhoToImage(mesh, rho, scale, size, size, image).ok());
+    EXPECT_TRUE(writeGrayPng(dir + "/rho.png", image, bits).ok());
+    EXPECT_TRUE(loadGrayImage(dir + "/rho.png", back).ok());
+    Eigen::VectorXd out;
+    EXPECT_TRUE(rhoFromImage(mesh, back, scale, out).ok());
+    return out;
+  };
+  const Eigen::VectorXd constant = Eigen::VectorXd::Constant(mesh.nFaces(), 1.7);
+  EXPECT_LT((roundTrip(constant, 16, 256) - constant).cwiseAbs().maxCoeff(), 2 * scale / 65535.0);
+  EXPECT_LT((roundTrip(constant, 8, 256) - constant).cwiseAbs().maxCoeff(), 2 * scale / 255.0);
+  Eigen::VectorXd smooth(mesh.nFaces());
+  for (int f = 0; f < mesh.nFaces(); ++f)
+    smooth[f] = 2.0 / 3.0 * (mesh.V(mesh.F(f, 0), 2) + mesh.V(mesh.F(f, 1), 2) + mesh.V(mesh.F(f, 2), 2));
+  const Eigen::VectorXd back = roundTrip(smooth, 16, 1024);
+  const double rms = std::sqrt((back - smooth).squaredNorm() / static_cast<double>(smooth.size()));
+  EXPECT_LT(rms, 0.05 * 4.0); // 5 % of the range [-2, 2]
+  std::printf("smooth rho round trip: rms %.3g of range 4\n", rms);
+  GrayImage unused;
+  EXPECT_FALSE(rhoToImage(mesh, smooth, 0.0, 64, 64, unused).ok());
+  EXPECT_FALSE(rhoToImage(mesh, smooth, scale, 0, 64, unused).ok());
+  EXPECT_FALSE(writeGrayPng(dir + "/x.png", unused, 12).ok());
+}
+
 TEST(RhoSource, ClearErrors) {
   const std::string dir = test::tmpDir("rho_errors");
   GrayImage img;

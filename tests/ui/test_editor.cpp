@@ -3,6 +3,7 @@
 
 #include "editor.h"
 #include "file_dialog.h"
+#include "script.h"
 
 #include "spin/obj_io.h"
 #include "spin/primitives.h"
@@ -520,6 +521,64 @@ TEST(Editor, ABurstOfDabsDeliversOnlyTheNewestGeneration) {
   const SpinResult fresh = solver.solve(editor.effectiveRho(), editor.solveOptions());
   ASSERT_TRUE(fresh.status.ok());
   EXPECT_LT((fresh.positions - editor.document().deformed).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// Scripts are checked whole before they run: every problem names its line.
+TEST(Script, ParseChecksEveryLineBeforeRunning) {
+  std::vector<ScriptCommand> commands;
+  ASSERT_TRUE(parseScriptText("# comment\n\nopen \"my mesh.obj\"  # trailing\nbrush radius 0.2 mode lower\n"
+                              "stroke surface 0 0 1 1 0 0\nstroke screen 10 20 30 40\nexpect qmean < 1.1\nquit\n",
+                              "s.txt", commands)
+                  .ok());
+  ASSERT_EQ(commands.size(), 6u);
+  EXPECT_EQ(commands[0].args[0], "my mesh.obj");
+  EXPECT_EQ(commands[0].line, 3);
+  EXPECT_EQ(commands[2].args.size(), 7u);
+  const std::pair<const char*, const char*> bad[] = {
+      {"open a.obj\nexplode\n", "s.txt:2: unknown command 'explode'"},
+      {"brush radius -1\n", "s.txt:1: radius must be > 0"},
+      {"brush mode sideways\n", "s.txt:1: the brush mode is"},
+      {"stroke surface 0 0\n", "s.txt:1: the points of a surface stroke have 3 numbers"},
+      {"stroke sideways 0 0 1\n", "s.txt:1: a stroke is"},
+      {"expect qmean ~ 1\n", "s.txt:1: the comparison is"},
+      {"wait -3\n", "s.txt:1: the timeout"},
+      {"open \"unclosed.obj\n", "s.txt:1: a quote is not closed"},
+      {"undo now\n", "s.txt:1: 'undo' takes 0 argument(s), got 1"}};
+  for (const auto& [text, expected] : bad) {
+    commands.assign(1, ScriptCommand{});
+    const Status s = parseScriptText(text, "s.txt", commands);
+    EXPECT_FALSE(s.ok()) << text;
+    EXPECT_EQ(s.message.rfind(expected, 0), 0u) << s.message;
+    EXPECT_TRUE(commands.empty());
+  }
+}
+
+// A script runs headless too (no renderer): strokes in surface coordinates, waits and expectations.
+TEST(Script, RunsStrokesWaitsAndExpectationsOnAHeadlessEditor) {
+  const std::string dir = tmpDir("script");
+  writeAssets(dir);
+  std::vector<ScriptCommand> commands;
+  ASSERT_TRUE(parseScriptText("open sphere.obj\nbrush radius 0.3 strength 0.5\nstroke surface 0 0 1 0.5 0 0.9\n"
+                              "wait\nexpect converged == 1\nexpect rho-max > 0.4\nexpect undo-depth == 1\n"
+                              "undo\nwait\nexpect rho-nonzero == 0\nexpect qmean > 5\nquit\nexpect never == 1\n",
+                              "run.txt", commands)
+                  .ok() == false); // 'never' is not a quantity: the whole script is refused
+  ASSERT_TRUE(parseScriptText("open sphere.obj\nbrush radius 0.3 strength 0.5\nstroke surface 0 0 1 0.5 0 0.9\n"
+                              "wait\nexpect converged == 1\nexpect rho-max > 0.4\nexpect undo-depth == 1\n"
+                              "undo\nwait\nexpect rho-nonzero == 0\nexpect qmean > 5\n",
+                              "run.txt", commands)
+                  .ok());
+  Editor editor(testSettings());
+  ScriptRunner runner(commands, "run.txt", dir);
+  int frames = 0;
+  while (runner.step(editor) == ScriptRunner::State::Running && frames++ < 100000) {
+    editor.pollSolver();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_EQ(runner.state(), ScriptRunner::State::Failed);
+  EXPECT_EQ(runner.error().rfind("run.txt:11: expect: qmean is 1", 0), 0u) << runner.error(); // the last line
+  EXPECT_EQ(runner.log().size(), 10u);
+  EXPECT_GT(frames, 5); // the stroke and the waits took frames
 }
 
 TEST(FileDialog, ListsFoldersFirstAndFiltersByExtension) {

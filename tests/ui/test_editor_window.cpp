@@ -1,14 +1,23 @@
 // The editor in a real window under Xvfb: open -> solve -> view switch -> screenshot, checking that the pixels
 // change as they should. Skipped (with a message) where xvfb-run is missing.
 
+#include "spin/obj_io.h"
+#include "spin/rho_source.h"
+
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <stb_image.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <thread>
 
 namespace {
 
@@ -22,8 +31,15 @@ struct Shot {
   const unsigned char* at(int x, int y) const { return &rgb[(static_cast<size_t>(y) * w + x) * 3]; }
 };
 
-int runEditor(const std::string& args) {
-  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x800x24' env LIBGL_ALWAYS_SOFTWARE=1 " +
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int runEditor(const std::string& args, const std::string& env = "") {
+  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x800x24' env LIBGL_ALWAYS_SOFTWARE=1 " + env + " " +
                           std::string(SPIN_EDITOR) + " --no-recent --size 1000x600 " + args + " > " + kDir +
                           "/log.txt 2>&1";
   const int status = std::system(cmd.c_str());
@@ -90,6 +106,148 @@ TEST(EditorWindow, OpenSolveSwitchViewScreenshot) {
     std::fclose(f);
   }
   EXPECT_EQ(runEditor(kDir + "/bad.obj --screenshot " + kDir + "/bad.png --frames 3"), 1);
+}
+
+// The positions of every `v` of an OBJ.
+Eigen::MatrixX3d positionsOf(const std::string& path) {
+  spin::ObjModel model;
+  EXPECT_TRUE(spin::readObj(path, model).ok()) << path;
+  Eigen::MatrixX3d P(model.positions.size(), 3);
+  for (std::size_t i = 0; i < model.positions.size(); ++i) P.row(static_cast<int>(i)) = model.positions[i].transpose();
+  return P;
+}
+
+// `spinpaint --script`: a stroke along the surface of the demo, the solve, exports, undo, and a session that
+// reopens to the same surface. The exported mesh changes where painted and, up to a similarity, stays put far
+// away; undo restores rho exactly.
+TEST(EditorWindow, ScriptedStrokesOnTheDemo) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  const std::string dir = kDir + "/script";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir + "/paint.txt") << "# a ridge over the top of the demo sphere\n"
+                                         "open \"" +
+                                             kDemo +
+                                             "/demo.obj\"\n"
+                                             "brush radius 0.25 strength 0.4 spacing 0.25 falloff smooth\n"
+                                             "export-rho before.txt\n"
+                                             "stroke surface 0 0.85 0.5  0 1 0  0 0.85 -0.5\n"
+                                             "wait\n"
+                                             "expect converged == 1\n"
+                                             "expect qmean < 1.1\n"
+                                             "expect undo-depth == 1\n"
+                                             "export painted.obj\n"
+                                             "export-rho painted.txt\n"
+                                             "save-session work.spinpaint\n"
+                                             "undo\n"
+                                             "wait\n"
+                                             "export-rho undone.txt\n"
+                                             "expect redo-depth == 1\n"
+                                             "quit\n";
+    std::ofstream(dir + "/reopen.txt") << "open work.spinpaint\nwait\nexpect converged == 1\nexport reopened.obj\n";
+  }
+  ASSERT_EQ(runEditor("--no-autosave --script " + dir + "/paint.txt"), 0) << readText(kDir + "/log.txt");
+  EXPECT_EQ(readText(dir + "/undone.txt"), readText(dir + "/before.txt")); // undo restores rho exactly
+
+  const Eigen::MatrixX3d original = positionsOf(kDemo + "/demo.obj"), painted = positionsOf(dir + "/painted.obj");
+  ASSERT_EQ(original.rows(), painted.rows());
+  ASSERT_GT(original.rows(), 1000);
+  // Distance of each vertex from the stroke (the arc through (0, 1, 0) in the plane x = 0).
+  std::vector<int> near, far;
+  for (int i = 0; i < original.rows(); ++i) {
+    const Eigen::Vector3d p = original.row(i).transpose();
+    const double toPlane = std::abs(p.x()), alongArc = std::abs(std::atan2(p.z(), p.y()));
+    const double d = p.y() > 0 && alongArc < 0.6 ? toPlane : 2.0;
+    if (d < 0.1) near.push_back(i);
+    if (p.y() < -0.3) far.push_back(i); // the far half: rho is 0 there
+  }
+  ASSERT_GT(near.size(), 20u);
+  ASSERT_GT(far.size(), 1000u);
+  // The best similarity of the far part (Umeyama) leaves it in place; the painted part moved off it.
+  Eigen::Matrix3Xd a(3, far.size()), b(3, far.size());
+  for (std::size_t k = 0; k < far.size(); ++k)
+    a.col(static_cast<int>(k)) = original.row(far[k]).transpose(),
+    b.col(static_cast<int>(k)) = painted.row(far[k]).transpose();
+  const Eigen::Matrix4d T = Eigen::umeyama(a, b, true);
+  const double scale = std::cbrt(T.topLeftCorner<3, 3>().determinant());
+  auto misfit = [&](int i) {
+    const Eigen::Vector3d p = original.row(i).transpose();
+    return ((T.topLeftCorner<3, 3>() * p + T.topRightCorner<3, 1>()) - painted.row(i).transpose()).norm() / scale;
+  };
+  double farMax = 0, nearMean = 0;
+  for (int i : far) farMax = std::max(farMax, misfit(i));
+  for (int i : near) nearMean += misfit(i) / static_cast<double>(near.size());
+  EXPECT_LT(farMax, 0.03);         // 3 % of the radius (measured 1.7 %): the far half keeps its shape
+  EXPECT_GT(nearMean, 5 * farMax); // the painted part changed
+  EXPECT_GT(nearMean, 0.03);
+  std::printf("far misfit max %.4g, near misfit mean %.4g (radius 1)\n", farMax, nearMean);
+
+  // The session reopens to the same surface.
+  ASSERT_EQ(runEditor("--no-autosave --script " + dir + "/reopen.txt"), 0) << readText(kDir + "/log.txt");
+  const Eigen::MatrixX3d reopened = positionsOf(dir + "/reopened.obj");
+  ASSERT_EQ(reopened.rows(), painted.rows());
+  EXPECT_LT((reopened - painted).cwiseAbs().maxCoeff(), 1e-7);
+}
+
+// A bad script fails before the window opens (exit 2, FILE:LINE); a failing command or expectation exits 1 with
+// its line.
+TEST(EditorWindow, ScriptErrorsNameTheirLine) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  const std::string dir = kDir + "/script_errors";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir + "/syntax.txt") << "open x.obj\nbrush radius fast\n";
+  EXPECT_EQ(runEditor("--no-autosave --script " + dir + "/syntax.txt"), 2);
+  EXPECT_NE(readText(kDir + "/log.txt").find("syntax.txt:2: radius is not a number"), std::string::npos)
+      << readText(kDir + "/log.txt");
+  std::ofstream(dir + "/expect.txt") << "open \"" + kDemo + "/demo.obj\"\nwait\nexpect qmean > 2\nexport never.obj\n";
+  EXPECT_EQ(runEditor("--no-autosave --script " + dir + "/expect.txt"), 1);
+  EXPECT_NE(readText(kDir + "/log.txt").find("expect.txt:3: expect: qmean is 1"), std::string::npos)
+      << readText(kDir + "/log.txt");
+  EXPECT_FALSE(fs::exists(dir + "/never.obj")); // nothing after the failure ran
+  std::ofstream(dir + "/missing.txt") << "open gone.obj\n";
+  EXPECT_EQ(runEditor("--no-autosave --script " + dir + "/missing.txt"), 1);
+  EXPECT_NE(readText(kDir + "/log.txt").find("missing.txt:1: open:"), std::string::npos) << readText(kDir + "/log.txt");
+}
+
+// Autosave survives a killed process: the editor paints, autosaves and is killed with SIGKILL; the next start
+// with --recover brings back the same rho as unsaved work.
+TEST(EditorWindow, AutosaveRecoveryAfterAKilledProcess) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  const std::string dir = kDir + "/recovery";
+  fs::remove_all(dir);
+  fs::create_directories(dir + "/config");
+  const std::string config = dir + "/config", recovery = config + "/spinpaint/recovery.spinpaint";
+  std::ofstream(dir + "/paint.txt") << "open \"" + kDemo +
+                                           "/demo.obj\"\n"
+                                           "brush radius 0.3 strength 0.5\n"
+                                           "stroke surface 1 0 0  0.8 0.6 0\n"
+                                           "export-rho painted.txt\n"
+                                           "sleep 600\n"; // autosaved after 1 s, killed while it sleeps
+  std::ofstream(dir + "/check.txt") << "expect unsaved == 1\nexport-rho recovered.txt\nquit\n";
+  const std::string pidFile = dir + "/pid";
+  const std::string cmd = "(xvfb-run -a -s '-screen 0 1280x800x24' sh -c 'XDG_CONFIG_HOME=" + config +
+                          " LIBGL_ALWAYS_SOFTWARE=1 \"" + std::string(SPIN_EDITOR) +
+                          "\" --no-recent --size 1000x600 --autosave-seconds 1 --script " + dir +
+                          "/paint.txt & echo $! > " + pidFile + "; wait' > " + dir + "/log.txt 2>&1 &)";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!(fs::exists(recovery) && fs::exists(dir + "/painted.txt")) &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const int pid = std::atoi(readText(pidFile).c_str());
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(fs::exists(recovery)) << readText(dir + "/log.txt");
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  while (::kill(pid, 0) == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(150))
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(recovery)); // a crash leaves it
+  ASSERT_EQ(runEditor("--recover --script " + dir + "/check.txt", "XDG_CONFIG_HOME=" + config), 0)
+      << readText(kDir + "/log.txt");
+  EXPECT_EQ(readText(dir + "/recovered.txt"), readText(dir + "/painted.txt"));
+  EXPECT_NE(readText(dir + "/painted.txt").find_first_not_of("0\n"), std::string::npos); // something was painted
 }
 
 } // namespace

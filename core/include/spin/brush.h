@@ -26,6 +26,10 @@ struct SurfaceHit {
 /// triangles whose counter-clockwise side faces away from the ray are skipped. O(F) per ray.
 SurfaceHit raycast(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Ray& ray, bool frontFacesOnly = true);
 
+/// The point of triangle abc closest to p.
+Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c);
+
 enum class BrushMode { Raise, Lower, Smooth, Erase, Set };
 enum class Falloff { Smooth, Linear, Constant, Sharp };
 
@@ -78,6 +82,9 @@ public:
 
   /// The face whose centroid is nearest to p (a uniform grid over the centroids).
   int nearestFace(const Eigen::Vector3d& p) const;
+  /// The point of the original surface closest to p among the face nearest by centroid and its neighbours
+  /// (exact for points on or near the surface; scripted strokes are snapped with it). @param face set to its face
+  Eigen::Vector3d snap(const Eigen::Vector3d& p, int* face = nullptr) const;
 
 private:
   // One dab: the new values of the region's faces, computed from rho as it is (applied by the caller).

@@ -23,8 +23,9 @@ struct GrayImage {
 /// are converted to luminance. 8-bit values are divided by 255, 16-bit ones by 65535.
 Status loadGrayImage(const std::string& path, GrayImage& out);
 
-/// Writes an 8-bit grayscale PNG (values clamped to [0, 1]; row 0 of the image is the bottom row), atomically.
-Status writeGrayPng(const std::string& path, const GrayImage& image);
+/// Writes a grayscale PNG of 8 or 16 bits per pixel (values clamped to [0, 1]; row 0 of the image is the bottom
+/// row), atomically. 16 bits go through libpng (stb_image_write has 8 only).
+Status writeGrayPng(const std::string& path, const GrayImage& image, int bits = 8);
 
 /// Writes an 8-bit RGB PNG (rgb: width * height * 3 bytes, top row first), atomically.
 Status writeRgbPng(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb);
@@ -33,6 +34,14 @@ Status writeRgbPng(const std::string& path, int width, int height, const std::ve
 /// (u, v) at pixel coordinates (u w, v h); gray g maps to rho = (2g - 1) * scale (scale 5 in SpinXForm).
 /// @return InvalidInput when the mesh has no texture coordinates.
 Status rhoFromImage(const TriMesh& mesh, const GrayImage& image, double scale, Eigen::VectorXd& rhoPerFace);
+
+/// The inverse of rhoFromImage: rho per face painted into a width x height image through the UVs, gray
+/// g = (rho / scale + 1) / 2 (clamped to [0, 1]). Pixel (x, y) stands for UV (x / width, y / height), the point
+/// rhoFromImage samples; it takes the value of the face whose UV triangle covers it, and pixels no face covers
+/// take the nearest covered pixel's value (up to `pad` pixels away, beyond that rho = 0), so bilinear samples at
+/// the UV seams read the faces' own values. @return InvalidInput without UVs or for a bad size or scale.
+Status rhoToImage(const TriMesh& mesh, const Eigen::VectorXd& rhoPerFace, double scale, int width, int height,
+                  GrayImage& out, int pad = 4);
 
 /// One value per line (blank lines and lines starting with '#' skipped); exactly #F values.
 Status rhoFromFile(const std::string& path, int nFaces, Eigen::VectorXd& rhoPerFace);
