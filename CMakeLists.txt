@@ -10,6 +10,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SPIN_BUILD_TESTS "Build the test suite" ON)
 option(SPIN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SPIN_BUILD_GUI "Build the renderer, the editor and the headless (OSMesa) render path" ON)
+set(SPIN_SANITIZE "" CACHE STRING "Build everything with a sanitizer: thread or address (scripts/tsan.sh)")
+if(SPIN_SANITIZE)
+  add_compile_options(-fsanitize=${SPIN_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${SPIN_SANITIZE})
+endif()
 
 # === Dependencies: Debian packages only, found, never downloaded
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

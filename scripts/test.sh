@@ -6,3 +6,5 @@ cd "$(dirname "$0")/.."
 BUILD_DIR=${1:-build}
 bash scripts/setup.sh "$BUILD_DIR"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900
+# The solver thread's tests again, under ThreadSanitizer.
+bash scripts/tsan.sh

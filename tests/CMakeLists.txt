@@ -12,7 +12,6 @@ add_executable(spin_core_tests
   core/test_spin_solver.cpp
   core/test_rho_source.cpp
   core/test_reference.cpp
-  core/test_solver_worker.cpp
   core/test_rho_filters.cpp
   core/test_dirac_spectrum.cpp
   core/test_boundary.cpp
@@ -30,6 +29,15 @@ target_include_directories(spin_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c
 spin_warnings(spin_core_tests)
 include(GoogleTest)
 gtest_discover_tests(spin_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+
+# The solver thread's tests on their own, so scripts/tsan.sh can build just them under ThreadSanitizer.
+add_executable(spin_worker_tests core/test_main.cpp core/test_solver_worker.cpp)
+target_link_libraries(spin_worker_tests PRIVATE spin::core GTest::gtest)
+target_compile_definitions(spin_worker_tests PRIVATE SPIN_SHARED_DIR="${SPIN_SHARED_DIR}"
+  SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+target_include_directories(spin_worker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
+spin_warnings(spin_worker_tests)
+gtest_discover_tests(spin_worker_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 # CLI end-to-end tests: exit codes, no partial outputs, JSON keys.
 add_executable(spin_cli_tests cli/test_cli.cpp)
