@@ -1,0 +1,184 @@
+// Painting latency (issue 4), measured the way the editor works: a brush dab changes rho, the solver thread
+// (SolverWorker) computes the live preview, the UI thread takes the outcome and puts the new surface on screen
+// (positions, normals, rho upload and a 1280 x 800 frame on OSMesa/llvmpipe, glFinish). Timed from the end of
+// the dab to the end of that frame. After a stroke: the converged solve to screen. And the frame rate the UI
+// keeps while the worker runs a converged solve.
+// Run: build/bin/spin_bench_latency  (README: "Benchmarks"). Medians and 90th percentiles are counters.
+
+#include "osmesa_context.h"
+#include "spin/brush.h"
+#include "spin/primitives.h"
+#include "spin/render/renderer.h"
+#include "spin/solver_worker.h"
+#include "spin/tri_mesh.h"
+
+#include <GL/gl.h>
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <thread>
+
+namespace {
+
+using namespace spin;
+using Clock = std::chrono::steady_clock;
+
+struct Studio {
+  std::unique_ptr<headless::OsMesaContext> context;
+  std::unique_ptr<render::Renderer> renderer;
+  std::shared_ptr<const TriMesh> mesh;
+  std::unique_ptr<BrushPainter> painter;
+  SolverWorker worker;
+  render::OrbitCamera camera;
+  Eigen::VectorXd rho;
+  int dabs = 0;
+};
+
+double seconds(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Waits like the UI's frame loop polls (every millisecond) for the outcome of `generation`.
+SolveOutcome waitFor(SolverWorker& worker, std::uint64_t generation) {
+  for (;;) {
+    if (std::optional<SolveOutcome> o = worker.takeOutcome(); o && o->generation == generation) return *o;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+}
+
+void show(Studio& s, const SolveOutcome& o) {
+  s.renderer->setRho(s.rho);
+  s.renderer->updatePositions(render::Surface::Deformed, o.result.positions);
+  render::DrawOptions d;
+  d.view = render::View::Checker;
+  s.renderer->draw(s.camera, d, {0, 0, 1280, 800});
+  glFinish();
+}
+
+// A cube sphere of 12 N^2 faces, set up as the editor has it after opening: the worker has solved once.
+Studio& studio(int N) {
+  static std::map<int, std::unique_ptr<Studio>> studios;
+  auto& s = studios[N];
+  if (!s) {
+    s = std::make_unique<Studio>();
+    Eigen::MatrixX3d V;
+    Eigen::MatrixX3i F;
+    cubeSphere(N, V, F);
+    auto mesh = std::make_shared<TriMesh>();
+    if (!buildTriMesh(V, F, *mesh).ok()) std::abort();
+    s->mesh = mesh;
+    s->painter = std::make_unique<BrushPainter>(*mesh);
+    s->rho = Eigen::VectorXd::Zero(mesh->nFaces());
+    std::string error;
+    s->context = headless::OsMesaContext::create(1280, 800, &error);
+    s->renderer = render::Renderer::create(&error);
+    if (!s->renderer) std::abort();
+    s->renderer->setMesh(*mesh);
+    s->camera.frame({0, 0, 0}, 1.0f);
+    SolveJob job{s->mesh, 1, s->rho, SpinOptions{}, false};
+    show(*s, waitFor(s->worker, s->worker.submit(job)));
+  }
+  return *s;
+}
+
+/// One dab of a stroke that circles the sphere (a new place each time).
+void dab(Studio& s) {
+  const double a = 0.07 * s.dabs++;
+  SurfaceHit hit;
+  hit.hit = true;
+  const Eigen::Vector3d p(std::cos(a) * 0.8, std::sin(a) * 0.8, 0.6);
+  hit.face = s.painter->nearestFace(p);
+  hit.barycentric = Eigen::Vector3d::Constant(1.0 / 3.0);
+  Brush b;
+  b.radius = 0.15;
+  b.strength = 0.3;
+  s.painter->dab(hit, b, s.rho);
+}
+
+void counters(benchmark::State& state, std::vector<double> t, const Studio& s) {
+  std::sort(t.begin(), t.end());
+  state.counters["median_ms"] = 1e3 * t[t.size() / 2];
+  state.counters["p90_ms"] = 1e3 * t[std::min(t.size() - 1, t.size() * 9 / 10)];
+  state.counters["faces"] = s.mesh->nFaces();
+}
+
+// Dab -> preview (previous factor, a few steps) -> surface on screen.
+void BM_DabToScreen(benchmark::State& state) {
+  Studio& s = studio(static_cast<int>(state.range(0)));
+  std::vector<double> times;
+  double solve = 0, screen = 0;
+  for (auto _ : state) {
+    dab(s);
+    const auto t0 = Clock::now(); // the dab has ended
+    SolveJob job{s.mesh, 1, s.rho, SpinOptions{}, true};
+    const SolveOutcome o = waitFor(s.worker, s.worker.submit(job));
+    const auto t1 = Clock::now();
+    show(s, o);
+    const double t = seconds(t0);
+    solve += o.seconds;
+    screen += seconds(t1);
+    times.push_back(t);
+    state.SetIterationTime(t);
+  }
+  counters(state, times, s);
+  state.counters["solve_ms"] = 1e3 * solve / static_cast<double>(times.size());   // in the worker
+  state.counters["screen_ms"] = 1e3 * screen / static_cast<double>(times.size()); // upload and frame
+}
+
+// The end of a stroke -> the converged solve (new factorisation, iterations to 1e-10) -> surface on screen.
+void BM_StrokeEndToConverged(benchmark::State& state) {
+  Studio& s = studio(static_cast<int>(state.range(0)));
+  std::vector<double> times;
+  for (auto _ : state) {
+    for (int i = 0; i < 5; ++i) dab(s); // the stroke (not timed)
+    const auto t0 = Clock::now();
+    SolveJob job{s.mesh, 1, s.rho, SpinOptions{}, false};
+    const SolveOutcome o = waitFor(s.worker, s.worker.submit(job));
+    if (!o.result.status.ok()) state.SkipWithError(o.result.status.message.c_str());
+    show(s, o);
+    const double t = seconds(t0);
+    times.push_back(t);
+    state.SetIterationTime(t);
+  }
+  counters(state, times, s);
+}
+
+// Frames the UI thread draws (1280 x 800, the deformed surface re-uploaded each frame as while stroking) while
+// the worker runs a converged solve: the frame rate the editor keeps while solving.
+void BM_FramesWhileSolving(benchmark::State& state) {
+  Studio& s = studio(static_cast<int>(state.range(0)));
+  render::DrawOptions d;
+  d.view = render::View::Checker;
+  double frames = 0, time = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < 5; ++i) dab(s);
+    const std::uint64_t g = s.worker.submit(SolveJob{s.mesh, 1, s.rho, SpinOptions{}, false});
+    const auto t0 = Clock::now();
+    std::optional<SolveOutcome> o;
+    int n = 0;
+    while (!(o = s.worker.takeOutcome()) || o->generation != g) {
+      s.renderer->draw(s.camera, d, {0, 0, 1280, 800});
+      glFinish();
+      ++n;
+    }
+    const double t = seconds(t0);
+    frames += n;
+    time += t;
+    state.SetIterationTime(t);
+  }
+  state.counters["fps"] = time > 0 ? frames / time : 0;
+  state.counters["faces"] = s.mesh->nFaces();
+}
+
+// 12 N^2 faces: 27,648 and 110,592.
+BENCHMARK(BM_DabToScreen)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(30);
+BENCHMARK(BM_StrokeEndToConverged)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(5);
+BENCHMARK(BM_FramesWhileSolving)->Arg(96)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
+
+} // namespace
+
+BENCHMARK_MAIN();
