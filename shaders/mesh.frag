@@ -3,6 +3,7 @@ in vec3 vPositionView;
 in vec3 vNormalView;
 in vec2 vUV;
 in vec3 vBarycentric;
+in vec3 vReference;
 flat in float vRho;
 flat in float vQuality;
 
@@ -12,6 +13,9 @@ uniform bool uHasTexture;
 uniform float uUVScale;
 uniform float uRhoRange;
 uniform bool uWireframe;
+uniform float uBrushRadius; // <= 0: no brush ring
+uniform vec3 uBrushCenter;
+uniform vec3 uBrushColor;
 
 out vec4 fragColor;
 
@@ -58,6 +62,14 @@ void main() {
     vec3 a = smoothstep(vec3(0.0), d * 1.1, vBarycentric);
     float edge = 1.0 - min(min(a.x, a.y), a.z);
     color = mix(color, vec3(0.05, 0.05, 0.07), edge * 0.85);
+  }
+  if (uBrushRadius > 0.0) {
+    // The ring where the original surface is uBrushRadius from the centre (2 pixels wide), a light tint inside.
+    float d = length(vReference - uBrushCenter);
+    float w = max(fwidth(d), 1e-7) * 2.0;
+    float ring = 1.0 - smoothstep(0.0, w, abs(d - uBrushRadius));
+    color = mix(color, uBrushColor, 0.10 * (1.0 - step(uBrushRadius, d)));
+    color = mix(color, uBrushColor, ring);
   }
   fragColor = vec4(color, 1.0);
 }

@@ -5,6 +5,7 @@ layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec2 aUV;
 layout(location = 3) in float aRho;
 layout(location = 4) in float aQuality;
+layout(location = 5) in vec3 aReference; // the original position (the brush ring is measured there)
 
 uniform mat4 uView;
 uniform mat4 uProjection;
@@ -13,6 +14,7 @@ out vec3 vPositionView;
 out vec3 vNormalView;
 out vec2 vUV;
 out vec3 vBarycentric;
+out vec3 vReference;
 flat out float vRho;
 flat out float vQuality;
 
@@ -21,6 +23,7 @@ void main() {
   vPositionView = p.xyz;
   vNormalView = mat3(uView) * aNormal;
   vUV = aUV;
+  vReference = aReference;
   vRho = aRho;
   vQuality = aQuality;
   int corner = gl_VertexID % 3;

@@ -818,6 +818,7 @@ void Editor::drawScene(int framebufferWidth, int framebufferHeight) {
     render::DrawOptions o = drawOptions_;
     o.surface = surface;
     if (surfaceMode_ == SurfaceMode::SideBySide && surface == render::Surface::Original) o.colorBar = false;
+    applyBrushRing(o);
     renderer_->draw(camera_, o, viewport);
   }
   if (pendingPick_) {
@@ -847,6 +848,17 @@ void Editor::pickOrbitCenter(float windowX, float windowY, int framebufferHeight
     if (!camera_.orthographic && distance > 0) camera_.distance = distance;
     return;
   }
+}
+
+void Editor::applyBrushRing(render::DrawOptions& o) const {
+  if (!brushEnabled_ || !hover_) return;
+  // Green raises, purple lowers (the rho view's colours), white for the other modes; Ctrl/Shift as they paint.
+  const BrushMode mode = stroking_ ? stroke_.mode : strokeBrush().mode;
+  const float raise[3] = {0.16f, 0.75f, 0.35f}, lower[3] = {0.62f, 0.25f, 0.80f}, other[3] = {0.95f, 0.95f, 0.95f};
+  const float* c = mode == BrushMode::Raise ? raise : mode == BrushMode::Lower ? lower : other;
+  if (mode == BrushMode::Set) c = brush_.value > 0 ? raise : brush_.value < 0 ? lower : other;
+  o.brushRadius = static_cast<float>(brush_.radius);
+  for (int k = 0; k < 3; ++k) o.brushCenter[k] = static_cast<float>((*hover_)[k]), o.brushColor[k] = c[k];
 }
 
 std::optional<SurfaceHit> Editor::pick(float windowX, float windowY) const {
@@ -1047,6 +1059,14 @@ void Editor::handleSceneInput() {
       adjustingRadius_ = false;
     }
     return;
+  }
+
+  // The brush ring follows the surface point under the cursor (the radius drag keeps it where F was pressed).
+  if (brushEnabled_ && overScene && dragButton_ < 0) {
+    const std::optional<SurfaceHit> h = pick(io.MousePos.x, io.MousePos.y);
+    hover_ = h ? std::optional<Eigen::Vector3d>(h->point) : std::nullopt;
+  } else if (!adjustingRadius_) {
+    hover_.reset();
   }
 
   // Painting: left button with the brush on (Ctrl inverts, Shift smooths; middle pans, Alt+left orbits).
@@ -1629,7 +1649,7 @@ void Editor::drawSceneOverlay() {
   // The brush ring at the cursor: the radius at the orbit target's depth, green to raise, purple to lower, white
   // otherwise (the colours of the rho view).
   const ImGuiIO& io = ImGui::GetIO();
-  if (brushEnabled_ && doc_.loaded() && sceneRect_.contains(io.MousePos.x, io.MousePos.y)) {
+  if (brushEnabled_ && doc_.loaded() && !hover_ && sceneRect_.contains(io.MousePos.x, io.MousePos.y)) {
     const float pixels = static_cast<float>(brush_.radius) / std::max(camera_.viewHeight(), 1e-12f) * sceneRect_.h;
     const ImU32 ring = brush_.mode == BrushMode::Raise   ? IM_COL32(40, 170, 80, 230)
                        : brush_.mode == BrushMode::Lower ? IM_COL32(140, 60, 180, 230)

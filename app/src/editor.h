@@ -365,6 +365,8 @@ private:
   bool stroking_ = false;
   Brush stroke_; // the brush of the stroke in progress (modifiers applied at its start)
   StrokeSpacer spacer_;
+  std::optional<Eigen::Vector3d> hover_; // the original-surface point under the cursor (brush on)
+  void applyBrushRing(render::DrawOptions& o) const;
   bool adjustingRadius_ = false; // F: radius follows the mouse
   float adjustStartX_ = 0;
   double adjustStartRadius_ = 0;

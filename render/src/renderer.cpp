@@ -216,6 +216,10 @@ void Renderer::setMesh(const TriMesh& mesh) {
     glBindBuffer(GL_ARRAY_BUFFER, d.qualityBuffer);
     glEnableVertexAttribArray(4);
     glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
+    // The original position under every corner (the brush ring measures on the original surface).
+    glBindBuffer(GL_ARRAY_BUFFER, d.positionNormal[0]);
+    glEnableVertexAttribArray(5);
+    glVertexAttribPointer(5, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
     glBindVertexArray(0);
     d.uploadPositions(s, mesh.V);
   }
@@ -293,6 +297,9 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
   const float range = o.rhoRange > 0 ? o.rhoRange : d.rhoMaxAbs;
   glUniform1f(glGetUniformLocation(d.meshProgram, "uRhoRange"), range);
   glUniform1i(glGetUniformLocation(d.meshProgram, "uWireframe"), o.wireframe ? 1 : 0);
+  glUniform1f(glGetUniformLocation(d.meshProgram, "uBrushRadius"), o.brushRadius);
+  glUniform3fv(glGetUniformLocation(d.meshProgram, "uBrushCenter"), 1, o.brushCenter);
+  glUniform3fv(glGetUniformLocation(d.meshProgram, "uBrushColor"), 1, o.brushColor);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, d.texture);
   if (d.texture) {

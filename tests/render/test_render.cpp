@@ -198,6 +198,41 @@ TEST_F(RenderTest, TextureIsSampledWithTheImageOriginAtTheBottom) {
   EXPECT_LT(redness(3 * kSize / 4), -50); // right: south, blue
 }
 
+// The brush ring: drawn where the original surface is brushRadius from the centre, on the deformed surface too
+// (measured on the original), nowhere when the radius is 0; matches its golden.
+TEST_F(RenderTest, BrushRingSitsOnTheSurface) {
+  DrawOptions o;
+  o.view = View::Smooth;
+  o.surface = Surface::Original;
+  const Image plain = draw(o);
+  // The centre: the sphere point facing the camera.
+  const glm::vec3 toEye = glm::normalize(camera_.eye() - camera_.target);
+  o.brushRadius = 0.5f;
+  for (int k = 0; k < 3; ++k) o.brushCenter[k] = toEye[k];
+  o.brushColor[0] = 0.1f, o.brushColor[1] = 0.9f, o.brushColor[2] = 0.2f;
+  const Image ring = draw(o);
+  const auto green = [](const std::uint8_t* p) { return p[1] > p[0] + 60 && p[1] > p[2] + 60; };
+  EXPECT_EQ(countPixels(plain, green), 0);
+  const int ringPixels = countPixels(ring, green);
+  EXPECT_GT(ringPixels, 100); // a closed curve about 2 pixels wide around the centre
+  // Green only near the expected circle: chord 0.5 on the unit sphere facing the camera projects to a circle.
+  int inside = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      const double r = std::hypot(x + 0.5 - kSize / 2.0, y + 0.5 - kSize / 2.0);
+      inside += green(ring.at(x, y)) && r < kSize * 0.1;
+    }
+  EXPECT_EQ(inside, 0); // the middle is tinted, not ringed
+  compareWithGolden("brush_ring", ring);
+  // The same ring on a moved surface: still drawn (it follows the original coordinates).
+  Eigen::MatrixX3d moved = mesh_.V * 0.9;
+  renderer_->updatePositions(Surface::Deformed, moved);
+  o.surface = Surface::Deformed;
+  EXPECT_GT(countPixels(draw(o), green), ringPixels / 2);
+  o.brushRadius = 0;
+  EXPECT_EQ(countPixels(draw(o), green), 0);
+}
+
 TEST_F(RenderTest, NewPositionsMoveTheSurface) {
   DrawOptions o;
   o.view = View::Smooth;

@@ -44,6 +44,11 @@ struct DrawOptions {
   bool transparentBackground = false;
   float background[3] = {0.18f, 0.19f, 0.21f};
   bool colorBar = true; // the rho / quasi-conformal colour bar at the right edge
+  // The brush ring on the surface: points of the original surface at distance brushRadius from brushCenter
+  // (original coordinates), drawn on either surface; brushRadius <= 0: none.
+  float brushRadius = 0.0f;
+  float brushCenter[3] = {0.0f, 0.0f, 0.0f};
+  float brushColor[3] = {1.0f, 1.0f, 1.0f};
 };
 
 /// Pixel rectangle to draw into, in the current framebuffer (origin bottom-left, as glViewport).
