@@ -58,6 +58,7 @@ add_library(spin_core STATIC
   core/src/projection.cpp
   core/src/willmore.cpp
   core/src/brush.cpp
+  core/src/bvh.cpp
 )
 add_library(spin::core ALIAS spin_core)
 target_include_directories(spin_core PUBLIC core/include)

@@ -18,6 +18,7 @@ add_executable(spin_core_tests
   core/test_projection.cpp
   core/test_willmore.cpp
   core/test_brush.cpp
+  core/test_bvh.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(spin_core_tests PRIVATE spin::core GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)

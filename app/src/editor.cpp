@@ -178,6 +178,10 @@ Status Editor::adoptMesh(const std::string& path, ObjModel model, TriMesh mesh) 
   doc_.mesh = shared;
   ++doc_.meshVersion;
   painter_ = std::make_unique<BrushPainter>(*shared);
+  bvhOriginal_ = TriangleBvh(shared->V, shared->F);
+  bvhDeformed_ = bvhOriginal_;
+  bvhDeformedStale_ = false;
+  hover_.reset();
   stroking_ = false;
   dirty_ = false;
   autosavePending_ = false;
@@ -415,6 +419,7 @@ bool Editor::takeOutcome() {
   }
   doc_.deformed = std::move(r.positions);
   doc_.hasDeformed = true;
+  bvhDeformedStale_ = true;
   doc_.shownGeneration = outcome->generation;
   if (renderer_) {
     renderer_->updatePositions(render::Surface::Deformed, doc_.deformed);
@@ -878,7 +883,11 @@ std::optional<SurfaceHit> Editor::pick(float windowX, float windowY) const {
     ray.origin = Eigen::Vector3d(a.x, a.y, a.z);
     ray.direction = Eigen::Vector3d(b.x - a.x, b.y - a.y, b.z - a.z);
     const bool deformed = surface == render::Surface::Deformed && doc_.hasDeformed;
-    SurfaceHit hit = raycast(deformed ? doc_.deformed : doc_.mesh->V, doc_.mesh->F, ray);
+    if (deformed && bvhDeformedStale_) {
+      bvhDeformed_.refit(doc_.deformed);
+      bvhDeformedStale_ = false;
+    }
+    SurfaceHit hit = (deformed ? bvhDeformed_ : bvhOriginal_).raycast(ray);
     if (!hit.hit) return std::nullopt;
     if (painter_) hit.point = painter_->originalPoint(hit);
     return hit;

@@ -11,6 +11,7 @@
 #include "file_dialog.h"
 #include "session.h"
 #include "spin/brush.h"
+#include "spin/bvh.h"
 
 #include "spin/obj_io.h"
 #include "spin/render/camera.h"
@@ -366,6 +367,9 @@ private:
   Brush stroke_; // the brush of the stroke in progress (modifiers applied at its start)
   StrokeSpacer spacer_;
   std::optional<Eigen::Vector3d> hover_; // the original-surface point under the cursor (brush on)
+  // Ray casts for picking: built once per mesh, the deformed one refit lazily after a new solution.
+  mutable TriangleBvh bvhOriginal_, bvhDeformed_;
+  mutable bool bvhDeformedStale_ = true;
   void applyBrushRing(render::DrawOptions& o) const;
   bool adjustingRadius_ = false; // F: radius follows the mouse
   float adjustStartX_ = 0;

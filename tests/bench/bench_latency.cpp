@@ -7,6 +7,7 @@
 
 #include "osmesa_context.h"
 #include "spin/brush.h"
+#include "spin/bvh.h"
 #include "spin/primitives.h"
 #include "spin/render/renderer.h"
 #include "spin/solver_worker.h"
@@ -173,6 +174,54 @@ void BM_FramesWhileSolving(benchmark::State& state) {
   state.counters["fps"] = time > 0 ? frames / time : 0;
   state.counters["faces"] = s.mesh->nFaces();
 }
+
+// Picking the surface under the cursor (every frame with the brush on): the O(F) cast and the BVH, with the
+// BVH's build and refit (once per mesh, once per new solution).
+struct Caster {
+  TriMesh mesh;
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+};
+Caster& caster(int N) {
+  static std::map<int, std::unique_ptr<Caster>> casters;
+  auto& c = casters[N];
+  if (!c) {
+    c = std::make_unique<Caster>();
+    cubeSphere(N, c->V, c->F);
+  }
+  return *c;
+}
+Ray rayNumber(int i) {
+  const double a = 0.1 * i;
+  return Ray{Eigen::Vector3d(3 * std::cos(a), 3 * std::sin(a), 1.0), Eigen::Vector3d(-std::cos(a), -std::sin(a), -0.3)};
+}
+void BM_RaycastBruteForce(benchmark::State& state) {
+  Caster& c = caster(static_cast<int>(state.range(0)));
+  int i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(raycast(c.V, c.F, rayNumber(i++)));
+  state.counters["faces"] = static_cast<double>(c.F.rows());
+}
+void BM_RaycastBvh(benchmark::State& state) {
+  Caster& c = caster(static_cast<int>(state.range(0)));
+  const TriangleBvh bvh(c.V, c.F);
+  int i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(bvh.raycast(rayNumber(i++)));
+  state.counters["faces"] = static_cast<double>(c.F.rows());
+}
+void BM_BvhBuild(benchmark::State& state) {
+  Caster& c = caster(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(TriangleBvh(c.V, c.F));
+}
+void BM_BvhRefit(benchmark::State& state) {
+  Caster& c = caster(static_cast<int>(state.range(0)));
+  TriangleBvh bvh(c.V, c.F);
+  const Eigen::MatrixX3d W = 1.1 * c.V;
+  for (auto _ : state) bvh.refit(W);
+}
+BENCHMARK(BM_RaycastBruteForce)->Arg(289)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RaycastBvh)->Arg(289)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BvhBuild)->Arg(289)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_BvhRefit)->Arg(289)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 // 12 N^2 faces: 27,648 and 110,592.
 BENCHMARK(BM_DabToScreen)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(30);
