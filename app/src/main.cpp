@@ -344,8 +344,8 @@ int runEditor(GLFWwindow* window, const CommandLine& cl) {
       if (cl.recover) {
         editor.checkForRecovery();
         if (editor.recoveryOffered() && !editor.recover().ok()) rc = kFailure;
-      } else if (cl.mesh.empty() && cl.script.empty()) {
-        editor.checkForRecovery(); // offered in a modal
+      } else if (cl.script.empty() && cl.screenshot.empty()) {
+        editor.checkForRecovery(); // offered in a modal (Recover replaces what the command line opened)
       }
       if (!cl.mesh.empty()) editor.open(cl.mesh);
       if (!cl.rhoImage.empty()) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);

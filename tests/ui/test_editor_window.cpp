@@ -144,6 +144,12 @@ TEST(EditorWindow, ScriptedStrokesOnTheDemo) {
                                              "wait\n"
                                              "export-rho undone.txt\n"
                                              "expect redo-depth == 1\n"
+                                             "surface original\n"
+                                             "brush mode lower\n"
+                                             "stroke screen 480 290 530 300\n" // across the middle of the view
+                                             "wait\n"
+                                             "expect rho-min < -0.1\n"
+                                             "expect rho-max == 0\n"
                                              "quit\n";
     std::ofstream(dir + "/reopen.txt") << "open work.spinpaint\nwait\nexpect converged == 1\nexport reopened.obj\n";
   }
