@@ -58,6 +58,17 @@ std::string format(const char* fmt, double a) {
   return buffer;
 }
 
+/// "solving... 0.4 s, 5 solves, residual 3.2e-07" for the status line.
+std::string progressText(const SolveProgress& p) {
+  char text[128];
+  int n = std::snprintf(text, sizeof text, "%s... %.1f s", solveStageName(p.stage), p.elapsedSeconds);
+  if (p.solves > 0 && n > 0 && n < static_cast<int>(sizeof text))
+    n += std::snprintf(text + n, sizeof text - n, ", %d solve%s", p.solves, p.solves == 1 ? "" : "s");
+  if (p.residual >= 0 && n > 0 && n < static_cast<int>(sizeof text))
+    std::snprintf(text + n, sizeof text - n, ", residual %.2g", p.residual);
+  return text;
+}
+
 std::string absoluteOrSame(const std::string& path) {
   std::error_code ec;
   const fs::path p = fs::absolute(path, ec);
@@ -1499,7 +1510,7 @@ void Editor::drawToolsPanel() {
       if (solving()) {
         const char* spinner = "|/-\\";
         const int tick = static_cast<int>(ImGui::GetTime() * 8.0) % 4;
-        ImGui::Text("%c %s... %.1f s", spinner[tick], solveStageName(progress.stage), progress.elapsedSeconds);
+        ImGui::Text("%c %s", spinner[tick], progressText(progress).c_str());
       } else if (!lastSolveError_.empty()) {
         ImGui::PushStyleColor(ImGuiCol_Text, kErrorColor);
         ImGui::TextWrapped("Solve failed: %s", lastSolveError_.c_str());
@@ -1624,8 +1635,7 @@ void Editor::drawStatusBar() {
                                  ImGuiWindowFlags_NoFocusOnAppearing;
   if (ImGui::Begin("##status", nullptr, flags)) {
     if (solving()) {
-      const SolveProgress p = worker_.progress();
-      ImGui::Text("%s... %.1f s", solveStageName(p.stage), p.elapsedSeconds);
+      ImGui::TextUnformatted(progressText(worker_.progress()).c_str());
     } else if (!messages_.empty()) {
       const Message& m = messages_.back();
       const ImVec4 color = m.level == MessageLevel::Error     ? kErrorColor
@@ -1681,11 +1691,9 @@ void Editor::drawSceneOverlay() {
     draw->AddText(ImVec2(sceneRect_.x + pad, sceneRect_.y + pad), dimColor, "not solved yet: press Space");
   }
   if (solving()) {
-    const SolveProgress p = worker_.progress();
-    char text[64];
-    std::snprintf(text, sizeof text, "%s... %.1f s", solveStageName(p.stage), p.elapsedSeconds);
+    const std::string text = progressText(worker_.progress());
     draw->AddText(ImVec2(sceneRect_.x + pad, sceneRect_.y + sceneRect_.h - ImGui::GetFontSize() - pad), textColor,
-                  text);
+                  text.c_str());
   }
   // Labels of the renderer's colour bar (NDC x from 1 - 60 / width, i.e. 30 pixels from the right; y over the middle 70
   // %).

@@ -87,6 +87,8 @@ SolveProgress SolverWorker::progress() const {
   if (p.generation == 0) return p;
   p.elapsedSeconds = 1e-9 * static_cast<double>(nowNs() - startedNs_.load(std::memory_order_acquire));
   if (p.elapsedSeconds < 0) p.elapsedSeconds = 0;
+  p.solves = counters_.solves.load(std::memory_order_relaxed);
+  p.residual = counters_.residual.load(std::memory_order_relaxed);
   return p;
 }
 
@@ -125,7 +127,8 @@ void SolverWorker::run() {
 
 SolveOutcome SolverWorker::execute(const Pending& pending) {
   const SolveJob& job = pending.job;
-  const CancelToken cancel(&latest_, pending.generation);
+  counters_.reset();
+  const CancelToken cancel(&latest_, pending.generation, &counters_);
   const std::int64_t t0 = nowNs();
   SolveOutcome outcome;
   outcome.generation = pending.generation;

@@ -163,6 +163,7 @@ EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& E, Eige
     run.gamma = x.dot(Ex).real();
     run.residual = eigenResidual(Ex, x, run.gamma, diagScale);
     run.x = x;
+    cancel.report(run.solves, run.residual);
     if (!std::isfinite(run.residual))
       return run.status = Status::fail(StatusCode::NotConverged, "the eigen iteration produced NaN"), run;
     const bool nearZero = std::abs(run.gamma) <= 1e-9 * diagScale; // the backward error is measured then
@@ -621,6 +622,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
         result.eigenResidual = (Lx - gamma * Rx).norm() / (std::abs(gamma) * Rx.norm());
         // Rounding floor as in residualFloor(): eps (|L| + |gamma| |R|) |x| against |gamma| |R x|.
         result.residualFloor = 8.0 * DBL_EPSILON * (normL + std::abs(gamma) * normR) / (std::abs(gamma) * Rx.norm());
+        cancel.report(result.iterations, result.eigenResidual);
         if (result.eigenResidual < std::max(options.tolerance, result.residualFloor)) {
           result.converged = true;
           break;
@@ -685,7 +687,9 @@ SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& op
     if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
     const Eigen::VectorXcd Ex = hermitianProduct(d.Enew, x);
     const double mu = x.dot(Ex).real();
-    x -= d.factor.solve(Eigen::VectorXcd(Ex - mu * x));
+    const Eigen::VectorXcd r = Ex - mu * x;
+    cancel.report(result.iterations, r.norm() / std::max(std::abs(mu), 1e-300)); // of the step's start
+    x -= d.factor.solve(r);
     x.normalize();
     ++result.iterations;
   }

@@ -310,5 +310,30 @@ TEST(SolverWorker, DestructorOfAnIdleWorker) {
   EXPECT_LT(secondsSince(t0), 5.0);
 }
 
+// While a job runs, progress() shows its solves and residual as the eigen iteration goes (the status line).
+TEST(SolverWorker, ProgressShowsSolvesAndResidualWhileRunning) {
+  SolverWorker worker;
+  auto mesh = cubeSphereMesh(40); // 9,602 vertices: a solve of about 0.1 s here
+  SolveJob job = makeJob(mesh, 1);
+  job.options.tolerance = 1e-12;
+  worker.submit(job);
+  int maxSolves = 0;
+  double lastResidual = -1;
+  std::optional<SolveOutcome> outcome;
+  const Clock::time_point t0 = Clock::now();
+  while (!(outcome = worker.takeOutcome()) && secondsSince(t0) < 60) {
+    const SolveProgress p = worker.progress();
+    if (p.stage == SolveStage::Solving && p.solves > maxSolves) maxSolves = p.solves, lastResidual = p.residual;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  ASSERT_TRUE(outcome);
+  ASSERT_TRUE(outcome->result.status.ok()) << outcome->result.status.message;
+  EXPECT_GE(maxSolves, 1);
+  EXPECT_LE(maxSolves, outcome->result.iterations);
+  EXPECT_GT(lastResidual, 0.0);
+  EXPECT_GE(lastResidual, outcome->result.eigenResidual); // the residual falls as the solve goes
+  EXPECT_EQ(worker.progress().solves, 0);                 // idle: nothing running
+}
+
 } // namespace
 } // namespace spin

@@ -61,6 +61,8 @@ struct SolveProgress {
   SolveStage stage = SolveStage::Idle; // of the running job; Waiting while only a pending one exists
   std::uint64_t generation = 0;        // of the running job (0 when none runs)
   double elapsedSeconds = 0;           // since the running job started (0 when none runs)
+  int solves = 0;                      // linear solves of the running job so far
+  double residual = -1;                // its eigen residual after the last step (-1: none yet)
 };
 
 class SolverWorker {
@@ -114,6 +116,7 @@ private:
   std::atomic<int> stage_{0};              // SolveStage of the running job
   std::atomic<std::uint64_t> running_{0};  // generation of the running job
   std::atomic<std::int64_t> startedNs_{0}; // steady_clock time the running job started, in nanoseconds
+  SolveCounters counters_;                 // of the running job
 
   // === Worker thread only
   std::unique_ptr<SpinSolver> solver_;
