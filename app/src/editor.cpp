@@ -673,6 +673,11 @@ Status Editor::openSession(const std::string& path) {
 
 Status Editor::autosaveNow() {
   if (settings_.recoveryPath.empty() || !doc_.loaded() || !dirty_) return Status::success();
+  if (recoveryHeld_) { // an earlier run's work waits in the file ("Later"): never overwrite it
+    autosavePending_ = false;
+    return Status::fail(StatusCode::IoError, "autosave is off while the earlier run's recovery file waits (" +
+                                                 settings_.recoveryPath + "): recover or discard it first");
+  }
   std::error_code ec;
   fs::create_directories(fs::path(settings_.recoveryPath).parent_path(), ec);
   const Status s = writeSession(settings_.recoveryPath, sessionData());
@@ -727,6 +732,8 @@ Status Editor::recover() {
   recoveryOffered_ = false;
   const Status s = openSession(settings_.recoveryPath);
   if (!s.ok()) return s;
+  recent_.remove(settings_.recoveryPath);
+  recoveryHeld_ = false;
   sessionPath_.clear(); // the recovered work belongs to no file yet
   dirty_ = true;
   markEdited();
@@ -734,8 +741,16 @@ Status Editor::recover() {
   return s;
 }
 
+void Editor::postponeRecovery() {
+  recoveryOffered_ = false; // the file stays for the next start, and autosave leaves it alone
+  recoveryHeld_ = true;
+  message(MessageLevel::Warning, "the earlier run's recovery file is kept; autosave is off until it is recovered "
+                                 "or discarded (File > Recover / Discard autosaved work)");
+}
+
 void Editor::discardRecovery() {
   recoveryOffered_ = false;
+  recoveryHeld_ = false;
   if (settings_.recoveryPath.empty()) return;
   std::error_code ec;
   fs::remove(settings_.recoveryPath, ec);
@@ -1326,6 +1341,10 @@ void Editor::drawMenuBar() {
     ImGui::Separator();
     if (ImGui::MenuItem("Save session", "Ctrl+S", false, doc_.loaded())) perform(Action::SaveSession);
     if (ImGui::MenuItem("Save session as...", "Ctrl+Shift+S", false, doc_.loaded())) openDialog(kSaveSession);
+    if (recoveryHeld_) {
+      if (ImGui::MenuItem("Recover autosaved work")) confirmThen([this] { recover(); });
+      if (ImGui::MenuItem("Discard autosaved work")) discardRecovery();
+    }
     ImGui::Separator();
     if (ImGui::MenuItem("Import ρ file...", nullptr, false, doc_.loaded())) openDialog(kImportRhoFile);
     if (ImGui::MenuItem("Export ρ file...", nullptr, false, doc_.loaded())) openDialog(kExportRhoFile);
@@ -1889,7 +1908,7 @@ void Editor::drawModals() {
     ImGui::SameLine();
     if (ImGui::Button("Later", ImVec2(120, 0))) {
       ImGui::CloseCurrentPopup();
-      recoveryOffered_ = false; // the file stays for the next start
+      postponeRecovery();
     }
     ImGui::EndPopup();
   }

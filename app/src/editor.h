@@ -207,6 +207,8 @@ public:
   Status recover();
   /// Deletes the recovery file.
   void discardRecovery();
+  /// "Later": keeps the recovery file for the next start (or File > Recover); autosave never overwrites it.
+  void postponeRecovery();
   /// Runs `then` now when there are no unsaved changes, else after the unsaved-changes prompt (Save, Don't
   /// save, Cancel). The platform layer routes the window's close button through perform(Action::Quit).
   void confirmThen(std::function<void()> then);
@@ -395,6 +397,7 @@ private:
   bool autosavePending_ = false; // edits since the last autosave
   bool wroteRecovery_ = false;   // this run wrote the recovery file (a clean exit removes it)
   bool recoveryOffered_ = false, openRecoveryPopup_ = false;
+  bool recoveryHeld_ = false; // "Later": the earlier run's recovery file is kept and autosave stays off
   std::unique_ptr<std::function<void()>> unsavedPrompt_; // the action waiting on the prompt
   bool openUnsavedPopup_ = false;
   std::function<void()> afterSave_; // run when the Save dialog of the prompt saves

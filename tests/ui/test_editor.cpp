@@ -422,6 +422,27 @@ TEST(Editor, AutosaveWritesARecoveryFileThatALaterRunRecovers) {
     fs::copy_file(recovery, kept); // what a crash would have left
   }
   EXPECT_FALSE(fs::exists(recovery)); // the clean exit removed it
+  {
+    // "Later": the file stays, and this run's edits never overwrite it.
+    const std::string before = [&] {
+      std::ifstream in(kept);
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    }();
+    EditorSettings settings = testSettings("", false, kept);
+    settings.autosaveSeconds = 0;
+    Editor later(settings);
+    later.checkForRecovery();
+    ASSERT_TRUE(later.recoveryOffered());
+    later.postponeRecovery();
+    ASSERT_TRUE(later.openMesh(dir + "/sphere.obj").ok());
+    ASSERT_TRUE(later.paintAtSurface(Eigen::Vector3d(1, 0, 0)));
+    later.endStroke();
+    later.tick();
+    EXPECT_FALSE(later.autosaveNow().ok());
+    std::ifstream in(kept);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), before);
+  }
+  EXPECT_TRUE(fs::exists(kept)); // and its clean exit leaves it
   Editor editor(testSettings("", false, kept));
   editor.checkForRecovery();
   ASSERT_TRUE(editor.recoveryOffered());
