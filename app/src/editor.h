@@ -246,6 +246,8 @@ public:
   const std::vector<Message>& messages() const { return messages_; }
   int errorCount() const { return errorCount_; }
   SolveProgress solveProgress() const { return worker_.progress(); }
+  /// Called on the solver thread when an outcome is ready (the platform layer wakes its event loop).
+  void setOnSolveOutcome(std::function<void()> callback) { worker_.setOnOutcome(std::move(callback)); }
   /// A solve is pending or running (or its outcome not polled yet).
   bool solving() const { return worker_.busy() || awaiting_ != 0; }
   /// Frames should keep coming (a solve runs, a drag is in progress).

@@ -318,6 +318,9 @@ int runEditor(GLFWwindow* window, const CommandLine& cl) {
     Editor editor(settings);
 
     glfwSetWindowUserPointer(window, &editor);
+    // A finished solve wakes the frame loop at once (glfwPostEmptyEvent is thread-safe), so the new surface is
+    // drawn without waiting for the event wait's timeout.
+    editor.setOnSolveOutcome([] { glfwPostEmptyEvent(); });
     glfwSetKeyCallback(window, onKey);
     glfwSetDropCallback(window, onDrop);
     ImGui_ImplGlfw_InitForOpenGL(window, true); // chains to the callbacks above

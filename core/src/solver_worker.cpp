@@ -111,15 +111,22 @@ void SolverWorker::run() {
     // The job's snapshot (mesh, rho) is released here, before the outcome becomes visible.
     pending = Pending{};
 
-    std::lock_guard<std::mutex> lock(mutex_);
-    // Publish only an answer to the newest request: a stale job (a newer submit, cancelAll or the destructor
-    // came while it ran) is dropped even when it got to the end before noticing.
-    const bool current = outcome.generation == latest_.load(std::memory_order_acquire);
-    if (current && outcome.result.status.code != StatusCode::Cancelled && !stopping_) finished_ = std::move(outcome);
-    running_.store(0, std::memory_order_release);
-    const bool more = pending_.has_value();
-    setStage(more ? SolveStage::Waiting : SolveStage::Idle);
-    busy_.store(more, std::memory_order_release);
+    std::function<void()> notify;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      // Publish only an answer to the newest request: a stale job (a newer submit, cancelAll or the destructor
+      // came while it ran) is dropped even when it got to the end before noticing.
+      const bool current = outcome.generation == latest_.load(std::memory_order_acquire);
+      if (current && outcome.result.status.code != StatusCode::Cancelled && !stopping_) {
+        finished_ = std::move(outcome);
+        notify = onOutcome_;
+      }
+      running_.store(0, std::memory_order_release);
+      const bool more = pending_.has_value();
+      setStage(more ? SolveStage::Waiting : SolveStage::Idle);
+      busy_.store(more, std::memory_order_release);
+    }
+    if (notify) notify(); // outside the lock: it may call back into takeOutcome()
   }
   // Free the solver's factors on this thread, before join() returns.
   solver_.reset();

@@ -4,6 +4,7 @@
 #include "spin/solver_worker.h"
 #include "test_util.h"
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -333,6 +334,26 @@ TEST(SolverWorker, ProgressShowsSolvesAndResidualWhileRunning) {
   EXPECT_GT(lastResidual, 0.0);
   EXPECT_GE(lastResidual, outcome->result.eigenResidual); // the residual falls as the solve goes
   EXPECT_EQ(worker.progress().solves, 0);                 // idle: nothing running
+}
+
+// The outcome callback runs once per published outcome, after the outcome can be taken, and never for a
+// cancelled job.
+TEST(SolverWorker, OnOutcomeRunsWhenAnOutcomeIsReady) {
+  SolverWorker worker;
+  std::atomic<int> calls{0};
+  worker.setOnOutcome([&] { ++calls; });
+  auto mesh = cubeSphereMesh(12);
+  worker.submit(makeJob(mesh, 1));
+  std::optional<SolveOutcome> first = waitForOutcome(worker);
+  ASSERT_TRUE(first);
+  const Clock::time_point t0 = Clock::now();
+  while (calls.load() < 1 && secondsSince(t0) < 10) std::this_thread::yield();
+  EXPECT_EQ(calls.load(), 1);
+  worker.submit(makeJob(mesh, 1, 3.0));
+  worker.cancelAll(); // at once: nothing is delivered (a job that beat the cancel was dropped with it)
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE(worker.takeOutcome());
+  EXPECT_LE(calls.load(), 2);
 }
 
 } // namespace

@@ -19,6 +19,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -86,6 +87,13 @@ public:
   /// UI thread, non-blocking: the finished outcome, if there is one not taken yet.
   std::optional<SolveOutcome> takeOutcome();
 
+  /// Called on the worker thread right after an outcome is published (e.g. glfwPostEmptyEvent, so a UI that
+  /// sleeps in its event wait draws the new surface at once). Must be cheap and thread-safe; never from a lock.
+  void setOnOutcome(std::function<void()> callback) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    onOutcome_ = std::move(callback);
+  }
+
   /// Any thread, non-blocking.
   SolveProgress progress() const;
   /// A job is pending or running (from submit() until its outcome is published or dropped).
@@ -109,6 +117,7 @@ private:
   std::optional<Pending> pending_;
   std::optional<SolveOutcome> finished_;
   bool stopping_ = false;
+  std::function<void()> onOutcome_;
 
   // === Atomics (read without the lock)
   std::atomic<std::uint64_t> latest_{0};   // the newest generation; CancelTokens point here
