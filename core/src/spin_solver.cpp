@@ -11,7 +11,11 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <mutex>
 #include <vector>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace spin {
 
@@ -62,6 +66,18 @@ Eigen::VectorXcd onesQuaternion(int nV) {
   Eigen::VectorXcd x = Eigen::VectorXcd::Zero(2 * nV);
   for (int v = 0; v < nV; ++v) x[2 * v] = 1.0;
   return x;
+}
+
+// Right multiplication by the quaternion j in the complex form q = c0 + j c1 (quaternion.h):
+// q j = -conj(c1) + j conj(c0). It commutes with every quaternion matrix acting from the left (so with E), and
+// J x is orthogonal to x: x and J x span the quaternionic line of x.
+Eigen::VectorXcd quaternionJ(const Eigen::VectorXcd& x) {
+  Eigen::VectorXcd y(x.size());
+  for (Eigen::Index v = 0; v + 1 < x.size(); v += 2) {
+    y[v] = -std::conj(x[v + 1]);
+    y[v + 1] = std::conj(x[v]);
+  }
+  return y;
 }
 
 // Scales each vertex's pair (r1, r2) by s_v.
@@ -241,6 +257,10 @@ struct SpinSolver::Internals {
 
   bool haveLambda = false;
   Eigen::VectorXcd lastLambda; // complex form of the last lambda (not scaled by V)
+  // The smallest eigenvector of the factored matrix (scaled form), from the solve that factorised it: the
+  // direction the factor amplifies most, deflated out of the preview's corrections.
+  Eigen::VectorXcd factorVector;
+  Eigen::MatrixXcd previewBasis, previewProducts; // #2V x 4 work space of preview(), kept between calls
 
   const Eigen::VectorXd& scaleFor(EigenVariant v) const { return v == EigenVariant::Standard ? standardScale : ones; }
 
@@ -477,7 +497,23 @@ void SpinSolver::Internals::finish(const Eigen::VectorXcd& lambdaComplex, const 
 
 // === SpinSolver
 
+namespace {
+// glibc serves blocks over 128 KB (a vector of 10k complex numbers) with mmap and returns them with munmap, so
+// every temporary of the solve was a fresh mapping whose pages fault in on first touch: measured, two thirds of
+// a 14k-vertex preview went to page faults. Freed blocks of any size now stay in the heap for reuse.
+void keepLargeBlocksInTheHeap() {
+#if defined(__GLIBC__)
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  });
+#endif
+}
+} // namespace
+
 SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh) : d_(std::make_unique<Internals>()) {
+  keepLargeBlocksInTheHeap();
   Internals& d = *d_;
   d.mesh = std::move(mesh);
   const TriMesh& m = *d.mesh;
@@ -581,6 +617,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
       x = d.factor.solve(x);
       x.normalize();
     }
+    d.factorVector = x;
     const Eigen::VectorXcd Ex = hermitianProduct(d.E, x);
     result.eigenvalue = x.dot(Ex).real();
     result.eigenResidual = eigenResidual(Ex, x, result.eigenvalue, diagScale);
@@ -592,6 +629,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
     EigenRun run = lanczosSmallest(applyInverse, d.E, scalePerVertex(start, S, true), options.tolerance,
                                    options.maxIterations, diagScale, cancel);
     result.iterations = run.solves;
+    d.factorVector = run.x.normalized();
     if (!run.status.ok()) {
       result.status = run.status;
       result.eigenvalue = run.gamma;
@@ -680,20 +718,64 @@ SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& op
   d.assembler->assemble(rho, S, DiracProduct::AhMA, d.Enew);
   result.times.assembly = sw.lap();
 
-  // Preconditioned inverse iteration x <- x - P_old^{-1} (E_new x - mu x), mu the Rayleigh quotient.
+  // Preconditioned steps with the old factor P = E_old^{-1}: the correction w = P r of the residual
+  // r = E_new x - mu x, then the best vector of span{x, Jx, w, Jw} (Rayleigh-Ritz with E_new; J: the right
+  // multiplication by the quaternion j, which commutes with E, so the quaternionic line of x is searched, not
+  // only its complex multiples). P amplifies E_old's smallest eigenvector (and its J partner) by 1/gamma_old,
+  // without bound when E_old was singular (rho = 0 on a closed mesh: the constants), so they are projected out
+  // of w first; without that the step only rescales x and the preview shows the old surface.
+  // With u = w minus its parts along x and Jx, normalised, {x, Jx, u, Ju} is orthonormal (J is antiunitary with
+  // J^2 = -1), and E(Jv) = J(Ev): one product with E_new per step.
   const double diagScale = meanDiagonal(d.Enew);
   Eigen::VectorXcd x = scalePerVertex(d.lastLambda, S, true).normalized();
+  const bool deflate = d.factorVector.size() == x.size();
+  Eigen::VectorXcd k0, k1;
+  if (deflate) k0 = d.factorVector.normalized(), k1 = quaternionJ(k0);
+  Eigen::MatrixXcd& B = d.previewBasis;
+  Eigen::MatrixXcd& P = d.previewProducts;
+  B.resize(x.size(), 4);
+  P.resize(x.size(), 4);
+  Eigen::VectorXcd Ex = hermitianProduct(d.Enew, x);
   for (int it = 0; it < options.previewIterations; ++it) {
     if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
-    const Eigen::VectorXcd Ex = hermitianProduct(d.Enew, x);
     const double mu = x.dot(Ex).real();
-    const Eigen::VectorXcd r = Ex - mu * x;
-    cancel.report(result.iterations, r.norm() / std::max(std::abs(mu), 1e-300)); // of the step's start
-    x -= d.factor.solve(r);
-    x.normalize();
+    Eigen::VectorXcd w = Ex - mu * x;
+    cancel.report(result.iterations, w.norm() / std::max(std::abs(mu), 1e-300)); // of the step's start
+    w = d.factor.solve(w);
     ++result.iterations;
+    if (deflate) {
+      w -= k0.dot(w) * k0;
+      w -= k1.dot(w) * k1;
+    }
+    B.col(0) = x;
+    B.col(1) = quaternionJ(x);
+    P.col(0) = Ex;
+    P.col(1) = quaternionJ(Ex);
+    Eigen::VectorXcd Ew = hermitianProduct(d.Enew, w);
+    for (int c = 0; c < 2; ++c) { // u = w - x (x^H w) - Jx ((Jx)^H w), and E u alike
+      const std::complex<double> h = B.col(c).dot(w);
+      w -= h * B.col(c);
+      Ew -= h * P.col(c);
+    }
+    const double n = w.norm();
+    int m = 2;
+    if (n > 1e-12 * std::max(1.0, x.norm()) && std::isfinite(n)) {
+      B.col(2) = w / n;
+      B.col(3) = quaternionJ(B.col(2));
+      P.col(2) = Ew / n;
+      P.col(3) = quaternionJ(P.col(2));
+      m = 4;
+    }
+    const Eigen::MatrixXcd H = B.leftCols(m).adjoint() * P.leftCols(m);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> small(0.5 * (H + H.adjoint()));
+    const Eigen::VectorXcd y = small.eigenvectors().col(0);
+    x.noalias() = B.leftCols(m) * y;
+    Ex.noalias() = P.leftCols(m) * y;
+    const double norm = x.norm();
+    x /= norm;
+    Ex /= norm;
   }
-  const Eigen::VectorXcd Ex = hermitianProduct(d.Enew, x);
+  Ex = hermitianProduct(d.Enew, x); // afresh, for the reported residual
   result.eigenvalue = x.dot(Ex).real();
   result.eigenResidual = eigenResidual(Ex, x, result.eigenvalue, diagScale);
   result.converged = result.eigenResidual < options.tolerance;

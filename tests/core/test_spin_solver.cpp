@@ -136,6 +136,33 @@ TEST(SpinSolver, WarmStartAndPreview) {
   EXPECT_LT(preview.eigenResidual, 1e-2);
 }
 
+// The first stroke after opening: the factor is of rho = 0, whose E is singular (the constants); a preview
+// must still move the surface to (nearly) the converged result, not stay at the input.
+TEST(SpinSolver, PreviewFromTheFactorOfRhoZeroFollowsTheNewRho) {
+  auto mesh = test::sphereMesh(12);
+  SpinSolver solver(mesh);
+  SpinOptions o;
+  const SpinResult identity = solver.solve(Eigen::VectorXd::Zero(mesh->nFaces()), o);
+  ASSERT_TRUE(identity.status.ok());
+  const Eigen::VectorXd rho = test::bumpRho(*mesh, {0, 0, 1}, 1.0, 0.4);
+  const SpinResult preview = solver.preview(rho, o);
+  ASSERT_TRUE(preview.status.ok()) << preview.status.message;
+  SpinSolver fresh(mesh);
+  const SpinResult exact = fresh.solve(rho, o);
+  ASSERT_TRUE(exact.status.ok());
+  const double moved = relativeDifference(exact.positions, mesh->V),
+               off = relativeDifference(preview.positions, exact.positions);
+  std::printf("  preview after rho = 0: %.2e off the converged result, which moved %.2e\n", off, moved);
+  EXPECT_GT(moved, 1e-2);
+  EXPECT_LT(off, 0.15 * moved); // a large change at once (20 % of the size): most of the way (measured 9 %)
+  // More steps get closer.
+  o.previewIterations = 4;
+  solver.solve(Eigen::VectorXd::Zero(mesh->nFaces()), o);
+  const double off4 = relativeDifference(solver.preview(rho, o).positions, exact.positions);
+  std::printf("  with 4 steps: %.2e\n", off4);
+  EXPECT_LT(off4, 0.5 * off);
+}
+
 TEST(SpinSolver, StaleTokenCancels) {
   auto mesh = test::sphereMesh(4);
   SpinSolver solver(mesh);

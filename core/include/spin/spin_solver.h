@@ -52,7 +52,7 @@ struct SpinOptions {
   double tolerance = 1e-10;   // relative eigen residual |E l - gamma l| / (|gamma| |l|) to stop at
   int maxIterations = 100;    // linear solves before NotConverged
   bool warmStart = true;      // start from the previous lambda of this solver, when there is one
-  int previewIterations = 3;  // preconditioned steps of preview()
+  int previewIterations = 2;  // preconditioned Rayleigh-Ritz steps of preview() (README: accuracy per step)
   bool computeQuality = true; // per-face quasi-conformal error of the result
 };
 
@@ -128,9 +128,10 @@ public:
   SpinResult solve(const Eigen::VectorXd& rhoPerFace, const SpinOptions& options,
                    const CancelToken& cancel = CancelToken());
 
-  /// Live-preview update: options.previewIterations preconditioned inverse-iteration steps with the factor of
-  /// the last solve() (no refactorisation), warm-started from its lambda. Falls back to solve() when there is
-  /// no previous factor for this variant.
+  /// Live-preview update: options.previewIterations preconditioned steps with the factor of the last solve()
+  /// (no refactorisation), warm-started from the last lambda: the correction of the factor, with the factored
+  /// matrix's own smallest eigenvector deflated, and Rayleigh-Ritz over the quaternionic span of lambda and the
+  /// correction. Falls back to solve() when there is no previous factor for this variant.
   SpinResult preview(const Eigen::VectorXd& rhoPerFace, const SpinOptions& options,
                      const CancelToken& cancel = CancelToken());
 
