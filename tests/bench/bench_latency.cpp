@@ -161,8 +161,9 @@ void BM_FramesWhileSolving(benchmark::State& state) {
     const auto t0 = Clock::now();
     std::optional<SolveOutcome> o;
     int n = 0;
+    const int scale = static_cast<int>(state.range(1)); // 1: full resolution, 2: half in each direction
     while (!(o = s.worker.takeOutcome()) || o->generation != g) {
-      s.renderer->draw(s.camera, d, {0, 0, 1280, 800});
+      s.renderer->draw(s.camera, d, {0, 0, 1280 / scale, 800 / scale});
       glFinish();
       ++n;
     }
@@ -226,7 +227,12 @@ BENCHMARK(BM_BvhRefit)->Arg(289)->Unit(benchmark::kMillisecond)->Iterations(5);
 // 12 N^2 faces: 27,648 and 110,592.
 BENCHMARK(BM_DabToScreen)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(30);
 BENCHMARK(BM_StrokeEndToConverged)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(5);
-BENCHMARK(BM_FramesWhileSolving)->Arg(96)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
+BENCHMARK(BM_FramesWhileSolving)
+    ->Args({96, 1})
+    ->Args({96, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->Iterations(3);
 
 } // namespace
 
