@@ -474,7 +474,12 @@ Status Editor::exportDeformed(const std::string& path, ExportFrame frame) {
       boundsOf(true, centre, radius);
       for (Eigen::Vector3d& p : positions) p = (p - centre) / radius;
     }
-    s = writeObj(path, doc_.model, positions);
+    // The MTL and its textures beside the OBJ (unless it goes to the mesh's own folder), then the OBJ.
+    ObjModel model;
+    std::vector<std::string> warnings;
+    s = copyMaterials(doc_.model, path, model, warnings);
+    for (const std::string& w : warnings) message(MessageLevel::Warning, w);
+    if (s.ok()) s = writeObj(path, model, positions);
   }
   if (s.ok())
     message(MessageLevel::Info, "exported " + path);

@@ -5,6 +5,8 @@
 
 #include "spin/obj_io.h"
 
+#include "spin/atomic_write.h"
+
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -16,8 +18,10 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <unistd.h>
@@ -696,6 +700,77 @@ Status writeObj(const std::string& path, const ObjModel& model, const std::vecto
   } catch (const std::exception& e) {
     return Status::fail(StatusCode::IoError, path + ": " + e.what());
   }
+}
+
+Status copyMaterials(const ObjModel& model, const std::string& objPath, ObjModel& out,
+                     std::vector<std::string>& warnings) {
+  out = model;
+  if (model.sourcePath.empty() || model.mtllibs.empty()) return Status::success();
+  std::error_code ec;
+  const fs::path source = fs::absolute(fs::path(model.sourcePath), ec).parent_path();
+  const fs::path target = fs::absolute(fs::path(objPath), ec).parent_path();
+  if (ec) return Status::fail(StatusCode::IoError, objPath + ": cannot resolve the export's folder");
+  if (fs::equivalent(source, target, ec)) return Status::success(); // the references already resolve
+  const std::string stem = fs::path(objPath).stem().string();
+  std::vector<std::string> names;
+  std::map<std::string, std::string> copied; // source image (absolute) -> its name in the target folder
+  for (std::size_t i = 0; i < model.mtllibs.size(); ++i) {
+    const fs::path mtl = (source / model.mtllibs[i]).lexically_normal();
+    std::string text, reason;
+    if (!readWholeFile(mtl.string(), text, reason)) {
+      warnings.push_back(mtl.string() + ": not copied (" + reason + ")");
+      continue;
+    }
+    // Rewrite the last token of every map statement (options such as -s 1 1 come before the file name).
+    std::ostringstream rewritten;
+    std::istringstream lines(text);
+    std::string line;
+    while (std::getline(lines, line)) {
+      std::string keyword;
+      std::istringstream words(line);
+      words >> keyword;
+      const bool isMap = keyword.rfind("map_", 0) == 0 || keyword == "bump" || keyword == "disp" ||
+                         keyword == "decal" || keyword == "norm" || keyword == "refl";
+      std::size_t end = line.find_last_not_of(" \t\r");
+      std::size_t start = end == std::string::npos ? end : line.find_last_of(" \t", end);
+      if (!isMap || end == std::string::npos || start == std::string::npos) {
+        rewritten << line << "\n";
+        continue;
+      }
+      ++start;
+      const std::string file = line.substr(start, end + 1 - start);
+      const fs::path image = (mtl.parent_path() / file).lexically_normal();
+      if (!fileExists(image)) {
+        warnings.push_back(mtl.string() + ": texture " + file + " not found, not copied");
+        rewritten << line << "\n";
+        continue;
+      }
+      auto it = copied.find(image.string());
+      if (it == copied.end()) {
+        // The image's own name, made unique in the target folder among this export's copies.
+        std::string name = image.filename().string();
+        for (int k = 2; std::any_of(copied.begin(), copied.end(), [&](const auto& c) { return c.second == name; }); ++k)
+          name = image.stem().string() + "-" + std::to_string(k) + image.extension().string();
+        const fs::path to = target / name;
+        if (!(fileExists(to) && fs::equivalent(to, image, ec))) {
+          const Status s = writeAtomically(to.string(), [&](const std::string& tmp) {
+            std::error_code copyError;
+            return fs::copy_file(image, tmp, fs::copy_options::overwrite_existing, copyError) && !copyError;
+          });
+          if (!s.ok()) return s;
+        }
+        it = copied.emplace(image.string(), name).first;
+      }
+      rewritten << line.substr(0, start) << it->second << "\n";
+    }
+    const std::string name = stem + (names.empty() ? "" : "-" + std::to_string(names.size() + 1)) + ".mtl";
+    const Status s = writeTextAtomically((target / name).string(), rewritten.str());
+    if (!s.ok()) return s;
+    names.push_back(name);
+  }
+  out.mtllibs = names;
+  out.sourcePath = (target / (stem + ".obj")).string(); // writeObj writes the names relative to this folder
+  return Status::success();
 }
 
 } // namespace spin

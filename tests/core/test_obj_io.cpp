@@ -461,6 +461,48 @@ TEST(ObjWrite, IntoAnotherFolderKeepsMaterialsResolvable) {
   EXPECT_TRUE(fs::equivalent(tex, dir / "src" / "mats" / "red.png"));
 }
 
+// A self-contained export: the MTL and its images copied beside the OBJ, map statements (with options) pointing
+// at the copies, other statements kept; an export into the model's own folder copies nothing.
+TEST(ObjWrite, CopyMaterialsMakesTheExportSelfContained) {
+  const fs::path dir = testDir();
+  writeFile(dir / "src" / "mats" / "my lib.mtl",
+            "# library\nnewmtl red\nKd 1 0 0\nmap_Kd red.png\nbump -bm 0.5 ../bumps/b.png\nmap_Ks gone.png\n");
+  writeFile(dir / "src" / "mats" / "red.png", "red pixels");
+  writeFile(dir / "src" / "bumps" / "b.png", "bump pixels");
+  const std::string in = writeFile(dir / "src" / "mesh.obj", "mtllib mats/my\\ lib.mtl\n"
+                                                             "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                                             "usemtl red\nf 1 2 3\n");
+  ObjModel a;
+  ASSERT_TRUE(readObj(in, a).ok());
+  fs::create_directories(dir / "export");
+  const std::string out = (dir / "export" / "deformed.obj").string();
+  ObjModel b;
+  std::vector<std::string> warnings;
+  Status st = copyMaterials(a, out, b, warnings);
+  ASSERT_TRUE(st.ok()) << st.message;
+  ASSERT_EQ(warnings.size(), 1u); // gone.png
+  EXPECT_NE(warnings[0].find("gone.png"), std::string::npos);
+  ASSERT_TRUE(writeObj(out, b, b.positions).ok());
+  std::ifstream mtl(dir / "export" / "deformed.mtl");
+  const std::string text((std::istreambuf_iterator<char>(mtl)), {});
+  EXPECT_NE(text.find("Kd 1 0 0\nmap_Kd red.png\nbump -bm 0.5 b.png\n"), std::string::npos) << text;
+  std::ifstream copy(dir / "export" / "red.png");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(copy)), {}), "red pixels");
+  EXPECT_TRUE(fs::exists(dir / "export" / "b.png"));
+  ObjModel c;
+  ASSERT_TRUE(readObj(out, c).ok());
+  EXPECT_EQ(c.mtllibs, (std::vector<std::string>{"deformed.mtl"}));
+  const std::string& tex = c.diffuseTextures[c.polyMaterial[0]];
+  ASSERT_FALSE(tex.empty());
+  EXPECT_TRUE(fs::equivalent(tex, dir / "export" / "red.png"));
+  // Into the source folder: nothing copied, the model unchanged.
+  ObjModel same;
+  warnings.clear();
+  ASSERT_TRUE(copyMaterials(a, (dir / "src" / "again.obj").string(), same, warnings).ok());
+  EXPECT_EQ(same.mtllibs, a.mtllibs);
+  EXPECT_FALSE(fs::exists(dir / "src" / "again.mtl"));
+}
+
 TEST(ObjWrite, GeneratedModelWritesMtllibAsIs) {
   const fs::path dir = testDir();
   ObjModel m;

@@ -50,4 +50,13 @@ Status readObj(const std::string& path, ObjModel& out);
 /// in the same folder and renamed, so a failure never leaves a partial file.
 Status writeObj(const std::string& path, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions);
 
+/// Makes an export self-contained: copies the model's material libraries into the folder of `objPath` (as
+/// STEM.mtl, STEM-2.mtl, ...), with every map statement (map_Kd, map_Ks, bump, norm, ...) pointing at a copy of
+/// its image beside them, and gives back the model with `mtllib` and sourcePath set so writeObj refers to those
+/// copies. Nothing is copied when the export goes to the model's own folder, or for a generated model. A
+/// library or image that is missing is left out with a warning in `warnings`. Files are written atomically.
+/// @return IoError naming the file when a copy cannot be written.
+Status copyMaterials(const ObjModel& model, const std::string& objPath, ObjModel& out,
+                     std::vector<std::string>& warnings);
+
 } // namespace spin
