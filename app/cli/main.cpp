@@ -44,7 +44,8 @@ constexpr int kExitOk = 0, kExitUsage = 2, kExitBadInput = 3, kExitSolveFailed =
 const char* kUsage = R"(usage:
   spinpaint-cli apply IN.obj -o OUT.obj (--rho-image IMG [--scale S] | --rho-file F | --rho-const C)
                 [--variant standard|generalized|spinxform] [--place original|unit] [--tolerance T]
-                [--max-iterations N] [--boundary free|keep|rotate:DEGREES|file:PATH] [--json]
+                [--max-iterations N] [--boundary free|keep|rotate:DEGREES|file:PATH]
+                [--boundary-edges exact|soft] [--json]
   spinpaint-cli render IN.obj -o OUT.png [--deformed-with] [the apply options: --rho-image IMG | --rho-file F |
                 --rho-const C, --scale, --variant, --place, --tolerance] [--view texture|checker|grid|rho|qc|shaded|flat]
                 [--surface original|deformed|both] [--wireframe] [--size WxH] [--azimuth A] [--elevation E]
@@ -155,9 +156,9 @@ void printWarnings(const ObjModel& model) {
 }
 
 // === Shared by apply and render: the solve options, loading and rho.
-const std::set<std::string> kSolveOptions = {"--rho-image", "--scale",          "--rho-file",
-                                             "--rho-const", "--variant",        "--place",
-                                             "--tolerance", "--max-iterations", "--boundary"};
+const std::set<std::string> kSolveOptions = {"--rho-image", "--scale",         "--rho-file",  "--rho-const",
+                                             "--variant",   "--place",         "--tolerance", "--max-iterations",
+                                             "--boundary",  "--boundary-edges"};
 
 // Parses the solve options; returns a usage message or "".
 std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale, double& rhoConst) {
@@ -185,6 +186,11 @@ std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale
     } else {
       return "--boundary is free, keep, rotate:DEGREES or file:PATH";
     }
+  }
+  if (a.has("--boundary-edges")) {
+    const std::string e = a.get("--boundary-edges");
+    if (e != "exact" && e != "soft") return "--boundary-edges is exact or soft";
+    options.exactBoundaryEdges = e == "exact";
   }
   return "";
 }

@@ -267,6 +267,11 @@ struct SpinSolver::Internals {
   Status factorize(EigenVariant variant);
   void solveWithBoundary(const SpinOptions& options, const CancelToken& cancel, SpinResult& result, Stopwatch& sw);
   Eigen::MatrixX3d tangents() const;
+  // The unit target tangents of the boundary vertices of the last boundary-constrained solve (#V, zero inside):
+  // the reconstruction makes every boundary edge parallel to the target at its start.
+  Eigen::MatrixX3d boundaryTarget;
+  double constraintResidual = 0; // of the last constrained reconstruction: worst |sin| of an edge's angle
+  Status constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm);
   Status reconstruct(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result);
   void finish(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result, Stopwatch& sw);
 };
@@ -315,6 +320,7 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
   std::vector<int> offset(nV + 1, 0);
   for (int v = 0; v < nV; ++v) offset[v + 1] = offset[v] + (m.isBoundaryVertex[v] ? 2 : 4);
   const int nDof = offset[nV];
+  boundaryTarget = Eigen::MatrixX3d::Zero(nV, 3);
   std::vector<Eigen::Triplet<double>> u;
   for (int v = 0; v < nV; ++v) {
     if (!m.isBoundaryVertex[v]) {
@@ -340,6 +346,7 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
       }
     }
     target.normalize();
+    boundaryTarget.row(v) = target.transpose();
     // W with conj(W) T W = T~ (the rotation taking T to T~); for T~ = -T any axis orthogonal to T.
     const double c = std::max(-1.0, std::min(1.0, t.dot(target)));
     const double theta = std::acos(c);
@@ -456,7 +463,12 @@ Status SpinSolver::Internals::reconstruct(const Eigen::VectorXcd& lambdaComplex,
   f.topRows(nV - 1) = lap.solve(b.topRows(nV - 1));
   if (lap.info() != Eigen::Success || !f.allFinite())
     return Status::fail(StatusCode::FactorizationFailed, "the Poisson solve failed");
-  result.poissonResidual = (laplacian * f - b).norm() / std::max(b.norm(), 1e-300);
+  Eigen::MatrixX3d multiplierTerm = Eigen::MatrixX3d::Zero(nV, 3); // C^T mu of the constrained problem
+  if (options.boundary != BoundaryCondition::Free && options.exactBoundaryEdges && boundaryTarget.rows() == nV) {
+    const Status c = constrainBoundaryEdges(f, multiplierTerm);
+    if (!c.ok()) return c;
+  }
+  result.poissonResidual = (laplacian * f + multiplierTerm - b).norm() / std::max(b.norm(), 1e-300);
   double misfit = 0, norm = 0;
   for (int e = 0; e < m.nEdges(); ++e) {
     misfit += (f.row(m.edges(e, 1)) - f.row(m.edges(e, 0)) - target.row(e)).squaredNorm();
@@ -465,7 +477,15 @@ Status SpinSolver::Internals::reconstruct(const Eigen::VectorXcd& lambdaComplex,
   result.integrabilityResidual = misfit / std::max(norm, 1e-300);
 
   if (options.placement == Placement::Original) {
-    const Similarity s = bestSimilarity(f, m.V, vertexArea, true, totalArea(f, m.F), faceArea.sum());
+    Similarity s = bestSimilarity(f, m.V, vertexArea, true, totalArea(f, m.F), faceArea.sum());
+    if (options.boundary != BoundaryCondition::Free) {
+      // The prescribed tangents fix the orientation: no rotation, or the edges would leave their directions.
+      const double w = vertexArea.sum();
+      const Eigen::Vector3d cm = (vertexArea.transpose() * f).transpose() / w;
+      const Eigen::Vector3d ct = (vertexArea.transpose() * m.V).transpose() / w;
+      s.rotation.setIdentity();
+      s.translation = ct - s.scale * cm;
+    }
     result.positions = s.apply(f);
   } else {
     const Eigen::RowVector3d c = f.colwise().mean();
@@ -473,6 +493,100 @@ Status SpinSolver::Internals::reconstruct(const Eigen::VectorXcd& lambdaComplex,
     f /= f.rowwise().norm().maxCoeff();
     result.positions = f;
   }
+  return Status::success();
+}
+
+// Sec. 5.7 asks for boundary edges parallel to the prescribed tangents. lambda is prescribed at vertices, and
+// Eq. 8 mixes the two ends of an edge, so the plain Poisson solve leaves them a few degrees off. Here the
+// Poisson problem is solved with the edges as constraints: minimise sum_ij w_ij |f_j - f_i - e~_ij|^2 subject
+// to n . (f_b - f_a) = 0 for the two unit normals n of the target d_a of every boundary edge a -> b (2 per edge,
+// linear in f). With K the pinned Laplacian (one per coordinate) and C the constraint rows, the multipliers solve
+// the Schur system (C K^-1 C^T) mu = C f0 (f0 the unconstrained solution) and f = f0 - K^-1 C^T mu. C K^-1 C^T
+// needs L^-1 (e_b - e_a) only at the boundary vertices: one Laplacian solve per boundary edge, in blocks. A planar
+// rim makes the normal constraints sum to zero (rank one short), so the Schur system is solved by its
+// pseudo-inverse (symmetric eigen-decomposition).
+Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm) {
+  const TriMesh& m = *mesh;
+  const int nV = m.nVertices(), pinned = nV - 1;
+  struct Edge {
+    int a, b;
+    Eigen::Vector3d n[2];
+  };
+  std::vector<Edge> edges;
+  for (const std::vector<int>& loop : m.boundaryLoops)
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      Edge e{loop[i], loop[(i + 1) % loop.size()], {}};
+      const Eigen::Vector3d d = boundaryTarget.row(e.a).transpose();
+      if (!(d.norm() > 0.5)) continue; // no target at this vertex
+      e.n[0] = d.unitOrthogonal();
+      e.n[1] = d.cross(e.n[0]).normalized();
+      edges.push_back(e);
+    }
+  const int ne = static_cast<int>(edges.size()), nc = 2 * ne;
+  if (ne == 0) return Status::success();
+  if (nc > 20000)
+    return Status::fail(StatusCode::InvalidInput, "more than 10000 boundary edges: too many for the constrained "
+                                                  "reconstruction of the boundary condition");
+  // Boundary vertices, for the rows of G = L^-1 (e_b - e_a) that S needs.
+  std::vector<int> rowOf(nV, -1), boundaryVertices;
+  for (const Edge& e : edges)
+    for (int v : {e.a, e.b})
+      if (rowOf[v] < 0) rowOf[v] = static_cast<int>(boundaryVertices.size()), boundaryVertices.push_back(v);
+  Eigen::MatrixXd G(boundaryVertices.size(), ne);
+  constexpr int kBlock = 64;
+  for (int first = 0; first < ne; first += kBlock) {
+    const int count = std::min(kBlock, ne - first);
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nV - 1, count);
+    for (int k = 0; k < count; ++k) {
+      const Edge& e = edges[first + k];
+      if (e.b != pinned) rhs(e.b, k) += 1.0;
+      if (e.a != pinned) rhs(e.a, k) -= 1.0;
+    }
+    const Eigen::MatrixXd sol = lap.solve(rhs);
+    if (lap.info() != Eigen::Success) return Status::fail(StatusCode::FactorizationFailed, "the Poisson solve failed");
+    for (std::size_t r = 0; r < boundaryVertices.size(); ++r) {
+      const int v = boundaryVertices[r];
+      for (int k = 0; k < count; ++k) G(static_cast<Eigen::Index>(r), first + k) = v == pinned ? 0.0 : sol(v, k);
+    }
+  }
+  // S[(e,i),(g,j)] = (n_ei . n_gj) (G[b_e, g] - G[a_e, g]); r[(e,i)] = n_ei . (f0_b - f0_a).
+  Eigen::MatrixXd S(nc, nc);
+  Eigen::VectorXd r(nc);
+  for (int e = 0; e < ne; ++e)
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Vector3d& n = edges[e].n[i];
+      r[2 * e + i] = n.dot((f.row(edges[e].b) - f.row(edges[e].a)).transpose());
+      for (int g = 0; g < ne; ++g) {
+        const double diff = G(rowOf[edges[e].b], g) - G(rowOf[edges[e].a], g);
+        for (int j = 0; j < 2; ++j) S(2 * e + i, 2 * g + j) = n.dot(edges[g].n[j]) * diff;
+      }
+    }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (S + S.transpose()));
+  if (eig.info() != Eigen::Success) return Status::fail(StatusCode::NotConverged, "the boundary constraints failed");
+  const double top = eig.eigenvalues().cwiseAbs().maxCoeff();
+  Eigen::VectorXd coeff = eig.eigenvectors().transpose() * r;
+  for (int k = 0; k < nc; ++k)
+    coeff[k] = std::abs(eig.eigenvalues()[k]) > 1e-12 * top ? coeff[k] / eig.eigenvalues()[k] : 0.0;
+  const Eigen::VectorXd mu = eig.eigenvectors() * coeff;
+  // f = f0 - K^-1 C^T mu, with C^T mu = sum over rows of mu n (at b) and -mu n (at a).
+  multiplierTerm.setZero();
+  for (int e = 0; e < ne; ++e)
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::RowVector3d w = mu[2 * e + i] * edges[e].n[i].transpose();
+      multiplierTerm.row(edges[e].b) += w;
+      multiplierTerm.row(edges[e].a) -= w;
+    }
+  Eigen::MatrixX3d shiftTerm = multiplierTerm;
+  shiftTerm.row(pinned).setZero();
+  f.topRows(nV - 1) -= lap.solve(shiftTerm.topRows(nV - 1));
+  if (lap.info() != Eigen::Success || !f.allFinite())
+    return Status::fail(StatusCode::FactorizationFailed, "the constrained Poisson solve failed");
+  double worst = 0;
+  for (const Edge& e : edges) {
+    const Eigen::Vector3d d = (f.row(e.b) - f.row(e.a)).transpose();
+    worst = std::max(worst, d.cross(boundaryTarget.row(e.a).transpose()).norm() / std::max(d.norm(), 1e-300));
+  }
+  constraintResidual = worst;
   return Status::success();
 }
 

@@ -49,21 +49,32 @@ TEST(Boundary, KeptTangentsMakeABumpOnACapConformal) {
   auto cap = capMesh();
   SpinSolver solver(cap);
   const Eigen::VectorXd rho = capBump(*cap, 5.0);
-  SpinOptions free, keep;
-  free.placement = keep.placement = Placement::Unit; // unit placement does not rotate: angles are comparable
-  keep.boundary = BoundaryCondition::Keep;
-  const SpinResult rf = solver.solve(rho, free), rk = solver.solve(rho, keep);
-  ASSERT_TRUE(rf.status.ok() && rk.status.ok()) << rk.status.message;
+  SpinOptions free, keep, soft;
+  free.placement = keep.placement = soft.placement = Placement::Unit; // no rotation: angles are comparable
+  keep.boundary = soft.boundary = BoundaryCondition::Keep;
+  soft.exactBoundaryEdges = false;
+  const SpinResult rf = solver.solve(rho, free), rk = solver.solve(rho, keep), rs = solver.solve(rho, soft);
+  ASSERT_TRUE(rf.status.ok() && rk.status.ok() && rs.status.ok()) << rk.status.message;
   const Eigen::MatrixX3d T = solver.boundaryTangents();
   const double angleFree = worstBoundaryAngle(*cap, rf.positions, T),
-               angleKeep = worstBoundaryAngle(*cap, rk.positions, T);
-  std::printf("  free: Q_mean %.4f, worst boundary angle %.2f deg; keep: Q_mean %.4f, %.2f deg\n", rf.qMean, angleFree,
-              rk.qMean, angleKeep);
+               angleKeep = worstBoundaryAngle(*cap, rk.positions, T),
+               angleSoft = worstBoundaryAngle(*cap, rs.positions, T);
+  std::printf("  free: Q_mean %.4f, worst boundary angle %.2f deg; keep: Q_mean %.4f, %.5f deg; soft edges: Q_mean "
+              "%.4f, %.2f deg\n",
+              rf.qMean, angleFree, rk.qMean, angleKeep, rs.qMean, angleSoft);
   EXPECT_TRUE(rk.converged);
-  EXPECT_LT(rk.qMean, 1.04);
-  EXPECT_LT(rk.qMean - 1.0, 0.5 * (rf.qMean - 1.0));
-  EXPECT_LT(angleKeep, 10.0); // edges vs vertex tangents: the discretisation of Eq. 8 mixes neighbours
-  EXPECT_LT(angleKeep, 0.2 * angleFree);
+  // Every boundary edge parallel to its prescribed tangent (the constrained reconstruction), and far more
+  // conformal than the free boundary.
+  EXPECT_LT(angleKeep, 0.01);
+  EXPECT_LT(rk.qMean, 1.06);
+  EXPECT_LT(rk.qMean - 1.0, 0.6 * (rf.qMean - 1.0));
+  EXPECT_LT(rk.poissonResidual, 1e-9); // of the constrained (KKT) system
+  // Soft edges (the plain Poisson solve): more conformal still, the edges within a few degrees (Eq. 8 mixes the
+  // two ends of an edge, whose lambdas are prescribed at the vertices).
+  EXPECT_LT(rs.qMean, 1.04);
+  EXPECT_LT(rs.qMean - 1.0, 0.5 * (rf.qMean - 1.0));
+  EXPECT_LT(angleSoft, 10.0);
+  EXPECT_LT(angleSoft, 0.2 * angleFree);
 }
 
 // Figure 16, bottom: a flat square with new boundary tangents (tilted out of the plane by 25 sin 2phi degrees)
@@ -87,6 +98,11 @@ TEST(Boundary, GivenTangentsLiftAFlatSquareIntoASaddle) {
   std::printf("  saddle: height %.3f, Q_mean %.4f, Q_max %.4f\n", height, r.qMean, r.qMax);
   EXPECT_GT(height, 0.1);
   EXPECT_LT(r.qMean, 1.054); // the paper's figure: 1.054
+  Eigen::MatrixX3d target(disk->nVertices(), 3);
+  for (int v = 0; v < disk->nVertices(); ++v) target.row(v) = o.targetTangents[v].transpose();
+  const double angle = worstBoundaryAngle(*disk, r.positions, target);
+  std::printf("  saddle: worst boundary edge %.2e deg from its tangent\n", angle);
+  EXPECT_LT(angle, 0.01); // in the output frame too: the placement does not rotate under a boundary condition
   // Reversed tangents (T~ = -T, where the rotation axis is not defined by T x T~) on the flat square: the square
   // turned by 180 degrees in its plane, still flat and conformal.
   SpinOptions reversed;
@@ -132,6 +148,9 @@ TEST(Boundary, ANewBoundaryShapeKeepsTheSurfaceConformal) {
               similarityAlignedError(r.positions, cap->V));
   EXPECT_LE(r.qMean, 1.05);
   EXPECT_GT(similarityAlignedError(r.positions, cap->V), 0.02); // the shape did change
+  Eigen::MatrixX3d target(cap->nVertices(), 3);
+  for (int v = 0; v < cap->nVertices(); ++v) target.row(v) = o.targetTangents[v].transpose();
+  EXPECT_LT(worstBoundaryAngle(*cap, r.positions, target), 0.01);
 }
 } // namespace
 } // namespace spin

@@ -48,6 +48,10 @@ struct SpinOptions {
   BoundaryCondition boundary = BoundaryCondition::Free;
   double rotateDegrees = 0;                    // for Rotate
   std::vector<Eigen::Vector3d> targetTangents; // for Given: #V (TriMesh order), used at boundary vertices
+  // With a boundary condition: the reconstruction makes every boundary edge parallel to the target tangent at
+  // its start (a constrained Poisson solve; Sec. 5.7's "edges parallel to T~"). false: the plain Poisson solve,
+  // edges within a few degrees and slightly more conformal (README, "Boundaries").
+  bool exactBoundaryEdges = true;
   Placement placement = Placement::Original;
   double tolerance = 1e-10;   // relative eigen residual |E l - gamma l| / (|gamma| |l|) to stop at
   int maxIterations = 100;    // linear solves before NotConverged
