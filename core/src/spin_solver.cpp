@@ -270,6 +270,9 @@ struct SpinSolver::Internals {
   // The unit target tangents of the boundary vertices of the last boundary-constrained solve (#V, zero inside):
   // the reconstruction makes every boundary edge parallel to the target at its start.
   Eigen::MatrixX3d boundaryTarget;
+  SupernodalFactor<Eigen::SparseMatrix<double>, Eigen::Upper> boundaryFactor{false}; // real reduced form; AMD
+  bool boundaryAnalyzed = false;
+  Eigen::Index boundaryFactorSize = 0;
   double constraintResidual = 0; // of the last constrained reconstruction: worst |sin| of an edge's angle
   Status constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm);
   Status reconstruct(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result);
@@ -393,14 +396,21 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
   result.times.assembly += sw.lap();
   if (cancel.cancelled()) return void(result.status = Status::fail(StatusCode::Cancelled, "cancelled"));
 
-  Eigen::CholmodSupernodalLLT<ComplexMatrix, Eigen::Upper> f;
-  f.cholmod().print = 0;
+  // The reduced matrix is real: a real factorisation (a quarter of the complex one's flops), its symbolic
+  // analysis kept for the next solve on this mesh (the pattern depends only on which vertices are boundary).
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Upper>& f = boundaryFactor;
+  const Eigen::SparseMatrix<double> upper = Ered.triangularView<Eigen::Upper>();
+  if (!boundaryAnalyzed || boundaryFactorSize != upper.rows()) {
+    f.analyzePattern(upper);
+    boundaryAnalyzed = f.info() == Eigen::Success;
+    boundaryFactorSize = upper.rows();
+  }
   double diag = 0;
   for (int i = 0; i < Ered.rows(); ++i) diag += Ered.coeff(i, i);
   diag /= Ered.rows();
   for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
     f.setShift(relative * diag);
-    f.compute(Ec);
+    f.factorize(upper);
     result.shift = relative * diag;
     if (f.info() == Eigen::Success) break;
   }
@@ -412,7 +422,15 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
   // Start from lambda = 1: (1, 0, 0, 0) inside, (a, b) = (1, 0) at the boundary (exact when T~ = T).
   Eigen::VectorXcd x0 = Eigen::VectorXcd::Zero(nDof);
   for (int v = 0; v < nV; ++v) x0[offset[v]] = 1.0;
-  const Apply applyInverse = [&](const Eigen::VectorXcd& in, Eigen::VectorXcd& out) { out = f.solve(in); };
+  // Lanczos keeps real vectors real here (a real start, a real operator): solve the real part, and the imaginary
+  // part too should rounding ever put one there.
+  const Apply applyInverse = [&](const Eigen::VectorXcd& in, Eigen::VectorXcd& out) {
+    const Eigen::VectorXd re = f.solve(Eigen::VectorXd(in.real()));
+    const Eigen::VectorXd im = in.imag().cwiseAbs().maxCoeff() > 0
+                                   ? Eigen::VectorXd(f.solve(Eigen::VectorXd(in.imag())))
+                                   : Eigen::VectorXd::Zero(in.size());
+    out = re.cast<std::complex<double>>() + std::complex<double>(0, 1) * im.cast<std::complex<double>>();
+  };
   EigenRun run = lanczosSmallest(applyInverse, Ec, x0, options.tolerance, options.maxIterations, diag, cancel);
   result.iterations = run.solves;
   result.eigenvalue = run.gamma;
@@ -503,8 +521,7 @@ Status SpinSolver::Internals::reconstruct(const Eigen::VectorXcd& lambdaComplex,
 // linear in f). With K the pinned Laplacian (one per coordinate) and C the constraint rows, the multipliers solve
 // the Schur system (C K^-1 C^T) mu = C f0 (f0 the unconstrained solution) and f = f0 - K^-1 C^T mu. C K^-1 C^T
 // needs L^-1 (e_b - e_a) only at the boundary vertices: one Laplacian solve per boundary edge, in blocks. A planar
-// rim makes the normal constraints sum to zero (rank one short), so the Schur system is solved by its
-// pseudo-inverse (symmetric eigen-decomposition).
+// rim makes the normal constraints sum to zero (rank one short): the Schur system gets a tiny diagonal shift.
 Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm) {
   const TriMesh& m = *mesh;
   const int nV = m.nVertices(), pinned = nV - 1;
@@ -561,13 +578,14 @@ Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen:
         for (int j = 0; j < 2; ++j) S(2 * e + i, 2 * g + j) = n.dot(edges[g].n[j]) * diff;
       }
     }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (S + S.transpose()));
-  if (eig.info() != Eigen::Success) return Status::fail(StatusCode::NotConverged, "the boundary constraints failed");
-  const double top = eig.eigenvalues().cwiseAbs().maxCoeff();
-  Eigen::VectorXd coeff = eig.eigenvectors().transpose() * r;
-  for (int k = 0; k < nc; ++k)
-    coeff[k] = std::abs(eig.eigenvalues()[k]) > 1e-12 * top ? coeff[k] / eig.eigenvalues()[k] : 0.0;
-  const Eigen::VectorXd mu = eig.eigenvectors() * coeff;
+  // S is positive semi-definite; its null direction (a planar rim) meets a consistent right side (C^T maps it to
+  // zero force), so a tiny diagonal shift makes it definite without changing f.
+  Eigen::MatrixXd Ssym = 0.5 * (S + S.transpose());
+  Ssym.diagonal().array() += 1e-12 * Ssym.diagonal().cwiseAbs().maxCoeff();
+  const Eigen::LLT<Eigen::MatrixXd> llt(Ssym);
+  if (llt.info() != Eigen::Success)
+    return Status::fail(StatusCode::NotConverged, "the boundary-edge constraints could not be solved");
+  const Eigen::VectorXd mu = llt.solve(r);
   // f = f0 - K^-1 C^T mu, with C^T mu = sum over rows of mu n (at b) and -mu n (at a).
   multiplierTerm.setZero();
   for (int e = 0; e < ne; ++e)
