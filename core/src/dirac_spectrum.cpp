@@ -11,12 +11,57 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <tuple>
+#include <vector>
 
 namespace spin {
 
 namespace {
 
 using Block = Eigen::MatrixXcd;
+
+} // namespace
+} // namespace spin
+
+// LAPACK's MRRR Hermitian eigensolver (in OpenBLAS, which the project links): eigenvalues, and eigenvectors of
+// an index range only, from a blocked (BLAS-3) tridiagonal reduction.
+extern "C" void zheevr_(const char* jobz, const char* range, const char* uplo, const int* n, std::complex<double>* a,
+                        const int* lda, const double* vl, const double* vu, const int* il, const int* iu,
+                        const double* abstol, int* m, double* w, std::complex<double>* z, const int* ldz, int* isuppz,
+                        std::complex<double>* work, const int* lwork, double* rwork, const int* lrwork, int* iwork,
+                        const int* liwork, int* info, std::size_t, std::size_t, std::size_t);
+
+namespace spin {
+namespace {
+
+/// Eigenvalues (ascending) of the Hermitian A, and with `vectors` the eigenvectors of the 1-based index range
+/// [il, iu] (all values are returned only without vectors). A is overwritten. @return false when LAPACK fails.
+bool hermitianEigen(Eigen::MatrixXcd& A, bool vectors, int il, int iu, Eigen::VectorXd& values, Eigen::MatrixXcd& Z) {
+  const int n = static_cast<int>(A.rows());
+  const char jobz = vectors ? 'V' : 'N', range = vectors ? 'I' : 'A', uplo = 'U';
+  const double vl = 0, vu = 0, abstol = 0; // 0: LAPACK's default (eps times the norm)
+  int found = 0, info = 0;
+  values.resize(n);
+  Z.resize(vectors ? n : 1, vectors ? std::max(1, iu - il + 1) : 1);
+  std::vector<int> isuppz(2 * std::max(1, n));
+  const int ldz = static_cast<int>(Z.rows());
+  // Workspace query, then the call.
+  std::complex<double> workSize;
+  double rworkSize = 0;
+  int iworkSize = 0, query = -1;
+  zheevr_(&jobz, &range, &uplo, &n, A.data(), &n, &vl, &vu, &il, &iu, &abstol, &found, values.data(), Z.data(), &ldz,
+          isuppz.data(), &workSize, &query, &rworkSize, &query, &iworkSize, &query, &info, 1, 1, 1);
+  if (info != 0) return false;
+  const int lwork = static_cast<int>(workSize.real()), lrwork = static_cast<int>(rworkSize), liwork = iworkSize;
+  std::vector<std::complex<double>> work(std::max(1, lwork));
+  std::vector<double> rwork(std::max(1, lrwork));
+  std::vector<int> iwork(std::max(1, liwork));
+  zheevr_(&jobz, &range, &uplo, &n, A.data(), &n, &vl, &vu, &il, &iu, &abstol, &found, values.data(), Z.data(), &ldz,
+          isuppz.data(), work.data(), &lwork, rwork.data(), &lrwork, iwork.data(), &liwork, &info, 1, 1, 1);
+  if (info != 0) return false;
+  values.conservativeResize(found);
+  return true;
+}
 
 Block hermitianProductBlock(const ComplexMatrix& upper, const Block& X) {
   Block Y(X.rows(), X.cols());
@@ -97,30 +142,28 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
   deflateConstants(X);
   Block LX;
   if (!orthonormalize(L, X, LX)) return out.status = Status::fail(StatusCode::InternalError, "bad start block"), out;
-  Block Q(n, 0), LQ(n, 0), RQ(n, 0);
-  Eigen::MatrixXcd T(0, 0);
-  std::vector<std::pair<double, int>> order;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> ritz;
+  // The basis and its products, allocated once (growing them block by block copied them every time).
+  Block Q(n, maxVectors + b), LQ(n, maxVectors + b), RQ(n, maxVectors + b);
+  Eigen::MatrixXcd T = Eigen::MatrixXcd::Zero(maxVectors + b, maxVectors + b); // upper triangle used
   int nextCheck = 2 * wanted + 2 * b;
   std::vector<double> previousTheta;
   bool settledNow = false;
   int checkedAt = -1;
+  Eigen::Index basisSize = 0;
+  // The Hermitian T of the first m vectors, for LAPACK (its upper triangle is what zheevr reads).
+  auto projected = [&](int m) { return Eigen::MatrixXcd(T.topLeftCorner(m, m)); };
+  Eigen::VectorXd theta;
+  Eigen::MatrixXcd Y;
   for (int blocks = 0;; ++blocks) {
     // Append X to the basis; extend T = Q^H R Q by the new columns and rows.
-    const int m0 = static_cast<int>(Q.cols());
+    const int m0 = static_cast<int>(basisSize);
     const Block RX = hermitianProductBlock(R, X);
-    Q.conservativeResize(n, m0 + b);
-    LQ.conservativeResize(n, m0 + b);
-    RQ.conservativeResize(n, m0 + b);
-    Q.rightCols(b) = X;
-    LQ.rightCols(b) = LX;
-    RQ.rightCols(b) = RX;
-    Eigen::MatrixXcd Tn = Eigen::MatrixXcd::Zero(m0 + b, m0 + b);
-    Tn.topLeftCorner(m0, m0) = T;
-    Tn.rightCols(b) = Q.adjoint() * RX;
-    Tn.bottomLeftCorner(b, m0) = Tn.topRightCorner(m0, b).adjoint();
-    T = 0.5 * (Tn + Tn.adjoint());
+    Q.middleCols(m0, b) = X;
+    LQ.middleCols(m0, b) = LX;
+    RQ.middleCols(m0, b) = RX;
     const int m = m0 + b;
+    basisSize = m;
+    T.block(0, m0, m, b).noalias() = Q.leftCols(m).adjoint() * RX; // the new columns (upper triangle)
 
     // Converged? Check every few blocks once the basis can hold the wanted pairs.
     const bool last = m + b > maxVectors;
@@ -128,11 +171,13 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
       nextCheck = m + std::max(b, m / 4); // checks are dense m x m eigensolves: a geometric schedule
 
       // Eigenvalues only first (several times cheaper): vectors and residuals once the wanted ones settle.
-      ritz.compute(T, Eigen::EigenvaluesOnly);
+      Eigen::MatrixXcd A = projected(m);
+      if (!hermitianEigen(A, false, 0, 0, theta, Y))
+        return out.status = Status::fail(StatusCode::InternalError, "LAPACK zheevr failed"), out;
       std::vector<double> wantedTheta;
       {
         std::vector<double> mags;
-        for (int i = 0; i < m; ++i) mags.push_back(ritz.eigenvalues()[i]);
+        for (int i = 0; i < m; ++i) mags.push_back(theta[i]);
         std::sort(mags.begin(), mags.end(), [](double p, double q) { return std::abs(p) > std::abs(q); });
         wantedTheta.assign(mags.begin(), mags.begin() + std::min<int>(wanted, m));
       }
@@ -144,39 +189,53 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
       previousTheta = wantedTheta;
     }
     if ((m == checkedAt && settledNow) || last) {
-      ritz.compute(T);
-      order.clear();
-      for (int i = 0; i < m; ++i) order.emplace_back(-std::abs(ritz.eigenvalues()[i]), i);
-      std::sort(order.begin(), order.end());
-      bool all = true;
-      for (int k = 0; k < wanted && all; ++k) {
-        const Eigen::VectorXcd y = ritz.eigenvectors().col(order[k].second);
-        const double theta = ritz.eigenvalues()[order[k].second];
-        const Eigen::VectorXcd Lx = LQ * y, Rx = RQ * y;
-        const double gamma = 1.0 / theta;
-        all = (Lx - gamma * Rx).norm() / (std::abs(gamma) * Rx.norm()) < tolerance;
+      // The wanted Ritz values are those of largest |theta|: the q most negative and the p most positive
+      // (ascending values). Their vectors only, in two index ranges.
+      Eigen::MatrixXcd A = projected(m);
+      Eigen::VectorXd all;
+      if (!hermitianEigen(A, false, 0, 0, all, Y))
+        return out.status = Status::fail(StatusCode::InternalError, "LAPACK zheevr failed"), out;
+      int lo = 0, hi = m - 1; // take from both ends, the larger |theta| first
+      for (int k = 0; k < wanted; ++k) (std::abs(all[lo]) >= std::abs(all[hi]) ? ++lo : --hi);
+      const int q = lo, p = m - 1 - hi;
+      Eigen::MatrixXcd vectors(m, q + p);
+      Eigen::VectorXd values(q + p);
+      for (const auto& [il, iu, at] : {std::tuple{1, q, 0}, std::tuple{m - p + 1, m, q}}) {
+        if (iu < il) continue;
+        Eigen::MatrixXcd B = projected(m);
+        Eigen::VectorXd w;
+        if (!hermitianEigen(B, true, il, iu, w, Y) || w.size() != iu - il + 1)
+          return out.status = Status::fail(StatusCode::InternalError, "LAPACK zheevr failed"), out;
+        vectors.middleCols(at, iu - il + 1) = Y;
+        values.segment(at, iu - il + 1) = w;
       }
-      if (all || last) {
-        // The pairs: sort the wanted Ritz values and take every second one.
-        std::vector<int> chosen;
-        for (int k = 0; k < wanted; ++k) chosen.push_back(order[k].second);
-        std::sort(chosen.begin(), chosen.end(),
-                  [&](int p, int q) { return ritz.eigenvalues()[p] < ritz.eigenvalues()[q]; });
+      // Residuals with the true operators, all at once.
+      const Block LX2 = LQ.leftCols(m) * vectors, RX2 = RQ.leftCols(m) * vectors;
+      bool allConverged = true;
+      std::vector<double> residual(q + p);
+      for (int k = 0; k < q + p; ++k) {
+        const double gamma = 1.0 / values[k];
+        residual[k] = (LX2.col(k) - gamma * RX2.col(k)).norm() / (std::abs(gamma) * RX2.col(k).norm());
+        allConverged = allConverged && residual[k] < tolerance;
+      }
+      const bool all2 = allConverged;
+      if (all2 || last) {
+        // The pairs: the wanted Ritz values ascending (they are: q negative ones, then p positive), every second.
+        std::vector<int> chosen(q + p);
+        std::iota(chosen.begin(), chosen.end(), 0);
+        const Block X2 = Q.leftCols(m) * vectors;
         for (size_t k = 0; k + 1 < chosen.size(); k += 2) {
           const int i = chosen[k];
-          const Eigen::VectorXcd y = ritz.eigenvectors().col(i);
-          const double gamma = 1.0 / ritz.eigenvalues()[i];
-          const Eigen::VectorXcd x = Q * y, Lx = LQ * y, Rx = RQ * y;
-          out.eigenvalues.push_back(gamma);
-          out.vectors.push_back(fromComplexForm(x));
-          out.residuals.push_back((Lx - gamma * Rx).norm() / (std::abs(gamma) * Rx.norm()));
+          out.eigenvalues.push_back(1.0 / values[i]);
+          out.vectors.push_back(fromComplexForm(X2.col(i)));
+          out.residuals.push_back(residual[i]);
         }
         for (size_t k = 0; k + 1 < chosen.size(); k += 2) { // a pair must really be one double eigenvalue
-          const double a = 1.0 / ritz.eigenvalues()[chosen[k]], c = 1.0 / ritz.eigenvalues()[chosen[k + 1]];
+          const double a = 1.0 / values[chosen[k]], c = 1.0 / values[chosen[k + 1]];
           if (std::abs(a - c) > 1e-6 * std::max(1.0, std::abs(a)))
             out.status = Status::fail(StatusCode::InternalError, "complex eigenvalues did not pair up");
         }
-        if (!all)
+        if (!all2)
           out.status = Status::fail(StatusCode::NotConverged, "the Dirac spectrum did not converge within " +
                                                                   std::to_string(m) + " Lanczos vectors");
         break;
@@ -187,11 +246,11 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
     Block W = factor.solve(RX);
     out.solves += b;
     deflateConstants(W);
-    for (int pass = 0; pass < 2; ++pass) W -= Q * (LQ.adjoint() * W);
+    for (int pass = 0; pass < 2; ++pass) W.noalias() -= Q.leftCols(m) * (LQ.leftCols(m).adjoint() * W);
     if (!orthonormalize(L, W, LX)) { // breakdown: continue with fresh random directions
       for (int i = 0; i < W.size(); ++i) W.data()[i] = {gauss(rng), gauss(rng)};
       deflateConstants(W);
-      for (int pass = 0; pass < 2; ++pass) W -= Q * (LQ.adjoint() * W);
+      for (int pass = 0; pass < 2; ++pass) W.noalias() -= Q.leftCols(m) * (LQ.leftCols(m).adjoint() * W);
       if (!orthonormalize(L, W, LX))
         return out.status = Status::fail(StatusCode::InternalError, "the Lanczos basis broke down"), out;
     }
