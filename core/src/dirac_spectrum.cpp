@@ -246,7 +246,23 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
     Block W = factor.solve(RX);
     out.solves += b;
     deflateConstants(W);
-    for (int pass = 0; pass < 2; ++pass) W.noalias() -= Q.leftCols(m) * (LQ.leftCols(m).adjoint() * W);
+    // Reorthogonalisation against the basis, a second pass only where the first removed more than half of a
+    // column's L-norm ("twice is enough", Kahan-Parlett / DGKS): |w|_L^2 = w^H R x since L w = R x, and the
+    // first pass removes the squared norms of its coefficients (the basis is L-orthonormal).
+    {
+      // The first pass's coefficients are T's new columns: (LQ)^H W = Q^H L L^-1 R X = Q^H R X (the constants
+      // removed from W are in L's kernel), so the basis is read twice per block, not three times (the basis of
+      // ~1000 vectors is 250 MB here; these products are bound by memory, not by flops).
+      const Eigen::VectorXd before = (W.adjoint() * RX).diagonal().real();
+      Eigen::MatrixXcd C = T.block(0, m - b, m, b);
+      W.noalias() -= Q.leftCols(m) * C;
+      const Eigen::VectorXd after = before - C.colwise().squaredNorm().transpose();
+      if ((after.array() < 0.5 * before.array()).any()) {
+        C.noalias() = LQ.leftCols(m).adjoint() * W;
+        W.noalias() -= Q.leftCols(m) * C;
+        ++out.secondPasses;
+      }
+    }
     if (!orthonormalize(L, W, LX)) { // breakdown: continue with fresh random directions
       for (int i = 0; i < W.size(); ++i) W.data()[i] = {gauss(rng), gauss(rng)};
       deflateConstants(W);
