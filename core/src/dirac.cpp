@@ -200,4 +200,13 @@ Eigen::VectorXcd hermitianProduct(const ComplexMatrix& upper, const Eigen::Vecto
   return y;
 }
 
+Eigen::VectorXcd quaternionJ(const Eigen::VectorXcd& x) {
+  Eigen::VectorXcd y(x.size());
+  for (Eigen::Index v = 0; v + 1 < x.size(); v += 2) {
+    y[v] = -std::conj(x[v + 1]);
+    y[v + 1] = std::conj(x[v]);
+  }
+  return y;
+}
+
 } // namespace spin

@@ -63,9 +63,15 @@ bool hermitianEigen(Eigen::MatrixXcd& A, bool vectors, int il, int iu, Eigen::Ve
   return true;
 }
 
-Block hermitianProductBlock(const ComplexMatrix& upper, const Block& X) {
+// Blocks are J-paired: column 2k+1 is J of column 2k. Every operator here (L, R, the factor of L, the projection
+// onto a paired basis) commutes with J, so only the even columns are computed and the odd ones follow.
+void fillPairs(Block& X) {
+  for (Eigen::Index c = 0; c + 1 < X.cols(); c += 2) X.col(c + 1) = quaternionJ(X.col(c));
+}
+Block productPairs(const ComplexMatrix& upper, const Block& X) {
   Block Y(X.rows(), X.cols());
-  for (int c = 0; c < X.cols(); ++c) Y.col(c) = hermitianProduct(upper, X.col(c));
+  for (Eigen::Index c = 0; c + 1 < X.cols(); c += 2) Y.col(c) = hermitianProduct(upper, X.col(c));
+  fillPairs(Y);
   return Y;
 }
 
@@ -83,8 +89,11 @@ void deflateConstants(Block& X) {
 
 // Makes the columns of X orthonormal in the inner product <x, y> = x^H L y (LX = L X, updated alike).
 // Returns false when X is (numerically) rank deficient.
+// X must be J-paired; Gram-Schmidt in the interleaved order (x1, J x1, x2, J x2, ...) keeps it paired (J x_k is
+// orthogonal to x_k and to everything J-invariant before it), so the result is paired up to rounding, which
+// fillPairs then removes.
 bool orthonormalize(const ComplexMatrix& L, Block& X, Block& LX) {
-  LX = hermitianProductBlock(L, X);
+  LX = productPairs(L, X);
   Eigen::MatrixXcd G = X.adjoint() * LX;
   G = 0.5 * (G + G.adjoint());
   Eigen::LLT<Eigen::MatrixXcd> llt(G);
@@ -92,6 +101,8 @@ bool orthonormalize(const ComplexMatrix& L, Block& X, Block& LX) {
   const Eigen::MatrixXcd Rinv = llt.matrixU().solve(Eigen::MatrixXcd::Identity(G.rows(), G.cols()));
   X = X * Rinv;
   LX = LX * Rinv;
+  fillPairs(X);
+  fillPairs(LX);
   return true;
 }
 
@@ -139,6 +150,7 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
   std::normal_distribution<double> gauss;
   Block X(n, b);
   for (int i = 0; i < X.size(); ++i) X.data()[i] = {gauss(rng), gauss(rng)};
+  fillPairs(X); // b / 2 random directions and their J images: the basis stays J-invariant
   deflateConstants(X);
   Block LX;
   if (!orthonormalize(L, X, LX)) return out.status = Status::fail(StatusCode::InternalError, "bad start block"), out;
@@ -157,7 +169,7 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
   for (int blocks = 0;; ++blocks) {
     // Append X to the basis; extend T = Q^H R Q by the new columns and rows.
     const int m0 = static_cast<int>(basisSize);
-    const Block RX = hermitianProductBlock(R, X);
+    const Block RX = productPairs(R, X);
     Q.middleCols(m0, b) = X;
     LQ.middleCols(m0, b) = LX;
     RQ.middleCols(m0, b) = RX;
@@ -243,8 +255,16 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
     }
 
     // Next block: W = S X, reorthogonalised twice against the basis, then L-orthonormalised.
-    Block W = factor.solve(RX);
-    out.solves += b;
+    // Only the even columns are solved: the factor of L commutes with J.
+    Block W(n, b);
+    {
+      Block even(n, b / 2);
+      for (int k = 0; k < b / 2; ++k) even.col(k) = RX.col(2 * k);
+      const Block solved = factor.solve(even);
+      for (int k = 0; k < b / 2; ++k) W.col(2 * k) = solved.col(k);
+      fillPairs(W);
+    }
+    out.solves += b / 2;
     deflateConstants(W);
     // Reorthogonalisation against the basis, a second pass only where the first removed more than half of a
     // column's L-norm ("twice is enough", Kahan-Parlett / DGKS): |w|_L^2 = w^H R x since L w = R x, and the
@@ -253,18 +273,26 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
       // The first pass's coefficients are T's new columns: (LQ)^H W = Q^H L L^-1 R X = Q^H R X (the constants
       // removed from W are in L's kernel), so the basis is read twice per block, not three times (the basis of
       // ~1000 vectors is 250 MB here; these products are bound by memory, not by flops).
-      const Eigen::VectorXd before = (W.adjoint() * RX).diagonal().real();
-      Eigen::MatrixXcd C = T.block(0, m - b, m, b);
-      W.noalias() -= Q.leftCols(m) * C;
+      // The even columns only (the basis is J-invariant, so the projection commutes with J).
+      const int h = b / 2;
+      Block We(n, h), RXe(n, h);
+      Eigen::MatrixXcd C(m, h);
+      for (int k = 0; k < h; ++k)
+        We.col(k) = W.col(2 * k), RXe.col(k) = RX.col(2 * k), C.col(k) = T.block(0, m - b + 2 * k, m, 1);
+      const Eigen::VectorXd before = (We.adjoint() * RXe).diagonal().real();
+      We.noalias() -= Q.leftCols(m) * C;
       const Eigen::VectorXd after = before - C.colwise().squaredNorm().transpose();
       if ((after.array() < 0.5 * before.array()).any()) {
-        C.noalias() = LQ.leftCols(m).adjoint() * W;
-        W.noalias() -= Q.leftCols(m) * C;
+        C.noalias() = LQ.leftCols(m).adjoint() * We;
+        We.noalias() -= Q.leftCols(m) * C;
         ++out.secondPasses;
       }
+      for (int k = 0; k < h; ++k) W.col(2 * k) = We.col(k);
+      fillPairs(W);
     }
     if (!orthonormalize(L, W, LX)) { // breakdown: continue with fresh random directions
       for (int i = 0; i < W.size(); ++i) W.data()[i] = {gauss(rng), gauss(rng)};
+      fillPairs(W);
       deflateConstants(W);
       for (int pass = 0; pass < 2; ++pass) W.noalias() -= Q.leftCols(m) * (LQ.leftCols(m).adjoint() * W);
       if (!orthonormalize(L, W, LX))

@@ -68,18 +68,6 @@ Eigen::VectorXcd onesQuaternion(int nV) {
   return x;
 }
 
-// Right multiplication by the quaternion j in the complex form q = c0 + j c1 (quaternion.h):
-// q j = -conj(c1) + j conj(c0). It commutes with every quaternion matrix acting from the left (so with E), and
-// J x is orthogonal to x: x and J x span the quaternionic line of x.
-Eigen::VectorXcd quaternionJ(const Eigen::VectorXcd& x) {
-  Eigen::VectorXcd y(x.size());
-  for (Eigen::Index v = 0; v + 1 < x.size(); v += 2) {
-    y[v] = -std::conj(x[v + 1]);
-    y[v + 1] = std::conj(x[v]);
-  }
-  return y;
-}
-
 // Scales each vertex's pair (r1, r2) by s_v.
 Eigen::VectorXcd scalePerVertex(const Eigen::VectorXcd& x, const Eigen::VectorXd& s, bool divide) {
   Eigen::VectorXcd y(x.size());

@@ -74,4 +74,10 @@ private:
 /// E x for E stored as the upper triangle of a Hermitian matrix.
 Eigen::VectorXcd hermitianProduct(const ComplexMatrix& upper, const Eigen::VectorXcd& x);
 
+/// Right multiplication by the quaternion j in the complex form q = c0 + j c1 (quaternion.h):
+/// q j = -conj(c1) + j conj(c0). Antiunitary with J^2 = -1; it commutes with every quaternion matrix acting from
+/// the left (the Dirac operators, E, their factors), and J x is orthogonal to x in any such inner product: x and
+/// J x span the quaternionic line of x, and every eigenvalue of such a matrix is double in the complex form.
+Eigen::VectorXcd quaternionJ(const Eigen::VectorXcd& x);
+
 } // namespace spin
