@@ -266,26 +266,17 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
     }
     out.solves += b / 2;
     deflateConstants(W);
-    // Reorthogonalisation against the basis, a second pass only where the first removed more than half of a
-    // column's L-norm ("twice is enough", Kahan-Parlett / DGKS): |w|_L^2 = w^H R x since L w = R x, and the
-    // first pass removes the squared norms of its coefficients (the basis is L-orthonormal).
+    // Reorthogonalisation against the basis, twice (one pass whose coefficients came from T, or a second pass
+    // only when a column lost half its norm, both measured: the 55k-vertex sphere then stopped converging, the
+    // factor's shift making L-orthogonality drift), on the even columns only: the basis is J-invariant, so the
+    // projection commutes with J.
     {
-      // The first pass's coefficients are T's new columns: (LQ)^H W = Q^H L L^-1 R X = Q^H R X (the constants
-      // removed from W are in L's kernel), so the basis is read twice per block, not three times (the basis of
-      // ~1000 vectors is 250 MB here; these products are bound by memory, not by flops).
-      // The even columns only (the basis is J-invariant, so the projection commutes with J).
       const int h = b / 2;
-      Block We(n, h), RXe(n, h);
-      Eigen::MatrixXcd C(m, h);
-      for (int k = 0; k < h; ++k)
-        We.col(k) = W.col(2 * k), RXe.col(k) = RX.col(2 * k), C.col(k) = T.block(0, m - b + 2 * k, m, 1);
-      const Eigen::VectorXd before = (We.adjoint() * RXe).diagonal().real();
-      We.noalias() -= Q.leftCols(m) * C;
-      const Eigen::VectorXd after = before - C.colwise().squaredNorm().transpose();
-      if ((after.array() < 0.5 * before.array()).any()) {
-        C.noalias() = LQ.leftCols(m).adjoint() * We;
+      Block We(n, h);
+      for (int k = 0; k < h; ++k) We.col(k) = W.col(2 * k);
+      for (int pass = 0; pass < 2; ++pass) {
+        const Eigen::MatrixXcd C = LQ.leftCols(m).adjoint() * We;
         We.noalias() -= Q.leftCols(m) * C;
-        ++out.secondPasses;
       }
       for (int k = 0; k < h; ++k) W.col(2 * k) = We.col(k);
       fillPairs(W);

@@ -21,7 +21,6 @@ struct DiracSpectrum {
   std::vector<Eigen::MatrixX4d> vectors; // their eigenvectors, #V quaternions each
   std::vector<double> residuals;         // |D*D l - gamma B*D l| / (|gamma| |B*D l|); 0 for the constants
   int solves = 0;                        // linear solves with the factor of D*D
-  int secondPasses = 0;                  // blocks whose reorthogonalisation needed a second pass
   double seconds = 0;
 };
 
