@@ -51,8 +51,8 @@ SolveOutcome waitFor(SolverWorker& worker, std::uint64_t generation) {
   }
 }
 
-void show(Studio& s, const SolveOutcome& o) {
-  s.renderer->setRho(s.rho);
+void show(Studio& s, const SolveOutcome& o, bool uploadRho = true) {
+  if (uploadRho) s.renderer->setRho(s.rho);
   s.renderer->updatePositions(render::Surface::Deformed, o.result.positions);
   render::DrawOptions d;
   d.view = render::View::Checker;
@@ -107,7 +107,7 @@ void counters(benchmark::State& state, std::vector<double> t, const Studio& s) {
   state.counters["faces"] = s.mesh->nFaces();
 }
 
-// Dab -> preview (previous factor, a few steps) -> surface on screen.
+// Dab -> preview (previous factor, 2 steps; rho uploaded meanwhile, as the editor does) -> surface on screen.
 void BM_DabToScreen(benchmark::State& state) {
   Studio& s = studio(static_cast<int>(state.range(0)));
   std::vector<double> times;
@@ -115,10 +115,13 @@ void BM_DabToScreen(benchmark::State& state) {
   for (auto _ : state) {
     dab(s);
     const auto t0 = Clock::now(); // the dab has ended
+    // As the editor does it: the dab's rho goes to the renderer while the worker solves.
     SolveJob job{s.mesh, 1, s.rho, SpinOptions{}, true};
-    const SolveOutcome o = waitFor(s.worker, s.worker.submit(job));
+    const std::uint64_t g = s.worker.submit(job);
+    s.renderer->setRho(s.rho);
+    const SolveOutcome o = waitFor(s.worker, g);
     const auto t1 = Clock::now();
-    show(s, o);
+    show(s, o, false);
     const double t = seconds(t0);
     solve += o.seconds;
     screen += seconds(t1);
