@@ -167,6 +167,14 @@ TEST_F(Cli, BoundaryConditionsFromTheCommandLine) {
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find(":1:"), std::string::npos) << r.err;
   EXPECT_EQ(cli("apply " + out("grid.obj") + " --rho-const 0 --boundary sideways -o " + out("x.obj")).code, 2);
+  // The edge mode: exact (default) or soft; anything else is a usage error.
+  EXPECT_EQ(
+      cli("apply " + out("grid.obj") + " --rho-const 0.5 --boundary keep --boundary-edges soft -o " + out("s.obj"))
+          .code,
+      0);
+  EXPECT_EQ(
+      cli("apply " + out("grid.obj") + " --rho-const 0 --boundary keep --boundary-edges loose -o " + out("y.obj")).code,
+      2);
   EXPECT_FALSE(fs::exists(out("x.obj")));
 }
 
