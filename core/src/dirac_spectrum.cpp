@@ -175,12 +175,29 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
     RQ.middleCols(m0, b) = RX;
     const int m = m0 + b;
     basisSize = m;
-    T.block(0, m0, m, b).noalias() = Q.leftCols(m).adjoint() * RX; // the new columns (upper triangle)
+    // T's new columns (its upper triangle is used), for the even columns x; those of J x follow from the pairs
+    // of the basis (q, J q): q^H R J x = -conj((J q)^H R x) and (J q)^H R J x = conj(q^H R x).
+    {
+      Block RXe(n, b / 2);
+      for (int k = 0; k < b / 2; ++k) RXe.col(k) = RX.col(2 * k);
+      const Eigen::MatrixXcd Te = Q.leftCols(m).adjoint() * RXe;
+      for (int k = 0; k < b / 2; ++k) {
+        T.block(0, m0 + 2 * k, m, 1) = Te.col(k);
+        for (int i = 0; i + 1 < m; i += 2) {
+          T(i, m0 + 2 * k + 1) = -std::conj(Te(i + 1, k));
+          T(i + 1, m0 + 2 * k + 1) = std::conj(Te(i, k));
+        }
+      }
+    }
 
     // Converged? Check every few blocks once the basis can hold the wanted pairs.
     const bool last = m + b > maxVectors;
     if (m >= nextCheck || last) {
-      nextCheck = m + std::max(b, m / 4); // checks are dense m x m eigensolves: a geometric schedule
+      // Checks are dense m x m eigensolves: every tenth of the basis (a quarter went up to 160 vectors past
+      // convergence). The residuals are computed once the wanted Ritz values change by less than 1e-6 between
+      // checks (measured on the sphere: residuals 8e-7 there; 1e-9 waited 80 vectors longer); a failed residual
+      // test only means going on.
+      nextCheck = m + std::max(b, m / 10);
 
       // Eigenvalues only first (several times cheaper): vectors and residuals once the wanted ones settle.
       Eigen::MatrixXcd A = projected(m);
@@ -195,7 +212,7 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
       }
       bool settled = previousTheta.size() == wantedTheta.size();
       for (size_t k = 0; settled && k < wantedTheta.size(); ++k)
-        settled = std::abs(wantedTheta[k] - previousTheta[k]) <= 1e-9 * std::abs(wantedTheta[k]);
+        settled = std::abs(wantedTheta[k] - previousTheta[k]) <= 1e-6 * std::abs(wantedTheta[k]);
       settledNow = settled;
       checkedAt = m;
       previousTheta = wantedTheta;
@@ -204,8 +221,8 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
       // The wanted Ritz values are those of largest |theta|: the q most negative and the p most positive
       // (ascending values). Their vectors only, in two index ranges.
       Eigen::MatrixXcd A = projected(m);
-      Eigen::VectorXd all;
-      if (!hermitianEigen(A, false, 0, 0, all, Y))
+      Eigen::VectorXd all = theta; // the check at this m computed them already, unless this is the last block
+      if (checkedAt != m && !hermitianEigen(A, false, 0, 0, all, Y))
         return out.status = Status::fail(StatusCode::InternalError, "LAPACK zheevr failed"), out;
       int lo = 0, hi = m - 1; // take from both ends, the larger |theta| first
       for (int k = 0; k < wanted; ++k) (std::abs(all[lo]) >= std::abs(all[hi]) ? ++lo : --hi);
@@ -221,26 +238,29 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
         vectors.middleCols(at, iu - il + 1) = Y;
         values.segment(at, iu - il + 1) = w;
       }
-      // Residuals with the true operators, all at once.
-      const Block LX2 = LQ.leftCols(m) * vectors, RX2 = RQ.leftCols(m) * vectors;
+      // Residuals with the true operators, for one vector of each pair (the wanted values ascending: the q
+      // negative ones, then the p positive ones; the copies x and xj of a pair are adjacent and have the same
+      // residual, since J commutes with both operators).
+      const int half = (q + p) / 2;
+      Eigen::MatrixXcd one(m, half);
+      for (int k = 0; k < half; ++k) one.col(k) = vectors.col(2 * k);
+      const Block LX2 = LQ.leftCols(m) * one, RX2 = RQ.leftCols(m) * one;
       bool allConverged = true;
-      std::vector<double> residual(q + p);
-      for (int k = 0; k < q + p; ++k) {
-        const double gamma = 1.0 / values[k];
+      std::vector<double> residual(half);
+      for (int k = 0; k < half; ++k) {
+        const double gamma = 1.0 / values[2 * k];
         residual[k] = (LX2.col(k) - gamma * RX2.col(k)).norm() / (std::abs(gamma) * RX2.col(k).norm());
         allConverged = allConverged && residual[k] < tolerance;
       }
       const bool all2 = allConverged;
       if (all2 || last) {
-        // The pairs: the wanted Ritz values ascending (they are: q negative ones, then p positive), every second.
         std::vector<int> chosen(q + p);
         std::iota(chosen.begin(), chosen.end(), 0);
-        const Block X2 = Q.leftCols(m) * vectors;
-        for (size_t k = 0; k + 1 < chosen.size(); k += 2) {
-          const int i = chosen[k];
-          out.eigenvalues.push_back(1.0 / values[i]);
-          out.vectors.push_back(fromComplexForm(X2.col(i)));
-          out.residuals.push_back(residual[i]);
+        const Block X2 = Q.leftCols(m) * one;
+        for (int k = 0; k < half; ++k) {
+          out.eigenvalues.push_back(1.0 / values[2 * k]);
+          out.vectors.push_back(fromComplexForm(X2.col(k)));
+          out.residuals.push_back(residual[k]);
         }
         for (size_t k = 0; k + 1 < chosen.size(); k += 2) { // a pair must really be one double eigenvalue
           const double a = 1.0 / values[chosen[k]], c = 1.0 / values[chosen[k + 1]];
