@@ -9,32 +9,35 @@
 
 namespace spin {
 
+bool rayHitsTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Ray& ray,
+                     bool frontFacesOnly, double& t, double& u, double& v) {
+  const Eigen::Vector3d& d = ray.direction;
+  const Eigen::Vector3d e1 = b - a, e2 = c - a;
+  if (frontFacesOnly && e1.cross(e2).dot(d) >= 0) return false; // the counter-clockwise side faces away
+  const Eigen::Vector3d p = d.cross(e2);
+  const double det = e1.dot(p);
+  if (std::abs(det) < 1e-300) return false;
+  const Eigen::Vector3d s = ray.origin - a;
+  u = s.dot(p) / det;
+  if (u < 0 || u > 1) return false;
+  const Eigen::Vector3d q = s.cross(e1);
+  v = d.dot(q) / det;
+  if (v < 0 || u + v > 1) return false;
+  t = e2.dot(q) / det;
+  return t > 0;
+}
+
 SurfaceHit raycast(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Ray& ray, bool frontFacesOnly) {
   SurfaceHit best;
-  double bestT = std::numeric_limits<double>::infinity();
-  const Eigen::Vector3d& o = ray.origin;
-  const Eigen::Vector3d& d = ray.direction;
   for (int f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Eigen::Vector3d e1 = b - a, e2 = c - a;
-    if (frontFacesOnly && e1.cross(e2).dot(d) >= 0) continue; // the counter-clockwise side faces away
-    const Eigen::Vector3d p = d.cross(e2);
-    const double det = e1.dot(p);
-    if (std::abs(det) < 1e-300) continue;
-    const Eigen::Vector3d s = o - a;
-    const double u = s.dot(p) / det;
-    if (u < 0 || u > 1) continue;
-    const Eigen::Vector3d q = s.cross(e1);
-    const double v = d.dot(q) / det;
-    if (v < 0 || u + v > 1) continue;
-    const double t = e2.dot(q) / det;
-    if (t <= 0 || t >= bestT) continue;
-    bestT = t;
+    double t = 0, u = 0, v = 0;
+    if (!rayHitsTriangle(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)), ray, frontFacesOnly, t, u, v)) continue;
+    if (best.hit && t >= best.t) continue; // ties: the lower face
     best.hit = true;
     best.face = f;
     best.t = t;
     best.barycentric = Eigen::Vector3d(1 - u - v, u, v);
-    best.point = o + t * d;
+    best.point = ray.origin + t * ray.direction;
   }
   return best;
 }

@@ -13,27 +13,14 @@ constexpr int kLeafSize = 4;
 /// Moeller-Trumbore, the test of spin::raycast: updates best when the triangle is hit nearer.
 void intersect(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int f, const Ray& ray, bool frontFacesOnly,
                SurfaceHit& best) {
-  const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-  const Eigen::Vector3d& o = ray.origin;
-  const Eigen::Vector3d& d = ray.direction;
-  const Eigen::Vector3d e1 = b - a, e2 = c - a;
-  if (frontFacesOnly && e1.cross(e2).dot(d) >= 0) return;
-  const Eigen::Vector3d p = d.cross(e2);
-  const double det = e1.dot(p);
-  if (std::abs(det) < 1e-300) return;
-  const Eigen::Vector3d s = o - a;
-  const double u = s.dot(p) / det;
-  if (u < 0 || u > 1) return;
-  const Eigen::Vector3d q = s.cross(e1);
-  const double v = d.dot(q) / det;
-  if (v < 0 || u + v > 1) return;
-  const double t = e2.dot(q) / det;
-  if (t <= 0 || (best.hit && (t > best.t || (t == best.t && f > best.face)))) return; // ties: the lower face
+  double t = 0, u = 0, v = 0;
+  if (!rayHitsTriangle(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)), ray, frontFacesOnly, t, u, v)) return;
+  if (best.hit && (t > best.t || (t == best.t && f > best.face))) return; // ties: the lower face
   best.hit = true;
   best.face = f;
   best.t = t;
   best.barycentric = Eigen::Vector3d(1 - u - v, u, v);
-  best.point = o + t * d;
+  best.point = ray.origin + t * ray.direction;
 }
 
 /// Entry distance of the ray into the box, +inf when it misses (slabs; inverse direction precomputed).

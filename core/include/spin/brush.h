@@ -22,6 +22,11 @@ struct SurfaceHit {
   double t = 0;                                          // origin + t direction
 };
 
+/// Moeller-Trumbore: whether the ray hits triangle abc at origin + t direction with t > 0, at barycentric
+/// (1 - u - v, u, v); with frontFacesOnly a triangle whose counter-clockwise side faces away is missed.
+bool rayHitsTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Ray& ray,
+                     bool frontFacesOnly, double& t, double& u, double& v);
+
 /// The nearest triangle of positions V on faces F that the ray hits (Moeller-Trumbore). With frontFacesOnly,
 /// triangles whose counter-clockwise side faces away from the ray are skipped. O(F) per ray.
 SurfaceHit raycast(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Ray& ray, bool frontFacesOnly = true);
