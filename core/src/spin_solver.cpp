@@ -529,9 +529,13 @@ Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen:
     }
   const int ne = static_cast<int>(edges.size()), nc = 2 * ne;
   if (ne == 0) return Status::success();
-  if (nc > 20000)
-    return Status::fail(StatusCode::InvalidInput, "more than 10000 boundary edges: too many for the constrained "
-                                                  "reconstruction of the boundary condition");
+  // S is dense: 2 x 3000 edges is 290 MB of it, the most this path takes on.
+  if (ne > 3000)
+    return Status::fail(StatusCode::InvalidInput,
+                        "the mesh has " + std::to_string(ne) +
+                            " boundary edges, more than the 3000 the exact "
+                            "boundary-edge reconstruction takes (its constraint system is dense): use "
+                            "--boundary-edges soft");
   // Boundary vertices, for the rows of G = L^-1 (e_b - e_a) that S needs.
   std::vector<int> rowOf(nV, -1), boundaryVertices;
   for (const Edge& e : edges)

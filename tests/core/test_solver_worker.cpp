@@ -18,15 +18,7 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::shared_ptr<TriMesh> cubeSphereMesh(int n) {
-  Eigen::MatrixX3d V;
-  Eigen::MatrixX3i F;
-  cubeSphere(n, V, F);
-  auto mesh = std::make_shared<TriMesh>();
-  const Status s = buildTriMesh(V, F, *mesh);
-  EXPECT_TRUE(s.ok()) << s.message;
-  return mesh;
-}
+using test::cubeSphereMesh;
 
 SolveJob makeJob(std::shared_ptr<const TriMesh> mesh, std::uint64_t meshVersion, double amplitude = 2.0) {
   SolveJob job;

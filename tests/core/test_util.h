@@ -15,14 +15,26 @@
 
 namespace spin::test {
 
-inline std::shared_ptr<TriMesh> sphereMesh(int n) {
+/// A mesh from a generator of (V, F), checked.
+template <typename Generate>
+std::shared_ptr<TriMesh> generatedMesh(int n, Generate generate) {
   Eigen::MatrixX3d V;
   Eigen::MatrixX3i F;
-  icosahedralSphere(n, V, F);
+  generate(n, V, F);
   auto mesh = std::make_shared<TriMesh>();
   const Status s = buildTriMesh(V, F, *mesh);
   EXPECT_TRUE(s.ok()) << s.message;
   return mesh;
+}
+
+/// The icosahedral unit sphere (each icosahedron edge split into n).
+inline std::shared_ptr<TriMesh> sphereMesh(int n) {
+  return generatedMesh(n, icosahedralSphere);
+}
+
+/// The cube sphere (6 n^2 + 2 vertices).
+inline std::shared_ptr<TriMesh> cubeSphereMesh(int n) {
+  return generatedMesh(n, cubeSphere);
 }
 
 /// An open square grid in the z = 0 plane, [0,1]^2, n x n quads split alternately.

@@ -74,6 +74,17 @@ struct HeadlessImGui {
   ImGuiContext* context = nullptr;
 };
 
+/// One frame of the editor's loop on a bare ImGui context: panels, scene input, the scene's layout (no renderer
+/// draws), and with `poll` the solver's outcome.
+void headlessFrame(Editor& editor, bool poll) {
+  ImGui::NewFrame();
+  editor.drawUi();
+  editor.handleSceneInput();
+  ImGui::Render();
+  editor.drawScene(1280, 800);
+  if (poll) editor.pollSolver();
+}
+
 /// Polls like the frame loop until the editor has no solve in flight.
 bool waitForSolve(Editor& editor, double timeoutSeconds = 60) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -191,14 +202,7 @@ TEST(Editor, BrushStrokePaintsRhoAndConvergesOnRelease) {
   ImGuiIO& io = ImGui::GetIO();
   {
     Editor editor(testSettings());
-    auto frame = [&] {
-      ImGui::NewFrame();
-      editor.drawUi();
-      editor.handleSceneInput();
-      ImGui::Render();
-      editor.drawScene(1280, 800); // no renderer: lays out the view only
-      editor.pollSolver();
-    };
+    auto frame = [&] { headlessFrame(editor, true); };
     ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
     editor.setSurfaceMode(SurfaceMode::Original);
     for (int i = 0; i < 3; ++i) frame();
@@ -286,13 +290,7 @@ TEST(Editor, PanelsDrawWithABareImGuiContext) {
   HeadlessImGui imgui;
   {
     Editor editor(testSettings());
-    auto frame = [&] {
-      ImGui::NewFrame();
-      editor.drawUi();
-      editor.handleSceneInput();
-      ImGui::Render();
-      editor.drawScene(1280, 800); // no renderer: a no-op
-    };
+    auto frame = [&] { headlessFrame(editor, false); };
     for (int i = 0; i < 3; ++i) frame();
     ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
     ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
