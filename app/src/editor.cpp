@@ -218,6 +218,10 @@ Status Editor::adoptMesh(const std::string& path, ObjModel model, TriMesh mesh) 
   info.nUnusedVertices = static_cast<int>(std::count(m.objToVertex.begin(), m.objToVertex.end(), -1));
   info.hasUV = m.hasUV;
   info.nWarnings = static_cast<int>(doc_.model.warnings.size());
+  {
+    Eigen::Vector3d centre;
+    boundsOf(false, centre, info.radius);
+  }
   for (const std::string& t : doc_.model.diffuseTextures)
     if (!t.empty()) {
       info.texturePath = t;
@@ -1452,12 +1456,10 @@ void Editor::drawToolsPanel() {
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip("the solver gets gain x the painted ρ; ρ is in 1 / (mesh length unit)");
       if (doc_.loaded() && doc_.rho.size() > 0) {
-        const Eigen::VectorXd e = effectiveRho();
-        double radius = 1;
-        Eigen::Vector3d centre;
-        boundsOf(false, centre, radius);
-        ImGui::Text("ρ in [%.3g, %.3g] / unit; x radius: [%.3g, %.3g]", e.minCoeff(), e.maxCoeff(),
-                    e.minCoeff() * radius, e.maxCoeff() * radius);
+        // gain x rho without a copy (a negative gain swaps the ends); the radius was measured at load.
+        const double a = rhoGain_ * doc_.rho.minCoeff(), c = rhoGain_ * doc_.rho.maxCoeff();
+        const double lo = std::min(a, c), hi = std::max(a, c), radius = doc_.info.radius;
+        ImGui::Text("ρ in [%.3g, %.3g] / unit; x radius: [%.3g, %.3g]", lo, hi, lo * radius, hi * radius);
       } else if (haveRhoImage_)
         ImGui::TextDisabled("%s (%d x %d), no mesh yet", fileName(rhoImagePath_).c_str(), rhoImage_.width,
                             rhoImage_.height);
@@ -1726,8 +1728,9 @@ void Editor::drawSceneOverlay() {
   if (bar && sceneRect_.w > 120) {
     std::string top, middle, bottom;
     if (drawOptions_.view == render::View::Rho) {
-      const double range =
-          drawOptions_.rhoRange > 0 ? drawOptions_.rhoRange : (doc_.rho.size() ? doc_.rho.cwiseAbs().maxCoeff() : 0.0);
+      const double range = drawOptions_.rhoRange > 0
+                               ? drawOptions_.rhoRange
+                               : (doc_.rho.size() ? std::abs(rhoGain_) * doc_.rho.cwiseAbs().maxCoeff() : 0.0);
       top = format("%+.3g", range);
       middle = "0";
       bottom = format("%+.3g", -range);

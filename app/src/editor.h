@@ -45,6 +45,7 @@ struct MeshInfo {
   std::string texturePath; // first non-empty map_Kd of the model, "" when none
   bool textureMissing = false;
   int nWarnings = 0; // of the OBJ reader
+  double radius = 1; // of the bounding sphere about the bounding box's centre (rho x radius is dimensionless)
 };
 
 struct Document {
