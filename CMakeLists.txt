@@ -124,12 +124,42 @@ spin_warnings(spinpaint-cli)
 # === The editor: GLFW + Dear ImGui glue around render and core.
 if(SPIN_BUILD_GUI)
   # The editor's document and panels, without a window: shared by the executable and the UI tests.
-  add_library(spin_editor STATIC app/src/editor.cpp app/src/file_dialog.cpp app/src/session.cpp app/src/script.cpp)
+  # It draws only through spin_render and links no GL library of its own: the executable brings libGL, the
+  # tests and benchmarks OSMesa.
+  add_library(spin_editor STATIC
+    app/src/actions.cpp
+    app/src/dialogs.cpp
+    app/src/document.cpp
+    app/src/editor.cpp
+    app/src/editor_ui.cpp
+    app/src/file_dialog.cpp
+    app/src/keymap.cpp
+    app/src/messages.cpp
+    app/src/script.cpp
+    app/src/script_commands.cpp
+    app/src/session.cpp
+    app/src/session_controller.cpp
+    app/src/solve_controller.cpp
+    app/src/ui_widgets.cpp
+    app/src/viewport.cpp
+    app/src/panels/help_window.cpp
+    app/src/panels/inspector.cpp
+    app/src/panels/messages_window.cpp
+    app/src/panels/modals.cpp
+    app/src/panels/scene_labels.cpp
+    app/src/panels/solve_summary.cpp
+    app/src/panels/status_bar.cpp
+    app/src/tools/brush_tool.cpp
+    app/src/tools/display_panel.cpp
+    app/src/tools/rho_source_tool.cpp
+    app/src/tools/solver_panel.cpp)
   target_include_directories(spin_editor PUBLIC app/src)
-  target_link_libraries(spin_editor PUBLIC spin::render PkgConfig::IMGUI OpenGL::GL PRIVATE nlohmann_json::nlohmann_json)
+  # GLFW's header for its key codes only (keymap.cpp); nothing of GLFW is linked here.
+  target_include_directories(spin_editor PRIVATE ${GLFW_INCLUDE_DIRS})
+  target_link_libraries(spin_editor PUBLIC spin::render PkgConfig::IMGUI PRIVATE nlohmann_json::nlohmann_json)
   spin_warnings(spin_editor)
   add_executable(spinpaint app/src/main.cpp)
-  target_link_libraries(spinpaint PRIVATE spin_editor PkgConfig::GLFW)
+  target_link_libraries(spinpaint PRIVATE spin_editor PkgConfig::GLFW OpenGL::GL)
   spin_warnings(spinpaint)
 endif()
 

@@ -1,6 +1,6 @@
 // spinpaint: the editor's platform layer. GLFW window with an OpenGL 3.3 core context, Dear ImGui with its GLFW
 // and OpenGL 3 backends, key and drop callbacks mapped onto the Editor, and the frame loop. Everything the
-// editor does lives in editor.cpp; this file owns the window and nothing else.
+// editor does lives in the editor library (editor.h); this file owns the window and nothing else.
 
 #include "editor.h"
 #include "file_dialog.h"
@@ -191,80 +191,7 @@ void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) 
   Editor* editor = editorOf(window);
   if (!editor || action != GLFW_PRESS) return;
   if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard) return;
-  const bool ctrl = (mods & GLFW_MOD_CONTROL) != 0;
-  if (ctrl) {
-    switch (key) {
-    case GLFW_KEY_O:
-      editor->perform(Action::OpenMeshDialog);
-      break;
-    case GLFW_KEY_I:
-      editor->perform(Action::OpenRhoDialog);
-      break;
-    case GLFW_KEY_E:
-      editor->perform(Action::ExportDialog);
-      break;
-    case GLFW_KEY_P:
-      editor->perform(Action::ScreenshotDialog);
-      break;
-    case GLFW_KEY_Q:
-      editor->perform(Action::Quit);
-      break;
-    case GLFW_KEY_S:
-      editor->perform((mods & GLFW_MOD_SHIFT) ? Action::SaveSessionAs : Action::SaveSession);
-      break;
-    case GLFW_KEY_Z:
-      editor->perform((mods & GLFW_MOD_SHIFT) ? Action::Redo : Action::Undo);
-      break;
-    case GLFW_KEY_Y:
-      editor->perform(Action::Redo);
-      break;
-    default:
-      break;
-    }
-    return;
-  }
-  switch (key) {
-  case GLFW_KEY_SPACE:
-    editor->perform(Action::Solve);
-    break;
-  case GLFW_KEY_ESCAPE:
-    editor->perform(Action::CancelSolve);
-    break;
-  case GLFW_KEY_HOME:
-  case GLFW_KEY_KP_DECIMAL:
-    editor->perform(Action::FrameAll);
-    break;
-  case GLFW_KEY_5:
-  case GLFW_KEY_KP_5:
-    editor->perform(Action::ToggleOrthographic);
-    break;
-  case GLFW_KEY_W:
-    editor->perform(Action::ToggleWireframe);
-    break;
-  case GLFW_KEY_TAB:
-    editor->perform(Action::CycleSurface);
-    break;
-  case GLFW_KEY_B:
-    editor->perform(Action::ToggleBrush);
-    break;
-  case GLFW_KEY_LEFT_BRACKET:
-    editor->perform(Action::BrushSmaller);
-    break;
-  case GLFW_KEY_RIGHT_BRACKET:
-    editor->perform(Action::BrushLarger);
-    break;
-  case GLFW_KEY_F:
-    editor->perform(Action::AdjustBrushRadius);
-    break;
-  case GLFW_KEY_F1:
-    editor->perform(Action::ToggleHelp);
-    break;
-  case GLFW_KEY_F12:
-    editor->perform(Action::ScreenshotDialog);
-    break;
-  default:
-    break;
-  }
+  editor->handleKey(key, mods); // keymap.cpp
 }
 
 void onDrop(GLFWwindow* window, int count, const char** paths) {
@@ -299,7 +226,7 @@ Status saveWindow(const std::string& path, int width, int height) {
   return render::writePng(path, width, height, pixels);
 }
 
-int runEditor(GLFWwindow* window, const CommandLine& cl) {
+int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::vector<ScriptCommand> commands) {
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
@@ -310,13 +237,6 @@ int runEditor(GLFWwindow* window, const CommandLine& cl) {
 
   int rc = 0;
   {
-    EditorSettings settings;
-    if (!cl.noRecent && !configDirectory().empty()) settings.recentFilesPath = configDirectory() + "/recent.txt";
-    if (!cl.noAutosave && !configDirectory().empty())
-      settings.recoveryPath = configDirectory() + "/recovery" + kSessionExtension;
-    settings.autosaveSeconds = cl.autosaveSeconds;
-    Editor editor(settings);
-
     glfwSetWindowUserPointer(window, &editor);
     // A finished solve wakes the frame loop at once (glfwPostEmptyEvent is thread-safe), so the new surface is
     // drawn without waiting for the event wait's timeout.
@@ -355,12 +275,9 @@ int runEditor(GLFWwindow* window, const CommandLine& cl) {
       if (cl.solve) editor.requestSolve();
 
       std::unique_ptr<ScriptRunner> script;
-      if (!cl.script.empty()) {
-        std::vector<ScriptCommand> commands;
-        parseScript(cl.script, commands); // checked before the window opened
+      if (!cl.script.empty()) // checked before the window opened
         script = std::make_unique<ScriptRunner>(std::move(commands), cl.script,
                                                 std::filesystem::absolute(cl.script).parent_path().string());
-      }
       const bool batch = !cl.screenshot.empty() || script;
       const auto start = std::chrono::steady_clock::now();
       std::string title;
@@ -408,7 +325,7 @@ int runEditor(GLFWwindow* window, const CommandLine& cl) {
         ++frame;
 
         if (script && frame >= 2) { // the panels have laid out the view
-          const ScriptRunner::State state = script->step(editor);
+          const ScriptRunner::State state = script->step(editor.scriptTable());
           if (state == ScriptRunner::State::Failed) {
             std::fprintf(stderr, "spinpaint: %s\n", script->error().c_str());
             rc = kFailure;
@@ -450,7 +367,7 @@ int runEditor(GLFWwindow* window, const CommandLine& cl) {
     glfwSetWindowUserPointer(window, nullptr);
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
-  } // the editor's solver thread is joined here
+  }
   ImGui::DestroyContext();
   return rc;
 }
@@ -464,9 +381,15 @@ int main(int argc, char** argv) {
   const int parsed = parseCommandLine(argc, argv, cl);
   if (parsed < 0) return 0;
   if (parsed > 0) return parsed;
+  EditorSettings settings;
+  if (!cl.noRecent && !configDirectory().empty()) settings.recentFilesPath = configDirectory() + "/recent.txt";
+  if (!cl.noAutosave && !configDirectory().empty())
+    settings.recoveryPath = configDirectory() + "/recovery" + kSessionExtension;
+  settings.autosaveSeconds = cl.autosaveSeconds;
+  Editor editor(settings); // its solver thread is joined when main returns
+  std::vector<ScriptCommand> commands;
   if (!cl.script.empty()) { // a bad script fails before a window opens
-    std::vector<ScriptCommand> commands;
-    const spin::Status s = parseScript(cl.script, commands);
+    const spin::Status s = parseScript(cl.script, editor.scriptTable(), commands);
     if (!s.ok()) {
       std::fprintf(stderr, "spinpaint: %s\n", s.message.c_str());
       return kUsageError;
@@ -492,7 +415,7 @@ int main(int argc, char** argv) {
   }
   glfwMakeContextCurrent(window);
   glfwSwapInterval(cl.screenshot.empty() ? 1 : 0);
-  const int rc = runEditor(window, cl);
+  const int rc = runEditor(window, cl, editor, std::move(commands));
   glfwDestroyWindow(window);
   glfwTerminate();
   return rc;

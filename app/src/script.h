@@ -1,21 +1,24 @@
 #pragma once
-// `spinpaint --script FILE`: editor actions for automation and tests (issue 4), run in the real window, one
-// step per frame, so strokes get live previews exactly as a hand-drawn stroke does.
+// `spinpaint --script FILE`: editor actions for automation and tests, run in the real window, one step per frame,
+// so strokes get live previews exactly as a hand-drawn stroke does.
 //
 // One command per line; '#' starts a comment; arguments are separated by spaces ("double quotes" keep spaces
-// in a path). Relative paths are relative to the script's folder. The whole file is checked before anything
-// runs: an unknown command or a bad argument fails with "FILE:LINE: what". See the README for the commands.
+// in a path). Relative paths are relative to the script's folder. The whole file is checked against the
+// command table before anything runs: an unknown command or a bad argument fails with "FILE:LINE: what".
+// The table is filled by the editor and by each tool (Tool::addScriptCommands); `expect` reads quantities that
+// they register. See the README for the commands.
 
 #include "spin/status.h"
 
 #include <Eigen/Core>
 #include <chrono>
+#include <functional>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace spin::app {
-
-class Editor;
 
 struct ScriptCommand {
   int line = 0;
@@ -23,10 +26,80 @@ struct ScriptCommand {
   std::vector<std::string> args;
 };
 
+using ScriptArgs = std::vector<std::string>;
+
+/// What a running command gets: paths resolved against the script's folder, a failure channel and scratch state
+/// for a command that spans frames.
+class ScriptContext {
+public:
+  ScriptContext(std::string folder) : folder_(std::move(folder)) {}
+  std::string resolve(const std::string& path) const;
+  /// Marks the command failed with `what`. @return true (the command is finished)
+  bool fail(const std::string& what) {
+    error_ = what;
+    return true;
+  }
+  /// @return true when ok, else fails with its message
+  bool check(const Status& s) { return s.ok() ? true : fail(s.message); }
+  bool failed() const { return !error_.empty(); }
+  const std::string& error() const { return error_; }
+
+  // === Multi-frame commands: false from run() means "again next frame"; this state lives until the next command
+  bool started = false;
+  std::chrono::steady_clock::time_point startedAt{};
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - startedAt).count(); }
+  /// Starts the clock on the first frame of a command. @return true on that first frame
+  bool start() {
+    if (started) return false;
+    started = true, startedAt = std::chrono::steady_clock::now();
+    return true;
+  }
+  std::vector<Eigen::Vector3d> samples; // a stroke's path
+  std::size_t sample = 0;
+
+  void reset() { started = false, samples.clear(), sample = 0, error_.clear(); }
+
+private:
+  std::string folder_;
+  std::string error_;
+};
+
+struct ScriptCommandSpec {
+  int minArgs = 0, maxArgs = 0; // maxArgs < 0: any number
+  /// Everything that can be checked before the script runs: "" when fine, else what is wrong.
+  std::function<std::string(const ScriptArgs&)> check;
+  /// Runs (a part of) the command. @return true when finished (ctx.fail() for a failure), false: next frame
+  std::function<bool(const ScriptArgs&, ScriptContext&)> run;
+};
+
+/// The commands a script may use and the quantities `expect` may read.
+class ScriptTable {
+public:
+  void add(const std::string& name, ScriptCommandSpec spec) { commands_[name] = std::move(spec); }
+  const ScriptCommandSpec* find(const std::string& name) const;
+  /// A quantity for `expect NAME OP NUMBER`: its value now, or nothing with `why` set ("nothing solved yet").
+  using Quantity = std::function<std::optional<double>(std::string& why)>;
+  void addQuantity(const std::string& name, Quantity value) { quantities_[name] = std::move(value); }
+  const Quantity* quantity(const std::string& name) const;
+  /// Checks one command (arity, then its own check). "" when fine.
+  std::string check(const ScriptCommand& c) const;
+
+private:
+  std::map<std::string, ScriptCommandSpec> commands_;
+  std::map<std::string, Quantity> quantities_;
+};
+
+// === Argument helpers for checks and commands
+bool scriptNumber(const std::string& s, double& out);
+bool scriptOnOff(const std::string& s, bool& out);
+/// "" when args[i] is a number, else "WHAT is not a number: 'x'".
+std::string expectNumber(const ScriptArgs& args, std::size_t i, const char* what);
+
 /// Reads and checks a script. On failure `out` is left empty.
-Status parseScript(const std::string& path, std::vector<ScriptCommand>& out);
-/// The same from text (`name` is used in messages; relative paths resolve against `folder`).
-Status parseScriptText(const std::string& text, const std::string& name, std::vector<ScriptCommand>& out);
+Status parseScript(const std::string& path, const ScriptTable& table, std::vector<ScriptCommand>& out);
+/// The same from text (`name` is used in messages).
+Status parseScriptText(const std::string& text, const std::string& name, const ScriptTable& table,
+                       std::vector<ScriptCommand>& out);
 
 class ScriptRunner {
 public:
@@ -35,7 +108,7 @@ public:
   enum class State { Running, Done, Failed };
   /// Runs commands until one needs more frames (a stroke sample, a wait, a sleep). Call once per frame after
   /// the scene is drawn (screen strokes pick the surface under window coordinates).
-  State step(Editor& editor);
+  State step(const ScriptTable& table);
   State state() const { return state_; }
   /// "FILE:LINE: what" of the failure.
   const std::string& error() const { return error_; }
@@ -43,22 +116,13 @@ public:
   const std::vector<std::string>& log() const { return log_; }
 
 private:
-  bool fail(const ScriptCommand& c, const std::string& what);
-  /// @return true when the command finished (false: call again next frame)
-  bool run(const ScriptCommand& c, Editor& editor);
-  std::string resolve(const std::string& path) const;
-
   std::vector<ScriptCommand> commands_;
-  std::string name_, folder_;
+  std::string name_;
   std::size_t next_ = 0;
   State state_ = State::Running;
   std::string error_;
   std::vector<std::string> log_;
-  // A command that spans frames.
-  bool started_ = false;
-  std::chrono::steady_clock::time_point startedAt_{};
-  std::vector<Eigen::Vector3d> samples_; // of a stroke (surface: 3-D; screen: x, y, 0)
-  std::size_t sample_ = 0;
+  ScriptContext context_;
 };
 
 } // namespace spin::app

@@ -341,6 +341,47 @@ std::vector<std::uint8_t> Renderer::readPixels(const Viewport& vp) {
   return topDown;
 }
 
+float Renderer::readDepth(int x, int y) {
+  float depth = 1.0f;
+  glReadPixels(x, y, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &depth);
+  return depth;
+}
+
+Status Renderer::renderOffscreen(int w, int h, const std::function<void(const Viewport&)>& draw,
+                                 std::vector<std::uint8_t>& rgba) {
+  if (w <= 0 || h <= 0 || w > 16384 || h > 16384)
+    return Status::invalid("the offscreen size " + std::to_string(w) + " x " + std::to_string(h) + " is not usable");
+  GLint previousFramebuffer = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previousFramebuffer);
+  GLuint fbo = 0, color = 0, depth = 0;
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glGenRenderbuffers(1, &color);
+  glBindRenderbuffer(GL_RENDERBUFFER, color);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+  glGenRenderbuffers(1, &depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, 0);
+  Status s;
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    s = Status::fail(StatusCode::InternalError,
+                     "cannot make an offscreen framebuffer of " + std::to_string(w) + " x " + std::to_string(h));
+  } else {
+    draw(Viewport{0, 0, w, h});
+    glFinish();
+    rgba = readPixels({0, 0, w, h});
+    if (glGetError() != GL_NO_ERROR) s = Status::fail(StatusCode::InternalError, "OpenGL reported an error");
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(previousFramebuffer));
+  glDeleteRenderbuffers(1, &color);
+  glDeleteRenderbuffers(1, &depth);
+  glDeleteFramebuffers(1, &fbo);
+  return s;
+}
+
 Status writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgba) {
   if (width <= 0 || height <= 0 || rgba.size() != static_cast<size_t>(width) * height * 4)
     return Status::invalid(path + ": no pixels to write");

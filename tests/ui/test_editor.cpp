@@ -544,10 +544,12 @@ TEST(Editor, ABurstOfDabsDeliversOnlyTheNewestGeneration) {
 
 // Scripts are checked whole before they run: every problem names its line.
 TEST(Script, ParseChecksEveryLineBeforeRunning) {
+  Editor editor(testSettings()); // the command table: the editor's and its tools'
+  const ScriptTable& table = editor.scriptTable();
   std::vector<ScriptCommand> commands;
   ASSERT_TRUE(parseScriptText("# comment\n\nopen \"my mesh.obj\"  # trailing\nbrush radius 0.2 mode lower\n"
                               "stroke surface 0 0 1 1 0 0\nstroke screen 10 20 30 40\nexpect qmean < 1.1\nquit\n",
-                              "s.txt", commands)
+                              "s.txt", table, commands)
                   .ok());
   ASSERT_EQ(commands.size(), 6u);
   EXPECT_EQ(commands[0].args[0], "my mesh.obj");
@@ -565,7 +567,7 @@ TEST(Script, ParseChecksEveryLineBeforeRunning) {
       {"undo now\n", "s.txt:1: 'undo' takes 0 argument(s), got 1"}};
   for (const auto& [text, expected] : bad) {
     commands.assign(1, ScriptCommand{});
-    const Status s = parseScriptText(text, "s.txt", commands);
+    const Status s = parseScriptText(text, "s.txt", table, commands);
     EXPECT_FALSE(s.ok()) << text;
     EXPECT_EQ(s.message.rfind(expected, 0), 0u) << s.message;
     EXPECT_TRUE(commands.empty());
@@ -576,21 +578,21 @@ TEST(Script, ParseChecksEveryLineBeforeRunning) {
 TEST(Script, RunsStrokesWaitsAndExpectationsOnAHeadlessEditor) {
   const std::string dir = tmpDir("script");
   writeAssets(dir);
+  Editor editor(testSettings());
   std::vector<ScriptCommand> commands;
   ASSERT_TRUE(parseScriptText("open sphere.obj\nbrush radius 0.3 strength 0.5\nstroke surface 0 0 1 0.5 0 0.9\n"
                               "wait\nexpect converged == 1\nexpect rho-max > 0.4\nexpect undo-depth == 1\n"
                               "undo\nwait\nexpect rho-nonzero == 0\nexpect qmean > 5\nquit\nexpect never == 1\n",
-                              "run.txt", commands)
+                              "run.txt", editor.scriptTable(), commands)
                   .ok() == false); // 'never' is not a quantity: the whole script is refused
   ASSERT_TRUE(parseScriptText("open sphere.obj\nbrush radius 0.3 strength 0.5\nstroke surface 0 0 1 0.5 0 0.9\n"
                               "wait\nexpect converged == 1\nexpect rho-max > 0.4\nexpect undo-depth == 1\n"
                               "undo\nwait\nexpect rho-nonzero == 0\nexpect qmean > 5\n",
-                              "run.txt", commands)
+                              "run.txt", editor.scriptTable(), commands)
                   .ok());
-  Editor editor(testSettings());
   ScriptRunner runner(commands, "run.txt", dir);
   int frames = 0;
-  while (runner.step(editor) == ScriptRunner::State::Running && frames++ < 100000) {
+  while (runner.step(editor.scriptTable()) == ScriptRunner::State::Running && frames++ < 100000) {
     editor.pollSolver();
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }

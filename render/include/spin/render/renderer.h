@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -83,6 +84,14 @@ public:
 
   /// Reads back RGBA pixels of the current framebuffer, top row first (PNG order).
   static std::vector<std::uint8_t> readPixels(const Viewport& viewport);
+  /// The depth buffer's value at pixel (x, y) of the current framebuffer (origin bottom-left), in [0, 1]; 1 is
+  /// the far plane (nothing drawn there).
+  static float readDepth(int x, int y);
+  /// Draws into an offscreen width x height RGBA framebuffer (with depth) and reads it back, top row first;
+  /// the framebuffer that was bound is bound again afterwards. `draw` gets the whole target as its viewport.
+  /// @return InternalError when the framebuffer cannot be made or OpenGL reports an error
+  static Status renderOffscreen(int width, int height, const std::function<void(const Viewport&)>& draw,
+                                std::vector<std::uint8_t>& rgba);
 
 private:
   Renderer();

@@ -1,0 +1,36 @@
+#pragma once
+// One file dialog at a time, for whoever asks: the caller gives what to do with the chosen file (and, if it
+// likes, widgets drawn above the buttons), so no list of purposes has to know every caller.
+
+#include "file_dialog.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace spin::app {
+
+class Dialogs {
+public:
+  using Chosen = std::function<void(const std::string& path)>;
+
+  /// Shows the dialog unless one is open already (then false). `startPath` as FileDialog::open.
+  bool open(const std::string& title, FileDialogMode mode, std::vector<std::string> extensions,
+            const std::string& startPath, Chosen chosen, std::function<void()> extraWidgets = nullptr);
+  bool isOpen() const { return dialog_.isOpen(); }
+  /// Draws the open dialog; runs its `chosen` once a file is chosen.
+  void draw();
+  FileDialog& dialog() { return dialog_; }
+
+private:
+  FileDialog dialog_;
+  Chosen chosen_;
+};
+
+/// File name extensions the editor opens.
+extern const std::vector<std::string> kMeshExtensions;  // .obj
+extern const std::vector<std::string> kOpenExtensions;  // .obj and sessions
+extern const std::vector<std::string> kImageExtensions; // what stb_image reads
+bool isImagePath(const std::string& path);
+
+} // namespace spin::app

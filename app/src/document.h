@@ -1,0 +1,149 @@
+#pragma once
+// The document: one mesh (as read from its OBJ and as the validated TriMesh the numerics use), the painted rho
+// and where it came from, the gain, the mask, the last good solution, the history of edits and the dirty flag.
+//
+// Plain data with a few operations; it knows nothing of the solver thread, the window or ImGui. Whoever
+// changes rho, the mask or the solution bumps the matching revision (rhoChanged(), ...), and the viewport
+// uploads what changed before it draws. An edit that the user can undo starts with beginEdit(), which saves
+// the state before it in the history.
+
+#include "spin/brush.h"
+#include "spin/bvh.h"
+#include "spin/obj_io.h"
+#include "spin/rho_source.h"
+#include "spin/status.h"
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace spin::app {
+
+/// What the inspector shows of a loaded mesh (computed once per load).
+struct MeshInfo {
+  int nVertices = 0, nFaces = 0, nEdges = 0, nPolygons = 0;
+  int nBoundaryLoops = 0, genus = 0, nComponents = 0, eulerCharacteristic = 0;
+  int nUnusedVertices = 0; // `v` lines no face uses
+  bool hasUV = false;
+  std::string texturePath; // first non-empty map_Kd of the model, "" when none
+  bool textureMissing = false;
+  int nWarnings = 0; // of the OBJ reader
+  double radius = 1; // of the bounding sphere about the bounding box's centre (rho x radius is dimensionless)
+};
+
+/// A mesh with everything the editor derives from it once, made off the UI thread (prepareMesh) and then
+/// adopted by the document in one cheap step.
+struct PreparedMesh {
+  std::string path; // absolute
+  ObjModel model;
+  std::shared_ptr<const TriMesh> mesh;
+  MeshInfo info;
+  TriangleBvh bvh;                       // ray casts on the original surface
+  std::unique_ptr<BrushPainter> painter; // adjacency, centroids and areas for the brush
+  std::vector<std::string> warnings;     // of the reader, and a missing texture
+};
+
+/// Reads, validates and prepares a mesh. `progress` (optional) hears the stage ("reading", "checking", "picking
+/// structures") and may return false to stop between stages (then Cancelled). Thread-safe: touches nothing else.
+Status prepareMesh(const std::string& path, PreparedMesh& out,
+                   const std::function<bool(const char* stage)>& progress = nullptr);
+
+/// The grayscale image rho was read from (SpinXForm's mapping through the UVs) and its scale.
+struct RhoImageSource {
+  std::string path; // absolute; "" when none
+  GrayImage image;
+  bool loaded = false;
+  double scale = 5.0;
+  std::filesystem::file_time_type time{}; // of the file when it was read (the watcher compares)
+};
+
+/// What undo and redo restore.
+struct DocumentState {
+  Eigen::VectorXd rho;
+  double gain = 1.0;
+  double scale = 5.0;
+  Eigen::VectorXd mask; // empty: no mask
+  std::size_t bytes() const { return static_cast<std::size_t>(rho.size() + mask.size()) * sizeof(double); }
+};
+
+/// Undo and redo stacks of document states, bounded in memory (the oldest go first).
+class History {
+public:
+  static constexpr std::size_t kBytes = 512u << 20;
+  /// The state before an edit; forgets what could be redone.
+  void push(DocumentState before);
+  /// @return the state to restore, or nothing; `current` goes onto the other stack.
+  std::optional<DocumentState> undo(DocumentState current);
+  std::optional<DocumentState> redo(DocumentState current);
+  void clear() { undo_.clear(), redo_.clear(); }
+  std::size_t undoDepth() const { return undo_.size(); }
+  std::size_t redoDepth() const { return redo_.size(); }
+
+private:
+  std::vector<DocumentState> undo_, redo_;
+};
+
+class Document {
+public:
+  // === The mesh (replaced whole by adopt)
+  std::string path; // "" until a mesh is loaded
+  ObjModel model;
+  std::shared_ptr<const TriMesh> mesh;
+  std::uint64_t meshVersion = 0; // bumped by every successful load
+  MeshInfo info;
+  TriangleBvh bvh;                       // of the original surface
+  std::unique_ptr<BrushPainter> painter; // per mesh
+  bool loaded() const { return mesh != nullptr; }
+
+  // === rho: the solver sees gain * rho (effectiveRho)
+  Eigen::VectorXd rho; // #F painted rho per face (zeros without a rho source)
+  double gain = 1.0;
+  RhoImageSource image;
+  Eigen::VectorXd mask; // #F in [0, 1]: where filters and Reset act; empty = everywhere (no mask)
+  Eigen::VectorXd effectiveRho() const;
+  /// The mask's value at face f (1 without a mask).
+  double maskAt(int f) const { return mask.size() ? mask[f] : 1.0; }
+
+  // === The last good solution
+  Eigen::MatrixX3d deformed;         // #V by 3
+  bool hasDeformed = false;          // deformed holds a solution of this mesh
+  std::uint64_t shownGeneration = 0; // solver generation of `deformed`
+  Eigen::VectorXd quality;           // #F quasi-conformal error of `deformed` (empty when not computed)
+
+  // === Change tracking: the viewport uploads what changed since it last drew
+  std::uint64_t rhoRevision = 0, maskRevision = 0, deformedRevision = 0;
+  void rhoChanged() { ++rhoRevision; }
+  void maskChanged() { ++maskRevision; }
+  void deformedChanged() { ++deformedRevision; }
+
+  // === Edits, history, unsaved changes
+  History history;
+  bool liveEdit = false;       // a stroke or a slider drag is in progress (watchers and autosave wait)
+  bool dirty = false;          // edits that no session file holds
+  std::uint64_t editCount = 0; // every edit (the autosave clock starts at the first one it has not saved)
+  /// Before an undoable edit: saves the state in the history and marks the document edited.
+  void beginEdit();
+  void markEdited() { dirty = true, ++editCount; }
+  DocumentState state() const { return {rho, gain, image.scale, mask}; }
+  /// Puts a state back (rho, gain, scale, mask) and marks the document edited.
+  void restore(DocumentState state);
+  bool undo();
+  bool redo();
+
+  /// Takes a prepared mesh: a new meshVersion, rho = 0 (or the rho image's rho), no solution, no history.
+  void adopt(PreparedMesh prepared);
+  /// rho from the loaded image at the current scale (zeros without one). @return the image's failure, if any
+  Status recomputeRhoFromImage();
+};
+
+/// The path made absolute and normal, or as it was when that fails.
+std::string absoluteOrSame(const std::string& path);
+
+} // namespace spin::app

@@ -1,0 +1,195 @@
+// The editor's own windows: the menu bar (which also lays out the scene between the panels), the Tools panel
+// that holds every tool's panel, and the file dialogs of the File menu.
+
+#include "editor.h"
+
+#include "panels/panels.h"
+#include "tools/display_panel.h"
+#include "tools/rho_source_tool.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace spin::app {
+
+namespace {
+std::string folderOf(const Document& doc) {
+  return doc.loaded() ? fs::path(doc.path).parent_path().string() : std::string(".");
+}
+std::string stemOf(const Document& doc) {
+  return doc.loaded() ? fs::path(doc.path).stem().string() : std::string("spinpaint");
+}
+} // namespace
+
+void Editor::drawUi() {
+  ImGuiIO& io = ImGui::GetIO();
+  viewport_.setFramebufferScale(io.DisplayFramebufferScale.x, io.DisplayFramebufferScale.y);
+  drawMenuBar();
+  drawToolsPanel();
+  const ImGuiViewport* main = ImGui::GetMainViewport();
+  const Rect& scene = viewport_.sceneRect();
+  if (showInspector_)
+    drawInspector(doc_, solve_, main->Pos.x + main->Size.x - inspectorWidth_, scene.y, inspectorWidth_, scene.h);
+  drawStatusBar(doc_, solve_, viewport_, messages_, "", showMessages_);
+  for (const std::unique_ptr<Tool>& t : tools_) t->drawSceneOverlay();
+  drawSceneLabels(doc_, solve_, viewport_, io.DisplayFramebufferScale.x > 0 ? io.DisplayFramebufferScale.x : 1.0f);
+  if (showHelp_) drawHelpWindow(showHelp_);
+  if (showMessages_) drawMessagesWindow(messages_, showMessages_);
+  dialogs_.draw();
+  drawModals(doc_, messages_, session_);
+}
+
+void Editor::drawToolsPanel() {
+  if (!showTools_) return;
+  const ImGuiViewport* main = ImGui::GetMainViewport();
+  const Rect& scene = viewport_.sceneRect();
+  ImGui::SetNextWindowPos(ImVec2(main->Pos.x, scene.y), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(toolsWidth_, scene.h), ImGuiCond_Always);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(220, 0), ImVec2(std::max(220.0f, main->Size.x * 0.45f), FLT_MAX));
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse |
+                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
+  if (ImGui::Begin("Tools", nullptr, flags)) {
+    for (const std::unique_ptr<Tool>& t : tools_) {
+      ImGui::PushID(t.get());
+      if (ImGui::CollapsingHeader(t->title(), t->openByDefault() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) t->drawPanel();
+      ImGui::PopID();
+    }
+  }
+  toolsWidth_ = ImGui::GetWindowWidth();
+  ImGui::End();
+}
+
+void Editor::drawMenuBar() {
+  if (!ImGui::BeginMainMenuBar()) return;
+  if (ImGui::BeginMenu("File")) {
+    actions_.menuItem(Action::OpenMeshDialog);
+    if (ImGui::BeginMenu("Open Recent", !recent_.paths().empty())) {
+      std::string chosen;
+      for (const std::string& p : recent_.paths())
+        if (ImGui::MenuItem(p.c_str())) chosen = p;
+      ImGui::Separator();
+      if (ImGui::MenuItem("Clear list")) recent_.clear();
+      ImGui::EndMenu();
+      if (!chosen.empty()) requestOpen(chosen);
+    }
+    actions_.menuItem(Action::OpenRhoDialog);
+    ImGui::Separator();
+    actions_.menuItem(Action::SaveSession);
+    actions_.menuItem(Action::SaveSessionAs);
+    if (session_.recoveryHeld()) {
+      if (ImGui::MenuItem("Recover autosaved work")) session_.confirmThen([this] { session_.recover(); });
+      if (ImGui::MenuItem("Discard autosaved work")) session_.discardRecovery();
+    }
+    ImGui::Separator();
+    if (ImGui::MenuItem("Import ρ file...", nullptr, false, doc_.loaded())) rhoSource_->openImportDialog();
+    if (ImGui::MenuItem("Export ρ file...", nullptr, false, doc_.loaded())) rhoSource_->openExportFileDialog();
+    if (ImGui::MenuItem("Export ρ image...", nullptr, false, doc_.loaded() && doc_.mesh->hasUV))
+      rhoSource_->openExportImageDialog();
+    for (const std::unique_ptr<Tool>& t : tools_) t->drawMenuItems("File");
+    actions_.menuItem(Action::ExportDialog);
+    actions_.menuItem(Action::ScreenshotDialog);
+    ImGui::Separator();
+    actions_.menuItem(Action::Quit);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("View")) {
+    render::DrawOptions& draw = viewport_.draw;
+    for (int i = 0; i < 7; ++i)
+      if (ImGui::MenuItem(kViewLabels[i], nullptr, draw.view == kViews[i])) draw.view = kViews[i];
+    ImGui::Separator();
+    ImGui::MenuItem("Wireframe", "W", &draw.wireframe);
+    ImGui::Separator();
+    const char* const surfaceLabels[] = {"Original", "Deformed", "Side by side (Tab cycles)"};
+    for (int i = 0; i < 3; ++i)
+      if (ImGui::MenuItem(surfaceLabels[i], nullptr, static_cast<int>(viewport_.surfaceMode) == i))
+        viewport_.surfaceMode = static_cast<SurfaceMode>(i);
+    ImGui::Separator();
+    ImGui::MenuItem("Orthographic", "5", &viewport_.camera.orthographic);
+    actions_.menuItem(Action::FrameAll);
+    ImGui::Separator();
+    ImGui::SetNextItemWidth(160);
+    ImGui::SliderFloat("UV scale", &draw.uvScale, 1.0f, 64.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
+    ImGui::SetNextItemWidth(160);
+    ImGui::DragFloat("ρ colour range", &draw.rhoRange, 0.05f, 0.0f, 1000.0f, draw.rhoRange > 0 ? "%.2f" : "auto");
+    ImGui::MenuItem("Repeat texture", nullptr, &draw.textureRepeat);
+    ImGui::MenuItem("Colour bar", nullptr, &draw.colorBar);
+    ImGui::ColorEdit3("Background", draw.background, ImGuiColorEditFlags_NoInputs);
+    for (const std::unique_ptr<Tool>& t : tools_) t->drawMenuItems("View");
+    ImGui::Separator();
+    ImGui::MenuItem("Tools panel", nullptr, &showTools_);
+    ImGui::MenuItem("Inspector panel", nullptr, &showInspector_);
+    ImGui::MenuItem("Messages", nullptr, &showMessages_);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Help")) {
+    ImGui::MenuItem("Keys and mouse", "F1", &showHelp_);
+    ImGui::EndMenu();
+  }
+  const float menuHeight = ImGui::GetWindowSize().y;
+  ImGui::EndMainMenuBar();
+
+  // The scene gets what the menu, the panels and the status bar leave.
+  const ImGuiViewport* main = ImGui::GetMainViewport();
+  const float statusHeight = ImGui::GetFrameHeight();
+  Rect scene;
+  scene.x = main->Pos.x + (showTools_ ? toolsWidth_ : 0.0f);
+  scene.y = main->Pos.y + menuHeight;
+  scene.w =
+      std::max(0.0f, main->Size.x - (showTools_ ? toolsWidth_ : 0.0f) - (showInspector_ ? inspectorWidth_ : 0.0f));
+  scene.h = std::max(0.0f, main->Size.y - menuHeight - statusHeight);
+  viewport_.setSceneRect(scene);
+}
+
+// === File dialogs of the File menu
+
+void Editor::openMeshDialog() {
+  dialogs_.open("Open mesh or session", FileDialogMode::Open, kOpenExtensions,
+                session_.path().empty() ? doc_.path : session_.path(),
+                [this](const std::string& p) { requestOpen(p); });
+}
+
+void Editor::openExportDialog() {
+  if (!doc_.hasDeformed) {
+    messages_.warning("nothing to export yet: solve first");
+    return;
+  }
+  dialogs_.open(
+      "Export deformed OBJ", FileDialogMode::Save, kMeshExtensions,
+      (fs::path(folderOf(doc_)) / (stemOf(doc_) + "-deformed.obj")).string(),
+      [this](const std::string& p) {
+        exportDeformed(p, exportNormalised_ ? ExportFrame::Normalised : ExportFrame::Original);
+      },
+      [this] {
+        ImGui::Checkbox("normalised (centred, radius 1)", &exportNormalised_);
+        if (ImGui::IsItemHovered())
+          ImGui::SetTooltip("off: the original frame and units (the solve's placement); on: the bounding box centred "
+                            "at the origin, the farthest vertex at distance 1");
+      });
+}
+
+void Editor::openScreenshotDialog() {
+  if (!viewport_.hasRenderer()) {
+    messages_.warning("screenshots need a window");
+    return;
+  }
+  dialogs_.open(
+      "Screenshot", FileDialogMode::Save, {".png"}, (fs::path(folderOf(doc_)) / (stemOf(doc_) + ".png")).string(),
+      [this](const std::string& p) { screenshot(p, screenshotOptions_); },
+      [this] {
+        ImGui::Checkbox("Transparent background", &screenshotOptions_.transparentBackground);
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(140);
+        int size[2] = {screenshotOptions_.width, screenshotOptions_.height};
+        if (ImGui::InputInt2("size (0 = view)", size)) {
+          screenshotOptions_.width = std::clamp(size[0], 0, 16384);
+          screenshotOptions_.height = std::clamp(size[1], 0, 16384);
+        }
+      });
+}
+
+} // namespace spin::app

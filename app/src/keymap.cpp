@@ -1,0 +1,70 @@
+#include "keymap.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h> // the key codes only (the editor library does not link GLFW)
+
+namespace spin::app {
+
+const std::vector<KeyBinding>& keymap() {
+  static const std::vector<KeyBinding> table = {
+      {GLFW_KEY_SPACE, false, false, Action::Solve, "Space", "solve"},
+      {GLFW_KEY_ESCAPE, false, false, Action::CancelSolve, "Esc", "cancel the solve (or the radius drag)"},
+      {GLFW_KEY_HOME, false, false, Action::FrameAll, "Home", "frame all"},
+      {GLFW_KEY_KP_DECIMAL, false, false, Action::FrameAll, "Num .", "frame all"},
+      {GLFW_KEY_5, false, false, Action::ToggleOrthographic, "5", "perspective / orthographic"},
+      {GLFW_KEY_KP_5, false, false, Action::ToggleOrthographic, "Num 5", "perspective / orthographic"},
+      {GLFW_KEY_W, false, false, Action::ToggleWireframe, "W", "wireframe"},
+      {GLFW_KEY_TAB, false, false, Action::CycleSurface, "Tab", "original / deformed / side by side"},
+      {GLFW_KEY_B, false, false, Action::ToggleBrush, "B", "brush on / off (left-drag paints rho)"},
+      {GLFW_KEY_LEFT_BRACKET, false, false, Action::BrushSmaller, "[", "brush radius smaller"},
+      {GLFW_KEY_RIGHT_BRACKET, false, false, Action::BrushLarger, "]", "brush radius larger"},
+      {GLFW_KEY_F, false, false, Action::AdjustBrushRadius, "F",
+       "brush radius follows the mouse; click sets it, Esc restores it"},
+      {GLFW_KEY_Z, true, false, Action::Undo, "Ctrl+Z", "undo the last edit"},
+      {GLFW_KEY_Y, true, false, Action::Redo, "Ctrl+Y", "redo"},
+      {GLFW_KEY_Z, true, true, Action::Redo, "Ctrl+Shift+Z", "redo"},
+      {GLFW_KEY_O, true, false, Action::OpenMeshDialog, "Ctrl+O", "open a mesh or a session"},
+      {GLFW_KEY_I, true, false, Action::OpenRhoDialog, "Ctrl+I", "open a ρ image"},
+      {GLFW_KEY_S, true, false, Action::SaveSession, "Ctrl+S", "save the session"},
+      {GLFW_KEY_S, true, true, Action::SaveSessionAs, "Ctrl+Shift+S", "save the session as ..."},
+      {GLFW_KEY_E, true, false, Action::ExportDialog, "Ctrl+E", "export the deformed OBJ"},
+      {GLFW_KEY_P, true, false, Action::ScreenshotDialog, "Ctrl+P", "screenshot"},
+      {GLFW_KEY_F12, false, false, Action::ScreenshotDialog, "F12", "screenshot"},
+      {GLFW_KEY_F1, false, false, Action::ToggleHelp, "F1", "this window"},
+      {GLFW_KEY_Q, true, false, Action::Quit, "Ctrl+Q", "quit"},
+  };
+  return table;
+}
+
+std::optional<Action> actionForKey(int key, int mods) {
+  const bool ctrl = (mods & GLFW_MOD_CONTROL) != 0, shift = (mods & GLFW_MOD_SHIFT) != 0;
+  // With Ctrl, an exact match on Shift first (Ctrl+Shift+Z redoes), then the binding without Shift.
+  for (int pass = 0; pass < 2; ++pass)
+    for (const KeyBinding& b : keymap()) {
+      if (b.key != key || b.ctrl != ctrl) continue;
+      if (!ctrl || b.shift == (pass == 0 ? shift : false)) return b.action;
+    }
+  return std::nullopt;
+}
+
+std::string shortcutOf(Action action) {
+  std::string keys;
+  for (const KeyBinding& b : keymap())
+    if (b.action == action) keys += (keys.empty() ? "" : ", ") + std::string(b.keys);
+  return keys;
+}
+
+const std::vector<HelpRow>& mouseHelp() {
+  static const std::vector<HelpRow> rows = {
+      {"Left drag", "orbit (with the brush on: paint)"},
+      {"Middle drag, Shift + left drag", "pan (with the brush on: middle only)"},
+      {"Ctrl / Shift + left drag", "brush: inverted (raise <-> lower) / smooth"},
+      {"Alt + left drag", "orbit with the brush on"},
+      {"Wheel", "zoom"},
+      {"Double-click", "orbit about the surface point under the cursor"},
+      {"Drop files", "an .obj or a session opens it, an image loads it as ρ"},
+  };
+  return rows;
+}
+
+} // namespace spin::app

@@ -1,0 +1,35 @@
+#pragma once
+// The one table of keyboard shortcuts: the key handler looks keys up here, and the Help window and the menus
+// show the same table. Keys are GLFW key codes (the platform layer passes them through).
+
+#include "actions.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace spin::app {
+
+struct KeyBinding {
+  int key = 0;        // GLFW_KEY_*
+  bool ctrl = false;  // Ctrl held
+  bool shift = false; // Shift held (with Ctrl; plain keys ignore Shift)
+  Action action{};
+  const char* keys; // as shown: "Ctrl+Shift+S"
+  const char* what; // for Help: "save the session as ..."
+};
+
+const std::vector<KeyBinding>& keymap();
+/// The action of a key press (GLFW key and modifier bits), if the key is bound.
+std::optional<Action> actionForKey(int key, int mods);
+/// The keys of an action's bindings, joined ("Ctrl+Y, Ctrl+Shift+Z"); "" when unbound.
+std::string shortcutOf(Action action);
+
+/// Mouse and drop rows of the Help window: {keys, what}.
+struct HelpRow {
+  const char* keys;
+  const char* what;
+};
+const std::vector<HelpRow>& mouseHelp();
+
+} // namespace spin::app

@@ -1,0 +1,52 @@
+#pragma once
+// The editor's messages, in Polyscope's levels: the status line shows the newest, View > Messages all of them.
+// A message repeated in a row is counted, not stored again. A failed open is also an alert: a modal that shows
+// its text until the user dismisses it.
+
+#include <string>
+#include <vector>
+
+namespace spin::app {
+
+enum class MessageLevel { Info, Warning, Error };
+
+struct Message {
+  MessageLevel level = MessageLevel::Info;
+  std::string text;
+  int count = 1; // how many times in a row
+};
+
+class Messages {
+public:
+  static constexpr std::size_t kMaxMessages = 200;
+
+  void add(MessageLevel level, const std::string& text);
+  void info(const std::string& text) { add(MessageLevel::Info, text); }
+  void warning(const std::string& text) { add(MessageLevel::Warning, text); }
+  void error(const std::string& text) { add(MessageLevel::Error, text); }
+  void clear() { messages_.clear(); }
+
+  const std::vector<Message>& all() const { return messages_; }
+  /// Errors since the start (a batch run fails when there were any).
+  int errorCount() const { return errorCount_; }
+
+  // === The alert modal (a failed open)
+  void alert(const std::string& text) { alert_ = text, openAlert_ = true; }
+  const std::string& alertText() const { return alert_; }
+  bool alertShown() const { return !alert_.empty(); }
+  /// True once after alert(): the modal's OpenPopup is due.
+  bool takeAlertOpening() {
+    const bool open = openAlert_;
+    openAlert_ = false;
+    return open;
+  }
+  void dismissAlert() { alert_.clear(); }
+
+private:
+  std::vector<Message> messages_;
+  int errorCount_ = 0;
+  std::string alert_;
+  bool openAlert_ = false;
+};
+
+} // namespace spin::app

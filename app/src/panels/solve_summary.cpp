@@ -1,0 +1,40 @@
+#include "panels.h"
+
+#include "../ui_widgets.h"
+
+namespace spin::app {
+
+void drawSolveSummary(const SolveSummary& summary, bool detailed) {
+  const SpinResult& r = summary.result;
+  if (!beginTable(detailed ? "##solveDetailed" : "##solveShort")) return;
+  row("γ", format("%.10g", r.eigenvalue));
+  row("residual", format("%.3g", r.eigenResidual) + (r.converged ? " (converged)" : " (not converged)"));
+  if (detailed) row("residual floor", format("%.3g", r.residualFloor));
+  row("solves", r.iterations);
+  row("Q_mean", format("%.6f", r.qMean));
+  row("Q_max", format("%.6f", r.qMax));
+  if (detailed) {
+    row("variant", variantName(summary.options.variant));
+    row("Poisson residual", format("%.3g", r.poissonResidual));
+    row("integrability", format("%.3g", r.integrabilityResidual));
+    if (r.shift != 0) row("diagonal shift", format("%.3g", r.shift));
+    row("generation", std::to_string(summary.generation));
+  }
+  const UpdateTimes& t = r.times;
+  row("seconds", format("%.3f", summary.seconds) + (summary.solverRebuilt ? " (with set-up)" : ""));
+  row("  assembly", format("%.3f", t.assembly));
+  row("  factorisation", format("%.3f", t.factorization));
+  row("  iterations", format("%.3f", t.iterations));
+  row("  Poisson", format("%.3f", t.poisson));
+  row("  quality", format("%.3f", t.quality));
+  if (detailed && summary.solverRebuilt) {
+    const SetupTimes& s = summary.setupTimes;
+    row("set-up", format("%.3f", s.total()));
+    row("  pattern", format("%.3f", s.pattern));
+    row("  analysis", format("%.3f", s.analysis));
+    row("  Laplacian", format("%.3f", s.laplacian));
+  }
+  ImGui::EndTable();
+}
+
+} // namespace spin::app

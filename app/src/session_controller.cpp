@@ -1,0 +1,185 @@
+#include "session_controller.h"
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace spin::app {
+
+SessionController::SessionController(std::string recoveryPath, double autosaveSeconds, Document& document,
+                                     Messages& messages, RecentFiles& recent, SessionHost& host)
+    : recoveryPath_(std::move(recoveryPath)), autosaveSeconds_(autosaveSeconds), doc_(document), messages_(messages),
+      recent_(recent), host_(host) {}
+
+SessionController::~SessionController() {
+  if (wroteRecovery_ && !recoveryPath_.empty()) {
+    std::error_code ec;
+    fs::remove(recoveryPath_, ec);
+  }
+}
+
+void SessionController::markSaved() {
+  doc_.dirty = false;
+  savedEdits_ = doc_.editCount;
+  autosavePending_ = false;
+}
+
+Status SessionController::save(const std::string& path) {
+  Status s = doc_.loaded() ? Status::success() : Status::invalid("nothing to save: open a mesh first");
+  if (s.ok()) s = writeSession(path, host_.sessionData());
+  if (!s.ok()) {
+    messages_.error(s.message);
+    return s;
+  }
+  path_ = absoluteOrSame(path);
+  markSaved();
+  discardRecovery(); // everything is in the session now
+  const Status r = recent_.add(path_);
+  if (!r.ok()) messages_.warning(r.message);
+  messages_.info("session saved to " + path);
+  return s;
+}
+
+void SessionController::saveOrAsk() {
+  if (!path_.empty())
+    save(path_);
+  else
+    host_.askSessionPath([this](const std::string& chosen) { save(chosen); });
+}
+
+Status SessionController::open(const std::string& path) {
+  SessionData d;
+  Status s = readSession(path, d);
+  PreparedMesh prepared;
+  if (s.ok()) {
+    s = prepareMesh(d.meshPath, prepared);
+    if (!s.ok()) s.message = fileName(path) + ": its mesh cannot be opened: " + s.message;
+  }
+  if (s.ok() && (prepared.mesh->nFaces() != d.nFaces || prepared.mesh->nVertices() != d.nVertices))
+    s = Status::invalid(fileName(path) + ": its mesh " + d.meshPath + " has " +
+                        std::to_string(prepared.mesh->nVertices()) + " vertices and " +
+                        std::to_string(prepared.mesh->nFaces()) + " faces, the session was saved with " +
+                        std::to_string(d.nVertices) + " and " + std::to_string(d.nFaces));
+  if (!s.ok()) {
+    messages_.error(s.message); // the open document stays as it was
+    messages_.alert(s.message);
+    return s;
+  }
+  host_.applySession(std::move(d), std::move(prepared));
+  path_ = absoluteOrSame(path);
+  markSaved();
+  const Status r = recent_.add(path_);
+  if (!r.ok()) messages_.warning(r.message);
+  messages_.info("session " + fileName(path) + " opened");
+  return Status::success();
+}
+
+// === Autosave
+
+Status SessionController::autosaveNow() {
+  if (recoveryPath_.empty() || !doc_.loaded() || !doc_.dirty) return Status::success();
+  if (recoveryHeld_) { // an earlier run's work waits in the file ("Later"): never overwrite it
+    autosavePending_ = false;
+    savedEdits_ = doc_.editCount;
+    return Status::fail(StatusCode::IoError, "autosave is off while the earlier run's recovery file waits (" +
+                                                 recoveryPath_ + "): recover or discard it first");
+  }
+  std::error_code ec;
+  fs::create_directories(fs::path(recoveryPath_).parent_path(), ec);
+  const std::uint64_t edits = doc_.editCount;
+  const Status s = writeSession(recoveryPath_, host_.sessionData());
+  autosavedAt_ = std::chrono::steady_clock::now();
+  if (s.ok()) {
+    wroteRecovery_ = true;
+    autosavePending_ = false;
+    savedEdits_ = edits;
+  } else {
+    messages_.warning("autosave failed: " + s.message);
+  }
+  return s;
+}
+
+void SessionController::tick(bool busy) {
+  const auto now = std::chrono::steady_clock::now();
+  const auto seconds = [&](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(now - t).count();
+  };
+  // The autosave clock starts at the first edit the disk does not have.
+  if (doc_.dirty && doc_.editCount != savedEdits_ && !autosavePending_) {
+    autosavePending_ = true;
+    editedAt_ = now;
+  }
+  // The edit is at most autosaveSeconds old when it reaches the disk; a failed write retries later.
+  if (autosavePending_ && !busy && !recoveryPath_.empty() && seconds(editedAt_) >= autosaveSeconds_ &&
+      seconds(autosavedAt_) >= autosaveSeconds_ / 2)
+    autosaveNow();
+}
+
+// === Recovery
+
+void SessionController::checkForRecovery() {
+  std::error_code ec;
+  if (recoveryPath_.empty() || !fs::is_regular_file(recoveryPath_, ec)) return;
+  recoveryOffered_ = true;
+  openRecoveryPopup_ = true;
+}
+
+Status SessionController::recover() {
+  recoveryOffered_ = false;
+  const Status s = open(recoveryPath_);
+  if (!s.ok()) return s;
+  recent_.remove(recoveryPath_);
+  recoveryHeld_ = false;
+  path_.clear(); // the recovered work belongs to no file yet
+  doc_.markEdited();
+  messages_.info("recovered the unsaved work of the last run");
+  return s;
+}
+
+void SessionController::postponeRecovery() {
+  recoveryOffered_ = false; // the file stays for the next start, and autosave leaves it alone
+  recoveryHeld_ = true;
+  messages_.warning("the earlier run's recovery file is kept; autosave is off until it is recovered or discarded "
+                    "(File > Recover / Discard autosaved work)");
+}
+
+void SessionController::discardRecovery() {
+  recoveryOffered_ = false;
+  recoveryHeld_ = false;
+  if (recoveryPath_.empty()) return;
+  std::error_code ec;
+  fs::remove(recoveryPath_, ec);
+  wroteRecovery_ = false;
+}
+
+// === The unsaved-changes prompt
+
+void SessionController::confirmThen(std::function<void()> then) {
+  if (!doc_.dirty) {
+    then();
+    return;
+  }
+  prompt_ = std::make_unique<std::function<void()>>(std::move(then));
+  openPrompt_ = true;
+}
+
+void SessionController::answerPrompt(int answer) {
+  if (!prompt_) return;
+  std::function<void()> then = std::move(*prompt_);
+  prompt_.reset();
+  if (answer == 0) {
+    if (!path_.empty()) {
+      if (save(path_).ok()) then();
+    } else {
+      host_.askSessionPath([this, then](const std::string& chosen) {
+        if (save(chosen).ok()) then();
+      });
+    }
+  } else if (answer == 1) {
+    discardRecovery();
+    markSaved(); // nothing to save any more
+    then();
+  }
+}
+
+} // namespace spin::app

@@ -1,0 +1,100 @@
+#pragma once
+// Sessions around the document: saving and opening `.spinpaint` files (session.h), the unsaved-changes prompt,
+// autosave to a recovery file while there are unsaved changes, and recovery after a run that did not end
+// cleanly. What a session holds of each part of the editor is gathered and applied by the host (the editor),
+// so this file knows the files and the rules, not the parts.
+
+#include "document.h"
+#include "file_dialog.h"
+#include "messages.h"
+#include "session.h"
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+
+namespace spin::app {
+
+/// Where sessions come from and go to.
+class SessionHost {
+public:
+  virtual ~SessionHost() = default;
+  /// Everything a session holds, as the editor is now.
+  virtual SessionData sessionData() const = 0;
+  /// Puts a session in place: its prepared mesh, rho and every setting (and solves).
+  virtual void applySession(SessionData session, PreparedMesh mesh) = 0;
+  /// Asks the user for a session file to save to (a Save dialog); `then` runs with the chosen path.
+  virtual void askSessionPath(std::function<void(const std::string&)> then) = 0;
+};
+
+class SessionController {
+public:
+  SessionController(std::string recoveryPath, double autosaveSeconds, Document& document, Messages& messages,
+                    RecentFiles& recent, SessionHost& host);
+  /// A clean exit: the recovery file this run wrote has served its purpose (a crash leaves it for the next run).
+  ~SessionController();
+
+  /// Writes the session and makes it the document's file (no unsaved changes, no recovery file).
+  Status save(const std::string& path);
+  /// Saves to the session's file, or asks for one.
+  void saveOrAsk();
+  /// Reads a session and its mesh; on any failure nothing changes (and an alert names the field).
+  Status open(const std::string& path);
+  /// The session file of the document ("" when it has none).
+  const std::string& path() const { return path_; }
+  /// A mesh opened on its own belongs to no session.
+  void forgetPath() { path_.clear(); }
+  /// The document now holds exactly what its file holds (after an open or a save).
+  void markSaved();
+
+  // === Autosave
+  /// Call once per frame (not while `busy`, e.g. stroking): autosaves when due.
+  void tick(bool busy);
+  /// Writes the recovery file now (when there are unsaved changes).
+  Status autosaveNow();
+
+  // === Recovery
+  const std::string& recoveryPath() const { return recoveryPath_; }
+  /// Looks for a recovery file (call once at start); offers it in a modal when there is one.
+  void checkForRecovery();
+  bool recoveryOffered() const { return recoveryOffered_; }
+  /// True once after checkForRecovery() found a file: the modal's OpenPopup is due.
+  bool takeRecoveryOpening() { return std::exchange(openRecoveryPopup_, false); }
+  /// Opens the recovery file as unsaved work.
+  Status recover();
+  /// Deletes the recovery file.
+  void discardRecovery();
+  /// "Later": keeps the recovery file for the next start (or File > Recover); autosave never overwrites it.
+  void postponeRecovery();
+  bool recoveryHeld() const { return recoveryHeld_; }
+
+  // === The unsaved-changes prompt
+  /// Runs `then` now when there are no unsaved changes, else after the prompt (Save, Don't save, Cancel).
+  void confirmThen(std::function<void()> then);
+  bool promptShown() const { return prompt_ != nullptr; }
+  bool takePromptOpening() { return std::exchange(openPrompt_, false); }
+  /// The prompt's buttons: 0 save, 1 don't save, 2 cancel.
+  void answerPrompt(int answer);
+
+private:
+  std::string recoveryPath_;
+  double autosaveSeconds_;
+  Document& doc_;
+  Messages& messages_;
+  RecentFiles& recent_;
+  SessionHost& host_;
+  std::string path_;
+  std::uint64_t savedEdits_ = 0; // doc_.editCount the disk (session or recovery file) has
+  bool autosavePending_ = false; // edits since the last autosave
+  std::chrono::steady_clock::time_point editedAt_{}, autosavedAt_{};
+  bool wroteRecovery_ = false; // this run wrote the recovery file (a clean exit removes it)
+  bool recoveryOffered_ = false, openRecoveryPopup_ = false;
+  bool recoveryHeld_ = false; // "Later": the earlier run's recovery file is kept and autosave stays off
+  std::unique_ptr<std::function<void()>> prompt_; // the action waiting on the prompt
+  bool openPrompt_ = false;
+};
+
+} // namespace spin::app

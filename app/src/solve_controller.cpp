@@ -1,0 +1,123 @@
+#include "solve_controller.h"
+
+#include <cstdio>
+
+namespace spin::app {
+
+SolveController::SolveController(Document& document, Messages& messages, bool autoSolve)
+    : doc_(document), messages_(messages), autoSolve_(autoSolve) {}
+
+SolveJob SolveController::job(bool preview) const {
+  SolveJob job;
+  job.mesh = doc_.mesh;
+  job.meshVersion = doc_.meshVersion;
+  job.rho = doc_.effectiveRho();
+  job.options = options_;
+  job.preview = preview;
+  return job;
+}
+
+std::uint64_t SolveController::requestSolve() {
+  if (!doc_.loaded()) {
+    messages_.warning("nothing to solve: open a mesh first");
+    return 0;
+  }
+  submittedOptions_ = options_;
+  awaiting_ = worker_.submit(job(false));
+  previewInFlight_ = previewWanted_ = false;
+  return awaiting_;
+}
+
+void SolveController::requestPreview() {
+  if (!doc_.loaded()) return;
+  // One preview in flight at a time: an edit during a running preview waits for it (poll submits the newest rho
+  // then), so previews keep landing while the cursor moves instead of cancelling each other.
+  if (previewInFlight_ && worker_.busy()) {
+    previewWanted_ = true;
+    return;
+  }
+  submittedOptions_ = options_;
+  awaiting_ = worker_.submit(job(true));
+  previewInFlight_ = true;
+  previewWanted_ = false;
+}
+
+void SolveController::edited(bool live) {
+  if (!autoSolve_ || !doc_.loaded()) return;
+  if (live)
+    requestPreview();
+  else
+    requestSolve();
+}
+
+void SolveController::cancel() {
+  if (!solving()) return;
+  worker_.cancelAll();
+  awaiting_ = 0;
+  previewInFlight_ = previewWanted_ = false;
+  messages_.info("solve cancelled");
+}
+
+void SolveController::meshChanged() {
+  worker_.cancelAll(); // a solve of the old mesh must not land on the new one
+  awaiting_ = 0;
+  previewInFlight_ = previewWanted_ = false;
+  last_ = SolveSummary{};
+  lastError_.clear();
+}
+
+bool SolveController::poll() {
+  const bool changed = take();
+  if (!worker_.busy()) previewInFlight_ = false;
+  if (previewWanted_ && !previewInFlight_ && doc_.loaded()) requestPreview(); // edits since the last preview
+  return changed;
+}
+
+bool SolveController::take() {
+  const bool busy = worker_.busy(); // read before taking: a job publishes its outcome before it stops being busy
+  std::optional<SolveOutcome> outcome = worker_.takeOutcome();
+  if (!outcome) {
+    if (!busy) awaiting_ = 0; // the request was dropped (cancelled or stale): nothing is coming
+    return false;
+  }
+  if (outcome->generation >= awaiting_) awaiting_ = 0;
+  if (outcome->meshVersion != doc_.meshVersion || !doc_.loaded()) return false; // a mesh we closed
+  if (outcome->generation < doc_.shownGeneration) return false;                 // older than what is shown
+
+  SpinResult& r = outcome->result;
+  if (!r.status.ok()) {
+    // Keep the last good surface; say why this one failed.
+    lastError_ = std::string(statusCodeName(r.status.code)) + ": " + r.status.message;
+    messages_.error("solve failed: " + r.status.message);
+    return true;
+  }
+  if (r.positions.rows() != doc_.mesh->nVertices()) {
+    lastError_ = "the solver returned " + std::to_string(r.positions.rows()) + " positions for " +
+                 std::to_string(doc_.mesh->nVertices()) + " vertices";
+    messages_.error(lastError_);
+    return true;
+  }
+  doc_.deformed = std::move(r.positions);
+  doc_.hasDeformed = true;
+  doc_.shownGeneration = outcome->generation;
+  doc_.quality = std::move(r.qcPerFace);
+  doc_.deformedChanged();
+  last_.valid = true;
+  last_.generation = outcome->generation;
+  last_.setupTimes = outcome->setupTimes;
+  last_.solverRebuilt = outcome->solverRebuilt;
+  last_.seconds = outcome->seconds;
+  last_.options = submittedOptions_;
+  last_.result = std::move(r);
+  last_.result.positions.resize(0, 3);
+  last_.result.lambda.resize(0, 4);
+  lastError_.clear();
+  char text[160];
+  std::snprintf(text, sizeof text, "solved in %.2f s: %d solves, residual %.2g%s, Q_mean %.4f", outcome->seconds,
+                last_.result.iterations, last_.result.eigenResidual, last_.result.converged ? "" : " (not converged)",
+                last_.result.qMean);
+  messages_.info(text);
+  return true;
+}
+
+} // namespace spin::app

@@ -1,0 +1,78 @@
+#pragma once
+// Between the document and the solver thread (SolverWorker): what to send, when, and what to do with the
+// answer. Edits go through edited(live): with auto-solve on, a live edit (a brush dab, a moving slider) sends
+// a live preview — one in flight at a time; an edit during a running preview waits for it, and the next preview
+// takes the newest rho — and a final edit (the release) sends the converged solve. poll() takes a finished
+// outcome once per frame and puts it into the document when it belongs to this mesh and is not older than
+// what is shown; a failed solve keeps the last good surface and says why.
+
+#include "document.h"
+#include "messages.h"
+
+#include "spin/solver_worker.h"
+#include "spin/spin_solver.h"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace spin::app {
+
+/// The last outcome shown (the positions live in Document::deformed).
+struct SolveSummary {
+  bool valid = false;
+  std::uint64_t generation = 0;
+  SpinResult result; // positions and lambda cleared
+  SetupTimes setupTimes;
+  bool solverRebuilt = false;
+  double seconds = 0; // wall time of the job
+  SpinOptions options;
+};
+
+class SolveController {
+public:
+  SolveController(Document& document, Messages& messages, bool autoSolve);
+
+  SpinOptions& options() { return options_; }
+  const SpinOptions& options() const { return options_; }
+  bool& autoSolve() { return autoSolve_; }
+  bool autoSolve() const { return autoSolve_; }
+
+  /// The converged solve of the document as it is now (never blocks). @return its generation, 0 without a mesh
+  std::uint64_t requestSolve();
+  /// A live preview (the previous factor, a few steps), throttled to one in flight.
+  void requestPreview();
+  /// After an edit of rho: with auto-solve, a preview when `live`, else the converged solve.
+  void edited(bool live);
+  void cancel();
+  /// Takes a finished outcome, if any (UI thread, once per frame). @return true when the document changed
+  bool poll();
+  /// A new mesh: every request for the old one is dropped, and nothing is shown yet.
+  void meshChanged();
+
+  /// A solve is pending or running (or its outcome not polled yet).
+  bool solving() const { return worker_.busy() || awaiting_ != 0; }
+  SolveProgress progress() const { return worker_.progress(); }
+  const SolveSummary& last() const { return last_; }
+  /// Why the newest solve failed ("" after a success).
+  const std::string& lastError() const { return lastError_; }
+  /// Called on the solver thread when an outcome is ready (the platform layer wakes its event loop).
+  void setOnOutcome(std::function<void()> callback) { worker_.setOnOutcome(std::move(callback)); }
+
+private:
+  SolveJob job(bool preview) const;
+  bool take(); // poll's part that shows a finished outcome
+
+  Document& doc_;
+  Messages& messages_;
+  SolverWorker worker_;
+  SpinOptions options_;
+  SpinOptions submittedOptions_; // of the newest request (the only one whose outcome is shown)
+  bool autoSolve_ = true;
+  std::uint64_t awaiting_ = 0; // generation submitted and not answered yet (0 = none)
+  bool previewInFlight_ = false, previewWanted_ = false;
+  SolveSummary last_;
+  std::string lastError_;
+};
+
+} // namespace spin::app

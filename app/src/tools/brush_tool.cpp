@@ -1,0 +1,323 @@
+#include "brush_tool.h"
+
+#include "../actions.h"
+#include "../ui_widgets.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace spin::app {
+
+BrushTool::BrushTool(EditorParts parts) : Tool(parts) {
+  ActionTable& a = parts_.actions;
+  a.define(Action::ToggleBrush, {"Brush", nullptr, [this] { enabled_ = !enabled_; }});
+  a.define(Action::BrushSmaller,
+           {"Brush smaller", nullptr, [this] { brush_.radius = std::max(0.001, brush_.radius / 1.2); }});
+  a.define(Action::BrushLarger,
+           {"Brush larger", nullptr, [this] { brush_.radius = std::min(10.0, brush_.radius * 1.2); }});
+  a.define(Action::AdjustBrushRadius, {"Set the brush radius with the mouse", nullptr, [this] {
+                                         if (adjustingRadius_) {
+                                           adjustingRadius_ = false; // F again keeps the radius
+                                         } else if (ImGui::GetCurrentContext()) {
+                                           adjustingRadius_ = true;
+                                           adjustStartX_ = ImGui::GetIO().MousePos.x;
+                                           adjustStartRadius_ = brush_.radius;
+                                           enabled_ = true;
+                                         }
+                                       }});
+}
+
+void BrushTool::meshChanged() {
+  hover_.reset();
+  stroking_ = false;
+  parts_.document.liveEdit = false;
+}
+
+void BrushTool::saveSession(SessionData& d) const {
+  d.brush = brush_;
+  d.brushEnabled = enabled_;
+}
+
+void BrushTool::restoreSession(const SessionData& d) {
+  brush_ = d.brush;
+  enabled_ = d.brushEnabled;
+}
+
+// === Painting
+
+Brush BrushTool::strokeBrush() const {
+  Brush b = brush_;
+  if (!ImGui::GetCurrentContext()) return b;
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.KeyShift)
+    b.mode = BrushMode::Smooth;
+  else if (io.KeyCtrl && b.mode == BrushMode::Raise)
+    b.mode = BrushMode::Lower;
+  else if (io.KeyCtrl && b.mode == BrushMode::Lower)
+    b.mode = BrushMode::Raise;
+  return b;
+}
+
+bool BrushTool::paintAt(float windowX, float windowY) {
+  if (!parts_.document.painter) return false;
+  const std::optional<SurfaceHit> hit = parts_.viewport.pick(windowX, windowY);
+  if (!hit) return false;
+  return strokeTo(hit->point, hit->face);
+}
+
+bool BrushTool::paintAtSurface(const Eigen::Vector3d& point) {
+  const Document& doc = parts_.document;
+  if (!doc.loaded() || !doc.painter || !point.allFinite()) return false;
+  return strokeTo(point, -1);
+}
+
+bool BrushTool::strokeTo(const Eigen::Vector3d& point, int seedFace) {
+  Document& doc = parts_.document;
+  if (doc.rho.size() != doc.mesh->nFaces()) doc.rho = Eigen::VectorXd::Zero(doc.mesh->nFaces());
+  if (!stroking_) {
+    stroke_ = strokeBrush(); // the modifiers at the start of a stroke hold for all of it
+    spacer_.reset();
+  }
+  const double step = std::max(stroke_.spacing, 0.01) * stroke_.radius;
+  const std::vector<Eigen::Vector3d> centres = spacer_.next(point, step);
+  if (centres.empty()) return stroking_; // too close to the last dab: nothing to do yet
+  if (!stroking_) doc.beginEdit();       // one undo step per stroke
+  stroking_ = true;
+  doc.liveEdit = true;
+  bool changed = false;
+  for (const Eigen::Vector3d& c : centres)
+    changed |= !doc.painter->dabAt(c, (c - point).norm() == 0 ? seedFace : -1, stroke_, doc.rho).empty();
+  if (!changed) return true;
+  doc.rhoChanged();
+  parts_.solve.edited(true);
+  return true;
+}
+
+void BrushTool::endStroke() {
+  if (!stroking_) return;
+  stroking_ = false;
+  parts_.document.liveEdit = false;
+  spacer_.reset();
+  parts_.solve.edited(false); // converge when the stroke ends
+}
+
+std::optional<Eigen::Vector3d> BrushTool::snapToSurface(const Eigen::Vector3d& p) const {
+  const Document& doc = parts_.document;
+  if (!doc.painter || !p.allFinite()) return std::nullopt;
+  return doc.painter->snap(p);
+}
+
+// === Input and drawing
+
+bool BrushTool::cancelInteraction() {
+  if (!adjustingRadius_) return false;
+  brush_.radius = adjustStartRadius_;
+  adjustingRadius_ = false;
+  return true;
+}
+
+bool BrushTool::handleSceneInput(const SceneInput& in) {
+  const ImGuiIO& io = in.io;
+  // F: the radius follows the mouse (right = larger) until a click; Esc or the right button restores it.
+  if (adjustingRadius_) {
+    brush_.radius = std::clamp(adjustStartRadius_ * std::exp((io.MousePos.x - adjustStartX_) / 150.0), 0.001, 10.0);
+    if (ImGui::IsMouseClicked(0) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter))) {
+      adjustingRadius_ = false;
+    } else if (ImGui::IsMouseClicked(1) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
+      brush_.radius = adjustStartRadius_;
+      adjustingRadius_ = false;
+    }
+    return true;
+  }
+  // The ring follows the surface point under the cursor (the radius drag keeps it where F was pressed).
+  if (enabled_ && in.overScene && !in.cameraDragging) {
+    const std::optional<SurfaceHit> h = parts_.viewport.pick(io.MousePos.x, io.MousePos.y);
+    hover_ = h ? std::optional<Eigen::Vector3d>(h->point) : std::nullopt;
+  } else {
+    hover_.reset();
+  }
+  // Painting: left button with the brush on (Ctrl inverts, Shift smooths; middle pans, Alt+left orbits).
+  if (enabled_ && !in.cameraDragging) {
+    if (in.overScene && io.MouseDown[0] && !io.KeyAlt) {
+      if (ImGui::IsMouseClicked(0) || io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)
+        paintAt(io.MousePos.x, io.MousePos.y);
+      return true;
+    }
+    if (stroking_ && !io.MouseDown[0]) endStroke();
+  }
+  return false;
+}
+
+void BrushTool::decorate(render::DrawOptions& o) const {
+  if (!enabled_ || !hover_) return;
+  // Green raises, purple lowers (the rho view's colours), white for the other modes; Ctrl/Shift as they paint.
+  const BrushMode mode = stroking_ ? stroke_.mode : strokeBrush().mode;
+  const float raise[3] = {0.16f, 0.75f, 0.35f}, lower[3] = {0.62f, 0.25f, 0.80f}, other[3] = {0.95f, 0.95f, 0.95f};
+  const float* c = mode == BrushMode::Raise ? raise : mode == BrushMode::Lower ? lower : other;
+  if (mode == BrushMode::Set) c = brush_.value > 0 ? raise : brush_.value < 0 ? lower : other;
+  o.brushRadius = static_cast<float>(brush_.radius);
+  for (int k = 0; k < 3; ++k) o.brushCenter[k] = static_cast<float>((*hover_)[k]), o.brushColor[k] = c[k];
+}
+
+void BrushTool::drawSceneOverlay() {
+  // Off the surface: a ring at the cursor, the radius at the orbit target's depth.
+  const ImGuiIO& io = ImGui::GetIO();
+  const Rect& scene = parts_.viewport.sceneRect();
+  if (!enabled_ || !parts_.document.loaded() || hover_ || !scene.contains(io.MousePos.x, io.MousePos.y)) return;
+  const float pixels = static_cast<float>(brush_.radius) * parts_.viewport.pointsPerUnit();
+  const ImU32 ring = brush_.mode == BrushMode::Raise   ? IM_COL32(40, 170, 80, 230)
+                     : brush_.mode == BrushMode::Lower ? IM_COL32(140, 60, 180, 230)
+                                                       : IM_COL32(240, 240, 240, 200);
+  ImGui::GetBackgroundDrawList()->AddCircle(io.MousePos, std::max(pixels, 3.0f), ring, 48, 2.0f);
+}
+
+void BrushTool::drawPanel() {
+  ImGui::Checkbox("paint with the left button (B)", &enabled_);
+  const char* modes[] = {"raise", "lower", "smooth", "erase", "set"};
+  int mode = static_cast<int>(brush_.mode);
+  if (ImGui::Combo("mode", &mode, modes, 5)) brush_.mode = static_cast<BrushMode>(mode);
+  const char* falloffs[] = {"smooth", "linear", "constant", "sharp"};
+  int falloff = static_cast<int>(brush_.falloff);
+  if (ImGui::Combo("falloff", &falloff, falloffs, 4)) brush_.falloff = static_cast<Falloff>(falloff);
+  float radius = static_cast<float>(brush_.radius), strength = static_cast<float>(brush_.strength);
+  if (ImGui::SliderFloat("radius", &radius, 0.005f, 1.0f, "%.3f", ImGuiSliderFlags_Logarithmic)) brush_.radius = radius;
+  if (ImGui::SliderFloat("strength", &strength, 0.0f, 2.0f, "%.2f")) brush_.strength = strength;
+  ImGui::Checkbox("mirror x", &brush_.mirror[0]);
+  ImGui::SameLine();
+  ImGui::Checkbox("y", &brush_.mirror[1]);
+  ImGui::SameLine();
+  ImGui::Checkbox("z", &brush_.mirror[2]);
+  float spacing = static_cast<float>(brush_.spacing);
+  if (ImGui::SliderFloat("spacing", &spacing, 0.02f, 2.0f, "%.2f x radius", ImGuiSliderFlags_Logarithmic))
+    brush_.spacing = spacing;
+  if (brush_.mode == BrushMode::Set) {
+    float value = static_cast<float>(brush_.value);
+    if (ImGui::SliderFloat("value", &value, -5.0f, 5.0f, "%.2f")) brush_.value = value;
+  }
+  ImGui::TextDisabled("live preview while stroking, converged solve on release");
+  const ActionTable& actions = parts_.actions;
+  ImGui::BeginDisabled(!actions.enabled(Action::Undo));
+  if (ImGui::Button("Undo (Ctrl+Z)")) actions.run(Action::Undo);
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!actions.enabled(Action::Redo));
+  if (ImGui::Button("Redo (Ctrl+Y)")) actions.run(Action::Redo);
+  ImGui::EndDisabled();
+}
+
+// === Script
+
+namespace {
+
+bool isNumericKey(const std::string& key) {
+  return key == "radius" || key == "strength" || key == "value" || key == "spacing";
+}
+
+std::string checkBrush(const ScriptArgs& a) {
+  if (a.size() % 2 != 0) return "'brush' takes KEY VALUE pairs";
+  double x = 0;
+  bool flag = false;
+  for (std::size_t i = 0; i < a.size(); i += 2) {
+    const std::string &key = a[i], &value = a[i + 1];
+    if (key != "mode" && key != "falloff" && key != "mirror" && key != "enabled" && !isNumericKey(key))
+      return "unknown brush setting '" + key + "'";
+    if (isNumericKey(key) && !scriptNumber(value, x)) return key + " is not a number: '" + value + "'";
+    if ((key == "radius" || key == "spacing") && !(x > 0)) return key + " must be > 0";
+    if (key == "enabled" && !scriptOnOff(value, flag)) return key + " takes on or off";
+    if (key == "mode" && value != "raise" && value != "lower" && value != "smooth" && value != "erase" &&
+        value != "set")
+      return "the brush mode is raise, lower, smooth, erase or set";
+    if (key == "falloff" && value != "smooth" && value != "linear" && value != "constant" && value != "sharp")
+      return "the falloff is smooth, linear, constant or sharp";
+    if (key == "mirror" && value != "none" && value.find_first_not_of("xyz") != std::string::npos)
+      return "mirror takes none or some of x, y, z (e.g. xz)";
+  }
+  return "";
+}
+
+std::string checkStroke(const ScriptArgs& a) {
+  const std::string& space = a[0];
+  const std::size_t per = space == "surface" ? 3 : space == "screen" ? 2 : 0;
+  if (per == 0) return "a stroke is 'stroke surface X Y Z ...' or 'stroke screen X Y ...'";
+  if ((a.size() - 1) % per != 0) return "the points of a " + space + " stroke have " + std::to_string(per) + " numbers";
+  double x = 0;
+  for (std::size_t i = 1; i < a.size(); ++i)
+    if (!scriptNumber(a[i], x)) return "a coordinate is not a number: '" + a[i] + "'";
+  return "";
+}
+
+} // namespace
+
+void BrushTool::addScriptCommands(ScriptTable& table) {
+  table.add("brush", {2, -1, checkBrush, [this](const ScriptArgs& a, ScriptContext&) {
+                        double x = 0;
+                        for (std::size_t i = 0; i + 1 < a.size(); i += 2) {
+                          const std::string &key = a[i], &value = a[i + 1];
+                          scriptNumber(value, x);
+                          if (key == "radius") brush_.radius = x;
+                          if (key == "strength") brush_.strength = x;
+                          if (key == "value") brush_.value = x;
+                          if (key == "spacing") brush_.spacing = x;
+                          if (key == "enabled") scriptOnOff(value, enabled_);
+                          if (key == "mode")
+                            brush_.mode = value == "raise"    ? BrushMode::Raise
+                                          : value == "lower"  ? BrushMode::Lower
+                                          : value == "smooth" ? BrushMode::Smooth
+                                          : value == "erase"  ? BrushMode::Erase
+                                                              : BrushMode::Set;
+                          if (key == "falloff")
+                            brush_.falloff = value == "smooth"     ? Falloff::Smooth
+                                             : value == "linear"   ? Falloff::Linear
+                                             : value == "constant" ? Falloff::Constant
+                                                                   : Falloff::Sharp;
+                          if (key == "mirror")
+                            for (int axis = 0; axis < 3; ++axis)
+                              brush_.mirror[axis] = value.find(static_cast<char>('x' + axis)) != std::string::npos;
+                        }
+                        return true;
+                      }});
+  table.add("stroke", {3, -1, checkStroke, [this](const ScriptArgs& a, ScriptContext& ctx) {
+                         if (!parts_.document.loaded()) return ctx.fail("open a mesh first");
+                         const bool surface = a[0] == "surface";
+                         if (ctx.start()) {
+                           // The path, resampled: on the surface every quarter of the dab spacing (each sample
+                           // snapped to the surface, so a chord between far-apart points does not cut through the
+                           // mesh); on screen every 3 points.
+                           const std::size_t per = surface ? 3 : 2;
+                           std::vector<Eigen::Vector3d> points;
+                           for (std::size_t i = 1; i + per - 1 < a.size(); i += per) {
+                             Eigen::Vector3d p = Eigen::Vector3d::Zero();
+                             for (std::size_t k = 0; k < per; ++k) scriptNumber(a[i + k], p[static_cast<int>(k)]);
+                             points.push_back(p);
+                           }
+                           const double step = surface ? std::max(brush_.spacing * brush_.radius / 4, 1e-9) : 3.0;
+                           ctx.samples.push_back(points[0]);
+                           for (std::size_t i = 1; i < points.size(); ++i) {
+                             const Eigen::Vector3d d = points[i] - points[i - 1];
+                             const int n = std::min(100000, std::max(1, static_cast<int>(std::ceil(d.norm() / step))));
+                             for (int k = 1; k <= n; ++k)
+                               ctx.samples.push_back(points[i - 1] + (static_cast<double>(k) / n) * d);
+                           }
+                           if (ctx.samples.size() > 200000)
+                             return ctx.fail("the stroke is too long (more than 200000 samples)");
+                         }
+                         // One sample per frame, as a dragged cursor: the live previews run in between.
+                         if (ctx.sample < ctx.samples.size()) {
+                           const Eigen::Vector3d& p = ctx.samples[ctx.sample++];
+                           if (surface) {
+                             const std::optional<Eigen::Vector3d> q = snapToSurface(p);
+                             if (q) paintAtSurface(*q);
+                           } else {
+                             paintAt(static_cast<float>(p.x()), static_cast<float>(p.y()));
+                           }
+                           if (ctx.sample < ctx.samples.size()) return false;
+                         }
+                         const bool painted = stroking_;
+                         endStroke();
+                         return painted ? true : ctx.fail("the stroke did not touch the surface");
+                       }});
+}
+
+} // namespace spin::app

@@ -1,0 +1,59 @@
+#pragma once
+// The brush: with the brush on, the left button paints rho on the surface under the cursor (original or deformed
+// view), dabs spaced along the stroke, Ctrl inverting raise/lower and Shift smoothing for a stroke; F sets the
+// radius with the mouse; the ring on the surface shows where the next dab lands. A stroke is one undoable edit:
+// live previews while it lasts, the converged solve on release.
+
+#include "../tool.h"
+
+#include "spin/brush.h"
+
+#include <optional>
+
+namespace spin::app {
+
+class BrushTool : public Tool {
+public:
+  explicit BrushTool(EditorParts parts);
+
+  const char* title() const override { return "Brush (paint ρ)"; }
+  bool openByDefault() const override { return true; }
+  void drawPanel() override;
+  bool handleSceneInput(const SceneInput& input) override;
+  bool cancelInteraction() override;
+  void decorate(render::DrawOptions& options) const override;
+  void drawSceneOverlay() override;
+  void addScriptCommands(ScriptTable& table) override;
+  void meshChanged() override;
+  void saveSession(SessionData& session) const override;
+  void restoreSession(const SessionData& session) override;
+
+  bool& enabled() { return enabled_; }
+  Brush& brush() { return brush_; }
+  /// One dab at window coordinates (the surface under them): updates rho and sends a live preview.
+  /// @return false when nothing was hit. Needs a drawn scene.
+  bool paintAt(float windowX, float windowY);
+  /// A dab at a point on (or near) the original surface (a scripted stroke in surface coordinates).
+  bool paintAtSurface(const Eigen::Vector3d& point);
+  /// Ends a stroke: the full, converged solve.
+  void endStroke();
+  bool stroking() const { return stroking_; }
+  /// The closest point of the original surface to p (scripted strokes are snapped with it).
+  std::optional<Eigen::Vector3d> snapToSurface(const Eigen::Vector3d& p) const;
+
+private:
+  Brush strokeBrush() const; // the brush with the modifier keys applied
+  bool strokeTo(const Eigen::Vector3d& point, int seedFace);
+
+  bool enabled_ = false;
+  Brush brush_;
+  bool stroking_ = false;
+  Brush stroke_; // the brush of the stroke in progress (modifiers applied at its start)
+  StrokeSpacer spacer_;
+  std::optional<Eigen::Vector3d> hover_; // the original-surface point under the cursor (brush on)
+  bool adjustingRadius_ = false;         // F: radius follows the mouse
+  float adjustStartX_ = 0;
+  double adjustStartRadius_ = 0;
+};
+
+} // namespace spin::app

@@ -1,0 +1,116 @@
+#include "display_panel.h"
+
+#include "../actions.h"
+#include "../ui_widgets.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+
+namespace spin::app {
+
+const char* const kViewLabels[7] = {"Texture", "Checker", "Grid", "ρ", "Quasi-conformal error", "Smooth", "Flat"};
+const render::View kViews[7] = {render::View::Texture, render::View::Checker,        render::View::Grid,
+                                render::View::Rho,     render::View::QuasiConformal, render::View::Smooth,
+                                render::View::Flat};
+
+DisplayPanel::DisplayPanel(EditorParts parts) : Tool(parts) {
+  Viewport& v = parts_.viewport;
+  ActionTable& a = parts_.actions;
+  a.define(Action::FrameAll, {"Frame all", nullptr, [&v] { v.frameAll(); }});
+  a.define(Action::ToggleOrthographic,
+           {"Orthographic", nullptr, [&v] { v.camera.orthographic = !v.camera.orthographic; }});
+  a.define(Action::ToggleWireframe, {"Wireframe", nullptr, [&v] { v.draw.wireframe = !v.draw.wireframe; }});
+  a.define(Action::CycleSurface, {"Cycle original / deformed / side by side", nullptr, [&v] {
+                                    v.surfaceMode = static_cast<SurfaceMode>((static_cast<int>(v.surfaceMode) + 1) % 3);
+                                  }});
+}
+
+void DisplayPanel::saveSession(SessionData& d) const {
+  d.camera = parts_.viewport.camera;
+  d.draw = parts_.viewport.draw;
+  d.surfaceMode = static_cast<int>(parts_.viewport.surfaceMode);
+}
+
+void DisplayPanel::restoreSession(const SessionData& d) {
+  Viewport& v = parts_.viewport;
+  v.draw = d.draw;
+  v.surfaceMode = static_cast<SurfaceMode>(std::clamp(d.surfaceMode, 0, 2));
+  v.camera = d.camera;
+  v.keepCamera();
+}
+
+void DisplayPanel::drawPanel() {
+  Viewport& v = parts_.viewport;
+  int view = 0;
+  for (int i = 0; i < 7; ++i)
+    if (v.draw.view == kViews[i]) view = i;
+  if (ImGui::Combo("view", &view, kViewLabels, 7)) v.draw.view = kViews[view];
+  int mode = static_cast<int>(v.surfaceMode);
+  ImGui::RadioButton("original", &mode, 0);
+  ImGui::SameLine();
+  ImGui::RadioButton("deformed", &mode, 1);
+  ImGui::SameLine();
+  ImGui::RadioButton("side by side", &mode, 2);
+  v.surfaceMode = static_cast<SurfaceMode>(mode);
+  ImGui::Checkbox("wireframe", &v.draw.wireframe);
+  ImGui::SameLine();
+  ImGui::Checkbox("orthographic", &v.camera.orthographic);
+  ImGui::SliderFloat("UV scale", &v.draw.uvScale, 1.0f, 64.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
+  if (ImGui::Button("Frame all (Home)")) v.frameAll();
+}
+
+void DisplayPanel::addScriptCommands(ScriptTable& table) {
+  Viewport& v = parts_.viewport;
+  table.add("view", {1, 1, nullptr, [&v](const ScriptArgs& a, ScriptContext& ctx) {
+                       render::View view;
+                       if (!render::parseView(a[0], view)) return ctx.fail("unknown view '" + a[0] + "'");
+                       v.draw.view = view;
+                       return true;
+                     }});
+  table.add("surface", {1, 1,
+                        [](const ScriptArgs& a) {
+                          return a[0] != "original" && a[0] != "deformed" && a[0] != "side-by-side"
+                                     ? "surface is original, deformed or side-by-side"
+                                     : "";
+                        },
+                        [&v](const ScriptArgs& a, ScriptContext&) {
+                          v.surfaceMode = a[0] == "original"   ? SurfaceMode::Original
+                                          : a[0] == "deformed" ? SurfaceMode::Deformed
+                                                               : SurfaceMode::SideBySide;
+                          return true;
+                        }});
+  table.add("camera", {2, -1,
+                       [](const ScriptArgs& a) -> std::string {
+                         if (a.size() % 2 != 0) return "'camera' takes KEY VALUE pairs";
+                         double x = 0;
+                         bool flag = false;
+                         for (std::size_t i = 0; i < a.size(); i += 2) {
+                           const std::string &key = a[i], &value = a[i + 1];
+                           const bool numeric = key == "azimuth" || key == "elevation" || key == "distance";
+                           if (!numeric && key != "orthographic") return "unknown camera setting '" + key + "'";
+                           if (numeric && !scriptNumber(value, x)) return key + " is not a number: '" + value + "'";
+                           if (key == "distance" && !(x > 0)) return key + " must be > 0";
+                           if (key == "orthographic" && !scriptOnOff(value, flag)) return key + " takes on or off";
+                         }
+                         return "";
+                       },
+                       [&v](const ScriptArgs& a, ScriptContext&) {
+                         render::OrbitCamera& cam = v.camera;
+                         double x = 0;
+                         for (std::size_t i = 0; i + 1 < a.size(); i += 2) {
+                           scriptNumber(a[i + 1], x);
+                           if (a[i] == "azimuth") cam.azimuth = static_cast<float>(x);
+                           if (a[i] == "elevation") cam.elevation = static_cast<float>(std::clamp(x, -89.9, 89.9));
+                           if (a[i] == "distance") cam.distance = static_cast<float>(x);
+                           if (a[i] == "orthographic") scriptOnOff(a[i + 1], cam.orthographic);
+                         }
+                         return true;
+                       }});
+  table.add("frame", {0, 0, nullptr, [&v](const ScriptArgs&, ScriptContext&) {
+                        v.frameAll();
+                        return true;
+                      }});
+}
+
+} // namespace spin::app

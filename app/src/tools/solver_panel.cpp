@@ -1,0 +1,125 @@
+#include "solver_panel.h"
+
+#include "../actions.h"
+#include "../panels/panels.h"
+#include "../ui_widgets.h"
+
+#include <imgui.h>
+
+namespace spin::app {
+
+SolverPanel::SolverPanel(EditorParts parts) : Tool(parts) {}
+
+void SolverPanel::saveSession(SessionData& d) const {
+  d.solver = parts_.solve.options();
+  d.autoSolve = parts_.solve.autoSolve();
+}
+
+void SolverPanel::restoreSession(const SessionData& d) {
+  parts_.solve.options() = d.solver;
+  parts_.solve.autoSolve() = d.autoSolve;
+}
+
+void SolverPanel::drawPanel() {
+  SolveController& solve = parts_.solve;
+  SpinOptions& o = solve.options();
+  const EigenVariant variants[] = {EigenVariant::Standard, EigenVariant::Generalized, EigenVariant::SpinXForm};
+  if (ImGui::BeginCombo("variant", variantName(o.variant))) {
+    for (EigenVariant v : variants)
+      if (ImGui::Selectable(variantName(v), o.variant == v)) o.variant = v;
+    ImGui::EndCombo();
+  }
+  tooltip("standard: Eq. 7, converged\ngeneralized: Eq. 6, converged\nspinxform: SpinXForm v0.1, 3 inverse iterations");
+  if (ImGui::BeginCombo("placement", placementName(o.placement))) {
+    for (Placement p : {Placement::Original, Placement::Unit})
+      if (ImGui::Selectable(placementName(p), o.placement == p)) o.placement = p;
+    ImGui::EndCombo();
+  }
+  const double minTolerance = 1e-14, maxTolerance = 1e-2;
+  ImGui::SliderScalar("tolerance", ImGuiDataType_Double, &o.tolerance, &minTolerance, &maxTolerance, "%.0e",
+                      ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+  ImGui::SliderInt("max solves", &o.maxIterations, 1, 1000, "%d", ImGuiSliderFlags_Logarithmic);
+  ImGui::Checkbox("auto-solve on changes", &solve.autoSolve());
+
+  const ActionTable& actions = parts_.actions;
+  ImGui::BeginDisabled(!actions.enabled(Action::Solve));
+  if (ImGui::Button("Solve (Space)", ImVec2(140, 0))) actions.run(Action::Solve);
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!solve.solving());
+  if (ImGui::Button("Cancel (Esc)")) solve.cancel();
+  ImGui::EndDisabled();
+
+  if (solve.solving()) {
+    const char* spinner = "|/-\\";
+    const int tick = static_cast<int>(ImGui::GetTime() * 8.0) % 4;
+    ImGui::Text("%c %s", spinner[tick], progressText(solve.progress()).c_str());
+  } else if (!solve.lastError().empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kErrorColor);
+    ImGui::TextWrapped("Solve failed: %s", solve.lastError().c_str());
+    ImGui::PopStyleColor();
+    if (solve.last().valid) ImGui::TextDisabled("showing the last good solution");
+  } else if (!solve.last().valid) {
+    ImGui::TextDisabled(parts_.document.loaded() ? "not solved yet" : "open a mesh (File > Open, or drop an .obj)");
+  }
+  if (solve.last().valid) drawSolveSummary(solve.last(), false);
+}
+
+void SolverPanel::addScriptCommands(ScriptTable& table) {
+  SolveController& solve = parts_.solve;
+  table.add("variant", {1, 1, nullptr, [&solve](const ScriptArgs& a, ScriptContext& ctx) {
+                          EigenVariant v;
+                          if (!parseVariant(a[0], v))
+                            return ctx.fail("the variant is standard, generalized or spinxform");
+                          solve.options().variant = v;
+                          return true;
+                        }});
+  table.add("tolerance", {1, 1,
+                          [](const ScriptArgs& a) {
+                            double x = 0;
+                            return scriptNumber(a[0], x) && x > 0 ? "" : "the tolerance must be a number > 0";
+                          },
+                          [&solve](const ScriptArgs& a, ScriptContext&) {
+                            scriptNumber(a[0], solve.options().tolerance);
+                            return true;
+                          }});
+  table.add("auto-solve", {1, 1,
+                           [](const ScriptArgs& a) {
+                             bool flag = false;
+                             return scriptOnOff(a[0], flag) ? "" : "auto-solve takes on or off";
+                           },
+                           [&solve](const ScriptArgs& a, ScriptContext&) {
+                             scriptOnOff(a[0], solve.autoSolve());
+                             return true;
+                           }});
+  table.add("solve", {0, 0, nullptr, [&solve](const ScriptArgs&, ScriptContext& ctx) {
+                        return solve.requestSolve() != 0 ? true : ctx.fail("nothing to solve: open a mesh first");
+                      }});
+  table.add("cancel", {0, 0, nullptr, [&solve](const ScriptArgs&, ScriptContext&) {
+                         solve.cancel();
+                         return true;
+                       }});
+  // The last solve's numbers.
+  const auto solved = [&solve](const char* key, std::string& why, double value) -> std::optional<double> {
+    if (solve.last().valid) return value;
+    why = std::string("nothing solved yet to expect ") + key + " of";
+    return std::nullopt;
+  };
+  table.addQuantity("qmean",
+                    [&solve, solved](std::string& why) { return solved("qmean", why, solve.last().result.qMean); });
+  table.addQuantity("qmax",
+                    [&solve, solved](std::string& why) { return solved("qmax", why, solve.last().result.qMax); });
+  table.addQuantity("residual", [&solve, solved](std::string& why) {
+    return solved("residual", why, solve.last().result.eigenResidual);
+  });
+  table.addQuantity("iterations", [&solve, solved](std::string& why) {
+    return solved("iterations", why, solve.last().result.iterations);
+  });
+  table.addQuantity("solved",
+                    [this](std::string&) -> std::optional<double> { return parts_.document.hasDeformed ? 1 : 0; });
+  table.addQuantity("converged", [&solve](std::string&) -> std::optional<double> {
+    return solve.last().valid && solve.last().result.converged ? 1 : 0;
+  });
+}
+
+} // namespace spin::app

@@ -1,0 +1,30 @@
+#pragma once
+// Small ImGui helpers shared by the panels: two-column "label: value" tables, the message colours, number
+// formatting and the text of a running solve.
+
+#include "spin/solver_worker.h"
+
+#include <imgui.h>
+#include <string>
+
+namespace spin::app {
+
+inline const ImVec4 kErrorColor(1.0f, 0.42f, 0.38f, 1.0f);
+inline const ImVec4 kWarningColor(1.0f, 0.8f, 0.35f, 1.0f);
+inline const ImVec4 kOkColor(0.55f, 0.9f, 0.55f, 1.0f);
+
+/// printf of one number ("%.3g") into a string.
+std::string format(const char* fmt, double value);
+/// "solving... 0.4 s, 5 solves, residual 3.2e-07" for the status line.
+std::string progressText(const SolveProgress& progress);
+
+/// A two-column table; the label column is labelWidth wide (0: 8.5 font sizes). End it with ImGui::EndTable().
+bool beginTable(const char* id, float labelWidth = 0);
+/// One "label: value" row of such a table.
+void row(const char* label, const std::string& value);
+void row(const char* label, int value);
+
+/// A tooltip for the last item when it is hovered.
+void tooltip(const char* text);
+
+} // namespace spin::app
