@@ -59,6 +59,8 @@ add_library(spin_core STATIC
   core/src/willmore.cpp
   core/src/brush.cpp
   core/src/bvh.cpp
+  core/src/tangent_file.cpp
+  core/src/demo_assets.cpp
 )
 add_library(spin::core ALIAS spin_core)
 target_include_directories(spin_core PUBLIC core/include)
@@ -112,10 +114,21 @@ if(SPIN_BUILD_GUI)
 endif()
 
 # === CLI
-add_executable(spinpaint-cli app/cli/main.cpp)
+add_executable(spinpaint-cli
+  app/cli/main.cpp
+  app/cli/cli.cpp
+  app/cli/cmd_apply.cpp
+  app/cli/cmd_filter.cpp
+  app/cli/cmd_flow.cpp
+  app/cli/cmd_generate.cpp
+  app/cli/cmd_info.cpp
+  app/cli/cmd_project.cpp
+  app/cli/cmd_spectrum.cpp
+  app/cli/cmd_stats.cpp
+  app/cli/cmd_validate.cpp)
 target_link_libraries(spinpaint-cli PRIVATE spin::core nlohmann_json::nlohmann_json)
 if(SPIN_BUILD_GUI)
-  target_sources(spinpaint-cli PRIVATE app/cli/render_command.cpp)
+  target_sources(spinpaint-cli PRIVATE app/cli/render_command.cpp app/cli/cmd_render.cpp)
   target_link_libraries(spinpaint-cli PRIVATE spin::render spin_headless)
   target_compile_definitions(spinpaint-cli PRIVATE SPIN_HAVE_RENDER=1)
 endif()

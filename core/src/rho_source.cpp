@@ -232,4 +232,17 @@ Status writeRhoFile(const std::string& path, const Eigen::VectorXd& rhoPerFace) 
   return writeTextAtomically(path, text);
 }
 
+Eigen::VectorXd displacementFromImage(const TriMesh& mesh, const GrayImage& image, double amplitude) {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(mesh.nVertices()), count = g;
+  if (!mesh.hasUV || image.width <= 0 || image.height <= 0) return g;
+  for (int f = 0; f < mesh.nFaces(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int v = mesh.F(f, c);
+      g[v] += image.sampleBilinear(mesh.cornerUV(f, 2 * c) * image.width, mesh.cornerUV(f, 2 * c + 1) * image.height);
+      count[v] += 1;
+    }
+  for (int v = 0; v < mesh.nVertices(); ++v) g[v] = count[v] > 0 ? amplitude * (g[v] / count[v]) : 0.0;
+  return g;
+}
+
 } // namespace spin

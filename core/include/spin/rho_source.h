@@ -43,6 +43,10 @@ Status rhoFromImage(const TriMesh& mesh, const GrayImage& image, double scale, E
 Status rhoToImage(const TriMesh& mesh, const Eigen::VectorXd& rhoPerFace, double scale, int width, int height,
                   GrayImage& out, int pad = 4);
 
+/// A displacement per vertex from a grayscale image through the UVs: g = amplitude * gray, the bilinear samples
+/// at a vertex's corners averaged (conformal bumps, Sec. 7.1). Needs texture coordinates (zeros without them).
+Eigen::VectorXd displacementFromImage(const TriMesh& mesh, const GrayImage& image, double amplitude);
+
 /// One value per line (blank lines and lines starting with '#' skipped); exactly #F values.
 Status rhoFromFile(const std::string& path, int nFaces, Eigen::VectorXd& rhoPerFace);
 

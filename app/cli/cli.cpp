@@ -1,0 +1,167 @@
+#include "cli.h"
+
+#include "spin/rho_source.h"
+#include "spin/tangent_file.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+namespace spin::cli {
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Args parseArgs(int argc, char** argv, int first, const std::set<std::string>& valueOptions,
+               const std::set<std::string>& flagOptions) {
+  Args a;
+  for (int i = first; i < argc; ++i) {
+    const std::string s = argv[i];
+    if (s.size() > 1 && s[0] == '-' && !(s.size() > 1 && (std::isdigit(s[1]) || s[1] == '.'))) {
+      if (valueOptions.count(s)) {
+        if (i + 1 >= argc) return a.error = s + " needs a value", a;
+        if (a.options.count(s)) return a.error = s + " given twice", a;
+        a.options[s] = argv[++i];
+      } else if (flagOptions.count(s)) {
+        a.flags.insert(s);
+      } else {
+        return a.error = "unknown option " + s, a;
+      }
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+bool parseNumber(const std::string& s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return !s.empty() && end && *end == '\0' && std::isfinite(out);
+}
+bool parseInt(const std::string& s, int& out) {
+  char* end = nullptr;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  out = static_cast<int>(v);
+  return !s.empty() && end && *end == '\0' && v > 0 && v < (1 << 30);
+}
+
+int usageError(const std::string& message) {
+  std::cerr << "spinpaint-cli: " << message << "\n" << usageText();
+  return kExitUsage;
+}
+int fail(int code, const std::string& message) {
+  std::cerr << "spinpaint-cli: " << message << "\n";
+  return code;
+}
+int exitCodeFor(const Status& s) {
+  switch (s.code) {
+  case StatusCode::Ok:
+    return kExitOk;
+  case StatusCode::InvalidInput:
+    return kExitBadInput;
+  case StatusCode::IoError:
+    return kExitWriteFailed;
+  default:
+    return kExitSolveFailed;
+  }
+}
+
+json meshJson(const TriMesh& m) {
+  return {{"vertices", m.nVertices()},
+          {"faces", m.nFaces()},
+          {"edges", m.nEdges()},
+          {"boundary_loops", m.nBoundaryLoops()},
+          {"genus", m.genus},
+          {"components", m.nComponents},
+          {"euler_characteristic", m.eulerCharacteristic},
+          {"has_uv", m.hasUV}};
+}
+
+void printWarnings(const ObjModel& model) {
+  for (const std::string& w : model.warnings) std::cerr << "spinpaint-cli: warning: " << w << "\n";
+}
+
+// === Shared by apply, render and flow: the solve options, loading and rho.
+const std::set<std::string> kSolveOptions = {"--rho-image", "--scale",         "--rho-file",  "--rho-const",
+                                             "--variant",   "--place",         "--tolerance", "--max-iterations",
+                                             "--boundary",  "--boundary-edges"};
+
+// Parses the solve options; returns a usage message or "".
+std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale, double& rhoConst) {
+  if (a.has("--scale") && !a.has("--rho-image")) return "--scale applies to --rho-image only";
+  if (a.has("--variant") && !parseVariant(a.get("--variant"), options.variant))
+    return "unknown variant '" + a.get("--variant") + "' (standard, generalized, spinxform)";
+  if (a.has("--place") && !parsePlacement(a.get("--place"), options.placement))
+    return "unknown placement '" + a.get("--place") + "' (original, unit)";
+  if (a.has("--tolerance") && (!parseNumber(a.get("--tolerance"), options.tolerance) || options.tolerance <= 0))
+    return "--tolerance needs a positive number";
+  if (a.has("--max-iterations") && !parseInt(a.get("--max-iterations"), options.maxIterations))
+    return "--max-iterations needs a positive integer";
+  if (a.has("--scale") && !parseNumber(a.get("--scale"), scale)) return "--scale needs a number";
+  if (a.has("--rho-const") && !parseNumber(a.get("--rho-const"), rhoConst)) return "--rho-const needs a finite number";
+  if (a.has("--boundary")) {
+    const std::string b = a.get("--boundary");
+    if (b == "free") {
+      options.boundary = BoundaryCondition::Free;
+    } else if (b == "keep") {
+      options.boundary = BoundaryCondition::Keep;
+    } else if (b.rfind("rotate:", 0) == 0 && parseNumber(b.substr(7), options.rotateDegrees)) {
+      options.boundary = BoundaryCondition::Rotate;
+    } else if (b.rfind("file:", 0) == 0 && b.size() > 5) {
+      options.boundary = BoundaryCondition::Given; // the file is read once the mesh is loaded
+    } else {
+      return "--boundary is free, keep, rotate:DEGREES or file:PATH";
+    }
+  }
+  if (a.has("--boundary-edges")) {
+    const std::string e = a.get("--boundary-edges");
+    if (e != "exact" && e != "soft") return "--boundary-edges is exact or soft";
+    options.exactBoundaryEdges = e == "exact";
+  }
+  return "";
+}
+
+Status loadBoundaryTangents(const Args& a, const TriMesh& mesh, SpinSolver& solver, SpinOptions& options) {
+  if (options.boundary != BoundaryCondition::Given) return Status::success();
+  return readTangentFile(a.get("--boundary").substr(5), mesh, solver.boundaryTangents(), options.targetTangents);
+}
+
+Status loadInput(const std::string& input, Loaded& l) {
+  double t0 = now();
+  Status s = readObj(input, l.model);
+  l.tRead = now() - t0;
+  if (!s.ok()) return s;
+  printWarnings(l.model);
+  t0 = now();
+  s = buildTriMesh(l.model, *l.mesh);
+  l.tBuild = now() - t0;
+  return s;
+}
+
+Status loadRho(const Args& a, double scale, double rhoConst, Loaded& l) {
+  const double t0 = now();
+  Status s;
+  if (a.has("--rho-image")) {
+    GrayImage image;
+    s = loadGrayImage(a.get("--rho-image"), image);
+    if (s.ok()) s = rhoFromImage(*l.mesh, image, scale, l.rho);
+  } else if (a.has("--rho-file")) {
+    s = rhoFromFile(a.get("--rho-file"), l.mesh->nFaces(), l.rho);
+  } else {
+    l.rho = Eigen::VectorXd::Constant(l.mesh->nFaces(), rhoConst);
+  }
+  l.tRho = now() - t0;
+  return s;
+}
+
+std::vector<Eigen::Vector3d> positionsInFileOrder(const ObjModel& model, const TriMesh& mesh,
+                                                  const Eigen::MatrixX3d& positions) {
+  std::vector<Eigen::Vector3d> out = model.positions;
+  for (int v = 0; v < mesh.nVertices(); ++v) out[mesh.vertexToObj[v]] = positions.row(v).transpose();
+  return out;
+}
+
+} // namespace spin::cli

@@ -1,0 +1,115 @@
+// spinpaint-cli apply: the spin transformation of a mesh for a given rho, written as an OBJ
+
+#include "cli.h"
+
+#include "spin/spin_solver.h"
+
+#include <cstdio>
+#include <iostream>
+
+namespace spin::cli {
+
+// === apply
+int cmdApply(int argc, char** argv) {
+  std::set<std::string> valueOptions = kSolveOptions;
+  valueOptions.insert("-o");
+  const Args a = parseArgs(argc, argv, 2, valueOptions, {"--json"});
+  if (!a.error.empty()) return usageError(a.error);
+  if (a.positional.size() != 1) return usageError("apply takes exactly one input mesh");
+  if (!a.has("-o")) return usageError("apply needs -o OUT.obj");
+  const int nSources = a.has("--rho-image") + a.has("--rho-file") + a.has("--rho-const");
+  if (nSources != 1) return usageError("give exactly one of --rho-image, --rho-file, --rho-const");
+  SpinOptions options;
+  double scale = 5.0, rhoConst = 0.0;
+  const std::string usage = parseSolveOptions(a, options, scale, rhoConst);
+  if (!usage.empty()) return usageError(usage);
+  const bool asJson = a.flags.count("--json") > 0;
+  const std::string input = a.positional[0], output = a.get("-o");
+
+  Loaded l;
+  Status s = loadInput(input, l);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  s = loadRho(a, scale, rhoConst, l);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  ObjModel& model = l.model;
+  const std::shared_ptr<TriMesh>& mesh = l.mesh;
+  const Eigen::VectorXd& rho = l.rho;
+  const double tRead = l.tRead, tBuild = l.tBuild, tRho = l.tRho;
+  double t0 = 0;
+
+  if (!mesh->closed() && options.boundary == BoundaryCondition::Free)
+    std::cerr << "spinpaint-cli: warning: the mesh has " << mesh->nBoundaryLoops()
+              << " boundary loop(s); with the free (natural) boundary the smallest eigenvalue is not isolated, so "
+                 "the result may not be conformal near the boundary: try --boundary keep (README, \"Boundaries\")\n";
+
+  // Solve
+  SpinSolver solver(mesh);
+  if (!solver.setupStatus().ok()) return fail(exitCodeFor(solver.setupStatus()), solver.setupStatus().message);
+  s = loadBoundaryTangents(a, *mesh, solver, options);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  const SpinResult r = solver.solve(rho, options);
+  if (!r.status.ok()) return fail(exitCodeFor(r.status), "solve failed: " + r.status.message);
+
+  // Write: the result in the file's vertex order; unused `v` keep their position.
+  t0 = now();
+  s = writeObj(output, model, positionsInFileOrder(model, *mesh, r.positions));
+  const double tWrite = now() - t0;
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+
+  const SetupTimes& st = solver.setupTimes();
+  json j = {{"command", "apply"},
+            {"input", input},
+            {"output", output},
+            {"variant", variantName(options.variant)},
+            {"placement", placementName(options.placement)},
+            {"boundary", a.get("--boundary", "free")},
+            {"tolerance", options.tolerance},
+            {"eigenvalue", r.eigenvalue},
+            {"eigen_residual", r.eigenResidual},
+            {"residual_floor", r.residualFloor},
+            {"iterations", r.iterations},
+            {"converged", r.converged},
+            {"shift", r.shift},
+            {"poisson_residual", r.poissonResidual},
+            {"integrability_residual", r.integrabilityResidual},
+            {"q_mean", r.qMean},
+            {"q_max", r.qMax},
+            {"rho_min", rho.minCoeff()},
+            {"rho_max", rho.maxCoeff()}};
+  j.update(meshJson(*mesh));
+  const double load = tRead + tBuild + tRho;
+  j["seconds"] = {
+      {"load", {{"total", load}, {"read", tRead}, {"build", tBuild}, {"rho", tRho}}},
+      {"setup",
+       {{"total", st.total()}, {"pattern", st.pattern}, {"analysis", st.analysis}, {"laplacian", st.laplacian}}},
+      {"update",
+       {{"total", r.times.total()},
+        {"assembly", r.times.assembly},
+        {"factorization", r.times.factorization},
+        {"iterations", r.times.iterations},
+        {"poisson", r.times.poisson},
+        {"quality", r.times.quality}}},
+      {"write", {{"total", tWrite}}},
+      {"total", load + st.total() + r.times.total() + tWrite}};
+  if (asJson) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s -> %s\n", input.c_str(), output.c_str());
+    std::printf("  mesh        %d vertices, %d faces, %d boundary loops, genus %d%s\n", mesh->nVertices(),
+                mesh->nFaces(), mesh->nBoundaryLoops(), mesh->genus, mesh->hasUV ? ", texture coordinates" : "");
+    std::printf("  rho         [%.4g, %.4g]\n", rho.minCoeff(), rho.maxCoeff());
+    std::printf("  eigen       %s: gamma = %.10g, residual %.3g after %d solves%s\n", variantName(options.variant),
+                r.eigenvalue, r.eigenResidual, r.iterations, r.converged ? " (converged)" : "");
+    std::printf("  poisson     residual %.3g, integrability residual %.3g\n", r.poissonResidual,
+                r.integrabilityResidual);
+    std::printf("  conformal   Q_mean %.6f, Q_max %.6f (1 is ideal)\n", r.qMean, r.qMax);
+    std::printf("  seconds     load %.3f, setup %.3f (pattern %.3f, analysis %.3f, laplacian %.3f),\n", load,
+                st.total(), st.pattern, st.analysis, st.laplacian);
+    std::printf("              update %.3f (assembly %.3f, factorization %.3f, iterations %.3f, poisson %.3f), "
+                "write %.3f\n",
+                r.times.total(), r.times.assembly, r.times.factorization, r.times.iterations, r.times.poisson, tWrite);
+  }
+  return kExitOk;
+}
+
+} // namespace spin::cli

@@ -1,0 +1,41 @@
+// spinpaint-cli info: what a mesh is: counts, topology, materials
+
+#include "cli.h"
+
+#include "spin/geometry.h"
+
+#include <cstdio>
+#include <iostream>
+
+namespace spin::cli {
+
+// === info
+int cmdInfo(int argc, char** argv) {
+  const Args a = parseArgs(argc, argv, 2, {}, {"--json"});
+  if (!a.error.empty()) return usageError(a.error);
+  if (a.positional.size() != 1) return usageError("info takes one mesh");
+  ObjModel model;
+  TriMesh mesh;
+  const Status s = loadMesh(a.positional[0], model, mesh);
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  printWarnings(model);
+  json j = meshJson(mesh);
+  j["command"] = "info";
+  j["input"] = a.positional[0];
+  j["area"] = totalArea(mesh.V, mesh.F);
+  j["unused_vertices"] = static_cast<int>(model.positions.size()) - mesh.nVertices();
+  j["polygons"] = model.nPolygons();
+  j["materials"] = model.materialNames;
+  if (a.flags.count("--json")) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s: %d vertices (%d unused), %d polygons -> %d triangles, %d edges\n", a.positional[0].c_str(),
+                mesh.nVertices(), j["unused_vertices"].get<int>(), model.nPolygons(), mesh.nFaces(), mesh.nEdges());
+    std::printf("  %d boundary loops, genus %d, Euler characteristic %d, %s texture coordinates, area %.6g\n",
+                mesh.nBoundaryLoops(), mesh.genus, mesh.eulerCharacteristic, mesh.hasUV ? "with" : "without",
+                j["area"].get<double>());
+  }
+  return kExitOk;
+}
+
+} // namespace spin::cli

@@ -1,0 +1,20 @@
+#pragma once
+// Boundary tangent files (paper Sec. 7.4): one `vertex tx ty tz` line per prescribed boundary vertex, the vertex
+// numbered as in the OBJ file (1-based), '#' comments and blank lines skipped.
+
+#include "spin/status.h"
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace spin {
+
+/// Target tangents from a file: every vertex starts at `current` (#V by 3, e.g. SpinSolver::boundaryTangents()),
+/// and each line replaces one boundary vertex's. Non-unit tangents are normalised; a zero or non-finite tangent,
+/// a vertex that is not on the boundary or not in the mesh, and a malformed line are errors naming the line.
+Status readTangentFile(const std::string& path, const TriMesh& mesh, const Eigen::MatrixX3d& current,
+                       std::vector<Eigen::Vector3d>& out);
+
+} // namespace spin

@@ -1,0 +1,39 @@
+#include "spin/tangent_file.h"
+
+#include <cstdio>
+#include <fstream>
+
+namespace spin {
+
+// Target tangents from `vertex tx ty tz` lines (vertex numbered as in the OBJ file, 1-based); boundary vertices
+// without a line keep their tangent. Non-unit tangents are normalised; zero or non-finite ones are errors.
+Status readTangentFile(const std::string& path, const TriMesh& mesh, const Eigen::MatrixX3d& current,
+                       std::vector<Eigen::Vector3d>& out) {
+  std::ifstream in(path);
+  if (!in) return Status::invalid(path + ": cannot open the tangent file");
+  out.assign(mesh.nVertices(), Eigen::Vector3d::Zero());
+  for (int v = 0; v < mesh.nVertices(); ++v) out[v] = current.row(v).transpose();
+  std::string line;
+  for (int lineNo = 1; std::getline(in, line); ++lineNo) {
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    long vertex = 0;
+    double t[3];
+    char extra = 0;
+    if (std::sscanf(line.c_str(), "%ld %lf %lf %lf %c", &vertex, &t[0], &t[1], &t[2], &extra) != 4)
+      return Status::invalid(path + ":" + std::to_string(lineNo) + ": expected 'vertex tx ty tz'");
+    const std::string where = path + ":" + std::to_string(lineNo) + ": ";
+    if (vertex < 1 || vertex > static_cast<long>(mesh.objToVertex.size()) || mesh.objToVertex[vertex - 1] < 0)
+      return Status::invalid(where + "vertex " + std::to_string(vertex) + " is not a vertex of the mesh");
+    const int v = mesh.objToVertex[vertex - 1];
+    if (!mesh.isBoundaryVertex[v])
+      return Status::invalid(where + "vertex " + std::to_string(vertex) + " is not on the boundary");
+    const Eigen::Vector3d tangent(t[0], t[1], t[2]);
+    if (!tangent.allFinite() || tangent.norm() < 1e-12)
+      return Status::invalid(where + "the tangent of vertex " + std::to_string(vertex) + " is zero or not finite");
+    out[v] = tangent.normalized();
+  }
+  return Status::success();
+}
+
+} // namespace spin
