@@ -46,10 +46,12 @@ add_library(spin_core STATIC
   core/src/status.cpp
   core/src/atomic_write.cpp
   core/src/obj_io.cpp
+  core/src/obj_write.cpp
   core/src/tri_mesh.cpp
   core/src/geometry.cpp
   core/src/dirac.cpp
   core/src/spin_solver.cpp
+  core/src/spin_solver_boundary.cpp
   core/src/rho_source.cpp
   core/src/primitives.cpp
   core/src/solver_worker.cpp

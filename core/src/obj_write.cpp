@@ -1,0 +1,257 @@
+// Writing OBJ files (atomically, normals recomputed, mtllib relative to the output) and making an export
+// self-contained (its material libraries and their images copied beside it).
+
+#include "spin/obj_io.h"
+
+#include "obj_io_files.h"
+#include "spin/atomic_write.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+namespace spin {
+
+using namespace objfiles;
+
+namespace {
+
+// Checks that the model's arrays fit together (a generated model may be inconsistent).
+Status checkModel(const ObjModel& model) {
+  const int nP = model.nPolygons();
+  const size_t nC = model.cornerV.size();
+  auto bad = [](const std::string& what) { return Status::invalid("writeObj: inconsistent model: " + what); };
+  if (model.polyStart.empty() || model.polyStart.front() != 0 || static_cast<size_t>(model.polyStart.back()) != nC)
+    return bad("polyStart does not span the corners");
+  for (int p = 0; p < nP; ++p)
+    if (model.polyStart[p + 1] < model.polyStart[p]) return bad("polyStart is not increasing");
+  if (!model.cornerVT.empty() && model.cornerVT.size() != nC) return bad("cornerVT size");
+  if (!model.polyMaterial.empty() && model.polyMaterial.size() != static_cast<size_t>(nP))
+    return bad("polyMaterial size");
+  const int nV = static_cast<int>(model.positions.size()), nVT = static_cast<int>(model.texcoords.size());
+  for (size_t c = 0; c < nC; ++c) {
+    if (model.cornerV[c] < 0 || model.cornerV[c] >= nV) return bad("a corner's vertex index is out of range");
+    if (!model.cornerVT.empty() && (model.cornerVT[c] < -1 || model.cornerVT[c] >= nVT))
+      return bad("a corner's texture coordinate index is out of range");
+  }
+  for (int mat : model.polyMaterial)
+    if (mat < -1 || mat >= static_cast<int>(model.materialNames.size())) return bad("a material index is out of range");
+  return Status::success();
+}
+
+// Escapes a name for an `mtllib` line (tinyobj splits on ' ' with '\' as escape).
+std::string escapeMtllib(const std::string& name) {
+  std::string s;
+  for (char c : name) {
+    if (c == ' ' || c == '\\') s += '\\';
+    s += c;
+  }
+  return s;
+}
+
+// Opens a new temporary file next to `path` (exclusive create, so nothing existing is touched).
+FilePtr createTemp(const std::string& path, std::string& tmp, int& err) {
+  std::random_device rd;
+  std::mt19937_64 rng((static_cast<uint64_t>(rd()) << 32) ^ static_cast<uint64_t>(::getpid()));
+  static const char hex[] = "0123456789abcdef";
+  for (int attempt = 0; attempt < 16; ++attempt) {
+    tmp = path + ".tmp-";
+    uint64_t r = rng();
+    for (int i = 0; i < 6; ++i, r >>= 4) tmp += hex[r & 15];
+    FilePtr f(std::fopen(tmp.c_str(), "wbx"), &std::fclose);
+    if (f) return f;
+    err = errno;
+    if (err != EEXIST) break;
+  }
+  tmp.clear();
+  return FilePtr(nullptr, &std::fclose);
+}
+
+Status writeObjImpl(const std::string& path, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions) {
+  if (positions.size() != model.positions.size())
+    return Status::invalid(path + ": writeObj got " + std::to_string(positions.size()) +
+                           " positions for a model with " + std::to_string(model.positions.size()) + " vertices");
+  if (Status st = checkModel(model); !st.ok()) return st;
+  for (size_t i = 0; i < positions.size(); ++i)
+    if (!positions[i].allFinite())
+      return Status::invalid(path + ": vertex " + std::to_string(i + 1) + " has a non-finite position");
+
+  // Area-weighted vertex normals from the polygons' fan triangles.
+  std::vector<Eigen::Vector3d> normals(positions.size(), Eigen::Vector3d::Zero());
+  for (int p = 0; p < model.nPolygons(); ++p) {
+    const int s = model.polyStart[p], n = model.polyStart[p + 1] - s;
+    for (int k = 1; k + 1 < n; ++k) {
+      const int a = model.cornerV[s], b = model.cornerV[s + k], c = model.cornerV[s + k + 1];
+      const Eigen::Vector3d w = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
+      normals[a] += w;
+      normals[b] += w;
+      normals[c] += w;
+    }
+  }
+
+  // mtllib names relative to the output's folder.
+  const fs::path outFolder = fs::absolute(fs::path(path)).parent_path();
+  std::vector<std::string> mtllibs;
+  for (const std::string& name : model.mtllibs) {
+    if (model.sourcePath.empty()) {
+      mtllibs.push_back(name);
+      continue;
+    }
+    const fs::path original = (fs::absolute(fs::path(model.sourcePath)).parent_path() / name).lexically_normal();
+    std::error_code ec;
+    fs::path rel = fs::relative(original, outFolder, ec);
+    mtllibs.push_back((ec || rel.empty() ? original : rel).generic_string());
+  }
+
+  // Declared in this order so that the file is closed before the temp is removed and the buffer freed.
+  std::vector<char> buffer(1 << 20);
+  struct TempGuard {
+    std::string name;
+    ~TempGuard() {
+      if (!name.empty()) std::remove(name.c_str());
+    }
+  } guard;
+  std::string tmp;
+  int err = 0;
+  FilePtr f = createTemp(path, tmp, err);
+  if (!f) return Status::fail(StatusCode::IoError, path + ": cannot create the file (" + errnoText(err) + ")");
+  guard.name = tmp;
+  std::setvbuf(f.get(), buffer.data(), _IOFBF, buffer.size());
+
+  std::FILE* o = f.get();
+  std::fprintf(o, "# Written by SpinPaint%s%s\n", model.sourcePath.empty() ? "" : " from ",
+               model.sourcePath.empty() ? "" : fs::path(model.sourcePath).filename().string().c_str());
+  std::fprintf(o, "# %zu vertices, %d faces\n", positions.size(), model.nPolygons());
+  for (const std::string& name : mtllibs) std::fprintf(o, "mtllib %s\n", escapeMtllib(name).c_str());
+  for (const Eigen::Vector3d& v : positions) std::fprintf(o, "v %.17g %.17g %.17g\n", v.x(), v.y(), v.z());
+  for (const Eigen::Vector2d& t : model.texcoords) std::fprintf(o, "vt %.17g %.17g\n", t.x(), t.y());
+  for (const Eigen::Vector3d& n : normals) {
+    const double len = n.norm();
+    if (len > 0 && std::isfinite(len))
+      std::fprintf(o, "vn %.9g %.9g %.9g\n", n.x() / len, n.y() / len, n.z() / len);
+    else
+      std::fputs("vn 0 0 1\n", o);
+  }
+  int material = -1;
+  for (int p = 0; p < model.nPolygons(); ++p) {
+    const int mat = model.polyMaterial.empty() ? -1 : model.polyMaterial[p];
+    if (mat != material) {
+      if (mat >= 0)
+        std::fprintf(o, "usemtl %s\n", model.materialNames[mat].c_str());
+      else
+        std::fputs("usemtl\n", o); // back to no material
+      material = mat;
+    }
+    std::fputc('f', o);
+    for (int c = model.polyStart[p]; c < model.polyStart[p + 1]; ++c) {
+      const int v = model.cornerV[c] + 1;
+      const int vt = model.cornerVT.empty() ? -1 : model.cornerVT[c];
+      if (vt >= 0)
+        std::fprintf(o, " %d/%d/%d", v, vt + 1, v);
+      else
+        std::fprintf(o, " %d//%d", v, v);
+    }
+    std::fputc('\n', o);
+  }
+
+  if (std::fflush(o) != 0 || std::ferror(o) || ::fsync(fileno(o)) != 0)
+    return Status::fail(StatusCode::IoError, path + ": cannot write the file (" + errnoText(errno) + ")");
+  if (std::fclose(f.release()) != 0)
+    return Status::fail(StatusCode::IoError, path + ": cannot write the file (" + errnoText(errno) + ")");
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) return Status::fail(StatusCode::IoError, path + ": cannot replace the file (" + ec.message() + ")");
+  guard.name.clear();
+  return Status::success();
+}
+
+} // namespace
+
+Status writeObj(const std::string& path, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions) {
+  try {
+    return writeObjImpl(path, model, positions);
+  } catch (const std::exception& e) {
+    return Status::fail(StatusCode::IoError, path + ": " + e.what());
+  }
+}
+
+Status copyMaterials(const ObjModel& model, const std::string& objPath, ObjModel& out,
+                     std::vector<std::string>& warnings) {
+  out = model;
+  if (model.sourcePath.empty() || model.mtllibs.empty()) return Status::success();
+  std::error_code ec;
+  const fs::path source = fs::absolute(fs::path(model.sourcePath), ec).parent_path();
+  const fs::path target = fs::absolute(fs::path(objPath), ec).parent_path();
+  if (ec) return Status::fail(StatusCode::IoError, objPath + ": cannot resolve the export's folder");
+  if (fs::equivalent(source, target, ec)) return Status::success(); // the references already resolve
+  const std::string stem = fs::path(objPath).stem().string();
+  std::vector<std::string> names;
+  std::map<std::string, std::string> copied; // source image (absolute) -> its name in the target folder
+  for (std::size_t i = 0; i < model.mtllibs.size(); ++i) {
+    const fs::path mtl = (source / model.mtllibs[i]).lexically_normal();
+    std::string text, reason;
+    if (!readWholeFile(mtl.string(), text, reason)) {
+      warnings.push_back(mtl.string() + ": not copied (" + reason + ")");
+      continue;
+    }
+    // Rewrite the last token of every map statement (options such as -s 1 1 come before the file name).
+    std::ostringstream rewritten;
+    std::istringstream lines(text);
+    std::string line;
+    while (std::getline(lines, line)) {
+      std::string keyword;
+      std::istringstream words(line);
+      words >> keyword;
+      const bool isMap = keyword.rfind("map_", 0) == 0 || keyword == "bump" || keyword == "disp" ||
+                         keyword == "decal" || keyword == "norm" || keyword == "refl";
+      std::size_t end = line.find_last_not_of(" \t\r");
+      std::size_t start = end == std::string::npos ? end : line.find_last_of(" \t", end);
+      if (!isMap || end == std::string::npos || start == std::string::npos) {
+        rewritten << line << "\n";
+        continue;
+      }
+      ++start;
+      const std::string file = line.substr(start, end + 1 - start);
+      const fs::path image = (mtl.parent_path() / file).lexically_normal();
+      if (!fileExists(image)) {
+        warnings.push_back(mtl.string() + ": texture " + file + " not found, not copied");
+        rewritten << line << "\n";
+        continue;
+      }
+      auto it = copied.find(image.string());
+      if (it == copied.end()) {
+        // The image's own name, made unique in the target folder among this export's copies.
+        std::string name = image.filename().string();
+        for (int k = 2; std::any_of(copied.begin(), copied.end(), [&](const auto& c) { return c.second == name; }); ++k)
+          name = image.stem().string() + "-" + std::to_string(k) + image.extension().string();
+        const fs::path to = target / name;
+        if (!(fileExists(to) && fs::equivalent(to, image, ec))) {
+          const Status s = writeAtomically(to.string(), [&](const std::string& tmp) {
+            std::error_code copyError;
+            return fs::copy_file(image, tmp, fs::copy_options::overwrite_existing, copyError) && !copyError;
+          });
+          if (!s.ok()) return s;
+        }
+        it = copied.emplace(image.string(), name).first;
+      }
+      rewritten << line.substr(0, start) << it->second << "\n";
+    }
+    const std::string name = stem + (names.empty() ? "" : "-" + std::to_string(names.size() + 1)) + ".mtl";
+    const Status s = writeTextAtomically((target / name).string(), rewritten.str());
+    if (!s.ok()) return s;
+    names.push_back(name);
+  }
+  out.mtllibs = names;
+  out.sourcePath = (target / (stem + ".obj")).string(); // writeObj writes the names relative to this folder
+  return Status::success();
+}
+
+} // namespace spin

@@ -1,0 +1,244 @@
+#pragma once
+// SpinSolver's insides, shared by its translation units: spin_solver.cpp (set-up, the solves, the preview, the
+// reconstruction) and spin_solver_boundary.cpp (the boundary conditions of Sec. 5.7). Not a public header.
+
+#include "spin/spin_solver.h"
+
+#include "spin/dirac.h"
+#include "spin/geometry.h"
+#include "spin/quaternion.h"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Dense>
+#include <cfloat>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace spin {
+namespace solver_detail {
+
+class Stopwatch {
+public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// Complex vector of lambda = 1 at every vertex.
+inline Eigen::VectorXcd onesQuaternion(int nV) {
+  Eigen::VectorXcd x = Eigen::VectorXcd::Zero(2 * nV);
+  for (int v = 0; v < nV; ++v) x[2 * v] = 1.0;
+  return x;
+}
+
+// Scales each vertex's pair (r1, r2) by s_v.
+inline Eigen::VectorXcd scalePerVertex(const Eigen::VectorXcd& x, const Eigen::VectorXd& s, bool divide) {
+  Eigen::VectorXcd y(x.size());
+  for (int v = 0; v < s.size(); ++v) {
+    const double f = divide ? 1.0 / s[v] : s[v];
+    y[2 * v] = x[2 * v] * f;
+    y[2 * v + 1] = x[2 * v + 1] * f;
+  }
+  return y;
+}
+
+inline double meanDiagonal(const ComplexMatrix& upper) {
+  double sum = 0;
+  for (int col = 0; col < upper.outerSize(); ++col) {
+    const int last = upper.outerIndexPtr()[col + 1] - 1; // the diagonal is the last entry of its column
+    sum += upper.valuePtr()[last].real();
+  }
+  return sum / upper.outerSize();
+}
+
+// 1-norm (= infinity norm) of a Hermitian matrix stored as its upper triangle.
+inline double hermitianNorm1(const ComplexMatrix& upper) {
+  Eigen::VectorXd sums = Eigen::VectorXd::Zero(upper.cols());
+  for (int col = 0; col < upper.outerSize(); ++col)
+    for (int p = upper.outerIndexPtr()[col]; p < upper.outerIndexPtr()[col + 1]; ++p) {
+      const int row = upper.innerIndexPtr()[p];
+      const double a = std::abs(upper.valuePtr()[p]);
+      sums[col] += a;
+      if (row != col) sums[row] += a;
+    }
+  return sums.maxCoeff();
+}
+
+// The smallest relative residual double precision can show for an eigenvalue gamma of E: rounding in E x alone
+// is about eps |E| |x|, so |E x - gamma x| / (|gamma| |x|) cannot fall much below eps |E| / |gamma|. On fine
+// meshes gamma / |E| ~ h^2 is small and this floor can exceed the requested tolerance (2.5e-10 at 220k
+// vertices); a residual at the floor is as converged as the arithmetic allows.
+inline double residualFloor(double normE, double gamma) {
+  return gamma != 0 ? 8.0 * DBL_EPSILON * normE / std::abs(gamma) : 0.0;
+}
+
+struct EigenRun {
+  Status status;
+  Eigen::VectorXcd x;
+  double gamma = 0, residual = 0, floor = 0;
+  int solves = 0;
+  bool converged = false;
+};
+
+using Apply = std::function<void(const Eigen::VectorXcd&, Eigen::VectorXcd&)>;
+
+// Relative residual |E x - gamma x| / (|gamma| |x|); for gamma ~ 0 (E singular: rho already integrable) the
+// backward error |E x| / (mean diag(E) |x|) instead, which is the only meaningful measure there.
+inline double eigenResidual(const Eigen::VectorXcd& Ex, const Eigen::VectorXcd& x, double gamma, double diagScale) {
+  const double denom = std::abs(gamma) > 1e-9 * diagScale ? std::abs(gamma) : diagScale;
+  return (Ex - gamma * x).norm() / (denom * x.norm());
+}
+
+// Smallest eigenpair of the Hermitian E by Lanczos on the shift-inverted operator S = (E + s)^{-1} (applied by
+// `applyInverse`, one factor solve), with full reorthogonalisation and restarts every kMaxBasis vectors. Each
+// step extracts the Ritz vector of the largest Ritz value of S and checks the true residual with E, so the
+// stopping test is exactly the reported residual. Far fewer solves than plain inverse iteration for the same
+// tolerance (the README has the measurements).
+inline EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& E, Eigen::VectorXcd x0, double tol,
+                                int maxSolves, double diagScale, const CancelToken& cancel) {
+  constexpr int kMaxBasis = 24;
+  EigenRun run;
+  const double normE = hermitianNorm1(E);
+  std::vector<Eigen::VectorXcd> Q;
+  std::vector<double> alpha, beta;
+  Eigen::VectorXcd w;
+  x0.normalize();
+  Q.push_back(x0);
+  run.x = x0;
+  while (run.solves < maxSolves) {
+    if (cancel.cancelled()) return run.status = Status::fail(StatusCode::Cancelled, "cancelled"), run;
+    const int k = static_cast<int>(Q.size()) - 1;
+    applyInverse(Q[k], w);
+    ++run.solves;
+    alpha.push_back(Q[k].dot(w).real()); // dot() conjugates its left argument
+    for (int pass = 0; pass < 2; ++pass)
+      for (const auto& q : Q) w -= q.dot(w) * q;
+    beta.push_back(w.norm());
+
+    const int m = k + 1;
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(m, m);
+    for (int i = 0; i < m; ++i) {
+      T(i, i) = alpha[i];
+      if (i + 1 < m) T(i, i + 1) = T(i + 1, i) = beta[i];
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> tri(T);
+    const Eigen::VectorXd y = tri.eigenvectors().col(m - 1); // largest Ritz value of S: smallest of E
+    Eigen::VectorXcd x = Eigen::VectorXcd::Zero(x0.size());
+    for (int i = 0; i < m; ++i) x += y[i] * Q[i];
+    x.normalize();
+    const Eigen::VectorXcd Ex = hermitianProduct(E, x);
+    run.gamma = x.dot(Ex).real();
+    run.residual = eigenResidual(Ex, x, run.gamma, diagScale);
+    run.x = x;
+    cancel.report(run.solves, run.residual);
+    if (!std::isfinite(run.residual))
+      return run.status = Status::fail(StatusCode::NotConverged, "the eigen iteration produced NaN"), run;
+    const bool nearZero = std::abs(run.gamma) <= 1e-9 * diagScale; // the backward error is measured then
+    run.floor = nearZero ? 0.0 : residualFloor(normE, run.gamma);
+    if (run.residual < std::max(tol, run.floor)) return run.converged = true, run;
+
+    const bool invariant = beta.back() <= 1e-14 * std::abs(tri.eigenvalues()[m - 1]);
+    if (invariant || m == kMaxBasis) { // restart from the current Ritz vector
+      Q.assign(1, x);
+      alpha.clear();
+      beta.clear();
+    } else {
+      Q.push_back(w / beta.back());
+    }
+  }
+  run.status =
+      Status::fail(StatusCode::NotConverged, "the eigen solve stopped after " + std::to_string(run.solves) +
+                                                 " solves at relative residual " + std::to_string(run.residual));
+  return run;
+}
+
+// CHOLMOD's supernodal factor with access to its storage, so set-up can allocate and touch it once per mesh
+// (on this machine the first-touch page faults of L made the first numeric factorisation ~2x slower).
+template <typename Matrix, int UpLo>
+class SupernodalFactor : public Eigen::CholmodSupernodalLLT<Matrix, UpLo> {
+public:
+  explicit SupernodalFactor(bool nestedDissection) {
+    cholmod_common& c = this->cholmod();
+    c.print = 0;                   // failures come back as a Status, not as text on stderr
+    if (!nestedDissection) return; // CHOLMOD's defaults: AMD, METIS when AMD fills in too much
+    // Nested dissection gave 30 % fewer flops than AMD at 14k vertices and matched METIS at 220k; larger relaxed
+    // supernodes (CHOLMOD's defaults are 4/16/48) run BLAS-3 on bigger blocks: 1.3-1.6x faster factorisations
+    // on 2 cores (README, "Benchmarks").
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_NESDIS;
+    c.postorder = 1;
+    c.nrelax[0] = 16;
+    c.nrelax[1] = 48;
+    c.nrelax[2] = 128;
+  }
+  // Turns the symbolic factor into numeric supernodal storage and writes zeros into it.
+  bool allocateNumeric(int xtype) {
+    cholmod_factor* L = this->m_cholmodFactor;
+    if (!L) return false;
+    if (!cholmod_change_factor(xtype, 1, 1, 1, 1, L, &this->cholmod())) return false;
+    const size_t doubles = L->xsize * (xtype == CHOLMOD_COMPLEX ? 2 : 1);
+    std::fill(static_cast<double*>(L->x), static_cast<double*>(L->x) + doubles, 0.0);
+    return true;
+  }
+};
+
+} // namespace solver_detail
+
+using namespace solver_detail;
+
+// === Internals
+
+struct SpinSolver::Internals {
+  std::shared_ptr<const TriMesh> mesh;
+  Status setup;
+  SetupTimes setupTimes;
+
+  Eigen::VectorXd faceArea, vertexArea;
+  Eigen::VectorXd standardScale; // V = M_V^{-1/2} rescaled to mean 1 (Eq. 7)
+  Eigen::VectorXd ones;
+  Eigen::VectorXd cotW; // per edge
+  std::unique_ptr<DiracAssembler> assembler;
+
+  ComplexMatrix E, Enew, R; // values of the factored matrix; preview scratch; right side of Eq. 6
+  SupernodalFactor<ComplexMatrix, Eigen::Upper> factor{true};
+  bool factorValid = false;
+  EigenVariant factorVariant = EigenVariant::Standard;
+  double factorShift = 0;
+
+  Eigen::SparseMatrix<double> laplacian;                                  // full, for residuals
+  SupernodalFactor<Eigen::SparseMatrix<double>, Eigen::Lower> lap{false}; // last vertex pinned; factored once
+
+  bool haveLambda = false;
+  Eigen::VectorXcd lastLambda; // complex form of the last lambda (not scaled by V)
+  // The smallest eigenvector of the factored matrix (scaled form), from the solve that factorised it: the
+  // direction the factor amplifies most, deflated out of the preview's corrections.
+  Eigen::VectorXcd factorVector;
+  Eigen::MatrixXcd previewBasis, previewProducts; // #2V x 4 work space of preview(), kept between calls
+
+  const Eigen::VectorXd& scaleFor(EigenVariant v) const { return v == EigenVariant::Standard ? standardScale : ones; }
+
+  Status factorize(EigenVariant variant);
+  void solveWithBoundary(const SpinOptions& options, const CancelToken& cancel, SpinResult& result, Stopwatch& sw);
+  Eigen::MatrixX3d tangents() const;
+  // The unit target tangents of the boundary vertices of the last boundary-constrained solve (#V, zero inside):
+  // the reconstruction makes every boundary edge parallel to the target at its start.
+  Eigen::MatrixX3d boundaryTarget;
+  SupernodalFactor<Eigen::SparseMatrix<double>, Eigen::Upper> boundaryFactor{false}; // real reduced form; AMD
+  bool boundaryAnalyzed = false;
+  Eigen::Index boundaryFactorSize = 0;
+  double constraintResidual = 0; // of the last constrained reconstruction: worst |sin| of an edge's angle
+  Status constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm);
+  Status reconstruct(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result);
+  void finish(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result, Stopwatch& sw);
+};
+
+} // namespace spin
