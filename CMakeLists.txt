@@ -55,6 +55,7 @@ add_library(spin_core STATIC
   core/src/rho_source.cpp
   core/src/primitives.cpp
   core/src/solver_worker.cpp
+  core/src/task_worker.cpp
   core/src/rho_filters.cpp
   core/src/dirac_spectrum.cpp
   core/src/projection.cpp
@@ -166,6 +167,8 @@ if(SPIN_BUILD_GUI)
     app/src/panels/status_bar.cpp
     app/src/tools/brush_tool.cpp
     app/src/tools/display_panel.cpp
+    app/src/tools/filters_tool.cpp
+    app/src/tools/mask_tool.cpp
     app/src/tools/rho_source_tool.cpp
     app/src/tools/solver_panel.cpp)
   target_include_directories(spin_editor PUBLIC app/src)

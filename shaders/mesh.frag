@@ -6,6 +6,7 @@ in vec3 vBarycentric;
 in vec3 vReference;
 flat in float vRho;
 flat in float vQuality;
+flat in float vMask;
 
 uniform int uMode; // 0 texture, 1 checker, 2 grid, 3 rho, 4 quasi-conformal, 5 smooth, 6 flat
 uniform sampler2D uTexture;
@@ -16,6 +17,7 @@ uniform bool uWireframe;
 uniform float uBrushRadius; // <= 0: no brush ring
 uniform vec3 uBrushCenter;
 uniform vec3 uBrushColor;
+uniform bool uMaskTint; // tint the masked faces
 
 out vec4 fragColor;
 
@@ -63,6 +65,7 @@ void main() {
     float edge = 1.0 - min(min(a.x, a.y), a.z);
     color = mix(color, vec3(0.05, 0.05, 0.07), edge * 0.85);
   }
+  if (uMaskTint) color = mix(color, vec3(0.15, 0.45, 0.95), 0.45 * clamp(vMask, 0.0, 1.0));
   if (uBrushRadius > 0.0) {
     // The ring where the original surface is uBrushRadius from the centre (2 pixels wide), a light tint inside.
     float d = length(vReference - uBrushCenter);

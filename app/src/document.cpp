@@ -125,6 +125,7 @@ Eigen::VectorXd Document::effectiveRho() const {
 
 void Document::beginEdit() {
   if (!loaded()) return;
+  if (previewBase_) applyPreview();
   markEdited();
   history.push(state());
 }
@@ -141,6 +142,10 @@ void Document::restore(DocumentState s) {
 
 bool Document::undo() {
   if (!loaded()) return false;
+  if (previewBase_) { // undo during a preview takes the preview back
+    cancelPreview();
+    return true;
+  }
   std::optional<DocumentState> s = history.undo(state());
   if (!s) return false;
   restore(std::move(*s));
@@ -149,13 +154,42 @@ bool Document::undo() {
 
 bool Document::redo() {
   if (!loaded()) return false;
+  if (previewBase_) applyPreview(); // a new edit: nothing is left to redo
   std::optional<DocumentState> s = history.redo(state());
   if (!s) return false;
   restore(std::move(*s));
   return true;
 }
 
+void Document::beginPreview(const void* owner) {
+  if (!loaded() || previewOpen(owner)) return;
+  if (previewBase_) applyPreview();
+  previewBase_ = state();
+  previewOwner_ = owner;
+  previewWasDirty_ = dirty;
+}
+
+void Document::applyPreview() {
+  if (!previewBase_) return;
+  DocumentState base = std::move(*previewBase_);
+  previewBase_.reset();
+  previewOwner_ = nullptr;
+  history.push(std::move(base));
+  markEdited();
+}
+
+void Document::cancelPreview() {
+  if (!previewBase_) return;
+  DocumentState base = std::move(*previewBase_);
+  previewBase_.reset();
+  previewOwner_ = nullptr;
+  restore(std::move(base));
+  dirty = previewWasDirty_;
+}
+
 void Document::adopt(PreparedMesh p) {
+  previewBase_.reset();
+  previewOwner_ = nullptr;
   path = std::move(p.path);
   model = std::move(p.model);
   mesh = std::move(p.mesh);

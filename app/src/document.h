@@ -137,10 +137,28 @@ public:
   bool undo();
   bool redo();
 
+  // === Previews: a tool shows a tentative edit live (a filter, a bump); applying keeps it as one undoable edit,
+  // cancelling puts the state before it back exactly. Another edit (beginEdit, redo) applies an open preview
+  // first, undo cancels it and a new mesh drops it, so a tool checks previewOpen(this) to know whether its
+  // preview still runs.
+  /// Opens a preview owned by `owner` (applying another owner's first); a no-op when `owner`'s is open.
+  void beginPreview(const void* owner);
+  bool previewOpen(const void* owner) const { return previewBase_ && previewOwner_ == owner; }
+  bool anyPreviewOpen() const { return previewBase_.has_value(); }
+  /// The state when the open preview began.
+  const DocumentState& previewBase() const { return *previewBase_; }
+  void applyPreview();
+  void cancelPreview();
+
   /// Takes a prepared mesh: a new meshVersion, rho = 0 (or the rho image's rho), no solution, no history.
   void adopt(PreparedMesh prepared);
   /// rho from the loaded image at the current scale (zeros without one). @return the image's failure, if any
   Status recomputeRhoFromImage();
+
+private:
+  std::optional<DocumentState> previewBase_;
+  const void* previewOwner_ = nullptr;
+  bool previewWasDirty_ = false;
 };
 
 /// The path made absolute and normal, or as it was when that fails.

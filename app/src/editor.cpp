@@ -3,6 +3,8 @@
 #include "keymap.h"
 #include "tools/brush_tool.h"
 #include "tools/display_panel.h"
+#include "tools/filters_tool.h"
+#include "tools/mask_tool.h"
 #include "tools/rho_source_tool.h"
 #include "tools/solver_panel.h"
 
@@ -28,6 +30,8 @@ Editor::Editor(EditorSettings settings)
   brush_ = brush.get();
   tools_.push_back(std::move(rhoSource));
   tools_.push_back(std::move(brush));
+  tools_.push_back(std::make_unique<MaskTool>(parts, *brush_));
+  tools_.push_back(std::make_unique<FiltersTool>(parts));
   tools_.push_back(std::make_unique<SolverPanel>(parts));
   tools_.push_back(std::make_unique<DisplayPanel>(parts));
   addScriptCommands();
@@ -74,8 +78,9 @@ void Editor::defineActions() {
   a.define(Action::ScreenshotDialog, {"Screenshot...", [this] { return viewport_.hasRenderer(); },
                                       [this] { openScreenshotDialog(); }, "screenshots need a window"});
   a.define(Action::ToggleHelp, {"Keys and mouse", nullptr, [this] { showHelp_ = !showHelp_; }});
-  a.define(Action::Undo, {"Undo", [this] { return doc_.loaded() && doc_.history.undoDepth() > 0; }, [this] { undo(); },
-                          "nothing to undo"});
+  a.define(Action::Undo,
+           {"Undo", [this] { return doc_.loaded() && (doc_.history.undoDepth() > 0 || doc_.anyPreviewOpen()); },
+            [this] { undo(); }, "nothing to undo"});
   a.define(Action::Redo, {"Redo", [this] { return doc_.loaded() && doc_.history.redoDepth() > 0; }, [this] { redo(); },
                           "nothing to redo"});
   a.define(Action::Quit, {"Quit", nullptr, [this] { session_.confirmThen([this] { quit_ = true; }); }});
@@ -98,7 +103,7 @@ bool Editor::pollSolver() {
 
 void Editor::tick() {
   for (const std::unique_ptr<Tool>& t : tools_) t->update();
-  session_.tick(doc_.liveEdit);
+  session_.tick(doc_.liveEdit || doc_.anyPreviewOpen());
 }
 
 void Editor::handleSceneInput() {
@@ -265,7 +270,7 @@ std::optional<Eigen::Vector3d> Editor::snapToSurface(const Eigen::Vector3d& p) c
 }
 
 bool Editor::undo() {
-  if (!doc_.loaded() || doc_.history.undoDepth() == 0) return false;
+  if (!doc_.loaded() || (doc_.history.undoDepth() == 0 && !doc_.anyPreviewOpen())) return false;
   if (brush_->stroking()) brush_->endStroke();
   if (!doc_.undo()) return false;
   solve_.requestSolve();
@@ -289,6 +294,7 @@ SessionData Editor::sessionData() const {
   d.nFaces = doc_.mesh ? doc_.mesh->nFaces() : 0;
   d.rho = doc_.rho.size() == d.nFaces ? doc_.rho : Eigen::VectorXd::Zero(d.nFaces);
   d.rhoGain = doc_.gain;
+  if (doc_.mask.size() == d.nFaces) d.mask = doc_.mask;
   d.rhoImagePath = doc_.image.loaded ? doc_.image.path : std::string();
   d.rhoScale = doc_.image.scale;
   for (const std::unique_ptr<Tool>& t : tools_) t->saveSession(d);
@@ -301,6 +307,8 @@ void Editor::applySession(SessionData d, PreparedMesh prepared) {
   adopt(std::move(prepared));
   for (const std::unique_ptr<Tool>& t : tools_) t->restoreSession(d);
   doc_.rho = d.rho;
+  doc_.mask = d.mask;
+  doc_.maskChanged();
   doc_.gain = d.rhoGain;
   doc_.image.scale = d.rhoScale;
   doc_.rhoChanged();

@@ -19,7 +19,6 @@ namespace {
 constexpr int kVersion = 1;
 constexpr std::uintmax_t kMaxSessionBytes = 1u << 30; // 1 GB: about 50M faces of rho
 
-const char* const kModes[] = {"raise", "lower", "smooth", "erase", "set"};
 const char* const kFalloffs[] = {"smooth", "linear", "constant", "sharp"};
 const char* const kBoundaries[] = {"free", "keep", "rotate"};
 
@@ -123,7 +122,7 @@ private:
 
 json toJson(const Brush& b, bool enabled) {
   return {{"enabled", enabled},
-          {"mode", kModes[static_cast<int>(b.mode)]},
+          {"mode", brushModeName(b.mode)},
           {"falloff", kFalloffs[static_cast<int>(b.falloff)]},
           {"radius", b.radius},
           {"strength", b.strength},
@@ -136,6 +135,8 @@ json toJson(const Brush& b, bool enabled) {
 
 Status writeSession(const std::string& path, const SessionData& s) {
   if (s.rho.size() != s.nFaces) return Status::invalid("the session's rho does not have one value per face");
+  if (s.mask.size() != 0 && s.mask.size() != s.nFaces)
+    return Status::invalid("the session's mask does not have one value per face");
   json j;
   j["format"] = "spinpaint-session";
   j["version"] = kVersion;
@@ -148,6 +149,7 @@ Status writeSession(const std::string& path, const SessionData& s) {
   j["mesh_faces"] = s.nFaces;
   j["rho"] = std::vector<double>(s.rho.data(), s.rho.data() + s.rho.size());
   j["rho_gain"] = s.rhoGain;
+  if (s.mask.size() == s.nFaces) j["mask"] = std::vector<double>(s.mask.data(), s.mask.data() + s.mask.size());
   if (!s.rhoImagePath.empty()) j["rho_image"] = s.rhoImagePath;
   j["rho_scale"] = s.rhoScale;
   j["brush"] = toJson(s.brush, s.brushEnabled);
@@ -223,15 +225,31 @@ Status readSession(const std::string& path, SessionData& out) {
       }
     }
   }
+  if (const json* mask = r.find("mask", false)) {
+    if (!mask->is_array() || static_cast<long long>(mask->size()) != s.nFaces)
+      r.fail("mask", "does not hold mesh_faces (" + std::to_string(s.nFaces) + ") numbers");
+    else {
+      s.mask.resize(s.nFaces);
+      for (int f = 0; f < s.nFaces && r.ok(); ++f) {
+        const json& v = (*mask)[static_cast<std::size_t>(f)];
+        if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() <= 1))
+          r.fail("mask[" + std::to_string(f) + "]", "is not a number in [0, 1]");
+        else
+          s.mask[f] = v.get<double>();
+      }
+    }
+  }
   if (!r.ok()) return Status::invalid(r.error());
 
   if (const json* b = r.find("brush", false)) {
     Reader br(path, *b, "brush");
     br.boolean("enabled", s.brushEnabled);
-    int mode = static_cast<int>(s.brush.mode), falloff = static_cast<int>(s.brush.falloff);
-    br.choice("mode", kModes, mode);
+    int falloff = static_cast<int>(s.brush.falloff);
+    std::string mode;
+    br.string("mode", mode);
+    if (!mode.empty() && !parseBrushMode(mode, s.brush.mode))
+      br.fail("brush.mode", "is \"" + mode + "\", not one of the known names");
     br.choice("falloff", kFalloffs, falloff);
-    s.brush.mode = static_cast<BrushMode>(mode);
     s.brush.falloff = static_cast<Falloff>(falloff);
     br.number("radius", s.brush.radius, 1e-9, 1e9);
     br.number("strength", s.brush.strength, -1e6, 1e6);

@@ -5,6 +5,7 @@
 //   mesh (absolute path) and mesh_relative (from the session's folder; tried first, so a moved folder works),
 //   mesh_vertices / mesh_faces (checked on load: rho is per face and must fit the mesh),
 //   rho (painted, per face, exact doubles), rho_gain, rho_image / rho_scale (the image rho came from, if any),
+//   mask (per face in [0, 1], only when there is one),
 //   brush, solver, camera and display settings.
 //
 // Writing is atomic (temporary file, then rename). Reading validates every field before anything is used: a
@@ -24,7 +25,8 @@ namespace spin::app {
 struct SessionData {
   std::string meshPath; // absolute when written by the editor
   int nVertices = 0, nFaces = 0;
-  Eigen::VectorXd rho; // #F, painted
+  Eigen::VectorXd rho;  // #F, painted
+  Eigen::VectorXd mask; // #F in [0, 1], or empty (no mask)
   double rhoGain = 1.0;
   std::string rhoImagePath; // "" when rho did not come from an image
   double rhoScale = 5.0;

@@ -222,7 +222,10 @@ void Viewport::upload() {
     }
     uploadedDeformed_ = doc_.deformedRevision;
   }
-  uploadedMask_ = doc_.maskRevision;
+  if (uploadedMask_ != doc_.maskRevision) {
+    renderer_->setMask(doc_.mask.size() == doc_.mesh->nFaces() ? doc_.mask : Eigen::VectorXd());
+    uploadedMask_ = doc_.maskRevision;
+  }
 }
 
 void Viewport::drawScene(int framebufferWidth, int framebufferHeight, const Decorate& decorate) {

@@ -3,6 +3,7 @@
 #include "spin/geometry.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -42,6 +43,35 @@ SurfaceHit raycast(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const R
   return best;
 }
 
+const char* brushModeName(BrushMode mode) {
+  switch (mode) {
+  case BrushMode::Raise:
+    return "raise";
+  case BrushMode::Lower:
+    return "lower";
+  case BrushMode::Smooth:
+    return "smooth";
+  case BrushMode::Erase:
+    return "erase";
+  case BrushMode::Set:
+    return "set";
+  case BrushMode::Sharpen:
+    return "sharpen";
+  case BrushMode::Mask:
+    return "mask";
+  case BrushMode::Unmask:
+    return "unmask";
+  }
+  return "?";
+}
+
+bool parseBrushMode(const std::string& name, BrushMode& out) {
+  for (BrushMode m : {BrushMode::Raise, BrushMode::Lower, BrushMode::Smooth, BrushMode::Erase, BrushMode::Set,
+                      BrushMode::Sharpen, BrushMode::Mask, BrushMode::Unmask})
+    if (name == brushModeName(m)) return out = m, true;
+  return false;
+}
+
 double falloffWeight(Falloff falloff, double s) {
   s = std::min(1.0, std::max(0.0, s));
   switch (falloff) {
@@ -74,11 +104,54 @@ BrushPainter::BrushPainter(const TriMesh& mesh) : mesh_(mesh) {
     }
   std::sort(half.begin(), half.end());
   adjacent_.assign(nF, {});
+  adjacentWeight_.assign(nF, {});
   for (size_t k = 0; k + 1 < half.size(); ++k)
     if (half[k].first == half[k + 1].first) {
-      adjacent_[half[k].second].push_back(half[k + 1].second);
-      adjacent_[half[k + 1].second].push_back(half[k].second);
+      const int f = half[k].second, g = half[k + 1].second;
+      const long long key = half[k].first;
+      const double length = (mesh.V.row(static_cast<int>(key / n)) - mesh.V.row(static_cast<int>(key % n))).norm();
+      const double w = length / std::max((centroid_.row(f) - centroid_.row(g)).norm(), 1e-300);
+      adjacent_[f].push_back(g);
+      adjacent_[g].push_back(f);
+      adjacentWeight_[f].push_back(w);
+      adjacentWeight_[g].push_back(w);
     }
+}
+
+void BrushPainter::regionLowPass(const Eigen::VectorXd& rho, double t, std::vector<double>& out) const {
+  // (M + t L) x = M rho on the region (faces stamped currentStamp_), with the faces next to it held at rho:
+  // the finite-volume heat step of rho_filters.h restricted to what the brush touches. Local index by position.
+  const int n = static_cast<int>(region_.size());
+  local_.resize(mesh_.nFaces());
+  for (int i = 0; i < n; ++i) local_[region_[i]] = i;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<size_t>(n) * 4);
+  Eigen::VectorXd b(n);
+  for (int i = 0; i < n; ++i) {
+    const int f = region_[i];
+    double diagonal = area_[f];
+    b[i] = area_[f] * rho[f];
+    for (size_t k = 0; k < adjacent_[f].size(); ++k) {
+      const int g = adjacent_[f][k];
+      const double w = t * adjacentWeight_[f][k];
+      diagonal += w;
+      if (stamp_[g] == currentStamp_)
+        entries.emplace_back(i, local_[g], -w);
+      else
+        b[i] += w * rho[g];
+    }
+    entries.emplace_back(i, i, diagonal);
+  }
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+  out.assign(n, 0.0);
+  if (solver.info() != Eigen::Success) { // cannot happen for a positive diagonal; keep rho then
+    for (int i = 0; i < n; ++i) out[i] = rho[region_[i]];
+    return;
+  }
+  const Eigen::VectorXd x = solver.solve(b);
+  for (int i = 0; i < n; ++i) out[i] = x[i];
 }
 
 Eigen::Vector3d BrushPainter::originalPoint(const SurfaceHit& hit) const {
@@ -144,7 +217,12 @@ void BrushPainter::grow(int seedFace, const Eigen::Vector3d& centre, const Brush
         stamp_[g] = currentStamp_;
         region_.push_back(g);
       }
-  for (int f : region_) {
+  // Smooth and Sharpen: the heat low-pass of rho over the region, for a diffusion radius of a quarter of the brush.
+  std::vector<double> low;
+  if (brush.mode == BrushMode::Smooth || brush.mode == BrushMode::Sharpen)
+    regionLowPass(rho, 0.0625 * brush.radius * brush.radius, low);
+  for (size_t i = 0; i < region_.size(); ++i) {
+    const int f = region_[i];
     const double w = falloffWeight(brush.falloff, (centroid_.row(f).transpose() - centre).norm() / brush.radius);
     const double s = std::min(1.0, std::max(0.0, brush.strength)) * w;
     double value = rho[f];
@@ -161,14 +239,18 @@ void BrushPainter::grow(int seedFace, const Eigen::Vector3d& centre, const Brush
     case BrushMode::Set:
       value = rho[f] + s * (brush.value - rho[f]);
       break;
-    case BrushMode::Smooth: {
-      double sum = 0, weight = 0; // area-weighted mean over the face and its edge neighbours
-      for (int g : adjacent_[f]) sum += area_[g] * rho[g], weight += area_[g];
-      sum += area_[f] * rho[f];
-      weight += area_[f];
-      value = rho[f] + s * (sum / weight - rho[f]);
+    case BrushMode::Smooth:
+      value = rho[f] + s * (low[i] - rho[f]);
       break;
-    }
+    case BrushMode::Sharpen:
+      value = rho[f] + s * (rho[f] - low[i]);
+      break;
+    case BrushMode::Mask:
+      value = rho[f] + s * (1.0 - rho[f]);
+      break;
+    case BrushMode::Unmask:
+      value = rho[f] * (1 - s);
+      break;
     }
     updates.emplace_back(f, value);
   }

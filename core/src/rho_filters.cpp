@@ -3,8 +3,11 @@
 #include "spin/geometry.h"
 
 #include <Eigen/CholmodSupport>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
+#include <memory>
 #include <vector>
 
 namespace spin {
@@ -55,32 +58,62 @@ double areaWeightedMean(const TriMesh& mesh, const Eigen::VectorXd& rho) {
 }
 
 struct RhoFilter::Internals {
+  using Factor = Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
+  struct Slot {
+    double time = -1;
+    std::unique_ptr<Factor> factor;
+    std::uint64_t used = 0;
+  };
   Eigen::SparseMatrix<double> L;
   Eigen::VectorXd area;
-  double factoredTime = -1;
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> factor;
+  std::vector<Slot> slots; // the factors of the last few times (least recently used goes first)
+  std::size_t maxSlots = 4;
+  std::uint64_t clock = 0;
+  int factorizations = 0;
 };
 
-RhoFilter::RhoFilter(const TriMesh& mesh) : d_(std::make_unique<Internals>()) {
+RhoFilter::RhoFilter(const TriMesh& mesh, int cachedTimes) : d_(std::make_unique<Internals>()) {
   d_->L = faceLaplacian(mesh);
   d_->area = faceAreas(mesh.V, mesh.F);
-  d_->factor.cholmod().print = 0;
+  d_->maxSlots = static_cast<std::size_t>(std::max(1, cachedTimes));
 }
 RhoFilter::~RhoFilter() = default;
+
+int RhoFilter::factorizations() const {
+  return d_->factorizations;
+}
 
 Status RhoFilter::lowPass(const Eigen::VectorXd& rho, double t, Eigen::VectorXd& out) {
   if (rho.size() != d_->area.size()) return Status::invalid("rho does not have one value per face");
   if (!(t >= 0) || !std::isfinite(t)) return Status::invalid("the filter time must be a finite number >= 0");
   if (t == 0) return out = rho, Status::success();
-  if (t != d_->factoredTime) {
-    Eigen::SparseMatrix<double> A = d_->L * t;
-    for (int f = 0; f < A.rows(); ++f) A.coeffRef(f, f) += d_->area[f];
-    d_->factor.compute(A);
-    if (d_->factor.info() != Eigen::Success)
+  Internals& d = *d_;
+  Internals::Slot* slot = nullptr;
+  for (Internals::Slot& s : d.slots)
+    if (s.time == t) slot = &s;
+  if (!slot) {
+    if (d.slots.size() < d.maxSlots) {
+      d.slots.emplace_back();
+      slot = &d.slots.back();
+    } else {
+      slot = &*std::min_element(d.slots.begin(), d.slots.end(),
+                                [](const Internals::Slot& a, const Internals::Slot& b) { return a.used < b.used; });
+    }
+    slot->time = -1;
+    if (!slot->factor) {
+      slot->factor = std::make_unique<Internals::Factor>();
+      slot->factor->cholmod().print = 0;
+    }
+    Eigen::SparseMatrix<double> A = d.L * t;
+    for (int f = 0; f < A.rows(); ++f) A.coeffRef(f, f) += d.area[f];
+    slot->factor->compute(A);
+    ++d.factorizations;
+    if (slot->factor->info() != Eigen::Success)
       return Status::fail(StatusCode::FactorizationFailed, "the heat-diffusion matrix could not be factorised");
-    d_->factoredTime = t;
+    slot->time = t;
   }
-  out = d_->factor.solve(Eigen::VectorXd(d_->area.cwiseProduct(rho)));
+  slot->used = ++d.clock;
+  out = slot->factor->solve(Eigen::VectorXd(d.area.cwiseProduct(rho)));
   return Status::success();
 }
 

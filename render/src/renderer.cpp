@@ -97,7 +97,8 @@ struct Renderer::Internals {
   GLuint meshProgram = 0, overlayProgram = 0;
   GLuint vao[2] = {0, 0};            // per surface
   GLuint positionNormal[2] = {0, 0}; // per surface: 6 floats per corner
-  GLuint uvBuffer = 0, rhoBuffer = 0, qualityBuffer = 0;
+  GLuint uvBuffer = 0, rhoBuffer = 0, qualityBuffer = 0, maskBuffer = 0;
+  bool hasMask = false;
   GLuint overlayVao = 0, overlayBuffer = 0;
   GLuint texture = 0;
   int nCorners = 0;
@@ -145,6 +146,7 @@ Renderer::~Renderer() {
   glDeleteBuffers(1, &d_->uvBuffer);
   glDeleteBuffers(1, &d_->rhoBuffer);
   glDeleteBuffers(1, &d_->qualityBuffer);
+  glDeleteBuffers(1, &d_->maskBuffer);
   glDeleteVertexArrays(1, &d_->overlayVao);
   glDeleteBuffers(1, &d_->overlayBuffer);
   if (d_->texture) glDeleteTextures(1, &d_->texture);
@@ -170,6 +172,7 @@ std::unique_ptr<Renderer> Renderer::create(std::string* error) {
   glGenBuffers(1, &d.uvBuffer);
   glGenBuffers(1, &d.rhoBuffer);
   glGenBuffers(1, &d.qualityBuffer);
+  glGenBuffers(1, &d.maskBuffer);
   glGenVertexArrays(1, &d.overlayVao);
   glGenBuffers(1, &d.overlayBuffer);
   glBindVertexArray(d.overlayVao);
@@ -199,6 +202,9 @@ void Renderer::setMesh(const TriMesh& mesh) {
   glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), zeros.data(), GL_DYNAMIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, d.qualityBuffer);
   glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), ones.data(), GL_DYNAMIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, d.maskBuffer);
+  glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), zeros.data(), GL_DYNAMIC_DRAW);
+  d.hasMask = false;
   for (int s = 0; s < 2; ++s) {
     glBindVertexArray(d.vao[s]);
     glBindBuffer(GL_ARRAY_BUFFER, d.positionNormal[s]);
@@ -220,6 +226,9 @@ void Renderer::setMesh(const TriMesh& mesh) {
     glBindBuffer(GL_ARRAY_BUFFER, d.positionNormal[0]);
     glEnableVertexAttribArray(5);
     glVertexAttribPointer(5, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, d.maskBuffer);
+    glEnableVertexAttribArray(6);
+    glVertexAttribPointer(6, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
     glBindVertexArray(0);
     d.uploadPositions(s, mesh.V);
   }
@@ -262,6 +271,11 @@ void Renderer::setRho(const Eigen::VectorXd& rho) {
   d_->rhoMaxAbs = rho.size() ? static_cast<float>(rho.cwiseAbs().maxCoeff()) : 0.0f;
 }
 
+void Renderer::setMask(const Eigen::VectorXd& mask) {
+  d_->uploadFaceScalar(d_->maskBuffer, mask); // zeros where it has no entry
+  d_->hasMask = mask.size() > 0;
+}
+
 void Renderer::setQuality(const Eigen::VectorXd& q, double, double) {
   d_->uploadFaceScalar(d_->qualityBuffer, q);
 }
@@ -300,6 +314,7 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
   glUniform1f(glGetUniformLocation(d.meshProgram, "uBrushRadius"), o.brushRadius);
   glUniform3fv(glGetUniformLocation(d.meshProgram, "uBrushCenter"), 1, o.brushCenter);
   glUniform3fv(glGetUniformLocation(d.meshProgram, "uBrushColor"), 1, o.brushColor);
+  glUniform1i(glGetUniformLocation(d.meshProgram, "uMaskTint"), o.maskTint && d.hasMask ? 1 : 0);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, d.texture);
   if (d.texture) {

@@ -51,12 +51,17 @@ Brush BrushTool::strokeBrush() const {
   Brush b = brush_;
   if (!ImGui::GetCurrentContext()) return b;
   const ImGuiIO& io = ImGui::GetIO();
-  if (io.KeyShift)
+  const bool masking = b.mode == BrushMode::Mask || b.mode == BrushMode::Unmask;
+  if (io.KeyShift && !masking)
     b.mode = BrushMode::Smooth;
   else if (io.KeyCtrl && b.mode == BrushMode::Raise)
     b.mode = BrushMode::Lower;
   else if (io.KeyCtrl && b.mode == BrushMode::Lower)
     b.mode = BrushMode::Raise;
+  else if (io.KeyCtrl && b.mode == BrushMode::Mask)
+    b.mode = BrushMode::Unmask;
+  else if (io.KeyCtrl && b.mode == BrushMode::Unmask)
+    b.mode = BrushMode::Mask;
   return b;
 }
 
@@ -78,18 +83,26 @@ bool BrushTool::strokeTo(const Eigen::Vector3d& point, int seedFace) {
   if (doc.rho.size() != doc.mesh->nFaces()) doc.rho = Eigen::VectorXd::Zero(doc.mesh->nFaces());
   if (!stroking_) {
     stroke_ = strokeBrush(); // the modifiers at the start of a stroke hold for all of it
+    if (modeOverride_) stroke_.mode = *modeOverride_;
     spacer_.reset();
   }
+  const bool masking = stroke_.mode == BrushMode::Mask || stroke_.mode == BrushMode::Unmask;
   const double step = std::max(stroke_.spacing, 0.01) * stroke_.radius;
   const std::vector<Eigen::Vector3d> centres = spacer_.next(point, step);
   if (centres.empty()) return stroking_; // too close to the last dab: nothing to do yet
   if (!stroking_) doc.beginEdit();       // one undo step per stroke
   stroking_ = true;
   doc.liveEdit = true;
+  if (masking && doc.mask.size() != doc.mesh->nFaces()) doc.mask = Eigen::VectorXd::Zero(doc.mesh->nFaces());
+  Eigen::VectorXd& target = masking ? doc.mask : doc.rho; // the mask brush paints the mask
   bool changed = false;
   for (const Eigen::Vector3d& c : centres)
-    changed |= !doc.painter->dabAt(c, (c - point).norm() == 0 ? seedFace : -1, stroke_, doc.rho).empty();
+    changed |= !doc.painter->dabAt(c, (c - point).norm() == 0 ? seedFace : -1, stroke_, target).empty();
   if (!changed) return true;
+  if (masking) {
+    doc.maskChanged();
+    return true;
+  }
   doc.rhoChanged();
   parts_.solve.edited(true);
   return true;
@@ -100,7 +113,8 @@ void BrushTool::endStroke() {
   stroking_ = false;
   parts_.document.liveEdit = false;
   spacer_.reset();
-  parts_.solve.edited(false); // converge when the stroke ends
+  if (stroke_.mode != BrushMode::Mask && stroke_.mode != BrushMode::Unmask)
+    parts_.solve.edited(false); // converge when the stroke ends
 }
 
 std::optional<Eigen::Vector3d> BrushTool::snapToSurface(const Eigen::Vector3d& p) const {
@@ -155,7 +169,11 @@ void BrushTool::decorate(render::DrawOptions& o) const {
   // Green raises, purple lowers (the rho view's colours), white for the other modes; Ctrl/Shift as they paint.
   const BrushMode mode = stroking_ ? stroke_.mode : strokeBrush().mode;
   const float raise[3] = {0.16f, 0.75f, 0.35f}, lower[3] = {0.62f, 0.25f, 0.80f}, other[3] = {0.95f, 0.95f, 0.95f};
-  const float* c = mode == BrushMode::Raise ? raise : mode == BrushMode::Lower ? lower : other;
+  const float mask[3] = {0.25f, 0.55f, 1.0f};
+  const float* c = mode == BrushMode::Raise                               ? raise
+                   : mode == BrushMode::Lower                             ? lower
+                   : mode == BrushMode::Mask || mode == BrushMode::Unmask ? mask
+                                                                          : other;
   if (mode == BrushMode::Set) c = brush_.value > 0 ? raise : brush_.value < 0 ? lower : other;
   o.brushRadius = static_cast<float>(brush_.radius);
   for (int k = 0; k < 3; ++k) o.brushCenter[k] = static_cast<float>((*hover_)[k]), o.brushColor[k] = c[k];
@@ -175,9 +193,17 @@ void BrushTool::drawSceneOverlay() {
 
 void BrushTool::drawPanel() {
   ImGui::Checkbox("paint with the left button (B)", &enabled_);
-  const char* modes[] = {"raise", "lower", "smooth", "erase", "set"};
-  int mode = static_cast<int>(brush_.mode);
-  if (ImGui::Combo("mode", &mode, modes, 5)) brush_.mode = static_cast<BrushMode>(mode);
+  // The modes in the order of the combo (the enum's order is the session's, kept stable).
+  const BrushMode modes[] = {BrushMode::Raise, BrushMode::Lower, BrushMode::Smooth, BrushMode::Sharpen,
+                             BrushMode::Erase, BrushMode::Set,   BrushMode::Mask};
+  if (ImGui::BeginCombo("mode", brushModeName(brush_.mode))) {
+    for (BrushMode m : modes)
+      if (ImGui::Selectable(brushModeName(m), brush_.mode == m)) brush_.mode = m;
+    ImGui::EndCombo();
+  }
+  tooltip("raise / lower: add or remove rho; smooth / sharpen: the low-pass / unsharp filter under the brush "
+          "(diffusion radius a quarter of the brush's); erase: towards 0; set: towards a value; mask: paints the "
+          "mask where filters and Reset act (Ctrl removes)");
   const char* falloffs[] = {"smooth", "linear", "constant", "sharp"};
   int falloff = static_cast<int>(brush_.falloff);
   if (ImGui::Combo("falloff", &falloff, falloffs, 4)) brush_.falloff = static_cast<Falloff>(falloff);
@@ -226,9 +252,9 @@ std::string checkBrush(const ScriptArgs& a) {
     if (isNumericKey(key) && !scriptNumber(value, x)) return key + " is not a number: '" + value + "'";
     if ((key == "radius" || key == "spacing") && !(x > 0)) return key + " must be > 0";
     if (key == "enabled" && !scriptOnOff(value, flag)) return key + " takes on or off";
-    if (key == "mode" && value != "raise" && value != "lower" && value != "smooth" && value != "erase" &&
-        value != "set")
-      return "the brush mode is raise, lower, smooth, erase or set";
+    BrushMode mode;
+    if (key == "mode" && !parseBrushMode(value, mode))
+      return "the brush mode is raise, lower, smooth, sharpen, erase, set, mask or unmask";
     if (key == "falloff" && value != "smooth" && value != "linear" && value != "constant" && value != "sharp")
       return "the falloff is smooth, linear, constant or sharp";
     if (key == "mirror" && value != "none" && value.find_first_not_of("xyz") != std::string::npos)
@@ -250,6 +276,46 @@ std::string checkStroke(const ScriptArgs& a) {
 
 } // namespace
 
+bool BrushTool::scriptStroke(const ScriptArgs& a, std::size_t first, bool surface, std::optional<BrushMode> mode,
+                             ScriptContext& ctx) {
+  if (!parts_.document.loaded()) return ctx.fail("open a mesh first");
+  if (ctx.start()) {
+    // The path, resampled: on the surface every quarter of the dab spacing (each sample snapped to the surface,
+    // so a chord between far-apart points does not cut through the mesh); on screen every 3 points.
+    const std::size_t per = surface ? 3 : 2;
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t i = first; i + per - 1 < a.size(); i += per) {
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      for (std::size_t k = 0; k < per; ++k) scriptNumber(a[i + k], p[static_cast<int>(k)]);
+      points.push_back(p);
+    }
+    const double step = surface ? std::max(brush_.spacing * brush_.radius / 4, 1e-9) : 3.0;
+    ctx.samples.push_back(points[0]);
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      const Eigen::Vector3d d = points[i] - points[i - 1];
+      const int n = std::min(100000, std::max(1, static_cast<int>(std::ceil(d.norm() / step))));
+      for (int k = 1; k <= n; ++k) ctx.samples.push_back(points[i - 1] + (static_cast<double>(k) / n) * d);
+    }
+    if (ctx.samples.size() > 200000) return ctx.fail("the stroke is too long (more than 200000 samples)");
+  }
+  // One sample per frame, as a dragged cursor: the live previews run in between.
+  modeOverride_ = mode;
+  if (ctx.sample < ctx.samples.size()) {
+    const Eigen::Vector3d& p = ctx.samples[ctx.sample++];
+    if (surface) {
+      const std::optional<Eigen::Vector3d> q = snapToSurface(p);
+      if (q) paintAtSurface(*q);
+    } else {
+      paintAt(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    }
+    if (ctx.sample < ctx.samples.size()) return false;
+  }
+  const bool painted = stroking_;
+  endStroke();
+  modeOverride_.reset();
+  return painted ? true : ctx.fail("the stroke did not touch the surface");
+}
+
 void BrushTool::addScriptCommands(ScriptTable& table) {
   table.add("brush", {2, -1, checkBrush, [this](const ScriptArgs& a, ScriptContext&) {
                         double x = 0;
@@ -261,12 +327,7 @@ void BrushTool::addScriptCommands(ScriptTable& table) {
                           if (key == "value") brush_.value = x;
                           if (key == "spacing") brush_.spacing = x;
                           if (key == "enabled") scriptOnOff(value, enabled_);
-                          if (key == "mode")
-                            brush_.mode = value == "raise"    ? BrushMode::Raise
-                                          : value == "lower"  ? BrushMode::Lower
-                                          : value == "smooth" ? BrushMode::Smooth
-                                          : value == "erase"  ? BrushMode::Erase
-                                                              : BrushMode::Set;
+                          if (key == "mode") parseBrushMode(value, brush_.mode);
                           if (key == "falloff")
                             brush_.falloff = value == "smooth"     ? Falloff::Smooth
                                              : value == "linear"   ? Falloff::Linear
@@ -279,44 +340,7 @@ void BrushTool::addScriptCommands(ScriptTable& table) {
                         return true;
                       }});
   table.add("stroke", {3, -1, checkStroke, [this](const ScriptArgs& a, ScriptContext& ctx) {
-                         if (!parts_.document.loaded()) return ctx.fail("open a mesh first");
-                         const bool surface = a[0] == "surface";
-                         if (ctx.start()) {
-                           // The path, resampled: on the surface every quarter of the dab spacing (each sample
-                           // snapped to the surface, so a chord between far-apart points does not cut through the
-                           // mesh); on screen every 3 points.
-                           const std::size_t per = surface ? 3 : 2;
-                           std::vector<Eigen::Vector3d> points;
-                           for (std::size_t i = 1; i + per - 1 < a.size(); i += per) {
-                             Eigen::Vector3d p = Eigen::Vector3d::Zero();
-                             for (std::size_t k = 0; k < per; ++k) scriptNumber(a[i + k], p[static_cast<int>(k)]);
-                             points.push_back(p);
-                           }
-                           const double step = surface ? std::max(brush_.spacing * brush_.radius / 4, 1e-9) : 3.0;
-                           ctx.samples.push_back(points[0]);
-                           for (std::size_t i = 1; i < points.size(); ++i) {
-                             const Eigen::Vector3d d = points[i] - points[i - 1];
-                             const int n = std::min(100000, std::max(1, static_cast<int>(std::ceil(d.norm() / step))));
-                             for (int k = 1; k <= n; ++k)
-                               ctx.samples.push_back(points[i - 1] + (static_cast<double>(k) / n) * d);
-                           }
-                           if (ctx.samples.size() > 200000)
-                             return ctx.fail("the stroke is too long (more than 200000 samples)");
-                         }
-                         // One sample per frame, as a dragged cursor: the live previews run in between.
-                         if (ctx.sample < ctx.samples.size()) {
-                           const Eigen::Vector3d& p = ctx.samples[ctx.sample++];
-                           if (surface) {
-                             const std::optional<Eigen::Vector3d> q = snapToSurface(p);
-                             if (q) paintAtSurface(*q);
-                           } else {
-                             paintAt(static_cast<float>(p.x()), static_cast<float>(p.y()));
-                           }
-                           if (ctx.sample < ctx.samples.size()) return false;
-                         }
-                         const bool painted = stroking_;
-                         endStroke();
-                         return painted ? true : ctx.fail("the stroke did not touch the surface");
+                         return scriptStroke(a, 1, a[0] == "surface", std::nullopt, ctx);
                        }});
 }
 

@@ -38,6 +38,10 @@ public:
   /// Ends a stroke: the full, converged solve.
   void endStroke();
   bool stroking() const { return stroking_; }
+  /// A scripted stroke along the points of a[first...] (3 numbers each on the surface, 2 on screen), one sample
+  /// per frame; `mode` overrides the brush's (the mask commands). @return true when finished
+  bool scriptStroke(const ScriptArgs& a, std::size_t first, bool surface, std::optional<BrushMode> mode,
+                    ScriptContext& ctx);
   /// The closest point of the original surface to p (scripted strokes are snapped with it).
   std::optional<Eigen::Vector3d> snapToSurface(const Eigen::Vector3d& p) const;
 
@@ -50,8 +54,9 @@ private:
   bool stroking_ = false;
   Brush stroke_; // the brush of the stroke in progress (modifiers applied at its start)
   StrokeSpacer spacer_;
-  std::optional<Eigen::Vector3d> hover_; // the original-surface point under the cursor (brush on)
-  bool adjustingRadius_ = false;         // F: radius follows the mouse
+  std::optional<Eigen::Vector3d> hover_;  // the original-surface point under the cursor (brush on)
+  std::optional<BrushMode> modeOverride_; // of a scripted stroke
+  bool adjustingRadius_ = false;          // F: radius follows the mouse
   float adjustStartX_ = 0;
   double adjustStartRadius_ = 0;
 };

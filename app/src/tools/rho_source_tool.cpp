@@ -71,6 +71,13 @@ Status RhoSourceTool::setScale(double scale) {
 
 void RhoSourceTool::reset() {
   Document& doc = parts_.document;
+  if (doc.loaded() && doc.mask.size() == doc.rho.size()) { // inside the mask only, blended by it
+    doc.beginEdit();
+    doc.rho = doc.rho.cwiseProduct((1.0 - doc.mask.array()).matrix());
+    doc.rhoChanged();
+    parts_.solve.edited(false);
+    return;
+  }
   doc.beginEdit();
   doc.image.image = GrayImage{};
   doc.image.loaded = false;

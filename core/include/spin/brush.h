@@ -5,6 +5,7 @@
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 namespace spin {
@@ -35,15 +36,21 @@ SurfaceHit raycast(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const R
 Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                        const Eigen::Vector3d& c);
 
-enum class BrushMode { Raise, Lower, Smooth, Erase, Set };
+/// Raise/Lower add or remove rho; Smooth and Sharpen apply the heat low-pass / the unsharp mask (rho_filters.h)
+/// locally, on the faces under the brush, for a diffusion radius of a quarter of the brush's; Erase goes towards
+/// 0, Set towards `value`. Mask and Unmask paint a per-face mask in [0, 1] towards 1 / 0 (the vector passed in
+/// is then the mask, not rho).
+enum class BrushMode { Raise, Lower, Smooth, Erase, Set, Sharpen, Mask, Unmask };
+const char* brushModeName(BrushMode mode);
+bool parseBrushMode(const std::string& name, BrushMode& out);
 enum class Falloff { Smooth, Linear, Constant, Sharp };
 
 struct Brush {
   BrushMode mode = BrushMode::Raise;
   Falloff falloff = Falloff::Smooth;
-  double radius = 0.1;   // in the mesh's units, on the original surface
-  double strength = 0.5; // rho units per dab for Raise/Lower; a fraction in [0, 1] for Smooth/Erase/Set
-  double value = 0.0;    // the target of Set
+  double radius = 0.1;                    // in the mesh's units, on the original surface
+  double strength = 0.5;                  // rho units per dab for Raise/Lower; a fraction in [0, 1] for the other modes
+  double value = 0.0;                     // the target of Set
   bool mirror[3] = {false, false, false}; // also paint the mirror images across the planes x = 0, y = 0, z = 0
   double spacing = 0.25;                  // distance between the dabs of a stroke, as a fraction of the radius (> 0)
 };
@@ -96,8 +103,11 @@ private:
   void grow(int seedFace, const Eigen::Vector3d& centre, const Brush& brush, const Eigen::VectorXd& rho,
             std::vector<std::pair<int, double>>& updates) const;
   void buildGrid() const;
+  // The low-pass of rho on the region (heat diffusion for time t, the faces around it held at their values).
+  void regionLowPass(const Eigen::VectorXd& rho, double t, std::vector<double>& out) const;
   const TriMesh& mesh_;
-  std::vector<std::vector<int>> adjacent_; // faces sharing an edge
+  std::vector<std::vector<int>> adjacent_;          // faces sharing an edge
+  std::vector<std::vector<double>> adjacentWeight_; // their flux weights |e| / |c_i - c_j| (rho_filters.h)
   Eigen::MatrixX3d centroid_;
   Eigen::VectorXd area_;
   // Uniform grid of face centroids for nearestFace (built lazily).
@@ -109,6 +119,7 @@ private:
   mutable std::vector<unsigned> stamp_;
   mutable unsigned currentStamp_ = 0;
   mutable std::vector<int> region_;
+  mutable std::vector<int> local_; // face -> index in region_ (valid for the region's faces only)
 };
 
 } // namespace spin

@@ -24,11 +24,14 @@ Eigen::SparseMatrix<double> faceLaplacian(const TriMesh& mesh);
 double dirichletEnergy(const TriMesh& mesh, const Eigen::VectorXd& rhoPerFace);
 double areaWeightedMean(const TriMesh& mesh, const Eigen::VectorXd& rhoPerFace);
 
-/// Filters with one factorisation per (mesh, time); reuse it for several rho.
+/// Filters with one factorisation of M_F + t L_F per (mesh, time), the last `cachedTimes` of them kept (the
+/// least recently used goes first), so a slider that goes back to a time does not factorise again.
 class RhoFilter {
 public:
-  explicit RhoFilter(const TriMesh& mesh);
+  explicit RhoFilter(const TriMesh& mesh, int cachedTimes = 4);
   ~RhoFilter();
+  /// Numeric factorisations so far (one per new time).
+  int factorizations() const;
 
   /// Heat diffusion for time t >= 0 (in units of area): a low-pass filter.
   Status lowPass(const Eigen::VectorXd& rho, double t, Eigen::VectorXd& out);

@@ -50,6 +50,7 @@ struct DrawOptions {
   float brushRadius = 0.0f;
   float brushCenter[3] = {0.0f, 0.0f, 0.0f};
   float brushColor[3] = {1.0f, 1.0f, 1.0f};
+  bool maskTint = true; // tint the masked faces (Renderer::setMask)
 };
 
 /// Pixel rectangle to draw into, in the current framebuffer (origin bottom-left, as glViewport).
@@ -74,6 +75,8 @@ public:
   /// New positions of one surface (#V by 3, TriMesh order): re-uploads positions and normals only.
   void updatePositions(Surface surface, const Eigen::MatrixX3d& positions);
   void setRho(const Eigen::VectorXd& rhoPerFace);
+  /// The mask per face in [0, 1] (empty: none), drawn as a blue tint in every view (DrawOptions::maskTint).
+  void setMask(const Eigen::VectorXd& maskPerFace);
   void setQuality(const Eigen::VectorXd& qPerFace, double qMean, double qMax);
 
   /// Clears the viewport and draws. The caller owns the camera; the aspect comes from the viewport.
