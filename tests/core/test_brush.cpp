@@ -1,6 +1,7 @@
 // Picking and brushing rho (issue 4): ray casts, falloffs, every brush mode, and regions that follow the surface.
 
 #include "spin/brush.h"
+#include "spin/rho_filters.h"
 #include "test_util.h"
 
 #include <random>
@@ -93,6 +94,95 @@ TEST(Brush, ModesChangeRhoInsideTheRadiusOnly) {
 
 // A flattened sphere: its top and bottom sheets are 0.02 apart. A dab on the top must not leak to the bottom,
 // although the bottom is well within the radius in space.
+// Smooth and Sharpen apply the heat low-pass locally: a constant stays constant, nothing outside the brush
+// changes, the Dirichlet energy falls (smooth) or rises (sharpen), and deep inside the brush the result is the
+// surface-wide low-pass of rho_filters.h for the same time, (radius / 4)^2.
+TEST(Brush, SmoothAndSharpenAreTheHeatFiltersUnderTheBrush) {
+  const auto mesh = test::sphereMesh(24);
+  BrushPainter painter(*mesh);
+  Brush brush;
+  brush.radius = 0.6;
+  brush.strength = 1.0;
+  brush.falloff = Falloff::Constant;
+  const Eigen::Vector3d centre(0, 0, 1);
+  for (BrushMode mode : {BrushMode::Smooth, BrushMode::Sharpen}) {
+    brush.mode = mode;
+    Eigen::VectorXd constant = Eigen::VectorXd::Constant(mesh->nFaces(), 0.75);
+    painter.dabAt(centre, -1, brush, constant);
+    EXPECT_LT((constant.array() - 0.75).abs().maxCoeff(), 1e-12) << brushModeName(mode);
+  }
+  // rho: smooth large-scale variation plus face-scale noise.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> noise(-0.5, 0.5);
+  Eigen::VectorXd rho(mesh->nFaces());
+  Eigen::MatrixX3d centroid(mesh->nFaces(), 3);
+  for (int f = 0; f < mesh->nFaces(); ++f) {
+    centroid.row(f) = (mesh->V.row(mesh->F(f, 0)) + mesh->V.row(mesh->F(f, 1)) + mesh->V.row(mesh->F(f, 2))) / 3;
+    rho[f] = std::sin(3 * centroid(f, 0)) + noise(rng);
+  }
+  const auto regionEnergy = [&](const Eigen::VectorXd& r) { return dirichletEnergy(*mesh, r); };
+  Eigen::VectorXd smoothed = rho, sharpened = rho;
+  brush.mode = BrushMode::Smooth;
+  const std::vector<int> changed = painter.dabAt(centre, -1, brush, smoothed);
+  brush.mode = BrushMode::Sharpen;
+  painter.dabAt(centre, -1, brush, sharpened);
+  EXPECT_GT(changed.size(), 50u);
+  for (int f = 0; f < mesh->nFaces(); ++f)
+    if ((centroid.row(f).transpose() - centre).norm() > brush.radius) {
+      EXPECT_EQ(smoothed[f], rho[f]);
+      EXPECT_EQ(sharpened[f], rho[f]);
+    }
+  EXPECT_LT(regionEnergy(smoothed), regionEnergy(rho));
+  EXPECT_GT(regionEnergy(sharpened), regionEnergy(rho));
+  // Inside the brush the noise goes (smooth) or grows (sharpen); the large-scale part stays.
+  const auto noiseRms = [&](const Eigen::VectorXd& r) {
+    double sum = 0;
+    int n = 0;
+    for (int f = 0; f < mesh->nFaces(); ++f)
+      if ((centroid.row(f).transpose() - centre).norm() < 0.8 * brush.radius)
+        sum += std::pow(r[f] - std::sin(3 * centroid(f, 0)), 2), ++n;
+    return std::sqrt(sum / n);
+  };
+  EXPECT_LT(noiseRms(smoothed), 0.4 * noiseRms(rho));
+  EXPECT_GT(noiseRms(sharpened), 1.5 * noiseRms(rho));
+  // Near the centre, the surface-wide low-pass: the change agrees within a fifth of its size.
+  RhoFilter filter(*mesh);
+  Eigen::VectorXd low;
+  ASSERT_TRUE(filter.lowPass(rho, 0.0625 * brush.radius * brush.radius, low).ok());
+  double error = 0, size = 0;
+  for (int f = 0; f < mesh->nFaces(); ++f)
+    if ((centroid.row(f).transpose() - centre).norm() < 0.25 * brush.radius) {
+      error += std::pow(smoothed[f] - low[f], 2);
+      size += std::pow(low[f] - rho[f], 2);
+    }
+  ASSERT_GT(size, 0.0);
+  EXPECT_LT(std::sqrt(error / size), 0.2);
+}
+
+// The mask modes paint towards 1 and back to 0, within [0, 1].
+TEST(Brush, MaskModesPaintWeightsInTheUnitInterval) {
+  const auto mesh = test::sphereMesh(12);
+  BrushPainter painter(*mesh);
+  Brush brush;
+  brush.radius = 0.5;
+  brush.strength = 0.7;
+  brush.mode = BrushMode::Mask;
+  Eigen::VectorXd mask = Eigen::VectorXd::Zero(mesh->nFaces());
+  for (int i = 0; i < 5; ++i) painter.dabAt(Eigen::Vector3d(1, 0, 0), -1, brush, mask);
+  EXPECT_GT(mask.maxCoeff(), 0.99);
+  EXPECT_LE(mask.maxCoeff(), 1.0);
+  EXPECT_GE(mask.minCoeff(), 0.0);
+  brush.mode = BrushMode::Unmask;
+  brush.strength = 1.0;
+  brush.falloff = Falloff::Constant;
+  painter.dabAt(Eigen::Vector3d(1, 0, 0), -1, brush, mask);
+  EXPECT_EQ(mask.maxCoeff(), 0.0);
+  BrushMode parsed;
+  for (BrushMode m : {BrushMode::Raise, BrushMode::Sharpen, BrushMode::Mask, BrushMode::Unmask})
+    EXPECT_TRUE(parseBrushMode(brushModeName(m), parsed) && parsed == m);
+  EXPECT_FALSE(parseBrushMode("sideways", parsed));
+}
+
 TEST(Brush, TheRegionFollowsTheSurface) {
   auto sphere = test::sphereMesh(16);
   TriMesh flat;

@@ -1,9 +1,9 @@
 // The editor without a window: document operations (open, rho, solve, export) with no renderer, and the ImGui
 // panels driven by a bare ImGui context (no backend, no GL), the idea of ImGui's example_null.
 
-#include "editor.h"
 #include "file_dialog.h"
 #include "script.h"
+#include "ui_test_util.h"
 
 #include "spin/obj_io.h"
 #include "spin/primitives.h"
@@ -22,80 +22,7 @@ namespace spin::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string tmpDir(const std::string& name) {
-  const std::string dir = std::string(SPIN_TEST_TMP_DIR) + "/ui/" + name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-/// A textured sphere OBJ and a rho image with one bright bump, written into `dir`.
-void writeAssets(const std::string& dir, int resolution = 8) {
-  ObjModel model = uvSphere(4 * resolution, 2 * resolution);
-  std::vector<Eigen::Vector3d> positions = model.positions;
-  ASSERT_TRUE(writeObj(dir + "/sphere.obj", model, positions).ok());
-  GrayImage image;
-  image.width = 64;
-  image.height = 32;
-  image.values.resize(64 * 32);
-  for (int y = 0; y < 32; ++y)
-    for (int x = 0; x < 64; ++x) {
-      const double dx = (x - 20) / 8.0, dy = (y - 16) / 6.0;
-      image.values[y * 64 + x] = 0.5 + 0.45 * std::exp(-(dx * dx + dy * dy));
-    }
-  ASSERT_TRUE(writeGrayPng(dir + "/rho.png", image).ok());
-  std::ofstream(dir + "/broken.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 3\n";
-}
-
-/// Settings of a test editor: no autosave unless asked.
-EditorSettings testSettings(const std::string& recent = "", bool autoSolve = true, const std::string& recovery = "") {
-  EditorSettings s;
-  s.recentFilesPath = recent;
-  s.autoSolve = autoSolve;
-  s.recoveryPath = recovery;
-  return s;
-}
-
-/// An ImGui context with no backend (ImGui's example_null): display size, a built font atlas, no ini file.
-struct HeadlessImGui {
-  HeadlessImGui() {
-    IMGUI_CHECKVERSION();
-    context = ImGui::CreateContext();
-    ImGuiIO& io = ImGui::GetIO();
-    io.IniFilename = nullptr;
-    io.DisplaySize = ImVec2(1280, 800);
-    io.DeltaTime = 1.0f / 60.0f;
-    unsigned char* pixels = nullptr;
-    int w = 0, h = 0;
-    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
-  }
-  ~HeadlessImGui() { ImGui::DestroyContext(context); }
-  ImGuiContext* context = nullptr;
-};
-
-/// One frame of the editor's loop on a bare ImGui context: panels, scene input, the scene's layout (no renderer
-/// draws), and with `poll` the solver's outcome.
-void headlessFrame(Editor& editor, bool poll) {
-  ImGui::NewFrame();
-  editor.drawUi();
-  editor.handleSceneInput();
-  ImGui::Render();
-  editor.drawScene(1280, 800);
-  if (poll) editor.pollSolver();
-}
-
-/// Polls like the frame loop until the editor has no solve in flight.
-bool waitForSolve(Editor& editor, double timeoutSeconds = 60) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (editor.solving()) {
-    editor.pollSolver();
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeoutSeconds) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  editor.pollSolver();
-  return true;
-}
+using namespace spin::app::testing;
 
 TEST(Editor, FailedOpenKeepsTheDocumentAndShowsTheMessage) {
   const std::string dir = tmpDir("open");
@@ -540,120 +467,6 @@ TEST(Editor, ABurstOfDabsDeliversOnlyTheNewestGeneration) {
   const SpinResult fresh = solver.solve(editor.effectiveRho(), editor.solveOptions());
   ASSERT_TRUE(fresh.status.ok());
   EXPECT_LT((fresh.positions - editor.document().deformed).cwiseAbs().maxCoeff(), 1e-6);
-}
-
-// Scripts are checked whole before they run: every problem names its line.
-TEST(Script, ParseChecksEveryLineBeforeRunning) {
-  Editor editor(testSettings()); // the command table: the editor's and its tools'
-  const ScriptTable& table = editor.scriptTable();
-  std::vector<ScriptCommand> commands;
-  ASSERT_TRUE(parseScriptText("# comment\n\nopen \"my mesh.obj\"  # trailing\nbrush radius 0.2 mode lower\n"
-                              "stroke surface 0 0 1 1 0 0\nstroke screen 10 20 30 40\nexpect qmean < 1.1\nquit\n",
-                              "s.txt", table, commands)
-                  .ok());
-  ASSERT_EQ(commands.size(), 6u);
-  EXPECT_EQ(commands[0].args[0], "my mesh.obj");
-  EXPECT_EQ(commands[0].line, 3);
-  EXPECT_EQ(commands[2].args.size(), 7u);
-  const std::pair<const char*, const char*> bad[] = {
-      {"open a.obj\nexplode\n", "s.txt:2: unknown command 'explode'"},
-      {"brush radius -1\n", "s.txt:1: radius must be > 0"},
-      {"brush mode sideways\n", "s.txt:1: the brush mode is"},
-      {"stroke surface 0 0\n", "s.txt:1: the points of a surface stroke have 3 numbers"},
-      {"stroke sideways 0 0 1\n", "s.txt:1: a stroke is"},
-      {"expect qmean ~ 1\n", "s.txt:1: the comparison is"},
-      {"wait -3\n", "s.txt:1: the timeout"},
-      {"open \"unclosed.obj\n", "s.txt:1: a quote is not closed"},
-      {"undo now\n", "s.txt:1: 'undo' takes 0 argument(s), got 1"}};
-  for (const auto& [text, expected] : bad) {
-    commands.assign(1, ScriptCommand{});
-    const Status s = parseScriptText(text, "s.txt", table, commands);
-    EXPECT_FALSE(s.ok()) << text;
-    EXPECT_EQ(s.message.rfind(expected, 0), 0u) << s.message;
-    EXPECT_TRUE(commands.empty());
-  }
-}
-
-// A script runs headless too (no renderer): strokes in surface coordinates, waits and expectations.
-TEST(Script, RunsStrokesWaitsAndExpectationsOnAHeadlessEditor) {
-  const std::string dir = tmpDir("script");
-  writeAssets(dir);
-  Editor editor(testSettings());
-  std::vector<ScriptCommand> commands;
-  ASSERT_TRUE(parseScriptText("open sphere.obj\nbrush radius 0.3 strength 0.5\nstroke surface 0 0 1 0.5 0 0.9\n"
-                              "wait\nexpect converged == 1\nexpect rho-max > 0.4\nexpect undo-depth == 1\n"
-                              "undo\nwait\nexpect rho-nonzero == 0\nexpect qmean > 5\nquit\nexpect never == 1\n",
-                              "run.txt", editor.scriptTable(), commands)
-                  .ok() == false); // 'never' is not a quantity: the whole script is refused
-  ASSERT_TRUE(parseScriptText("open sphere.obj\nbrush radius 0.3 strength 0.5\nstroke surface 0 0 1 0.5 0 0.9\n"
-                              "wait\nexpect converged == 1\nexpect rho-max > 0.4\nexpect undo-depth == 1\n"
-                              "undo\nwait\nexpect rho-nonzero == 0\nexpect qmean > 5\n",
-                              "run.txt", editor.scriptTable(), commands)
-                  .ok());
-  ScriptRunner runner(commands, "run.txt", dir);
-  int frames = 0;
-  while (runner.step(editor.scriptTable()) == ScriptRunner::State::Running && frames++ < 100000) {
-    editor.pollSolver();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_EQ(runner.state(), ScriptRunner::State::Failed);
-  EXPECT_EQ(runner.error().rfind("run.txt:11: expect: qmean is 1", 0), 0u) << runner.error(); // the last line
-  EXPECT_EQ(runner.log().size(), 10u);
-  EXPECT_GT(frames, 5); // the stroke and the waits took frames
-}
-
-TEST(FileDialog, ListsFoldersFirstAndFiltersByExtension) {
-  const std::string dir = tmpDir("dialog");
-  fs::create_directories(dir + "/sub");
-  std::ofstream(dir + "/b.OBJ") << "";
-  std::ofstream(dir + "/a.obj") << "";
-  std::ofstream(dir + "/c.png") << "";
-  std::ofstream(dir + "/.hidden.obj") << "";
-  std::vector<DirEntry> entries;
-  ASSERT_TRUE(listDirectory(dir, {".obj"}, false, entries).ok());
-  ASSERT_EQ(entries.size(), 3u);
-  EXPECT_TRUE(entries[0].isDirectory);
-  EXPECT_EQ(entries[0].name, "sub");
-  EXPECT_EQ(entries[1].name, "a.obj");
-  EXPECT_EQ(entries[2].name, "b.OBJ");
-  EXPECT_FALSE(listDirectory(dir + "/missing", {}, false, entries).ok());
-
-  FileDialog dialog;
-  dialog.open("Open", FileDialogMode::Open, {".obj"}, dir);
-  EXPECT_EQ(dialog.directory(), fs::path(dir).lexically_normal().string());
-  EXPECT_FALSE(dialog.submitPath("sub")); // a folder navigates
-  EXPECT_EQ(fs::path(dialog.directory()).filename(), "sub");
-  EXPECT_TRUE(dialog.goToParent());
-  EXPECT_FALSE(dialog.submitPath("nothing.obj"));
-  EXPECT_FALSE(dialog.error().empty());
-  EXPECT_TRUE(dialog.submitPath("a.obj"));
-  EXPECT_EQ(fs::path(dialog.path()).filename(), "a.obj");
-  EXPECT_FALSE(dialog.isOpen());
-
-  // Save: the extension is added, an existing file needs a second confirmation.
-  dialog.open("Save", FileDialogMode::Save, {".obj"}, dir + "/a.obj");
-  dialog.fileNameField() = "new";
-  EXPECT_TRUE(dialog.accept());
-  EXPECT_EQ(fs::path(dialog.path()).filename(), "new.obj");
-  dialog.open("Save", FileDialogMode::Save, {".obj"}, dir + "/a.obj");
-  EXPECT_FALSE(dialog.accept());
-  EXPECT_TRUE(dialog.accept());
-  EXPECT_EQ(fs::path(dialog.path()).filename(), "a.obj");
-}
-
-TEST(RecentFiles, KeepsEightNewestFirstWithoutDuplicates) {
-  const std::string dir = tmpDir("recent");
-  RecentFiles recent(dir + "/config/recent.txt");
-  ASSERT_TRUE(recent.load().ok()); // missing file: empty
-  for (int i = 0; i < 10; ++i) ASSERT_TRUE(recent.add(dir + "/m" + std::to_string(i) + ".obj").ok());
-  ASSERT_TRUE(recent.add(dir + "/m5.obj").ok());
-  RecentFiles reread(dir + "/config/recent.txt");
-  ASSERT_TRUE(reread.load().ok());
-  ASSERT_EQ(reread.paths().size(), 8u);
-  EXPECT_EQ(fs::path(reread.paths()[0]).filename(), "m5.obj");
-  EXPECT_EQ(fs::path(reread.paths()[1]).filename(), "m9.obj");
-  EXPECT_EQ(std::count(reread.paths().begin(), reread.paths().end(), reread.paths()[0]), 1);
-  EXPECT_FALSE(fs::exists(dir + "/config/recent.txt.tmp-spinpaint"));
 }
 
 } // namespace

@@ -35,6 +35,14 @@ void MaskTool::invert() {
   doc.maskChanged();
 }
 
+void MaskTool::set(const Eigen::VectorXd& mask) {
+  Document& doc = parts_.document;
+  if (!doc.loaded() || mask.size() != doc.mesh->nFaces()) return;
+  doc.beginEdit();
+  doc.mask = mask.cwiseMax(0.0).cwiseMin(1.0);
+  doc.maskChanged();
+}
+
 int MaskTool::maskedFaces() const {
   const Document& doc = parts_.document;
   return static_cast<int>((doc.mask.array() > 0.0).count());

@@ -19,6 +19,8 @@ public:
   void clear();  // no mask: everything is acted on
   void fill();   // the whole surface masked (1 everywhere)
   void invert(); // m -> 1 - m (no mask counts as 1 everywhere)
+  /// A given mask (#F in [0, 1]; values are clamped), one undoable edit.
+  void set(const Eigen::VectorXd& mask);
   /// Faces with a mask weight above 0.
   int maskedFaces() const;
 
