@@ -18,6 +18,8 @@ uniform float uBrushRadius; // <= 0: no brush ring
 uniform vec3 uBrushCenter;
 uniform vec3 uBrushColor;
 uniform bool uMaskTint; // tint the masked faces
+uniform float uAlpha;   // < 1: a translucent ghost, coloured uTint
+uniform vec3 uTint;
 
 out vec4 fragColor;
 
@@ -74,5 +76,6 @@ void main() {
     color = mix(color, uBrushColor, 0.10 * (1.0 - step(uBrushRadius, d)));
     color = mix(color, uBrushColor, ring);
   }
-  fragColor = vec4(color, 1.0);
+  if (uAlpha < 1.0) color = uTint * light + vec3(0.12) * specular;
+  fragColor = vec4(color, uAlpha);
 }

@@ -17,29 +17,62 @@ SolveJob SolveController::job(bool preview) const {
   return job;
 }
 
+std::uint64_t SolveController::submit(SolveJob job, SolveSummary::Kind kind) {
+  submittedOptions_ = options_;
+  submittedKind_ = kind;
+  awaiting_ = worker_.submit(std::move(job));
+  newest_ = awaiting_;
+  return awaiting_;
+}
+
+void SolveController::submitThrottled(SolveJob job, SolveSummary::Kind kind) {
+  // One live job in flight at a time: an edit during a running one waits for it (poll submits the newest then),
+  // so previews keep landing while the cursor moves instead of cancelling each other.
+  if (liveInFlight_ && worker_.busy()) {
+    wanted_ = std::move(job);
+    wantedKind_ = kind;
+    newest_ = ~std::uint64_t(0); // newer than anything submitted
+    return;
+  }
+  submit(std::move(job), kind);
+  liveInFlight_ = true;
+  wanted_.reset();
+}
+
 std::uint64_t SolveController::requestSolve() {
   if (!doc_.loaded()) {
     messages_.warning("nothing to solve: open a mesh first");
     return 0;
   }
-  submittedOptions_ = options_;
-  awaiting_ = worker_.submit(job(false));
-  previewInFlight_ = previewWanted_ = false;
-  return awaiting_;
+  liveInFlight_ = false;
+  wanted_.reset();
+  return submit(job(false), SolveSummary::Kind::Solve);
 }
 
 void SolveController::requestPreview() {
   if (!doc_.loaded()) return;
-  // One preview in flight at a time: an edit during a running preview waits for it (poll submits the newest rho
-  // then), so previews keep landing while the cursor moves instead of cancelling each other.
-  if (previewInFlight_ && worker_.busy()) {
-    previewWanted_ = true;
-    return;
-  }
-  submittedOptions_ = options_;
-  awaiting_ = worker_.submit(job(true));
-  previewInFlight_ = true;
-  previewWanted_ = false;
+  submitThrottled(job(true), SolveSummary::Kind::Preview);
+}
+
+std::uint64_t SolveController::requestReconstruction(std::shared_ptr<const Eigen::MatrixX4d> lambda,
+                                                     std::shared_ptr<const Eigen::MatrixX3d> placeOnto) {
+  if (!doc_.loaded() || !lambda) return 0;
+  SolveJob j = job(false);
+  j.lambda = std::move(lambda);
+  j.placeOnto = std::move(placeOnto);
+  submitThrottled(std::move(j), SolveSummary::Kind::Reconstruction);
+  return wanted_ ? 0 : awaiting_;
+}
+
+std::uint64_t SolveController::requestProjection(std::shared_ptr<const Eigen::MatrixX3d> target, double blend) {
+  if (!doc_.loaded() || !target) return 0;
+  SolveJob j = job(false);
+  j.projectOnto = target;
+  j.placeOnto = std::move(target);
+  j.blend = blend;
+  liveInFlight_ = false;
+  wanted_.reset();
+  return submit(std::move(j), SolveSummary::Kind::Projection);
 }
 
 void SolveController::edited(bool live) {
@@ -54,22 +87,29 @@ void SolveController::cancel() {
   if (!solving()) return;
   worker_.cancelAll();
   awaiting_ = 0;
-  previewInFlight_ = previewWanted_ = false;
+  liveInFlight_ = false;
+  wanted_.reset();
   messages_.info("solve cancelled");
 }
 
 void SolveController::meshChanged() {
   worker_.cancelAll(); // a solve of the old mesh must not land on the new one
   awaiting_ = 0;
-  previewInFlight_ = previewWanted_ = false;
+  liveInFlight_ = false;
+  wanted_.reset();
   last_ = SolveSummary{};
   lastError_.clear();
 }
 
 bool SolveController::poll() {
   const bool changed = take();
-  if (!worker_.busy()) previewInFlight_ = false;
-  if (previewWanted_ && !previewInFlight_ && doc_.loaded()) requestPreview(); // edits since the last preview
+  if (!worker_.busy()) liveInFlight_ = false;
+  if (wanted_ && !liveInFlight_ && doc_.loaded()) { // edits since the last live job
+    SolveJob next = std::move(*wanted_);
+    wanted_.reset();
+    submit(std::move(next), wantedKind_);
+    liveInFlight_ = true;
+  }
   return changed;
 }
 
@@ -108,6 +148,17 @@ bool SolveController::take() {
   last_.solverRebuilt = outcome->solverRebuilt;
   last_.seconds = outcome->seconds;
   last_.options = submittedOptions_;
+  last_.kind = outcome->mu.rows() > 0                                 ? SolveSummary::Kind::Projection
+               : r.preview                                            ? SolveSummary::Kind::Preview
+               : submittedKind_ == SolveSummary::Kind::Reconstruction ? SolveSummary::Kind::Reconstruction
+                                                                      : SolveSummary::Kind::Solve;
+  if (outcome->mu.rows() > 0) {
+    auto fit = std::make_shared<ProjectionFit>();
+    fit->mu = std::move(outcome->mu);
+    fit->alignedLambda = std::move(outcome->alignedLambda);
+    fit->rho = std::move(outcome->fittedRho);
+    last_.projection = std::move(fit);
+  }
   last_.result = std::move(r);
   last_.result.positions.resize(0, 3);
   last_.result.lambda.resize(0, 4);

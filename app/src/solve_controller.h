@@ -14,19 +14,31 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 
 namespace spin::app {
 
+/// What a projection found (Sec. 7.2), kept for its blend slider: the fitted similarities, the fitted rho and the
+/// solve's lambda aligned to mu.
+struct ProjectionFit {
+  Eigen::MatrixX4d mu, alignedLambda;
+  Eigen::VectorXd rho;
+};
+
 /// The last outcome shown (the positions live in Document::deformed).
 struct SolveSummary {
+  enum class Kind { Solve, Preview, Reconstruction, Projection };
   bool valid = false;
+  Kind kind = Kind::Solve;
   std::uint64_t generation = 0;
   SpinResult result; // positions and lambda cleared
   SetupTimes setupTimes;
   bool solverRebuilt = false;
   double seconds = 0; // wall time of the job
   SpinOptions options;
+  std::shared_ptr<const ProjectionFit> projection; // of a projection job
 };
 
 class SolveController {
@@ -44,6 +56,14 @@ public:
   void requestPreview();
   /// After an edit of rho: with auto-solve, a preview when `live`, else the converged solve.
   void edited(bool live);
+  /// The surface of a given lambda (a projection's blend, a Dirac sphere), placed onto `placeOnto` when given;
+  /// throttled like previews (one in flight, the newest waits). @return its generation (0 when it waits)
+  std::uint64_t requestReconstruction(std::shared_ptr<const Eigen::MatrixX4d> lambda,
+                                      std::shared_ptr<const Eigen::MatrixX3d> placeOnto = nullptr);
+  /// A projection onto `target` (same vertices and faces) with a blend: its fit lands in last().projection.
+  std::uint64_t requestProjection(std::shared_ptr<const Eigen::MatrixX3d> target, double blend);
+  /// The generation of the newest request (also a throttled one still waiting), 0 when none was made.
+  std::uint64_t newestRequest() const { return newest_; }
   void cancel();
   /// Takes a finished outcome, if any (UI thread, once per frame). @return true when the document changed
   bool poll();
@@ -61,6 +81,8 @@ public:
 
 private:
   SolveJob job(bool preview) const;
+  std::uint64_t submit(SolveJob job, SolveSummary::Kind kind);
+  void submitThrottled(SolveJob job, SolveSummary::Kind kind);
   bool take(); // poll's part that shows a finished outcome
 
   Document& doc_;
@@ -69,8 +91,11 @@ private:
   SpinOptions options_;
   SpinOptions submittedOptions_; // of the newest request (the only one whose outcome is shown)
   bool autoSolve_ = true;
-  std::uint64_t awaiting_ = 0; // generation submitted and not answered yet (0 = none)
-  bool previewInFlight_ = false, previewWanted_ = false;
+  std::uint64_t awaiting_ = 0;     // generation submitted and not answered yet (0 = none)
+  bool liveInFlight_ = false;      // a throttled job (preview, reconstruction) is running
+  std::optional<SolveJob> wanted_; // the newest throttled job, waiting for the running one
+  SolveSummary::Kind wantedKind_ = SolveSummary::Kind::Preview, submittedKind_ = SolveSummary::Kind::Solve;
+  std::uint64_t newest_ = 0;
   SolveSummary last_;
   std::string lastError_;
 };

@@ -105,54 +105,72 @@ ProjectionResult finishProjection(const std::shared_ptr<const TriMesh>& mesh, co
   o.placement = Placement::Unit;
   const SpinResult r = solver.reconstruct(lambda, o);
   if (!r.status.ok()) return p.status = r.status, p;
-  const Eigen::VectorXd w = vertexAreas(target, mesh->F);
-  const Similarity s = bestSimilarity(r.positions, target, w, false);
-  p.positions = s.apply(r.positions);
+  p.positions = placeOnto(*mesh, r.positions, target);
   const QuasiConformalStats q =
       quasiConformalStats(quasiConformalError(mesh->V, p.positions, mesh->F), faceAreas(mesh->V, mesh->F));
   p.qMean = q.mean;
   p.qMax = q.max;
-  const double radius = (target.rowwise() - target.colwise().mean()).rowwise().norm().maxCoeff();
-  p.distance = std::sqrt((p.positions - target).rowwise().squaredNorm().mean()) / radius;
+  p.distance = relativeDistance(p.positions, target);
   return p;
 }
 
 } // namespace
 
+Status fitSimilarities(const TriMesh& mesh, const Eigen::MatrixX3d& target, Eigen::MatrixX4d& mu,
+                       Eigen::VectorXd& rho) {
+  if (target.rows() != mesh.nVertices() || !target.allFinite())
+    return Status::invalid("the deformed mesh needs one finite position per vertex");
+  const Eigen::VectorXd areas = faceAreas(target, mesh.F);
+  for (int f = 0; f < mesh.nFaces(); ++f)
+    if (!(areas[f] > 1e-14 * areas.mean()))
+      return Status::invalid("face " + std::to_string(f + 1) + " of the deformed mesh has zero area");
+  mu = averageToVertices(mesh, faceSimilarities(mesh, target));
+  rho = fittedRho(mesh, mu);
+  return Status::success();
+}
+
+Eigen::MatrixX4d alignToSimilarities(const Eigen::MatrixX4d& lambdaIn, const Eigen::MatrixX4d& mu) {
+  Eigen::MatrixX4d lambda = lambdaIn;
+  const double mean = lambda.rowwise().squaredNorm().mean();
+  if (mean > 0) lambda *= std::sqrt(mu.rowwise().squaredNorm().mean() / mean);
+  // lambda q is a solution for every unit quaternion q: take the q that brings lambda closest to mu, the
+  // maximiser of sum_v <lambda_v q, mu_v> = q . sum_v L(lambda_v)^T mu_v.
+  Eigen::Vector4d g = Eigen::Vector4d::Zero();
+  for (Eigen::Index v = 0; v < lambda.rows(); ++v) {
+    const Quaternion l(lambda(v, 0), lambda(v, 1), lambda(v, 2), lambda(v, 3));
+    g += l.leftMatrix().transpose() * mu.row(v).transpose();
+  }
+  const Eigen::Vector4d best = g.norm() > 0 ? Eigen::Vector4d(g.normalized()) : Eigen::Vector4d(1, 0, 0, 0);
+  const Quaternion qb(best[0], best[1], best[2], best[3]);
+  for (Eigen::Index v = 0; v < lambda.rows(); ++v) {
+    const Quaternion l = Quaternion(lambda(v, 0), lambda(v, 1), lambda(v, 2), lambda(v, 3)) * qb;
+    lambda.row(v) << l.w, l.x, l.y, l.z;
+  }
+  return lambda;
+}
+
+Eigen::MatrixX3d placeOnto(const TriMesh& mesh, const Eigen::MatrixX3d& positions, const Eigen::MatrixX3d& target) {
+  const Eigen::VectorXd w = vertexAreas(target, mesh.F);
+  return bestSimilarity(positions, target, w, false).apply(positions);
+}
+
+double relativeDistance(const Eigen::MatrixX3d& positions, const Eigen::MatrixX3d& target) {
+  const double radius = (target.rowwise() - target.colwise().mean()).rowwise().norm().maxCoeff();
+  return std::sqrt((positions - target).rowwise().squaredNorm().mean()) / radius;
+}
+
 ProjectionResult projectDeformation(const std::shared_ptr<const TriMesh>& mesh, const Eigen::MatrixX3d& target,
                                     double blend, SpinOptions options) {
   ProjectionResult p;
-  if (target.rows() != mesh->nVertices() || !target.allFinite())
-    return p.status = Status::invalid("the deformed mesh needs one finite position per vertex"), p;
   if (!(blend >= 0 && blend <= 1)) return p.status = Status::invalid("the blend must be in [0, 1]"), p;
-  const Eigen::VectorXd areas = faceAreas(target, mesh->F);
-  for (int f = 0; f < mesh->nFaces(); ++f)
-    if (!(areas[f] > 1e-14 * areas.mean()))
-      return p.status = Status::invalid("face " + std::to_string(f + 1) + " of the deformed mesh has zero area"), p;
-  p.mu = averageToVertices(*mesh, faceSimilarities(*mesh, target));
-  p.rho = fittedRho(*mesh, p.mu);
+  p.status = fitSimilarities(*mesh, target, p.mu, p.rho);
+  if (!p.status.ok()) return p;
   SpinSolver solver(mesh);
   if (!solver.setupStatus().ok()) return p.status = solver.setupStatus(), p;
   options.placement = Placement::Unit;
   p.spin = solver.solve(p.rho, options);
   if (!p.spin.status.ok()) return p.status = p.spin.status, p;
-  // Blend: lambda and mu at the same overall scale and sign.
-  Eigen::MatrixX4d lambda = p.spin.lambda;
-  lambda *= std::sqrt(p.mu.rowwise().squaredNorm().mean()); // mean |lambda|^2 = 1 before
-  // lambda q is a solution for every unit quaternion q: take the q that brings lambda closest to mu, the
-  // maximiser of sum_v <lambda_v q, mu_v> = q . sum_v L(lambda_v)^T mu_v.
-  Eigen::Vector4d g = Eigen::Vector4d::Zero();
-  for (int v = 0; v < mesh->nVertices(); ++v) {
-    const Quaternion l(lambda(v, 0), lambda(v, 1), lambda(v, 2), lambda(v, 3));
-    g += l.leftMatrix().transpose() * p.mu.row(v).transpose();
-  }
-  const Eigen::Vector4d best = g.norm() > 0 ? Eigen::Vector4d(g.normalized()) : Eigen::Vector4d(1, 0, 0, 0);
-  const Quaternion qb(best[0], best[1], best[2], best[3]);
-  for (int v = 0; v < mesh->nVertices(); ++v) {
-    const Quaternion l = Quaternion(lambda(v, 0), lambda(v, 1), lambda(v, 2), lambda(v, 3)) * qb;
-    lambda.row(v) << l.w, l.x, l.y, l.z;
-  }
-  const Eigen::MatrixX4d mixed = (1 - blend) * lambda + blend * p.mu;
+  const Eigen::MatrixX4d mixed = (1 - blend) * alignToSimilarities(p.spin.lambda, p.mu) + blend * p.mu;
   return finishProjection(mesh, target, solver, mixed, p);
 }
 

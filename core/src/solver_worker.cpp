@@ -1,5 +1,7 @@
 #include "spin/solver_worker.h"
 
+#include "spin/projection.h"
+
 #include <chrono>
 #include <exception>
 #include <new>
@@ -9,6 +11,10 @@
 namespace spin {
 
 namespace {
+
+SolveStage stageOf(const SolveJob& job) {
+  return job.lambda ? SolveStage::Reconstructing : job.preview ? SolveStage::Previewing : SolveStage::Solving;
+}
 
 std::int64_t nowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -29,6 +35,8 @@ const char* solveStageName(SolveStage stage) {
     return "solving";
   case SolveStage::Previewing:
     return "previewing";
+  case SolveStage::Reconstructing:
+    return "reconstructing";
   }
   return "?";
 }
@@ -104,7 +112,7 @@ void SolverWorker::run() {
       // The start time first: a progress() that sees the generation also sees when the job started.
       startedNs_.store(nowNs(), std::memory_order_release);
       running_.store(pending.generation, std::memory_order_release);
-      setStage(pending.job.preview ? SolveStage::Previewing : SolveStage::Solving);
+      setStage(stageOf(pending.job));
     }
 
     SolveOutcome outcome = execute(pending);
@@ -132,6 +140,31 @@ void SolverWorker::run() {
   solver_.reset();
 }
 
+void SolverWorker::project(const SolveJob& job, const CancelToken& cancel, SolveOutcome& outcome) {
+  Status s = fitSimilarities(*job.mesh, *job.projectOnto, outcome.mu, outcome.fittedRho);
+  if (!s.ok()) {
+    outcome.result.status = s;
+    return;
+  }
+  SpinOptions o = job.options;
+  o.warmStart = false; // the fitted rho is far from the last one
+  const SpinResult solved = solver_->solve(outcome.fittedRho, o, cancel);
+  if (!solved.status.ok()) {
+    outcome.result = solved;
+    return;
+  }
+  outcome.alignedLambda = alignToSimilarities(solved.lambda, outcome.mu);
+  const Eigen::MatrixX4d mixed = (1 - job.blend) * outcome.alignedLambda + job.blend * outcome.mu;
+  outcome.result = solver_->reconstruct(mixed, job.options);
+  // The eigen solve's numbers, with the blend's surface and quality.
+  outcome.result.eigenvalue = solved.eigenvalue;
+  outcome.result.eigenResidual = solved.eigenResidual;
+  outcome.result.residualFloor = solved.residualFloor;
+  outcome.result.iterations = solved.iterations;
+  outcome.result.converged = solved.converged;
+  outcome.result.times = solved.times;
+}
+
 SolveOutcome SolverWorker::execute(const Pending& pending) {
   const SolveJob& job = pending.job;
   counters_.reset();
@@ -151,18 +184,24 @@ SolveOutcome SolverWorker::execute(const Pending& pending) {
         solver_ = std::make_unique<SpinSolver>(job.mesh);
         solverMeshVersion_ = job.meshVersion;
         outcome.solverRebuilt = true;
-        setStage(job.preview ? SolveStage::Previewing : SolveStage::Solving);
+        setStage(stageOf(job));
       }
       outcome.setupTimes = solver_->setupTimes();
       if (cancel.cancelled()) {
         outcome.result.status = Status::fail(StatusCode::Cancelled, "cancelled");
       } else if (!solver_->setupStatus().ok()) {
         outcome.result.status = solver_->setupStatus();
+      } else if (job.lambda) {
+        outcome.result = solver_->reconstruct(*job.lambda, job.options);
+      } else if (job.projectOnto) {
+        project(job, cancel, outcome);
       } else if (job.preview) {
         outcome.result = solver_->preview(job.rho, job.options, cancel);
       } else {
         outcome.result = solver_->solve(job.rho, job.options, cancel);
       }
+      if (job.placeOnto && outcome.result.status.ok() && outcome.result.positions.rows() == job.placeOnto->rows())
+        outcome.result.positions = placeOnto(*job.mesh, outcome.result.positions, *job.placeOnto);
     }
   } catch (const std::bad_alloc&) {
     solver_.reset(); // its state is unknown after a throw; the next job rebuilds it

@@ -95,8 +95,8 @@ std::string fragmentSource(const char* body) {
 
 struct Renderer::Internals {
   GLuint meshProgram = 0, overlayProgram = 0;
-  GLuint vao[2] = {0, 0};            // per surface
-  GLuint positionNormal[2] = {0, 0}; // per surface: 6 floats per corner
+  GLuint vao[3] = {0, 0, 0};            // per surface: original, deformed, target
+  GLuint positionNormal[3] = {0, 0, 0}; // per surface: 6 floats per corner
   GLuint uvBuffer = 0, rhoBuffer = 0, qualityBuffer = 0, maskBuffer = 0;
   bool hasMask = false;
   GLuint overlayVao = 0, overlayBuffer = 0;
@@ -105,8 +105,9 @@ struct Renderer::Internals {
   Eigen::MatrixX3i F;
   float rhoMaxAbs = 0;
   bool hasTexture = false;
-  float center[2][3] = {{0, 0, 0}, {0, 0, 0}};
-  float radius[2] = {1, 1};
+  float center[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  float radius[3] = {1, 1, 1};
+  bool hasTarget = false;
 
   void uploadPositions(int s, const Eigen::MatrixX3d& positions) {
     const Eigen::MatrixX3d N = vertexNormals(positions, F);
@@ -141,8 +142,8 @@ Renderer::Renderer() : d_(std::make_unique<Internals>()) {}
 Renderer::~Renderer() {
   glDeleteProgram(d_->meshProgram);
   glDeleteProgram(d_->overlayProgram);
-  glDeleteVertexArrays(2, d_->vao);
-  glDeleteBuffers(2, d_->positionNormal);
+  glDeleteVertexArrays(3, d_->vao);
+  glDeleteBuffers(3, d_->positionNormal);
   glDeleteBuffers(1, &d_->uvBuffer);
   glDeleteBuffers(1, &d_->rhoBuffer);
   glDeleteBuffers(1, &d_->qualityBuffer);
@@ -167,8 +168,8 @@ std::unique_ptr<Renderer> Renderer::create(std::string* error) {
   if (!d.meshProgram) return nullptr;
   d.overlayProgram = link(shaders::overlay_vert, fragmentSource(shaders::overlay_frag), error);
   if (!d.overlayProgram) return nullptr;
-  glGenVertexArrays(2, d.vao);
-  glGenBuffers(2, d.positionNormal);
+  glGenVertexArrays(3, d.vao);
+  glGenBuffers(3, d.positionNormal);
   glGenBuffers(1, &d.uvBuffer);
   glGenBuffers(1, &d.rhoBuffer);
   glGenBuffers(1, &d.qualityBuffer);
@@ -205,7 +206,8 @@ void Renderer::setMesh(const TriMesh& mesh) {
   glBindBuffer(GL_ARRAY_BUFFER, d.maskBuffer);
   glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), zeros.data(), GL_DYNAMIC_DRAW);
   d.hasMask = false;
-  for (int s = 0; s < 2; ++s) {
+  d.hasTarget = false;
+  for (int s = 0; s < 3; ++s) {
     glBindVertexArray(d.vao[s]);
     glBindBuffer(GL_ARRAY_BUFFER, d.positionNormal[s]);
     glBufferData(GL_ARRAY_BUFFER, n * 6 * sizeof(float), nullptr, GL_DYNAMIC_DRAW);
@@ -263,7 +265,8 @@ bool Renderer::hasTexture() const {
 
 void Renderer::updatePositions(Surface surface, const Eigen::MatrixX3d& positions) {
   SPIN_ASSERT(positions.rows() * 3 <= d_->nCorners || d_->F.rows() == 0, "positions do not match the mesh");
-  d_->uploadPositions(surface == Surface::Original ? 0 : 1, positions);
+  d_->uploadPositions(static_cast<int>(surface), positions);
+  if (surface == Surface::Target) d_->hasTarget = true;
 }
 
 void Renderer::setRho(const Eigen::VectorXd& rho) {
@@ -281,7 +284,7 @@ void Renderer::setQuality(const Eigen::VectorXd& q, double, double) {
 }
 
 void Renderer::bounds(Surface surface, float center[3], float* radius) const {
-  const int s = surface == Surface::Original ? 0 : 1;
+  const int s = static_cast<int>(surface);
   for (int k = 0; k < 3; ++k) center[k] = d_->center[s][k];
   *radius = d_->radius[s];
 }
@@ -315,6 +318,7 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
   glUniform3fv(glGetUniformLocation(d.meshProgram, "uBrushCenter"), 1, o.brushCenter);
   glUniform3fv(glGetUniformLocation(d.meshProgram, "uBrushColor"), 1, o.brushColor);
   glUniform1i(glGetUniformLocation(d.meshProgram, "uMaskTint"), o.maskTint && d.hasMask ? 1 : 0);
+  glUniform1f(glGetUniformLocation(d.meshProgram, "uAlpha"), 1.0f);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, d.texture);
   if (d.texture) {
@@ -323,9 +327,27 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
   }
   glUniform1i(glGetUniformLocation(d.meshProgram, "uTexture"), 0);
-  glBindVertexArray(d.vao[o.surface == Surface::Original ? 0 : 1]);
+  glBindVertexArray(d.vao[static_cast<int>(o.surface)]);
   glDrawArrays(GL_TRIANGLES, 0, d.nCorners);
   glBindVertexArray(0);
+  if (o.ghost && d.hasTarget && o.surface != Surface::Target) {
+    // The target over the surface, translucent and flat-coloured: depth-tested, not written, blended.
+    glUniform1i(glGetUniformLocation(d.meshProgram, "uMode"), static_cast<int>(View::Smooth));
+    glUniform1i(glGetUniformLocation(d.meshProgram, "uWireframe"), 0);
+    glUniform1f(glGetUniformLocation(d.meshProgram, "uBrushRadius"), 0.0f);
+    glUniform1i(glGetUniformLocation(d.meshProgram, "uMaskTint"), 0);
+    glUniform1f(glGetUniformLocation(d.meshProgram, "uAlpha"), o.ghostAlpha);
+    glUniform3fv(glGetUniformLocation(d.meshProgram, "uTint"), 1, o.ghostColor);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glBindVertexArray(d.vao[2]);
+    glDrawArrays(GL_TRIANGLES, 0, d.nCorners);
+    glBindVertexArray(0);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glUniform1f(glGetUniformLocation(d.meshProgram, "uAlpha"), 1.0f);
+  }
 
   if (o.colorBar && (o.view == View::Rho || o.view == View::QuasiConformal)) {
     // A vertical bar at the right edge: bottom = -range (rho) or Q = 1, top = +range or Q = 1.5.

@@ -28,6 +28,16 @@ namespace {
 using namespace spin;
 using Clock = std::chrono::steady_clock;
 
+/// A solve (or, with preview, a live preview) request for the worker.
+SolveJob makeJob(std::shared_ptr<const TriMesh> mesh, const Eigen::VectorXd& rho, bool preview) {
+  SolveJob job;
+  job.mesh = std::move(mesh);
+  job.meshVersion = 1;
+  job.rho = rho;
+  job.preview = preview;
+  return job;
+}
+
 struct Studio {
   std::unique_ptr<headless::OsMesaContext> context;
   std::unique_ptr<render::Renderer> renderer;
@@ -80,7 +90,7 @@ Studio& studio(int N) {
     if (!s->renderer) std::abort();
     s->renderer->setMesh(*mesh);
     s->camera.frame({0, 0, 0}, 1.0f);
-    SolveJob job{s->mesh, 1, s->rho, SpinOptions{}, false};
+    SolveJob job = makeJob(s->mesh, s->rho, false);
     show(*s, waitFor(s->worker, s->worker.submit(job)));
   }
   return *s;
@@ -116,7 +126,7 @@ void BM_DabToScreen(benchmark::State& state) {
     dab(s);
     const auto t0 = Clock::now(); // the dab has ended
     // As the editor does it: the dab's rho goes to the renderer while the worker solves.
-    SolveJob job{s.mesh, 1, s.rho, SpinOptions{}, true};
+    SolveJob job = makeJob(s.mesh, s.rho, true);
     const std::uint64_t g = s.worker.submit(job);
     s.renderer->setRho(s.rho);
     const SolveOutcome o = waitFor(s.worker, g);
@@ -140,7 +150,7 @@ void BM_StrokeEndToConverged(benchmark::State& state) {
   for (auto _ : state) {
     for (int i = 0; i < 5; ++i) dab(s); // the stroke (not timed)
     const auto t0 = Clock::now();
-    SolveJob job{s.mesh, 1, s.rho, SpinOptions{}, false};
+    SolveJob job = makeJob(s.mesh, s.rho, false);
     const SolveOutcome o = waitFor(s.worker, s.worker.submit(job));
     if (!o.result.status.ok()) state.SkipWithError(o.result.status.message.c_str());
     show(s, o);
@@ -160,7 +170,7 @@ void BM_FramesWhileSolving(benchmark::State& state) {
   double frames = 0, time = 0;
   for (auto _ : state) {
     for (int i = 0; i < 5; ++i) dab(s);
-    const std::uint64_t g = s.worker.submit(SolveJob{s.mesh, 1, s.rho, SpinOptions{}, false});
+    const std::uint64_t g = s.worker.submit(makeJob(s.mesh, s.rho, false));
     const auto t0 = Clock::now();
     std::optional<SolveOutcome> o;
     int n = 0;

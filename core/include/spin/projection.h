@@ -24,6 +24,19 @@ struct ProjectionResult {
   double distance = 0;        // rms vertex distance to the target / the target's radius
 };
 
+// === The pieces (the editor runs them on its solver thread and blends live)
+
+/// Checks the target (one finite position per vertex, no zero-area face), then mu (the best-fit similarities
+/// averaged to the vertices, #V quaternions) and the fitted rho (#F).
+Status fitSimilarities(const TriMesh& mesh, const Eigen::MatrixX3d& target, Eigen::MatrixX4d& mu, Eigen::VectorXd& rho);
+/// lambda at mu's overall scale, right-multiplied by the unit quaternion that brings it closest to mu (lambda q
+/// is a solution for every unit q): the lambda that blends with mu.
+Eigen::MatrixX4d alignToSimilarities(const Eigen::MatrixX4d& lambda, const Eigen::MatrixX4d& mu);
+/// positions placed onto the target by the best similarity (least squares, the target's vertex areas).
+Eigen::MatrixX3d placeOnto(const TriMesh& mesh, const Eigen::MatrixX3d& positions, const Eigen::MatrixX3d& target);
+/// rms vertex distance to the target / the target's radius (about its mean).
+double relativeDistance(const Eigen::MatrixX3d& positions, const Eigen::MatrixX3d& target);
+
 /// @param target  #V by 3 positions of the deformed mesh (same vertices and faces as `mesh`)
 /// @param blend   t in [0, 1]: lambda_t = (1 - t) lambda + t mu
 ProjectionResult projectDeformation(const std::shared_ptr<const TriMesh>& mesh, const Eigen::MatrixX3d& target,

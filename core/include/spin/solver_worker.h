@@ -34,6 +34,16 @@ struct SolveJob {
   Eigen::VectorXd rho;                 // #F rho per face (a copy)
   SpinOptions options;
   bool preview = false; // SpinSolver::preview (previous factor, few steps) instead of solve
+  // Instead of solving for rho: the surface of this similarity field (SpinSolver::reconstruct; #V quaternions),
+  // e.g. a blend of a projection or a Dirac sphere. No factorisation of E.
+  std::shared_ptr<const Eigen::MatrixX4d> lambda;
+  // A projection (Sec. 7.2): the similarities mu of this deformation and the rho fitted to them replace `rho`;
+  // the solve's lambda, aligned to mu, is blended with mu by `blend` (0: the spin transformation). The outcome
+  // carries mu, rho and the aligned lambda.
+  std::shared_ptr<const Eigen::MatrixX3d> projectOnto;
+  double blend = 0;
+  // Placed onto these positions by the best similarity afterwards (a projection's target), when set.
+  std::shared_ptr<const Eigen::MatrixX3d> placeOnto;
 };
 
 /// The answer to the newest job, taken by the UI thread.
@@ -44,15 +54,20 @@ struct SolveOutcome {
   bool solverRebuilt = false;    // this job built a new SpinSolver (first job, or a new meshVersion)
   SetupTimes setupTimes;         // of the solver that did the job (seconds, once per mesh)
   double seconds = 0;            // wall time of the whole job, set-up included
+  // Of a projection job: the fitted similarities, the fitted rho and the solve's lambda aligned to mu.
+  Eigen::MatrixX4d mu, alignedLambda;
+  Eigen::VectorXd fittedRho;
 };
 
 /// What the worker is doing now.
 enum class SolveStage {
   Idle,
-  Waiting,   // submitted, not picked up by the thread yet
-  Setup,     // building the SpinSolver for a new mesh (pattern, analysis, Laplacian)
-  Solving,   // SpinSolver::solve
-  Previewing // SpinSolver::preview
+  Waiting,       // submitted, not picked up by the thread yet
+  Setup,         // building the SpinSolver for a new mesh (pattern, analysis, Laplacian)
+  Solving,       // SpinSolver::solve
+  Previewing,    // SpinSolver::preview
+  Reconstructing // the surface of a given lambda
+
 };
 const char* solveStageName(SolveStage stage);
 
@@ -109,6 +124,7 @@ private:
 
   void run(); // the thread's body
   SolveOutcome execute(const Pending& pending);
+  void project(const SolveJob& job, const CancelToken& cancel, SolveOutcome& outcome);
   void setStage(SolveStage stage) { stage_.store(static_cast<int>(stage), std::memory_order_release); }
 
   // === Guarded by mutex_

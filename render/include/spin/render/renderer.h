@@ -33,7 +33,8 @@ enum class View {
 const char* viewName(View v);
 bool parseView(const std::string& name, View& out);
 
-enum class Surface { Original, Deformed };
+/// The surfaces a renderer holds: the mesh as read, the solution, and a target (a projection's deformation).
+enum class Surface { Original, Deformed, Target };
 
 struct DrawOptions {
   View view = View::Texture;
@@ -51,6 +52,10 @@ struct DrawOptions {
   float brushCenter[3] = {0.0f, 0.0f, 0.0f};
   float brushColor[3] = {1.0f, 1.0f, 1.0f};
   bool maskTint = true; // tint the masked faces (Renderer::setMask)
+  // The Target surface drawn over this one, translucent (when a target was uploaded with updatePositions).
+  bool ghost = false;
+  float ghostColor[3] = {0.95f, 0.55f, 0.15f};
+  float ghostAlpha = 0.35f;
 };
 
 /// Pixel rectangle to draw into, in the current framebuffer (origin bottom-left, as glViewport).
@@ -64,7 +69,8 @@ public:
   static std::unique_ptr<Renderer> create(std::string* error);
   ~Renderer();
 
-  /// Uploads a new mesh (both surfaces start at the original positions). Clears rho, quality and texture.
+  /// Uploads a new mesh (every surface starts at the original positions; no target). Clears rho, quality,
+  /// mask and texture.
   void setMesh(const TriMesh& mesh);
   /// Loads the diffuse texture (stb_image; flipped so v = 0 is the image's bottom row). Keeps the previous one
   /// and returns InvalidInput when the file cannot be read.
