@@ -166,6 +166,7 @@ if(SPIN_BUILD_GUI)
     app/src/panels/solve_summary.cpp
     app/src/panels/status_bar.cpp
     app/src/tools/brush_tool.cpp
+    app/src/tools/bump_tool.cpp
     app/src/tools/display_panel.cpp
     app/src/tools/filters_tool.cpp
     app/src/tools/mask_tool.cpp

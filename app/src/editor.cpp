@@ -2,6 +2,7 @@
 
 #include "keymap.h"
 #include "tools/brush_tool.h"
+#include "tools/bump_tool.h"
 #include "tools/display_panel.h"
 #include "tools/filters_tool.h"
 #include "tools/mask_tool.h"
@@ -32,6 +33,9 @@ Editor::Editor(EditorSettings settings)
   tools_.push_back(std::move(brush));
   tools_.push_back(std::make_unique<MaskTool>(parts, *brush_));
   tools_.push_back(std::make_unique<FiltersTool>(parts));
+  auto bump = std::make_unique<BumpTool>(parts);
+  bump_ = bump.get();
+  tools_.push_back(std::move(bump));
   tools_.push_back(std::make_unique<SolverPanel>(parts));
   tools_.push_back(std::make_unique<DisplayPanel>(parts));
   addScriptCommands();
@@ -177,11 +181,23 @@ void Editor::openDropped(const std::vector<std::string>& paths) {
       requestOpen(p);
       meshOpened = true;
     } else if (isImagePath(p)) {
-      rhoSource_->loadImage(p, doc_.image.scale);
+      if (doc_.loaded() && doc_.mesh->hasUV && droppedImage_.empty()) {
+        droppedImage_ = p; // the question: rho image or displacement?
+        openDropPopup_ = true;
+      } else {
+        rhoSource_->loadImage(p, doc_.image.scale);
+      }
     } else {
       messages_.warning("cannot open " + fileName(p) + ": drop an .obj mesh or a ρ image");
     }
   }
+}
+
+void Editor::answerDropQuestion(int answer) {
+  const std::string path = std::move(droppedImage_);
+  droppedImage_.clear();
+  if (answer == 0) rhoSource_->loadImage(path, doc_.image.scale);
+  if (answer == 1) bump_->loadImage(path);
 }
 
 Status Editor::exportDeformed(const std::string& path, ExportFrame frame) {

@@ -39,6 +39,7 @@
 namespace spin::app {
 
 class BrushTool;
+class BumpTool;
 class RhoSourceTool;
 
 struct EditorSettings {
@@ -84,8 +85,13 @@ public:
   void requestOpen(const std::string& path);
   /// Loads an OBJ. On failure the previous document stays and a modal shows the message.
   Status openMesh(const std::string& path);
-  /// Opens dropped files: the first .obj or session as the document, an image as the rho image.
+  /// Opens dropped files: the first .obj or session as the document; an image asks whether it is the rho image
+  /// or a displacement for a conformal bump (without a textured mesh it is the rho image).
   void openDropped(const std::vector<std::string>& paths);
+  /// The question about a dropped image is up.
+  bool dropQuestionShown() const { return !droppedImage_.empty(); }
+  /// Answers it: 0 the rho image, 1 a displacement (bump), 2 cancel.
+  void answerDropQuestion(int answer);
   /// Writes the model with the deformed positions (unused `v` keep theirs), atomically: UVs, normals' indices,
   /// materials, groups and the face order as read; the MTL and the texture beside it when they are not there.
   Status exportDeformed(const std::string& path, ExportFrame frame = ExportFrame::Original);
@@ -195,6 +201,7 @@ private:
   void openExportDialog();
   void openScreenshotDialog();
   void decorate(render::DrawOptions& options) const;
+  void drawDropQuestion();
 
   // === Parts (in construction order)
   Messages messages_;
@@ -208,11 +215,14 @@ private:
   std::vector<std::unique_ptr<Tool>> tools_; // in the Tools panel's order
   BrushTool* brush_ = nullptr;
   RhoSourceTool* rhoSource_ = nullptr;
+  BumpTool* bump_ = nullptr;
   ScriptTable script_;
 
   // === UI state
   ScreenshotOptions screenshotOptions_;
   bool exportNormalised_ = false;
+  std::string droppedImage_; // waiting for the answer to the drop question
+  bool openDropPopup_ = false;
   bool showTools_ = true, showInspector_ = true, showHelp_ = false, showMessages_ = false;
   bool quit_ = false;
   float toolsWidth_ = 330.0f, inspectorWidth_ = 320.0f;

@@ -42,6 +42,30 @@ void Editor::drawUi() {
   if (showMessages_) drawMessagesWindow(messages_, showMessages_);
   dialogs_.draw();
   drawModals(doc_, messages_, session_);
+  drawDropQuestion();
+}
+
+void Editor::drawDropQuestion() {
+  const char* title = "A dropped image";
+  if (openDropPopup_) {
+    ImGui::OpenPopup(title);
+    openDropPopup_ = false;
+  }
+  ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::Text("Use %s as", fileName(droppedImage_).c_str());
+  int answer = -1;
+  if (ImGui::Button("the ρ image", ImVec2(160, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter)))
+    answer = 0;
+  ImGui::SameLine();
+  if (ImGui::Button("a displacement (bump)", ImVec2(180, 0))) answer = 1;
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel", ImVec2(100, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) answer = 2;
+  if (answer >= 0) {
+    ImGui::CloseCurrentPopup();
+    answerDropQuestion(answer);
+  }
+  ImGui::EndPopup();
 }
 
 void Editor::drawToolsPanel() {

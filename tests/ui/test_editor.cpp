@@ -101,6 +101,8 @@ TEST(Editor, DroppedFilesOpenTheMeshAndTheRhoImage) {
   Editor editor(testSettings());
   editor.openDropped({dir + "/notes.txt", dir + "/sphere.obj", dir + "/rho.png"});
   ASSERT_TRUE(editor.document().loaded());
+  ASSERT_TRUE(editor.dropQuestionShown()); // an image on a textured mesh: rho image or displacement?
+  editor.answerDropQuestion(0);
   EXPECT_EQ(fs::path(editor.rhoImagePath()).filename(), "rho.png");
   EXPECT_GT(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(editor.errorCount(), 0); // the text file is a warning
