@@ -170,6 +170,7 @@ if(SPIN_BUILD_GUI)
     app/src/tools/display_panel.cpp
     app/src/tools/filters_tool.cpp
     app/src/tools/mask_tool.cpp
+    app/src/tools/projection_tool.cpp
     app/src/tools/rho_source_tool.cpp
     app/src/tools/solver_panel.cpp)
   target_include_directories(spin_editor PUBLIC app/src)

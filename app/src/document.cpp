@@ -200,6 +200,8 @@ void Document::adopt(PreparedMesh p) {
   dirty = false;
   history.clear(); // rho of another mesh cannot come back
   mask.resize(0);
+  target.reset();
+  targetChanged();
   deformed = mesh->V;
   hasDeformed = false;
   shownGeneration = 0;

@@ -117,8 +117,12 @@ public:
   std::uint64_t shownGeneration = 0; // solver generation of `deformed`
   Eigen::VectorXd quality;           // #F quasi-conformal error of `deformed` (empty when not computed)
 
+  // === A target deformation of the same mesh (a projection's, Sec. 7.2): drawn as a ghost or beside
+  std::shared_ptr<const Eigen::MatrixX3d> target; // #V by 3, or none
+  void targetChanged() { ++targetRevision; }
+
   // === Change tracking: the viewport uploads what changed since it last drew
-  std::uint64_t rhoRevision = 0, maskRevision = 0, deformedRevision = 0;
+  std::uint64_t rhoRevision = 0, maskRevision = 0, deformedRevision = 0, targetRevision = 0;
   void rhoChanged() { ++rhoRevision; }
   void maskChanged() { ++maskRevision; }
   void deformedChanged() { ++deformedRevision; }

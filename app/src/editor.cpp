@@ -6,6 +6,7 @@
 #include "tools/display_panel.h"
 #include "tools/filters_tool.h"
 #include "tools/mask_tool.h"
+#include "tools/projection_tool.h"
 #include "tools/rho_source_tool.h"
 #include "tools/solver_panel.h"
 
@@ -36,6 +37,7 @@ Editor::Editor(EditorSettings settings)
   auto bump = std::make_unique<BumpTool>(parts);
   bump_ = bump.get();
   tools_.push_back(std::move(bump));
+  tools_.push_back(std::make_unique<ProjectionTool>(parts));
   tools_.push_back(std::make_unique<SolverPanel>(parts));
   tools_.push_back(std::make_unique<DisplayPanel>(parts));
   addScriptCommands();
@@ -232,7 +234,7 @@ Status Editor::exportDeformed(const std::string& path, ExportFrame frame) {
 }
 
 Status Editor::screenshot(const std::string& path, const ScreenshotOptions& options) {
-  const Status s = viewport_.screenshot(path, options);
+  const Status s = viewport_.screenshot(path, options, [this](render::DrawOptions& o) { decorate(o); });
   if (s.ok())
     messages_.info("screenshot " + path);
   else

@@ -55,18 +55,22 @@ void SolveController::requestPreview() {
 }
 
 std::uint64_t SolveController::requestReconstruction(std::shared_ptr<const Eigen::MatrixX4d> lambda,
-                                                     std::shared_ptr<const Eigen::MatrixX3d> placeOnto) {
+                                                     std::shared_ptr<const Eigen::MatrixX3d> placeOnto,
+                                                     const void* owner) {
   if (!doc_.loaded() || !lambda) return 0;
   SolveJob j = job(false);
+  j.tag = reinterpret_cast<std::uintptr_t>(owner);
   j.lambda = std::move(lambda);
   j.placeOnto = std::move(placeOnto);
   submitThrottled(std::move(j), SolveSummary::Kind::Reconstruction);
   return wanted_ ? 0 : awaiting_;
 }
 
-std::uint64_t SolveController::requestProjection(std::shared_ptr<const Eigen::MatrixX3d> target, double blend) {
+std::uint64_t SolveController::requestProjection(std::shared_ptr<const Eigen::MatrixX3d> target, double blend,
+                                                 const void* owner) {
   if (!doc_.loaded() || !target) return 0;
   SolveJob j = job(false);
+  j.tag = reinterpret_cast<std::uintptr_t>(owner);
   j.projectOnto = target;
   j.placeOnto = std::move(target);
   j.blend = blend;
@@ -148,6 +152,7 @@ bool SolveController::take() {
   last_.solverRebuilt = outcome->solverRebuilt;
   last_.seconds = outcome->seconds;
   last_.options = submittedOptions_;
+  last_.owner = reinterpret_cast<const void*>(outcome->tag);
   last_.kind = outcome->mu.rows() > 0                                 ? SolveSummary::Kind::Projection
                : r.preview                                            ? SolveSummary::Kind::Preview
                : submittedKind_ == SolveSummary::Kind::Reconstruction ? SolveSummary::Kind::Reconstruction

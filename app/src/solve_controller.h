@@ -32,6 +32,7 @@ struct SolveSummary {
   enum class Kind { Solve, Preview, Reconstruction, Projection };
   bool valid = false;
   Kind kind = Kind::Solve;
+  const void* owner = nullptr; // the tool that asked for it (nullptr: the document's own solve)
   std::uint64_t generation = 0;
   SpinResult result; // positions and lambda cleared
   SetupTimes setupTimes;
@@ -59,9 +60,9 @@ public:
   /// The surface of a given lambda (a projection's blend, a Dirac sphere), placed onto `placeOnto` when given;
   /// throttled like previews (one in flight, the newest waits). @return its generation (0 when it waits)
   std::uint64_t requestReconstruction(std::shared_ptr<const Eigen::MatrixX4d> lambda,
-                                      std::shared_ptr<const Eigen::MatrixX3d> placeOnto = nullptr);
+                                      std::shared_ptr<const Eigen::MatrixX3d> placeOnto, const void* owner);
   /// A projection onto `target` (same vertices and faces) with a blend: its fit lands in last().projection.
-  std::uint64_t requestProjection(std::shared_ptr<const Eigen::MatrixX3d> target, double blend);
+  std::uint64_t requestProjection(std::shared_ptr<const Eigen::MatrixX3d> target, double blend, const void* owner);
   /// The generation of the newest request (also a throttled one still waiting), 0 when none was made.
   std::uint64_t newestRequest() const { return newest_; }
   void cancel();

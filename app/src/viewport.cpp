@@ -94,7 +94,8 @@ std::vector<std::pair<render::Surface, render::Viewport>> Viewport::layout(const
     return {{render::Surface::Deformed, area}};
   case SurfaceMode::SideBySide: {
     const int half = area.width / 2;
-    return {{render::Surface::Original, {area.x, area.y, half, area.height}},
+    const render::Surface left = targetBeside && doc_.target ? render::Surface::Target : render::Surface::Original;
+    return {{left, {area.x, area.y, half, area.height}},
             {render::Surface::Deformed, {area.x + half, area.y, area.width - half, area.height}}};
   }
   }
@@ -113,6 +114,7 @@ std::optional<SurfaceHit> Viewport::pick(float windowX, float windowY) const {
   const int py = framebufferHeight_ - 1 - static_cast<int>(windowY * scaleY_);
   for (const auto& [surface, vp] : layout(sceneViewport_)) {
     if (px < vp.x || py < vp.y || px >= vp.x + vp.width || py >= vp.y + vp.height) continue;
+    if (surface == render::Surface::Target) return std::nullopt; // a target is shown, not painted
     // The ray through the pixel, from the near to the far plane.
     const float aspect = static_cast<float>(vp.width) / static_cast<float>(vp.height);
     const glm::mat4 inverse = glm::inverse(camera.projection(aspect) * camera.view());
@@ -207,7 +209,7 @@ void Viewport::upload() {
       }
     }
     uploadedMesh_ = doc_.meshVersion;
-    uploadedRho_ = uploadedMask_ = uploadedDeformed_ = ~std::uint64_t(0);
+    uploadedRho_ = uploadedMask_ = uploadedDeformed_ = uploadedTarget_ = ~std::uint64_t(0);
   }
   if (uploadedRho_ != doc_.rhoRevision) {
     if (doc_.rho.size() == doc_.mesh->nFaces()) renderer_->setRho(doc_.effectiveRho());
@@ -221,6 +223,11 @@ void Viewport::upload() {
       renderer_->updatePositions(render::Surface::Deformed, doc_.mesh->V);
     }
     uploadedDeformed_ = doc_.deformedRevision;
+  }
+  if (uploadedTarget_ != doc_.targetRevision) {
+    if (doc_.target && doc_.target->rows() == doc_.mesh->nVertices())
+      renderer_->updatePositions(render::Surface::Target, *doc_.target);
+    uploadedTarget_ = doc_.targetRevision;
   }
   if (uploadedMask_ != doc_.maskRevision) {
     renderer_->setMask(doc_.mask.size() == doc_.mesh->nFaces() ? doc_.mask : Eigen::VectorXd());
@@ -245,7 +252,7 @@ void Viewport::drawScene(int framebufferWidth, int framebufferHeight, const Deco
   for (const auto& [surface, viewport] : layout(area)) {
     render::DrawOptions o = draw;
     o.surface = surface;
-    if (surfaceMode == SurfaceMode::SideBySide && surface == render::Surface::Original) o.colorBar = false;
+    if (surfaceMode == SurfaceMode::SideBySide && surface != render::Surface::Deformed) o.colorBar = false;
     if (decorate) decorate(o);
     renderer_->draw(camera, o, viewport);
   }
@@ -255,7 +262,7 @@ void Viewport::drawScene(int framebufferWidth, int framebufferHeight, const Deco
   }
 }
 
-Status Viewport::screenshot(const std::string& path, const ScreenshotOptions& options) {
+Status Viewport::screenshot(const std::string& path, const ScreenshotOptions& options, const Decorate& decorate) {
   int w = options.width > 0 ? options.width : sceneViewport_.width;
   int h = options.height > 0 ? options.height : sceneViewport_.height;
   if (w <= 0 || h <= 0) w = 1280, h = 800;
@@ -272,7 +279,8 @@ Status Viewport::screenshot(const std::string& path, const ScreenshotOptions& op
         for (const auto& [surface, viewport] : layout(target)) {
           render::DrawOptions part = o;
           part.surface = surface;
-          if (surfaceMode == SurfaceMode::SideBySide && surface == render::Surface::Original) part.colorBar = false;
+          if (surfaceMode == SurfaceMode::SideBySide && surface != render::Surface::Deformed) part.colorBar = false;
+          if (decorate) decorate(part);
           renderer_->draw(camera, part, viewport);
         }
       },

@@ -59,6 +59,8 @@ public:
   render::OrbitCamera camera;
   render::DrawOptions draw;
   SurfaceMode surfaceMode = SurfaceMode::Deformed;
+  /// Side by side shows the document's target (a projection's) on the left instead of the original.
+  bool targetBeside = false;
 
   // === Layout (set by the panels every frame)
   void setFramebufferScale(float x, float y);
@@ -90,7 +92,7 @@ public:
   /// Draws into the view left between the panels of a framebuffer of the given size (pixels).
   void drawScene(int framebufferWidth, int framebufferHeight, const Decorate& decorate);
   /// Renders the scene (without the panels) offscreen and writes a PNG.
-  Status screenshot(const std::string& path, const ScreenshotOptions& options);
+  Status screenshot(const std::string& path, const ScreenshotOptions& options, const Decorate& decorate = nullptr);
   /// Uploads what changed in the document (called by drawScene; for tests and benchmarks too).
   void upload();
 
@@ -114,7 +116,7 @@ private:
   mutable TriangleBvh bvhDeformed_;
   mutable std::uint64_t bvhDeformedRevision_ = 0, bvhMeshVersion_ = 0;
   // What the renderer holds.
-  std::uint64_t uploadedMesh_ = 0, uploadedRho_ = 0, uploadedMask_ = 0, uploadedDeformed_ = 0;
+  std::uint64_t uploadedMesh_ = 0, uploadedRho_ = 0, uploadedMask_ = 0, uploadedDeformed_ = 0, uploadedTarget_ = 0;
 };
 
 } // namespace spin::app

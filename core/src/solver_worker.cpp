@@ -173,6 +173,7 @@ SolveOutcome SolverWorker::execute(const Pending& pending) {
   SolveOutcome outcome;
   outcome.generation = pending.generation;
   outcome.meshVersion = job.meshVersion;
+  outcome.tag = job.tag;
   // Job boundary: an exception leaving a std::thread is std::terminate, so everything is caught here.
   try {
     if (!job.mesh) {

@@ -248,5 +248,61 @@ TEST_F(RenderTest, NewPositionsMoveTheSurface) {
   EXPECT_EQ(draw(o).rgba, before.rgba);
 }
 
+// The mask: a blue tint on the masked faces only (here the half x > 0, which the camera sees on its right),
+// nothing without a mask or with the tint off; matches its golden.
+TEST_F(RenderTest, TheMaskTintsTheMaskedFacesOnly) {
+  camera_.azimuth = 0;
+  camera_.elevation = 0; // looking down -Z: +X is right
+  DrawOptions o;
+  o.view = View::Smooth;
+  o.surface = Surface::Original;
+  const Image plain = draw(o);
+  Eigen::VectorXd mask(mesh_.nFaces());
+  for (int f = 0; f < mesh_.nFaces(); ++f)
+    mask[f] = mesh_.V(mesh_.F(f, 0), 0) + mesh_.V(mesh_.F(f, 1), 0) + mesh_.V(mesh_.F(f, 2), 0) > 0 ? 1.0 : 0.0;
+  renderer_->setMask(mask);
+  const Image tinted = draw(o);
+  const auto blue = [](const std::uint8_t* p) { return p[2] > p[0] + 40; };
+  int left = 0, right = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x)
+      if (blue(tinted.at(x, y))) (x < kSize / 2 - 4 ? left : right) += 1;
+  EXPECT_EQ(countPixels(plain, blue), 0);
+  EXPECT_GT(right, kSize * kSize / 8);
+  EXPECT_EQ(left, 0);
+  compareWithGolden("mask", tinted);
+  o.maskTint = false;
+  EXPECT_EQ(draw(o).rgba, plain.rgba);
+  o.maskTint = true;
+  renderer_->setMask(Eigen::VectorXd());
+  EXPECT_EQ(draw(o).rgba, plain.rgba);
+}
+
+// The ghost: a target surface drawn translucent over the surface, seen where it sticks out (here a copy moved
+// right), and only when asked for and when a target was uploaded.
+TEST_F(RenderTest, TheGhostShowsTheTargetOverTheSurface) {
+  camera_.azimuth = 0;
+  camera_.elevation = 0;
+  DrawOptions o;
+  o.view = View::Smooth;
+  o.surface = Surface::Deformed;
+  const Image plain = draw(o);
+  o.ghost = true;
+  EXPECT_EQ(draw(o).rgba, plain.rgba); // no target yet
+  Eigen::MatrixX3d moved = mesh_.V;
+  moved.col(0).array() += 0.6;
+  renderer_->updatePositions(Surface::Target, moved);
+  const Image ghost = draw(o);
+  const auto background = [&](const std::uint8_t* p) { return std::abs(int(p[0]) - int(plain.at(2, 2)[0])) <= 2; };
+  // Right of the sphere (x > 0.5 of the view's half-width) the background becomes the ghost's colour.
+  int changed = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) changed += background(plain.at(x, y)) && !background(ghost.at(x, y));
+  EXPECT_GT(changed, 200);
+  compareWithGolden("ghost", ghost);
+  o.ghost = false;
+  EXPECT_EQ(draw(o).rgba, plain.rgba);
+}
+
 } // namespace
 } // namespace spin::render

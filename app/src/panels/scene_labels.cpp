@@ -19,7 +19,8 @@ void drawSceneLabels(const Document& doc, const SolveController& solve, const Vi
   }
   const float pad = 8.0f;
   if (viewport.surfaceMode == SurfaceMode::SideBySide) {
-    draw->AddText(ImVec2(scene.x + pad, scene.y + pad), textColor, "original");
+    draw->AddText(ImVec2(scene.x + pad, scene.y + pad), textColor,
+                  viewport.targetBeside && doc.target ? "target" : "original");
     draw->AddText(ImVec2(scene.x + scene.w / 2 + pad, scene.y + pad), textColor,
                   doc.hasDeformed ? "deformed" : "deformed (not solved yet)");
   } else if (viewport.surfaceMode == SurfaceMode::Deformed && !doc.hasDeformed) {

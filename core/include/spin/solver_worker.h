@@ -44,12 +44,14 @@ struct SolveJob {
   double blend = 0;
   // Placed onto these positions by the best similarity afterwards (a projection's target), when set.
   std::shared_ptr<const Eigen::MatrixX3d> placeOnto;
+  std::uintptr_t tag = 0; // the caller's mark (which tool asked), handed back in the outcome
 };
 
 /// The answer to the newest job, taken by the UI thread.
 struct SolveOutcome {
   std::uint64_t generation = 0;  // what submit() returned for the job
   std::uint64_t meshVersion = 0; // the job's meshVersion
+  std::uintptr_t tag = 0;        // the job's tag
   SpinResult result;             // status InternalError when the job threw; never Cancelled
   bool solverRebuilt = false;    // this job built a new SpinSolver (first job, or a new meshVersion)
   SetupTimes setupTimes;         // of the solver that did the job (seconds, once per mesh)

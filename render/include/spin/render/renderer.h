@@ -54,7 +54,7 @@ struct DrawOptions {
   bool maskTint = true; // tint the masked faces (Renderer::setMask)
   // The Target surface drawn over this one, translucent (when a target was uploaded with updatePositions).
   bool ghost = false;
-  float ghostColor[3] = {0.95f, 0.55f, 0.15f};
+  float ghostColor[3] = {0.45f, 0.95f, 0.75f};
   float ghostAlpha = 0.35f;
 };
 
