@@ -169,6 +169,7 @@ if(SPIN_BUILD_GUI)
     app/src/tools/bump_tool.cpp
     app/src/tools/display_panel.cpp
     app/src/tools/filters_tool.cpp
+    app/src/tools/flow_tool.cpp
     app/src/tools/mask_tool.cpp
     app/src/tools/projection_tool.cpp
     app/src/tools/rho_source_tool.cpp

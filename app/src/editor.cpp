@@ -5,6 +5,7 @@
 #include "tools/bump_tool.h"
 #include "tools/display_panel.h"
 #include "tools/filters_tool.h"
+#include "tools/flow_tool.h"
 #include "tools/mask_tool.h"
 #include "tools/projection_tool.h"
 #include "tools/rho_source_tool.h"
@@ -38,6 +39,7 @@ Editor::Editor(EditorSettings settings)
   bump_ = bump.get();
   tools_.push_back(std::move(bump));
   tools_.push_back(std::make_unique<ProjectionTool>(parts));
+  tools_.push_back(std::make_unique<FlowTool>(parts));
   tools_.push_back(std::make_unique<SolverPanel>(parts));
   tools_.push_back(std::make_unique<DisplayPanel>(parts));
   addScriptCommands();
