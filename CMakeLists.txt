@@ -70,7 +70,8 @@ target_include_directories(spin_core PUBLIC core/include)
 target_compile_features(spin_core PUBLIC cxx_std_17)
 target_link_libraries(spin_core
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE Spectra::Spectra tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY} BLAS::BLAS PNG::PNG)
+  PRIVATE Spectra::Spectra tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY} BLAS::BLAS PNG::PNG
+          nlohmann_json::nlohmann_json)
 target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 spin_warnings(spin_core)
 
@@ -173,7 +174,8 @@ if(SPIN_BUILD_GUI)
     app/src/tools/mask_tool.cpp
     app/src/tools/projection_tool.cpp
     app/src/tools/rho_source_tool.cpp
-    app/src/tools/solver_panel.cpp)
+    app/src/tools/solver_panel.cpp
+    app/src/tools/spectrum_tool.cpp)
   target_include_directories(spin_editor PUBLIC app/src)
   # GLFW's header for its key codes only (keymap.cpp); nothing of GLFW is linked here.
   target_include_directories(spin_editor PRIVATE ${GLFW_INCLUDE_DIRS})

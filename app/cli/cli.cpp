@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include "spin/dirac_spectrum.h"
 #include "spin/rho_source.h"
 #include "spin/tangent_file.h"
 
@@ -70,14 +71,7 @@ int exitCodeFor(const Status& s) {
 }
 
 json meshJson(const TriMesh& m) {
-  return {{"vertices", m.nVertices()},
-          {"faces", m.nFaces()},
-          {"edges", m.nEdges()},
-          {"boundary_loops", m.nBoundaryLoops()},
-          {"genus", m.genus},
-          {"components", m.nComponents},
-          {"euler_characteristic", m.eulerCharacteristic},
-          {"has_uv", m.hasUV}};
+  return json::parse(meshSummaryJson(m));
 }
 
 void printWarnings(const ObjModel& model) {

@@ -23,12 +23,7 @@ int cmdSpectrum(int argc, char** argv) {
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
   const DiracSpectrum spec = diracSpectrum(*l.mesh, K);
   if (!spec.status.ok()) return fail(exitCodeFor(spec.status), spec.status.message);
-  std::vector<double> real;
-  for (double g : spec.eigenvalues) real.insert(real.end(), 4, g); // lambda q for every quaternion q
-  json j = {{"command", "spectrum"}, {"input", a.positional[0]},         {"count", K},
-            {"eigenvalues", real},   {"quaternionic", spec.eigenvalues}, {"residuals", spec.residuals},
-            {"solves", spec.solves}, {"seconds", spec.seconds}};
-  j.update(meshJson(*l.mesh));
+  json j = json::parse(spectrumJson(spec, *l.mesh, a.positional[0], K));
   if (a.has("--spheres")) {
     // Each eigenvector (its constant part removed) as a spin transformation of the input: the Dirac spheres.
     SpinSolver solver(l.mesh);

@@ -10,6 +10,7 @@
 #include "tools/projection_tool.h"
 #include "tools/rho_source_tool.h"
 #include "tools/solver_panel.h"
+#include "tools/spectrum_tool.h"
 
 #include <imgui.h>
 
@@ -40,6 +41,7 @@ Editor::Editor(EditorSettings settings)
   tools_.push_back(std::move(bump));
   tools_.push_back(std::make_unique<ProjectionTool>(parts));
   tools_.push_back(std::make_unique<FlowTool>(parts));
+  tools_.push_back(std::make_unique<SpectrumTool>(parts));
   tools_.push_back(std::make_unique<SolverPanel>(parts));
   tools_.push_back(std::make_unique<DisplayPanel>(parts));
   addScriptCommands();
@@ -195,6 +197,11 @@ void Editor::openDropped(const std::vector<std::string>& paths) {
       messages_.warning("cannot open " + fileName(p) + ": drop an .obj mesh or a ρ image");
     }
   }
+}
+
+void Editor::windowScreenshotDone(const Status& s) {
+  windowShotResult_ = s;
+  if (!s.ok()) messages_.error(s.message);
 }
 
 void Editor::answerDropQuestion(int answer) {

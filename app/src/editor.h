@@ -34,6 +34,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace spin::app {
@@ -97,6 +98,10 @@ public:
   Status exportDeformed(const std::string& path, ExportFrame frame = ExportFrame::Original);
   /// Renders the scene (without the panels) offscreen and writes a PNG. Needs the renderer.
   Status screenshot(const std::string& path, const ScreenshotOptions& options);
+  /// A picture of the whole window, panels included, asked for by a script: the platform layer takes the path
+  /// after drawing a frame, saves the window and reports the result.
+  std::string takeWindowScreenshotRequest() { return std::exchange(windowShot_, std::string()); }
+  void windowScreenshotDone(const Status& s);
 
   // rho (the rho source tool)
   Status loadRhoImage(const std::string& path, double scale);
@@ -222,6 +227,8 @@ private:
   ScreenshotOptions screenshotOptions_;
   bool exportNormalised_ = false;
   std::string droppedImage_; // waiting for the answer to the drop question
+  std::string windowShot_;   // a window screenshot to save after the next frame
+  std::optional<Status> windowShotResult_;
   bool openDropPopup_ = false;
   bool showTools_ = true, showInspector_ = true, showHelp_ = false, showMessages_ = false;
   bool quit_ = false;

@@ -35,7 +35,10 @@ void Editor::drawUi() {
   const Rect& scene = viewport_.sceneRect();
   if (showInspector_)
     drawInspector(doc_, solve_, main->Pos.x + main->Size.x - inspectorWidth_, scene.y, inspectorWidth_, scene.h);
-  drawStatusBar(doc_, solve_, viewport_, messages_, "", showMessages_);
+  std::string job;
+  for (const std::unique_ptr<Tool>& t : tools_)
+    if (job.empty()) job = t->jobText();
+  drawStatusBar(doc_, solve_, viewport_, messages_, job, showMessages_);
   for (const std::unique_ptr<Tool>& t : tools_) t->drawSceneOverlay();
   drawSceneLabels(doc_, solve_, viewport_, io.DisplayFramebufferScale.x > 0 ? io.DisplayFramebufferScale.x : 1.0f);
   if (showHelp_) drawHelpWindow(showHelp_);

@@ -323,6 +323,8 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
         editor.drawScene(width, height);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         ++frame;
+        if (const std::string shot = editor.takeWindowScreenshotRequest(); !shot.empty())
+          editor.windowScreenshotDone(saveWindow(shot, width, height));
 
         if (script && frame >= 2) { // the panels have laid out the view
           const ScriptRunner::State state = script->step(editor.scriptTable());

@@ -86,6 +86,16 @@ void Editor::addScriptCommands() {
                          if (a.size() == 2) std::sscanf(a[1].c_str(), "%dx%d", &o.width, &o.height);
                          return ctx.check(screenshot(ctx.resolve(a[0]), o));
                        }});
+  t.add("window-screenshot", {1, 1, nullptr, [this](const ScriptArgs& a, ScriptContext& ctx) {
+                                if (!viewport_.hasRenderer()) return ctx.fail("a window screenshot needs a window");
+                                if (ctx.start()) {
+                                  windowShot_ = ctx.resolve(a[0]);
+                                  windowShotResult_.reset();
+                                  return false;
+                                }
+                                if (!windowShotResult_) return false; // the next frame saves it
+                                return ctx.check(*windowShotResult_);
+                              }});
   t.add("autosave",
         {0, 0, nullptr, [this](const ScriptArgs&, ScriptContext& ctx) { return ctx.check(session_.autosaveNow()); }});
   t.add("expect", {3, 3,

@@ -169,9 +169,14 @@ bool SolveController::take() {
   last_.result.lambda.resize(0, 4);
   lastError_.clear();
   char text[160];
-  std::snprintf(text, sizeof text, "solved in %.2f s: %d solves, residual %.2g%s, Q_mean %.4f", outcome->seconds,
-                last_.result.iterations, last_.result.eigenResidual, last_.result.converged ? "" : " (not converged)",
-                last_.result.qMean);
+  if (last_.kind == SolveSummary::Kind::Reconstruction)
+    std::snprintf(text, sizeof text, "surface of the given λ in %.2f s: Q_mean %.4f", outcome->seconds,
+                  last_.result.qMean);
+  else
+    std::snprintf(text, sizeof text, "%s in %.2f s: %d solves, residual %.2g%s, Q_mean %.4f",
+                  last_.kind == SolveSummary::Kind::Projection ? "projected" : "solved", outcome->seconds,
+                  last_.result.iterations, last_.result.eigenResidual, last_.result.converged ? "" : " (not converged)",
+                  last_.result.qMean);
   messages_.info(text);
   return true;
 }

@@ -74,6 +74,8 @@ public:
   virtual void restoreSession(const SessionData&) {}
   /// Work in progress that needs frames to keep coming (and that a script's `wait` waits for).
   virtual bool busy() const { return false; }
+  /// A running job's stage and progress for the status line ("" when none).
+  virtual std::string jobText() const { return ""; }
 
 protected:
   EditorParts parts_;

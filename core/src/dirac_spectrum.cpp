@@ -14,6 +14,8 @@
 #include <tuple>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace spin {
 
 namespace {
@@ -108,7 +110,8 @@ bool orthonormalize(const ComplexMatrix& L, Block& X, Block& LX) {
 
 } // namespace
 
-DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
+DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance, const CancelToken& cancel,
+                            const std::function<void(double)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   DiracSpectrum out;
   if (K < 1) return out.status = Status::invalid("ask for at least one eigenvalue"), out;
@@ -167,6 +170,8 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
   Eigen::VectorXd theta;
   Eigen::MatrixXcd Y;
   for (int blocks = 0;; ++blocks) {
+    if (cancel.cancelled())
+      return out.status = Status::fail(StatusCode::Cancelled, "the Dirac spectrum was cancelled"), out;
     // Append X to the basis; extend T = Q^H R Q by the new columns and rows.
     const int m0 = static_cast<int>(basisSize);
     const Block RX = productPairs(R, X);
@@ -211,8 +216,11 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
         wantedTheta.assign(mags.begin(), mags.begin() + std::min<int>(wanted, m));
       }
       bool settled = previousTheta.size() == wantedTheta.size();
-      for (size_t k = 0; settled && k < wantedTheta.size(); ++k)
-        settled = std::abs(wantedTheta[k] - previousTheta[k]) <= 1e-6 * std::abs(wantedTheta[k]);
+      int nSettled = 0;
+      for (size_t k = 0; k < wantedTheta.size() && k < previousTheta.size(); ++k)
+        if (std::abs(wantedTheta[k] - previousTheta[k]) <= 1e-6 * std::abs(wantedTheta[k])) ++nSettled;
+      settled = settled && nSettled == static_cast<int>(wantedTheta.size());
+      if (progress) progress(static_cast<double>(nSettled) / wanted);
       settledNow = settled;
       checkedAt = m;
       previousTheta = wantedTheta;
@@ -326,6 +334,33 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance) {
   }
   sorted.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sorted;
+}
+
+std::string meshSummaryJson(const TriMesh& m) {
+  const nlohmann::json j = {{"vertices", m.nVertices()},
+                            {"faces", m.nFaces()},
+                            {"edges", m.nEdges()},
+                            {"boundary_loops", m.nBoundaryLoops()},
+                            {"genus", m.genus},
+                            {"components", m.nComponents},
+                            {"euler_characteristic", m.eulerCharacteristic},
+                            {"has_uv", m.hasUV}};
+  return j.dump();
+}
+
+std::string spectrumJson(const DiracSpectrum& spec, const TriMesh& mesh, const std::string& input, int K) {
+  std::vector<double> real;
+  for (double g : spec.eigenvalues) real.insert(real.end(), 4, g); // lambda q for every quaternion q
+  nlohmann::json j = {{"command", "spectrum"},
+                      {"input", input},
+                      {"count", K},
+                      {"eigenvalues", real},
+                      {"quaternionic", spec.eigenvalues},
+                      {"residuals", spec.residuals},
+                      {"solves", spec.solves},
+                      {"seconds", spec.seconds}};
+  j.update(nlohmann::json::parse(meshSummaryJson(mesh)));
+  return j.dump(2);
 }
 
 } // namespace spin

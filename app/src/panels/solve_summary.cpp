@@ -7,6 +7,19 @@ namespace spin::app {
 void drawSolveSummary(const SolveSummary& summary, bool detailed) {
   const SpinResult& r = summary.result;
   if (!beginTable(detailed ? "##solveDetailed" : "##solveShort")) return;
+  if (summary.kind == SolveSummary::Kind::Reconstruction) { // no eigenproblem: the surface of a given lambda
+    row("surface", "of a given λ (a blend)");
+    row("Q_mean", format("%.6f", r.qMean));
+    row("Q_max", format("%.6f", r.qMax));
+    if (detailed) {
+      row("Poisson residual", format("%.3g", r.poissonResidual));
+      row("integrability", format("%.3g", r.integrabilityResidual));
+    }
+    row("seconds", format("%.3f", summary.seconds));
+    ImGui::EndTable();
+    return;
+  }
+  if (summary.kind == SolveSummary::Kind::Projection) row("surface", "a projection");
   row("γ", format("%.10g", r.eigenvalue));
   row("residual", format("%.3g", r.eigenResidual) + (r.converged ? " (converged)" : " (not converged)"));
   if (detailed) row("residual floor", format("%.3g", r.residualFloor));

@@ -122,6 +122,12 @@ std::string FiltersTool::poll() {
   return "";
 }
 
+std::string FiltersTool::jobText() const {
+  if (!worker_.busy()) return "";
+  return "filter: the low-pass (T = " + format("%.3g", requestedTime_) + ")... " +
+         format("%.1f s", worker_.elapsedSeconds());
+}
+
 int FiltersTool::factorizations() const {
   return factorizations_;
 }

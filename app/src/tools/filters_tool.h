@@ -44,6 +44,7 @@ public:
   void meshChanged() override;
   bool cancelInteraction() override;
   bool busy() const override { return worker_.busy(); }
+  std::string jobText() const override;
 
   /// Shows `settings` applied to rho as a preview (opening one when none is open). The low-pass, when it is
   /// needed and not known yet, comes from the background thread: the preview follows when it is ready.

@@ -7,10 +7,13 @@
 // largest |theta| = 1/|gamma| of (D*D)^{-1} B*D. Every quaternionic eigenvalue is 4 real ones (lambda q is an
 // eigenvector for every quaternion q); the block size covers the exact degeneracies a symmetric mesh keeps.
 
+#include "spin/spin_solver.h" // CancelToken
 #include "spin/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace spin {
@@ -25,6 +28,17 @@ struct DiracSpectrum {
 };
 
 /// The K quaternionic eigenvalues of smallest |gamma| (K >= 1). Needs a closed mesh (B*D is Hermitian there).
-DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance = 1e-6);
+/// `cancel` is polled every Lanczos block (then Cancelled); `progress`, when given, hears the fraction of the
+/// wanted eigenvalues whose Ritz values have settled (to 1e-6) at every convergence check.
+DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance = 1e-6,
+                            const CancelToken& cancel = CancelToken(),
+                            const std::function<void(double fraction)>& progress = nullptr);
+
+/// The JSON of `spinpaint-cli spectrum --json` (its keys: command, input, count, eigenvalues (4K real ones),
+/// quaternionic, residuals, solves, seconds, and the mesh keys of meshSummaryJson), pretty-printed.
+std::string spectrumJson(const DiracSpectrum& spectrum, const TriMesh& mesh, const std::string& input, int K);
+/// The mesh keys every --json output has: vertices, faces, edges, boundary_loops, genus, components,
+/// euler_characteristic, has_uv (one JSON object).
+std::string meshSummaryJson(const TriMesh& mesh);
 
 } // namespace spin
