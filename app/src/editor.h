@@ -31,6 +31,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -228,6 +229,7 @@ private:
   bool exportNormalised_ = false;
   std::string droppedImage_; // waiting for the answer to the drop question
   std::string windowShot_;   // a window screenshot to save after the next frame
+  std::map<std::string, bool> panelOpening_; // Tools panel headers to open or close on the next frame
   std::optional<Status> windowShotResult_;
   bool openDropPopup_ = false;
   bool showTools_ = true, showInspector_ = true, showHelp_ = false, showMessages_ = false;

@@ -83,6 +83,10 @@ void Editor::drawToolsPanel() {
   if (ImGui::Begin("Tools", nullptr, flags)) {
     for (const std::unique_ptr<Tool>& t : tools_) {
       ImGui::PushID(t.get());
+      if (const auto it = panelOpening_.find(t->title()); it != panelOpening_.end()) {
+        ImGui::SetNextItemOpen(it->second);
+        panelOpening_.erase(it);
+      }
       if (ImGui::CollapsingHeader(t->title(), t->openByDefault() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) t->drawPanel();
       ImGui::PopID();
     }

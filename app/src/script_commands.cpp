@@ -96,6 +96,21 @@ void Editor::addScriptCommands() {
                                 if (!windowShotResult_) return false; // the next frame saves it
                                 return ctx.check(*windowShotResult_);
                               }});
+  t.add("panel", {2, 2,
+                  [](const ScriptArgs& a) {
+                    bool flag = false;
+                    return scriptOnOff(a[1], flag) ? "" : "panel takes a title and on or off";
+                  },
+                  [this](const ScriptArgs& a, ScriptContext& ctx) {
+                    for (const std::unique_ptr<Tool>& tool : tools_)
+                      if (a[0] == tool->title()) {
+                        bool open = false;
+                        scriptOnOff(a[1], open);
+                        panelOpening_[a[0]] = open;
+                        return true;
+                      }
+                    return ctx.fail("no panel is titled '" + a[0] + "'");
+                  }});
   t.add("autosave",
         {0, 0, nullptr, [this](const ScriptArgs&, ScriptContext& ctx) { return ctx.check(session_.autosaveNow()); }});
   t.add("expect", {3, 3,

@@ -135,7 +135,8 @@ void SpectrumTool::drawPlot() {
   const auto X = [&](int k) { return origin.x + 8 + (size.x - 16) * (n > 1 ? double(k) / (n - 1) : 0.5); };
   const auto Y = [&](double v) { return origin.y + size.y - 6 - (size.y - 12) * (v - lo) / (hi - lo); };
   // The integers (the smooth sphere's spectrum), labelled every few.
-  const int step = std::max(1, static_cast<int>((hi - lo) / 8));
+  const double pixelsPerUnit = (size.y - 12) / (hi - lo);
+  const int step = std::max(1, static_cast<int>(std::ceil(16.0 / pixelsPerUnit))); // labels 16 points apart
   for (int i = static_cast<int>(std::ceil(lo)); i <= static_cast<int>(std::floor(hi)); ++i) {
     const float y = static_cast<float>(Y(i));
     draw->AddLine(ImVec2(origin.x, y), ImVec2(origin.x + size.x, y), IM_COL32(90, 90, 100, i == 0 ? 200 : 90));
@@ -200,7 +201,8 @@ void SpectrumTool::drawPanel() {
   if (selected_ > 0) {
     ImGui::Text("selected %d: γ = %.6f", selected_, spectrum_->eigenvalues[static_cast<std::size_t>(selected_)]);
     float blend = static_cast<float>(blend_);
-    if (ImGui::SliderFloat("original -> sphere", &blend, 0.0f, 1.0f, "%.2f")) select(selected_, blend);
+    if (ImGui::SliderFloat("blend", &blend, 0.0f, 1.0f, "%.2f")) select(selected_, blend);
+    tooltip("0: the original surface (lambda = 1); 1: the Dirac sphere");
   }
   if (ImGui::Button("Export JSON...")) {
     const fs::path folder = fs::path(doc.path).parent_path();
