@@ -11,6 +11,7 @@
 #include "tools/rho_source_tool.h"
 #include "tools/solver_panel.h"
 #include "tools/spectrum_tool.h"
+#include "ui_widgets.h"
 
 #include <imgui.h>
 
@@ -57,7 +58,7 @@ std::string Editor::windowTitle() const {
 }
 
 bool Editor::busy() const {
-  if (solve_.solving()) return true;
+  if (solve_.solving() || loader_.busy() || exporter_.busy()) return true;
   for (const std::unique_ptr<Tool>& t : tools_)
     if (t->busy()) return true;
   return false;
@@ -74,6 +75,7 @@ void Editor::defineActions() {
   const auto loaded = [this] { return doc_.loaded(); };
   a.define(Action::Solve, {"Solve", loaded, [this] { solve_.requestSolve(); }, "nothing to solve: open a mesh first"});
   a.define(Action::CancelSolve, {"Cancel", nullptr, [this] {
+                                   if (loader_.busy()) return cancelLoading();
                                    for (const std::unique_ptr<Tool>& t : tools_)
                                      if (t->cancelInteraction()) return; // Esc ends the innermost interaction
                                    solve_.cancel();
@@ -112,6 +114,8 @@ bool Editor::pollSolver() {
 }
 
 void Editor::tick() {
+  pollLoading();
+  pollExport();
   for (const std::unique_ptr<Tool>& t : tools_) t->update();
   session_.tick(doc_.liveEdit || doc_.anyPreviewOpen());
 }
@@ -141,7 +145,75 @@ Status Editor::open(const std::string& path) {
 }
 
 void Editor::requestOpen(const std::string& path) {
-  session_.confirmThen([this, path] { open(path); });
+  session_.confirmThen([this, path] { openAsync(path); });
+}
+
+/// What a background open hands to the UI thread.
+struct Editor::Loaded {
+  bool session = false;
+  Status status;
+  SessionData data;
+  PreparedMesh mesh;
+};
+
+void Editor::openAsync(const std::string& path, std::function<void()> then) {
+  auto result = std::make_shared<Loaded>();
+  result->session = lowerExtension(path) == kSessionExtension;
+  loadingPath_ = absoluteOrSame(path);
+  afterLoad_ = std::move(then);
+  loading_ = result;
+  loadRequest_ = loader_.submit([path, result](const CancelToken& cancel, TaskProgress& progress) {
+    const auto stage = [&](const char* name) {
+      progress.set(0.0, name);
+      return !cancel.cancelled();
+    };
+    result->status = result->session ? SessionController::prepare(path, result->data, result->mesh, stage)
+                                     : prepareMesh(path, result->mesh, stage);
+    return std::string();
+  });
+  messages_.info("opening " + fileName(path) + "...");
+}
+
+void Editor::cancelLoading() {
+  if (!loader_.busy()) return;
+  loader_.cancelAll();
+  loadRequest_ = 0;
+  loading_.reset();
+  afterLoad_ = nullptr;
+  messages_.info("opening " + fileName(loadingPath_) + " cancelled: the document stays as it was");
+}
+
+std::string Editor::loadingText() const {
+  if (!loader_.busy()) return "";
+  const char* stage = loader_.progress().stage();
+  return "opening " + fileName(loadingPath_) + ": " + (stage ? stage : "waiting") + "... " +
+         format("%.1f s", loader_.elapsedSeconds()) + " (Esc cancels)";
+}
+
+void Editor::pollLoading() {
+  std::optional<TaskWorker::Finished> done = loader_.takeFinished();
+  if (!done || done->generation != loadRequest_ || !loading_) return;
+  const std::shared_ptr<Loaded> result = std::move(loading_);
+  loadRequest_ = 0;
+  std::function<void()> then = std::move(afterLoad_);
+  afterLoad_ = nullptr;
+  const Status& s = result->status;
+  if (s.code == StatusCode::Cancelled) return;
+  if (!s.ok()) {
+    // The previous document stays as it was.
+    messages_.error(s.message);
+    messages_.alert(s.message);
+    std::error_code ec;
+    if (!fs::exists(loadingPath_, ec)) recent_.remove(loadingPath_);
+    return;
+  }
+  if (result->session) {
+    session_.finishOpen(loadingPath_, std::move(result->data), std::move(result->mesh));
+  } else {
+    session_.forgetPath();
+    adopt(std::move(result->mesh));
+  }
+  if (then) then();
 }
 
 Status Editor::openMesh(const std::string& path) {
@@ -218,16 +290,7 @@ Status Editor::exportDeformed(const std::string& path, ExportFrame frame) {
   else if (!doc_.hasDeformed)
     s = Status::invalid("nothing to export yet: solve first");
   if (s.ok()) {
-    const TriMesh& m = *doc_.mesh;
-    std::vector<Eigen::Vector3d> positions = doc_.model.positions; // unused `v` keep theirs
-    for (std::size_t i = 0; i < positions.size() && i < m.objToVertex.size(); ++i)
-      if (m.objToVertex[i] >= 0) positions[i] = doc_.deformed.row(m.objToVertex[i]).transpose();
-    if (frame == ExportFrame::Normalised) {
-      Eigen::Vector3d centre;
-      double radius = 1;
-      viewport_.boundsOf(true, centre, radius);
-      for (Eigen::Vector3d& p : positions) p = (p - centre) / radius;
-    }
+    const std::vector<Eigen::Vector3d> positions = exportPositions(frame);
     // The MTL and its textures beside the OBJ (unless it goes to the mesh's own folder), then the OBJ.
     ObjModel model;
     std::vector<std::string> warnings;
@@ -240,6 +303,53 @@ Status Editor::exportDeformed(const std::string& path, ExportFrame frame) {
   else
     messages_.error(s.message);
   return s;
+}
+
+std::vector<Eigen::Vector3d> Editor::exportPositions(ExportFrame frame) const {
+  const TriMesh& m = *doc_.mesh;
+  std::vector<Eigen::Vector3d> positions = doc_.model.positions; // unused `v` keep theirs
+  for (std::size_t i = 0; i < positions.size() && i < m.objToVertex.size(); ++i)
+    if (m.objToVertex[i] >= 0) positions[i] = doc_.deformed.row(m.objToVertex[i]).transpose();
+  if (frame == ExportFrame::Normalised) {
+    Eigen::Vector3d centre;
+    double radius = 1;
+    viewport_.boundsOf(true, centre, radius);
+    for (Eigen::Vector3d& p : positions) p = (p - centre) / radius;
+  }
+  return positions;
+}
+
+void Editor::exportDeformedAsync(const std::string& path, ExportFrame frame) {
+  if (!doc_.loaded() || !doc_.hasDeformed) {
+    exportDeformed(path, frame); // says why not
+    return;
+  }
+  auto model = std::make_shared<const ObjModel>(doc_.model);
+  auto positions = std::make_shared<const std::vector<Eigen::Vector3d>>(exportPositions(frame));
+  auto warnings = std::make_shared<std::vector<std::string>>();
+  exportingPath_ = path;
+  exportWarnings_ = warnings;
+  exportRequest_ = exporter_.submit([path, model, positions, warnings](const CancelToken&, TaskProgress& progress) {
+    progress.set(0.0, "materials");
+    ObjModel out;
+    Status s = copyMaterials(*model, path, out, *warnings);
+    progress.set(0.1, "writing");
+    if (s.ok()) s = writeObj(path, out, *positions);
+    return s.ok() ? std::string() : s.message;
+  });
+}
+
+void Editor::pollExport() {
+  std::optional<TaskWorker::Finished> done = exporter_.takeFinished();
+  if (!done || done->generation != exportRequest_) return;
+  exportRequest_ = 0;
+  if (exportWarnings_)
+    for (const std::string& w : *exportWarnings_) messages_.warning(w);
+  exportWarnings_.reset();
+  if (done->error.empty())
+    messages_.info("exported " + exportingPath_);
+  else
+    messages_.error(done->error);
 }
 
 Status Editor::screenshot(const std::string& path, const ScreenshotOptions& options) {

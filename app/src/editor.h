@@ -28,6 +28,7 @@
 
 #include "spin/render/camera.h"
 #include "spin/render/renderer.h"
+#include "spin/task_worker.h"
 
 #include <Eigen/Core>
 #include <functional>
@@ -83,8 +84,14 @@ public:
   // === Document
   /// Opens a mesh (.obj) or a session (.spinpaint) by its extension.
   Status open(const std::string& path);
-  /// Like open() from the UI: asks about unsaved changes first.
+  /// Like open() from the UI: asks about unsaved changes first, then opens in the background (openAsync).
   void requestOpen(const std::string& path);
+  /// Opens a mesh or a session on a background thread (reading, checking, the picking structures); the document
+  /// stays as it is, and the window keeps drawing, until the new one is ready and is adopted in one step. A
+  /// newer open replaces a running one; Esc cancels. `then` runs after a successful open.
+  void openAsync(const std::string& path, std::function<void()> then = nullptr);
+  bool loading() const { return loader_.busy(); }
+  void cancelLoading();
   /// Loads an OBJ. On failure the previous document stays and a modal shows the message.
   Status openMesh(const std::string& path);
   /// Opens dropped files: the first .obj or session as the document; an image asks whether it is the rho image
@@ -97,6 +104,10 @@ public:
   /// Writes the model with the deformed positions (unused `v` keep theirs), atomically: UVs, normals' indices,
   /// materials, groups and the face order as read; the MTL and the texture beside it when they are not there.
   Status exportDeformed(const std::string& path, ExportFrame frame = ExportFrame::Original);
+  /// The same from a snapshot, written on a background thread (the File menu's export: a million faces take
+  /// seconds); the status line shows it and the messages its result.
+  void exportDeformedAsync(const std::string& path, ExportFrame frame);
+  bool exporting() const { return exporter_.busy(); }
   /// Renders the scene (without the panels) offscreen and writes a PNG. Needs the renderer.
   Status screenshot(const std::string& path, const ScreenshotOptions& options);
   /// A picture of the whole window, panels included, asked for by a script: the platform layer takes the path
@@ -157,6 +168,8 @@ public:
   const std::string& sessionPath() const { return session_.path(); }
   bool unsavedChanges() const { return doc_.dirty; }
   Status autosaveNow() { return session_.autosaveNow(); }
+  /// A background autosave is being written.
+  bool autosaving() const { return session_.autosaving(); }
   bool recoveryOffered() const { return session_.recoveryOffered(); }
   void checkForRecovery() { session_.checkForRecovery(); }
   Status recover() { return session_.recover(); }
@@ -208,6 +221,8 @@ private:
   void openScreenshotDialog();
   void decorate(render::DrawOptions& options) const;
   void drawDropQuestion();
+  void pollLoading();
+  std::string loadingText() const;
 
   // === Parts (in construction order)
   Messages messages_;
@@ -223,12 +238,25 @@ private:
   RhoSourceTool* rhoSource_ = nullptr;
   BumpTool* bump_ = nullptr;
   ScriptTable script_;
+  TaskWorker loader_; // opens meshes and sessions in the background
+  struct Loaded;
+  std::shared_ptr<Loaded> loading_;
+  std::uint64_t loadRequest_ = 0;
+  std::string loadingPath_;
+  std::function<void()> afterLoad_;
+  TaskWorker exporter_; // writes exports in the background
+  std::uint64_t exportRequest_ = 0;
+  std::string exportingPath_;
+  std::shared_ptr<std::vector<std::string>> exportWarnings_;
+  void pollExport();
+  /// The export's positions in the file's order (unused `v` keep theirs), in the chosen frame.
+  std::vector<Eigen::Vector3d> exportPositions(ExportFrame frame) const;
 
   // === UI state
   ScreenshotOptions screenshotOptions_;
   bool exportNormalised_ = false;
-  std::string droppedImage_; // waiting for the answer to the drop question
-  std::string windowShot_;   // a window screenshot to save after the next frame
+  std::string droppedImage_;                 // waiting for the answer to the drop question
+  std::string windowShot_;                   // a window screenshot to save after the next frame
   std::map<std::string, bool> panelOpening_; // Tools panel headers to open or close on the next frame
   std::optional<Status> windowShotResult_;
   bool openDropPopup_ = false;

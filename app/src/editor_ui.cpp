@@ -6,6 +6,7 @@
 #include "panels/panels.h"
 #include "tools/display_panel.h"
 #include "tools/rho_source_tool.h"
+#include "ui_widgets.h"
 
 #include <imgui.h>
 
@@ -35,12 +36,26 @@ void Editor::drawUi() {
   const Rect& scene = viewport_.sceneRect();
   if (showInspector_)
     drawInspector(doc_, solve_, main->Pos.x + main->Size.x - inspectorWidth_, scene.y, inspectorWidth_, scene.h);
-  std::string job;
+  std::string job = loadingText();
+  if (job.empty() && exporter_.busy())
+    job = "exporting " + fileName(exportingPath_) + "... " + format("%.1f s", exporter_.elapsedSeconds());
   for (const std::unique_ptr<Tool>& t : tools_)
     if (job.empty()) job = t->jobText();
   drawStatusBar(doc_, solve_, viewport_, messages_, job, showMessages_);
   for (const std::unique_ptr<Tool>& t : tools_) t->drawSceneOverlay();
   drawSceneLabels(doc_, solve_, viewport_, io.DisplayFramebufferScale.x > 0 ? io.DisplayFramebufferScale.x : 1.0f);
+  if (loading()) { // over the scene's middle: what is being opened, with a spinner
+    const Rect& r = viewport_.sceneRect();
+    const char* spinner = "|/-\\";
+    const std::string text =
+        std::string(1, spinner[static_cast<int>(ImGui::GetTime() * 8.0) % 4]) + " " + loadingText();
+    const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+    const ImVec2 at(r.x + (r.w - size.x) / 2, r.y + (r.h - size.y) / 2);
+    ImDrawList* draw = ImGui::GetForegroundDrawList();
+    draw->AddRectFilled(ImVec2(at.x - 10, at.y - 6), ImVec2(at.x + size.x + 10, at.y + size.y + 6),
+                        IM_COL32(20, 20, 24, 220), 4.0f);
+    draw->AddText(at, IM_COL32(235, 235, 235, 255), text.c_str());
+  }
   if (showHelp_) drawHelpWindow(showHelp_);
   if (showMessages_) drawMessagesWindow(messages_, showMessages_);
   dialogs_.draw();
@@ -193,7 +208,7 @@ void Editor::openExportDialog() {
       "Export deformed OBJ", FileDialogMode::Save, kMeshExtensions,
       (fs::path(folderOf(doc_)) / (stemOf(doc_) + "-deformed.obj")).string(),
       [this](const std::string& p) {
-        exportDeformed(p, exportNormalised_ ? ExportFrame::Normalised : ExportFrame::Original);
+        exportDeformedAsync(p, exportNormalised_ ? ExportFrame::Normalised : ExportFrame::Original);
       },
       [this] {
         ImGui::Checkbox("normalised (centred, radius 1)", &exportNormalised_);

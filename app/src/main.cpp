@@ -270,9 +270,21 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
       } else if (cl.script.empty() && cl.screenshot.empty()) {
         editor.checkForRecovery(); // offered in a modal (Recover replaces what the command line opened)
       }
-      if (!cl.mesh.empty()) editor.open(cl.mesh);
-      if (!cl.rhoImage.empty()) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
-      if (cl.solve) editor.requestSolve();
+      const bool batchRun = !cl.screenshot.empty() || !cl.script.empty();
+      if (!cl.mesh.empty() && batchRun) { // a batch run opens at once, so what follows sees the mesh
+        editor.open(cl.mesh);
+        if (!cl.rhoImage.empty()) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
+        if (cl.solve) editor.requestSolve();
+      } else {
+        // Interactive: the window draws while the mesh opens in the background; the rho image applies to it.
+        if (!cl.rhoImage.empty()) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
+        if (!cl.mesh.empty())
+          editor.openAsync(cl.mesh, [&editor, solve = cl.solve] {
+            if (solve) editor.requestSolve();
+          });
+        else if (cl.solve)
+          editor.requestSolve();
+      }
 
       std::unique_ptr<ScriptRunner> script;
       if (!cl.script.empty()) // checked before the window opened

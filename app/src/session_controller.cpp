@@ -1,6 +1,7 @@
 #include "session_controller.h"
 
 #include <filesystem>
+#include <thread>
 
 namespace fs = std::filesystem;
 
@@ -9,9 +10,10 @@ namespace spin::app {
 SessionController::SessionController(std::string recoveryPath, double autosaveSeconds, Document& document,
                                      Messages& messages, RecentFiles& recent, SessionHost& host)
     : recoveryPath_(std::move(recoveryPath)), autosaveSeconds_(autosaveSeconds), doc_(document), messages_(messages),
-      recent_(recent), host_(host) {}
+      recent_(recent), host_(host), autosaver_(std::make_unique<TaskWorker>()) {}
 
 SessionController::~SessionController() {
+  waitForAutosave(); // a write in flight would otherwise bring the file back after its removal
   if (wroteRecovery_ && !recoveryPath_.empty()) {
     std::error_code ec;
     fs::remove(recoveryPath_, ec);
@@ -47,31 +49,42 @@ void SessionController::saveOrAsk() {
     host_.askSessionPath([this](const std::string& chosen) { save(chosen); });
 }
 
-Status SessionController::open(const std::string& path) {
-  SessionData d;
+Status SessionController::prepare(const std::string& path, SessionData& d, PreparedMesh& prepared,
+                                  const std::function<bool(const char*)>& progress) {
   Status s = readSession(path, d);
-  PreparedMesh prepared;
   if (s.ok()) {
-    s = prepareMesh(d.meshPath, prepared);
-    if (!s.ok()) s.message = fileName(path) + ": its mesh cannot be opened: " + s.message;
+    s = prepareMesh(d.meshPath, prepared, progress);
+    if (!s.ok() && s.code != StatusCode::Cancelled)
+      s.message = fileName(path) + ": its mesh cannot be opened: " + s.message;
   }
   if (s.ok() && (prepared.mesh->nFaces() != d.nFaces || prepared.mesh->nVertices() != d.nVertices))
     s = Status::invalid(fileName(path) + ": its mesh " + d.meshPath + " has " +
                         std::to_string(prepared.mesh->nVertices()) + " vertices and " +
                         std::to_string(prepared.mesh->nFaces()) + " faces, the session was saved with " +
                         std::to_string(d.nVertices) + " and " + std::to_string(d.nFaces));
+  return s;
+}
+
+Status SessionController::open(const std::string& path) {
+  SessionData d;
+  PreparedMesh prepared;
+  const Status s = prepare(path, d, prepared);
   if (!s.ok()) {
     messages_.error(s.message); // the open document stays as it was
     messages_.alert(s.message);
     return s;
   }
+  finishOpen(path, std::move(d), std::move(prepared));
+  return Status::success();
+}
+
+void SessionController::finishOpen(const std::string& path, SessionData d, PreparedMesh prepared) {
   host_.applySession(std::move(d), std::move(prepared));
   path_ = absoluteOrSame(path);
   markSaved();
   const Status r = recent_.add(path_);
   if (!r.ok()) messages_.warning(r.message);
   messages_.info("session " + fileName(path) + " opened");
-  return Status::success();
 }
 
 // === Autosave
@@ -84,6 +97,7 @@ Status SessionController::autosaveNow() {
     return Status::fail(StatusCode::IoError, "autosave is off while the earlier run's recovery file waits (" +
                                                  recoveryPath_ + "): recover or discard it first");
   }
+  waitForAutosave(); // one writer of the recovery file at a time
   std::error_code ec;
   fs::create_directories(fs::path(recoveryPath_).parent_path(), ec);
   const std::uint64_t edits = doc_.editCount;
@@ -99,7 +113,29 @@ Status SessionController::autosaveNow() {
   return s;
 }
 
+void SessionController::pollAutosave() {
+  std::optional<TaskWorker::Finished> done = autosaver_->takeFinished();
+  if (!done || done->generation != autosaveRequest_) return;
+  autosaveRequest_ = 0;
+  if (done->error.empty()) {
+    wroteRecovery_ = true;
+    if (savedEdits_ < autosaveEdits_) savedEdits_ = autosaveEdits_;
+    if (doc_.editCount == autosaveEdits_) autosavePending_ = false;
+  } else {
+    messages_.warning("autosave failed: " + done->error);
+  }
+}
+
+void SessionController::waitForAutosave() {
+  while (autosaver_->busy()) {
+    pollAutosave();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  pollAutosave();
+}
+
 void SessionController::tick(bool busy) {
+  pollAutosave();
   const auto now = std::chrono::steady_clock::now();
   const auto seconds = [&](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(now - t).count();
@@ -110,9 +146,23 @@ void SessionController::tick(bool busy) {
     editedAt_ = now;
   }
   // The edit is at most autosaveSeconds old when it reaches the disk; a failed write retries later.
-  if (autosavePending_ && !busy && !recoveryPath_.empty() && seconds(editedAt_) >= autosaveSeconds_ &&
-      seconds(autosavedAt_) >= autosaveSeconds_ / 2)
-    autosaveNow();
+  if (autosavePending_ && !busy && !recoveryPath_.empty() && !autosaver_->busy() && doc_.loaded() && doc_.dirty &&
+      !recoveryHeld_ && seconds(editedAt_) >= autosaveSeconds_ && seconds(autosavedAt_) >= autosaveSeconds_ / 2) {
+    auto snapshot = std::make_shared<SessionData>(host_.sessionData()); // rho and mask copied: edits go on
+    const std::string path = recoveryPath_;
+    autosaveEdits_ = doc_.editCount;
+    autosavedAt_ = now;
+    autosavePending_ = false;
+    autosaveRequest_ = autosaver_->submit([snapshot, path](const CancelToken&, TaskProgress& progress) {
+      progress.set(0.0, "autosave");
+      std::error_code ec;
+      std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+      const Status s = writeSession(path, *snapshot);
+      return s.ok() ? std::string() : s.message;
+    });
+  } else if (autosavePending_ && recoveryHeld_ && !busy) {
+    autosaveNow(); // says why it does not write, once
+  }
 }
 
 // === Recovery
@@ -147,6 +197,7 @@ void SessionController::discardRecovery() {
   recoveryOffered_ = false;
   recoveryHeld_ = false;
   if (recoveryPath_.empty()) return;
+  waitForAutosave();
   std::error_code ec;
   fs::remove(recoveryPath_, ec);
   wroteRecovery_ = false;

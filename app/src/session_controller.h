@@ -9,6 +9,8 @@
 #include "messages.h"
 #include "session.h"
 
+#include "spin/task_worker.h"
+
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -43,6 +45,11 @@ public:
   void saveOrAsk();
   /// Reads a session and its mesh; on any failure nothing changes (and an alert names the field).
   Status open(const std::string& path);
+  /// open() in two halves: reading and checking the session and its mesh (any thread, touches nothing), then
+  /// putting it in place (the UI thread).
+  static Status prepare(const std::string& path, SessionData& session, PreparedMesh& mesh,
+                        const std::function<bool(const char*)>& progress = nullptr);
+  void finishOpen(const std::string& path, SessionData session, PreparedMesh mesh);
   /// The session file of the document ("" when it has none).
   const std::string& path() const { return path_; }
   /// A mesh opened on its own belongs to no session.
@@ -51,10 +58,13 @@ public:
   void markSaved();
 
   // === Autosave
-  /// Call once per frame (not while `busy`, e.g. stroking): autosaves when due.
+  /// Call once per frame (not while `busy`, e.g. stroking): autosaves when due, from a snapshot of the session
+  /// written on a background thread (a million faces of rho take 0.6 s to write as JSON).
   void tick(bool busy);
-  /// Writes the recovery file now (when there are unsaved changes).
+  /// Writes the recovery file now, on this thread (when there are unsaved changes).
   Status autosaveNow();
+  /// A background autosave is being written.
+  bool autosaving() const { return autosaver_->busy(); }
 
   // === Recovery
   const std::string& recoveryPath() const { return recoveryPath_; }
@@ -95,6 +105,11 @@ private:
   bool recoveryHeld_ = false; // "Later": the earlier run's recovery file is kept and autosave stays off
   std::unique_ptr<std::function<void()>> prompt_; // the action waiting on the prompt
   bool openPrompt_ = false;
+
+  void pollAutosave();
+  void waitForAutosave(); // before the recovery file is removed, so a write in flight cannot bring it back
+  std::unique_ptr<TaskWorker> autosaver_;
+  std::uint64_t autosaveRequest_ = 0, autosaveEdits_ = 0;
 };
 
 } // namespace spin::app

@@ -1,12 +1,20 @@
 #include "spin/atomic_write.h"
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 namespace spin {
 
+namespace {
+std::atomic<unsigned> counter{0};
+}
+
 Status writeAtomically(const std::string& path, const std::function<bool(const std::string&)>& write) {
-  const std::string tmp = path + ".tmp-spinpaint";
+  // A name of its own per writer (process and call), so two writers of one file (a background autosave and a
+  // save) never share a temporary file.
+  const std::string tmp = path + ".tmp-spinpaint-" + std::to_string(::getpid()) + "-" + std::to_string(++counter);
   std::error_code ec;
   if (!write(tmp)) {
     std::filesystem::remove(tmp, ec);

@@ -189,7 +189,8 @@ TEST(RhoSource, FileRoundTripIsExact) {
   Eigen::VectorXd back;
   ASSERT_TRUE(rhoFromFile(dir + "/rho.txt", 4, back).ok());
   EXPECT_EQ(back, rho);
-  EXPECT_FALSE(std::filesystem::exists(dir + "/rho.txt.tmp-spinpaint"));
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) // no temporary file left behind
+    EXPECT_EQ(entry.path().filename(), "rho.txt");
 }
 
 } // namespace

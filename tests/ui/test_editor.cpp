@@ -94,19 +94,81 @@ TEST(Editor, SolveExportAndAFailedSolveKeepsTheLastGoodSurface) {
   EXPECT_EQ((editor.document().deformed - good).norm(), 0.0);
 }
 
+// The File menu's export runs in the background from a snapshot and writes what the direct export writes.
+TEST(Editor, TheBackgroundExportWritesTheSameFile) {
+  const std::string dir = tmpDir("async-export");
+  writeAssets(dir);
+  Editor editor(testSettings());
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  ASSERT_TRUE(waitForSolve(editor));
+  ASSERT_TRUE(editor.exportDeformed(dir + "/direct.obj").ok());
+  editor.exportDeformedAsync(dir + "/background.obj", ExportFrame::Original);
+  EXPECT_TRUE(editor.exporting());
+  ASSERT_TRUE(waitUntilIdle(editor));
+  editor.tick();
+  const auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  ASSERT_TRUE(fs::exists(dir + "/background.obj"));
+  EXPECT_EQ(read(dir + "/background.obj"), read(dir + "/direct.obj"));
+  EXPECT_EQ(editor.messages().back().text, "exported " + dir + "/background.obj");
+}
+
 TEST(Editor, DroppedFilesOpenTheMeshAndTheRhoImage) {
   const std::string dir = tmpDir("drop");
   writeAssets(dir);
   std::ofstream(dir + "/notes.txt") << "not a mesh";
   Editor editor(testSettings());
+  // The mesh opens in the background; the image, dropped before it is there, is the rho image for it.
   editor.openDropped({dir + "/notes.txt", dir + "/sphere.obj", dir + "/rho.png"});
+  EXPECT_TRUE(editor.loading());
+  EXPECT_FALSE(editor.document().loaded());
+  ASSERT_TRUE(waitUntilIdle(editor));
   ASSERT_TRUE(editor.document().loaded());
-  ASSERT_TRUE(editor.dropQuestionShown()); // an image on a textured mesh: rho image or displacement?
-  editor.answerDropQuestion(0);
+  EXPECT_FALSE(editor.dropQuestionShown());
   EXPECT_EQ(fs::path(editor.rhoImagePath()).filename(), "rho.png");
   EXPECT_GT(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(editor.errorCount(), 0); // the text file is a warning
   ASSERT_FALSE(editor.messages().empty());
+  // An image dropped on a textured mesh: the rho image or a displacement?
+  editor.clearRho();
+  editor.openDropped({dir + "/rho.png"});
+  ASSERT_TRUE(editor.dropQuestionShown());
+  editor.answerDropQuestion(0);
+  EXPECT_FALSE(editor.dropQuestionShown());
+  EXPECT_GT(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
+}
+
+// Opening in the background: the document stays until the new one is ready, a bad file keeps it, a newer open
+// replaces a running one, and a cancelled open changes nothing.
+TEST(Editor, OpeningRunsInTheBackgroundAndKeepsTheDocumentUntilReady) {
+  const std::string dir = tmpDir("async-open");
+  writeAssets(dir);
+  fs::create_directories(dir + "/big");
+  writeAssets(dir + "/big", 48);
+  Editor editor(testSettings("", false));
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  const std::uint64_t version = editor.document().meshVersion;
+  editor.openAsync(dir + "/broken.obj");
+  ASSERT_TRUE(waitUntilIdle(editor));
+  EXPECT_EQ(editor.document().meshVersion, version); // refused: the open document stays
+  EXPECT_TRUE(editor.loadErrorShown());
+  editor.openAsync(dir + "/big/sphere.obj");
+  EXPECT_TRUE(editor.loading());
+  EXPECT_EQ(editor.document().meshVersion, version); // not yet
+  editor.perform(Action::CancelSolve);               // Esc cancels the open
+  EXPECT_FALSE(editor.loading());
+  ASSERT_TRUE(waitUntilIdle(editor));
+  EXPECT_EQ(editor.document().meshVersion, version);
+  bool then = false;
+  editor.openAsync(dir + "/sphere.obj"); // replaced by the next one before it lands
+  editor.openAsync(dir + "/big/sphere.obj", [&] { then = true; });
+  ASSERT_TRUE(waitUntilIdle(editor));
+  EXPECT_TRUE(then);
+  EXPECT_EQ(editor.document().meshVersion, version + 1);
+  EXPECT_EQ(editor.document().info.nFaces, 2 * (4 * 48) * (2 * 48 - 1));
 }
 
 TEST(Editor, AnOutcomeForAClosedMeshIsDropped) {
@@ -343,6 +405,8 @@ TEST(Editor, AutosaveWritesARecoveryFileThatALaterRunRecovers) {
     EXPECT_FALSE(fs::exists(recovery)); // nothing unsaved yet
     ASSERT_TRUE(editor.paintAtSurface(Eigen::Vector3d(0, 1, 0)));
     editor.endStroke();
+    editor.tick(); // the autosave is written on a background thread
+    for (int i = 0; i < 5000 && editor.autosaving(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     editor.tick();
     ASSERT_TRUE(fs::exists(recovery));
     rho = editor.document().rho;

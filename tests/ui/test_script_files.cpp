@@ -122,7 +122,8 @@ TEST(RecentFiles, KeepsEightNewestFirstWithoutDuplicates) {
   EXPECT_EQ(fs::path(reread.paths()[0]).filename(), "m5.obj");
   EXPECT_EQ(fs::path(reread.paths()[1]).filename(), "m9.obj");
   EXPECT_EQ(std::count(reread.paths().begin(), reread.paths().end(), reread.paths()[0]), 1);
-  EXPECT_FALSE(fs::exists(dir + "/config/recent.txt.tmp-spinpaint"));
+  for (const auto& entry : fs::directory_iterator(dir + "/config")) // no temporary file left behind
+    EXPECT_EQ(entry.path().filename(), "recent.txt");
 }
 
 } // namespace
