@@ -88,4 +88,14 @@ if(SPIN_BUILD_GUI)
   add_dependencies(spin_window_tests spinpaint)
   spin_warnings(spin_window_tests)
   gtest_discover_tests(spin_window_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ui RUN_SERIAL TRUE)
+  # The paper's tools in a real window, driven by scripts (and compared with the CLI).
+  add_executable(spin_tools_window_tests ui/test_tools_window.cpp)
+  target_link_libraries(spin_tools_window_tests PRIVATE GTest::gtest_main ${STB_LIBRARY})
+  target_include_directories(spin_tools_window_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+  target_compile_definitions(spin_tools_window_tests PRIVATE SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    SPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPIN_EDITOR="$<TARGET_FILE:spinpaint>"
+    SPIN_CLI="$<TARGET_FILE:spinpaint-cli>")
+  add_dependencies(spin_tools_window_tests spinpaint spinpaint-cli)
+  spin_warnings(spin_tools_window_tests)
+  gtest_discover_tests(spin_tools_window_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ui RUN_SERIAL TRUE)
 endif()
