@@ -73,6 +73,8 @@ public:
   void handleSceneInput();
   /// Draws the scene into the view left between the panels of a framebuffer of the given size (pixels).
   void drawScene(int framebufferWidth, int framebufferHeight);
+  /// Uploads what changed in the document to the renderer (drawScene does it first; benchmarks time it alone).
+  void uploadChanges() { viewport_.upload(); }
   /// A key press from the platform layer (GLFW key code and modifier bits), looked up in the keymap.
   void handleKey(int key, int mods);
   void perform(Action action) { actions_.run(action); }
