@@ -6,6 +6,7 @@ get_filename_component(SPIN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUT
 add_executable(spin_core_tests
   core/test_main.cpp
   core/test_obj_io.cpp
+  core/test_obj_write.cpp
   core/test_tri_mesh.cpp
   core/test_geometry.cpp
   core/test_dirac.cpp
