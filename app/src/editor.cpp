@@ -75,7 +75,7 @@ void Editor::defineActions() {
   const auto loaded = [this] { return doc_.loaded(); };
   a.define(Action::Solve, {"Solve", loaded, [this] { solve_.requestSolve(); }, "nothing to solve: open a mesh first"});
   a.define(Action::CancelSolve, {"Cancel", nullptr, [this] {
-                                   if (loader_.busy()) return cancelLoading();
+                                   if (loading()) return cancelLoading();
                                    for (const std::unique_ptr<Tool>& t : tools_)
                                      if (t->cancelInteraction()) return; // Esc ends the innermost interaction
                                    solve_.cancel();
@@ -175,7 +175,7 @@ void Editor::openAsync(const std::string& path, std::function<void()> then) {
 }
 
 void Editor::cancelLoading() {
-  if (!loader_.busy()) return;
+  if (!loading()) return;
   loader_.cancelAll();
   loadRequest_ = 0;
   loading_.reset();
@@ -184,7 +184,7 @@ void Editor::cancelLoading() {
 }
 
 std::string Editor::loadingText() const {
-  if (!loader_.busy()) return "";
+  if (!loading()) return "";
   const char* stage = loader_.progress().stage();
   return "opening " + fileName(loadingPath_) + ": " + (stage ? stage : "waiting") + "... " +
          format("%.1f s", loader_.elapsedSeconds()) + " (Esc cancels)";

@@ -92,7 +92,7 @@ public:
   /// stays as it is, and the window keeps drawing, until the new one is ready and is adopted in one step. A
   /// newer open replaces a running one; Esc cancels. `then` runs after a successful open.
   void openAsync(const std::string& path, std::function<void()> then = nullptr);
-  bool loading() const { return loader_.busy(); }
+  bool loading() const { return loadRequest_ != 0; } // an open is on its way (none after a cancel)
   void cancelLoading();
   /// Loads an OBJ. On failure the previous document stays and a modal shows the message.
   Status openMesh(const std::string& path);
