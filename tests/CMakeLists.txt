@@ -33,7 +33,7 @@ include(GoogleTest)
 gtest_discover_tests(spin_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 # The solver thread's tests on their own, so scripts/tsan.sh can build just them under ThreadSanitizer.
-add_executable(spin_worker_tests core/test_main.cpp core/test_solver_worker.cpp)
+add_executable(spin_worker_tests core/test_main.cpp core/test_solver_worker.cpp core/test_task_worker.cpp)
 target_link_libraries(spin_worker_tests PRIVATE spin::core GTest::gtest)
 target_compile_definitions(spin_worker_tests PRIVATE SPIN_SHARED_DIR="${SPIN_SHARED_DIR}"
   SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")

@@ -240,13 +240,13 @@ private:
   RhoSourceTool* rhoSource_ = nullptr;
   BumpTool* bump_ = nullptr;
   ScriptTable script_;
-  TaskWorker loader_; // opens meshes and sessions in the background
+  TaskWorker loader_{true}; // opens meshes and sessions in the background (at a lower priority)
   struct Loaded;
   std::shared_ptr<Loaded> loading_;
   std::uint64_t loadRequest_ = 0;
   std::string loadingPath_;
   std::function<void()> afterLoad_;
-  TaskWorker exporter_; // writes exports in the background
+  TaskWorker exporter_{true}; // writes exports in the background
   std::uint64_t exportRequest_ = 0;
   std::string exportingPath_;
   std::shared_ptr<std::vector<std::string>> exportWarnings_;

@@ -10,7 +10,7 @@ namespace spin::app {
 SessionController::SessionController(std::string recoveryPath, double autosaveSeconds, Document& document,
                                      Messages& messages, RecentFiles& recent, SessionHost& host)
     : recoveryPath_(std::move(recoveryPath)), autosaveSeconds_(autosaveSeconds), doc_(document), messages_(messages),
-      recent_(recent), host_(host), autosaver_(std::make_unique<TaskWorker>()) {}
+      recent_(recent), host_(host), autosaver_(std::make_unique<TaskWorker>(true)) {}
 
 SessionController::~SessionController() {
   waitForAutosave(); // a write in flight would otherwise bring the file back after its removal

@@ -3,6 +3,9 @@
 #include <chrono>
 #include <exception>
 #include <new>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 namespace spin {
 
@@ -13,7 +16,7 @@ std::int64_t nowNs() {
 }
 } // namespace
 
-TaskWorker::TaskWorker() : thread_([this] { run(); }) {}
+TaskWorker::TaskWorker(bool background) : background_(background), thread_([this] { run(); }) {}
 
 TaskWorker::~TaskWorker() {
   {
@@ -66,6 +69,7 @@ void TaskWorker::setOnFinished(std::function<void()> callback) {
 }
 
 void TaskWorker::run() {
+  if (background_) setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 10); // best effort
   for (;;) {
     std::pair<Task, std::uint64_t> job;
     {

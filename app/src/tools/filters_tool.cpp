@@ -207,10 +207,15 @@ void FiltersTool::drawPanel() {
   if (s.kind == FilterKind::LowPass || s.kind == FilterKind::HighPass || s.kind == FilterKind::Unsharp) {
     // The diffusion radius sqrt(T) on a log scale from 1/1000 of the mesh's radius to its radius, in steps of
     // 1/100 of a decade (so a slider that comes back to a value finds its low-pass cached).
+    // The slider follows the settings (a script or Apply may have changed them) unless it is being dragged.
+    if (!live_ && s.time > 0) radiusSlider_ = static_cast<float>(std::log10(std::sqrt(s.time) / radius));
     if (ImGui::SliderFloat("radius", &radiusSlider_, -3.0f, 0.0f, "")) changed = true;
     active |= ImGui::IsItemActive();
-    const double r = radius * std::pow(10.0, std::round(radiusSlider_ * 100.0) / 100.0);
-    s.time = r * r;
+    if (changed) {
+      const double r = radius * std::pow(10.0, std::round(radiusSlider_ * 100.0) / 100.0);
+      s.time = r * r;
+    }
+    const double r = std::sqrt(s.time);
     ImGui::SameLine();
     ImGui::TextDisabled("?");
     tooltip("the diffusion radius sqrt(T): detail smaller than about this is smoothed (low-pass) or kept "

@@ -45,7 +45,9 @@ public:
   /// The task: runs on the worker thread; returns "" on success, else what went wrong (for the UI).
   using Task = std::function<std::string(const CancelToken& cancel, TaskProgress& progress)>;
 
-  TaskWorker();
+  /// `background`: the thread runs at a lower priority (nice 10), so the UI's frames and the solver go first
+  /// while it reads a mesh or writes a file.
+  explicit TaskWorker(bool background = false);
   ~TaskWorker();
   TaskWorker(const TaskWorker&) = delete;
   TaskWorker& operator=(const TaskWorker&) = delete;
@@ -83,6 +85,7 @@ private:
   std::atomic<bool> running_{false};
   std::atomic<std::int64_t> startedNs_{0};
   TaskProgress progress_;
+  bool background_ = false;
   std::thread thread_; // last: started once every member above exists
 };
 
