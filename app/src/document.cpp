@@ -119,6 +119,18 @@ std::optional<DocumentState> History::redo(DocumentState current) {
 
 // === Document
 
+std::string Document::folder() const {
+  return loaded() ? fs::path(path).parent_path().string() : std::string(".");
+}
+
+std::string Document::stem() const {
+  return loaded() ? fs::path(path).stem().string() : std::string("spinpaint");
+}
+
+std::string Document::besideMesh(const std::string& suffix) const {
+  return (fs::path(folder()) / (stem() + suffix)).string();
+}
+
 Eigen::VectorXd Document::effectiveRho() const {
   return gain == 1.0 ? rho : Eigen::VectorXd(gain * rho);
 }

@@ -101,6 +101,11 @@ public:
   TriangleBvh bvh;                       // of the original surface
   std::unique_ptr<BrushPainter> painter; // per mesh
   bool loaded() const { return mesh != nullptr; }
+  /// The mesh file's folder ("." without a mesh) and name without its extension ("spinpaint" without one), and
+  /// a file beside it named stem + suffix: where the dialogs propose to save.
+  std::string folder() const;
+  std::string stem() const;
+  std::string besideMesh(const std::string& suffix) const;
 
   // === rho: the solver sees gain * rho (effectiveRho)
   Eigen::VectorXd rho; // #F painted rho per face (zeros without a rho source)

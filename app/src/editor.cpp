@@ -454,10 +454,7 @@ void Editor::applySession(SessionData d, PreparedMesh prepared) {
 
 void Editor::askSessionPath(std::function<void(const std::string&)> then) {
   if (!doc_.loaded()) return;
-  const fs::path folder = fs::path(doc_.path).parent_path();
-  const std::string start = session_.path().empty()
-                                ? (folder / (fs::path(doc_.path).stem().string() + kSessionExtension)).string()
-                                : session_.path();
+  const std::string start = session_.path().empty() ? doc_.besideMesh(kSessionExtension) : session_.path();
   dialogs_.open("Save session", FileDialogMode::Save, {kSessionExtension}, start, std::move(then));
 }
 

@@ -18,15 +18,6 @@ namespace fs = std::filesystem;
 
 namespace spin::app {
 
-namespace {
-std::string folderOf(const Document& doc) {
-  return doc.loaded() ? fs::path(doc.path).parent_path().string() : std::string(".");
-}
-std::string stemOf(const Document& doc) {
-  return doc.loaded() ? fs::path(doc.path).stem().string() : std::string("spinpaint");
-}
-} // namespace
-
 void Editor::drawUi() {
   ImGuiIO& io = ImGui::GetIO();
   viewport_.setFramebufferScale(io.DisplayFramebufferScale.x, io.DisplayFramebufferScale.y);
@@ -205,8 +196,7 @@ void Editor::openExportDialog() {
     return;
   }
   dialogs_.open(
-      "Export deformed OBJ", FileDialogMode::Save, kMeshExtensions,
-      (fs::path(folderOf(doc_)) / (stemOf(doc_) + "-deformed.obj")).string(),
+      "Export deformed OBJ", FileDialogMode::Save, kMeshExtensions, doc_.besideMesh("-deformed.obj"),
       [this](const std::string& p) {
         exportDeformedAsync(p, exportNormalised_ ? ExportFrame::Normalised : ExportFrame::Original);
       },
@@ -224,7 +214,7 @@ void Editor::openScreenshotDialog() {
     return;
   }
   dialogs_.open(
-      "Screenshot", FileDialogMode::Save, {".png"}, (fs::path(folderOf(doc_)) / (stemOf(doc_) + ".png")).string(),
+      "Screenshot", FileDialogMode::Save, {".png"}, doc_.besideMesh(".png"),
       [this](const std::string& p) { screenshot(p, screenshotOptions_); },
       [this] {
         ImGui::Checkbox("Transparent background", &screenshotOptions_.transparentBackground);

@@ -83,16 +83,7 @@ TEST(BumpTool, ABumpOnAFlatSquareRisesByItsAmplitudeConformally) {
   Editor editor(testSettings("", false));
   ASSERT_TRUE(editor.openMesh(dir + "/square.obj").ok());
   editor.solveOptions().boundary = BoundaryCondition::Keep; // the paper's setting: boundary tangents kept
-  std::vector<ScriptCommand> commands;
-  ASSERT_TRUE(parseScriptText("bump bump.png 0.1 replace\nsolve\nwait\nexpect converged == 1\n", "b.txt",
-                              editor.scriptTable(), commands)
-                  .ok());
-  ScriptRunner runner(commands, "b.txt", dir);
-  for (int frames = 0; runner.step(editor.scriptTable()) == ScriptRunner::State::Running && frames < 100000; ++frames) {
-    editor.pollSolver();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_EQ(runner.state(), ScriptRunner::State::Done) << runner.error();
+  ASSERT_EQ(runScript(editor, "bump bump.png 0.1 replace\nsolve\nwait\nexpect converged == 1\n", dir, "b.txt"), "");
   const Eigen::MatrixX3d& f = editor.document().deformed;
   // Height of the centre above the rim's mean plane (the kept tangents keep the rim flat).
   double rim = 0;

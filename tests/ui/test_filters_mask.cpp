@@ -189,20 +189,12 @@ TEST_F(FilterFixture, TheMaskBrushPaintsAnUndoableMaskThatSessionsKeep) {
 // The acceptance of the Filters panel's script command: the same rho as `spinpaint-cli filter --lowpass`
 // (here through the core filter it calls), and undo puts the rho file back byte for byte.
 TEST_F(FilterFixture, ScriptedFilterMatchesTheCliFilterAndUndoRestoresTheFile) {
-  std::vector<ScriptCommand> commands;
-  ASSERT_TRUE(parseScriptText("export-rho before.txt\nfilter lowpass 0.01\nexport-rho after.txt\nundo\n"
-                              "export-rho undone.txt\nfilter clamp -0.5 0.5\nexpect rho-max <= 0.5\n"
-                              "expect rho-min >= -0.5\nfilter gain 2\nfilter invert\nexpect undo-depth == 4\n",
-                              "f.txt", editor->scriptTable(), commands)
-                  .ok());
-  ScriptRunner runner(commands, "f.txt", dir);
-  for (int frames = 0; runner.step(editor->scriptTable()) == ScriptRunner::State::Running && frames < 100000;
-       ++frames) {
-    editor->pollSolver();
-    editor->tick();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_EQ(runner.state(), ScriptRunner::State::Done) << runner.error();
+  ASSERT_EQ(runScript(*editor,
+                      "export-rho before.txt\nfilter lowpass 0.01\nexport-rho after.txt\nundo\n"
+                      "export-rho undone.txt\nfilter clamp -0.5 0.5\nexpect rho-max <= 0.5\n"
+                      "expect rho-min >= -0.5\nfilter gain 2\nfilter invert\nexpect undo-depth == 4\n",
+                      dir, "f.txt"),
+            "");
   const auto read = [](const std::string& path) {
     std::ifstream in(path);
     return std::string(std::istreambuf_iterator<char>(in), {});

@@ -26,18 +26,6 @@ void writeCap(const std::string& path, int n, double zMin) {
   ASSERT_TRUE(writeObj(path, model, model.positions).ok());
 }
 
-void runScript(Editor& editor, const std::string& text, const std::string& dir) {
-  std::vector<ScriptCommand> commands;
-  ASSERT_TRUE(parseScriptText(text, "flow.txt", editor.scriptTable(), commands).ok());
-  ScriptRunner runner(commands, "flow.txt", dir);
-  for (int frames = 0; runner.step(editor.scriptTable()) == ScriptRunner::State::Running && frames < 200000; ++frames) {
-    editor.pollSolver();
-    editor.tick();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_EQ(runner.state(), ScriptRunner::State::Done) << runner.error();
-}
-
 TEST(FlowTool, EachStepLowersTheWillmoreEnergyToAMinimalSurface) {
   const std::string dir = tmpDir("flow");
   writeCap(dir + "/cap.obj", 16, 0.3);
@@ -76,7 +64,9 @@ TEST(FlowTool, TheScriptRunsStepsAndTheMinimalSurfaceTakesOne) {
   Editor editor(testSettings("", false));
   ASSERT_TRUE(editor.openMesh(dir + "/cap.obj").ok());
   const double w0 = editor.tool<FlowTool>()->currentEnergy();
-  runScript(editor, "flow 2 0.3\nexpect undo-depth == 2\nexpect willmore < " + std::to_string(0.6 * w0) + "\n", dir);
+  ASSERT_EQ(runScript(editor,
+                      "flow 2 0.3\nexpect undo-depth == 2\nexpect willmore < " + std::to_string(0.6 * w0) + "\n", dir),
+            "");
   editor.tool<FlowTool>()->minimalSurface();
   ASSERT_TRUE(waitUntilIdle(editor));
   editor.tick();

@@ -98,20 +98,12 @@ TEST_F(ProjectionFixture, AMeshWithOtherFacesIsRefused) {
 TEST_F(ProjectionFixture, TheScriptProjectsAndExpectsItsNumbers) {
   writeDeformed(dir + "/sphere.obj", dir + "/stretched.obj",
                 [](Eigen::Vector3d p) { return Eigen::Vector3d(1.3 * p.x(), p.y(), p.z()); });
-  std::vector<ScriptCommand> commands;
-  ASSERT_TRUE(parseScriptText("project stretched.obj 0.25\nexpect target-qmean > 1.1\nexpect qmean < 1.1\n"
-                              "expect projection-distance < 0.1\nexport projected.obj\nproject-apply\nwait\n"
-                              "expect undo-depth == 1\n",
-                              "p.txt", editor->scriptTable(), commands)
-                  .ok());
-  ScriptRunner runner(commands, "p.txt", dir);
-  for (int frames = 0; runner.step(editor->scriptTable()) == ScriptRunner::State::Running && frames < 100000;
-       ++frames) {
-    editor->pollSolver();
-    editor->tick();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_EQ(runner.state(), ScriptRunner::State::Done) << runner.error();
+  ASSERT_EQ(runScript(*editor,
+                      "project stretched.obj 0.25\nexpect target-qmean > 1.1\nexpect qmean < 1.1\n"
+                      "expect projection-distance < 0.1\nexport projected.obj\nproject-apply\nwait\n"
+                      "expect undo-depth == 1\n",
+                      dir, "p.txt"),
+            "");
   EXPECT_TRUE(fs::exists(dir + "/projected.obj"));
 }
 

@@ -27,17 +27,7 @@ TEST(SpectrumTool, EigenvaluesSitAtTheIntegersAndTheSpheresAreReconstructions) {
   Editor editor(testSettings("", false));
   ASSERT_TRUE(editor.openMesh(dir + "/ico.obj").ok());
   SpectrumTool& tool = *editor.tool<SpectrumTool>();
-  std::vector<ScriptCommand> commands;
-  ASSERT_TRUE(parseScriptText("spectrum 13\nexport-spectrum spectrum.json\nspectrum-select 1 0\n", "s.txt",
-                              editor.scriptTable(), commands)
-                  .ok());
-  ScriptRunner runner(commands, "s.txt", dir);
-  for (int frames = 0; runner.step(editor.scriptTable()) == ScriptRunner::State::Running && frames < 200000; ++frames) {
-    editor.pollSolver();
-    editor.tick();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_EQ(runner.state(), ScriptRunner::State::Done) << runner.error();
+  ASSERT_EQ(runScript(editor, "spectrum 13\nexport-spectrum spectrum.json\nspectrum-select 1 0\n", dir, "s.txt"), "");
   ASSERT_NE(tool.spectrum(), nullptr);
   // By |gamma|: 0 (the constants), 1 twice, then 2 three times and -2 once, then 3 four times and -3 twice
   // (multiplicity n + 1 at n, n - 1 at -n; K ends where |gamma| does, so no cluster is cut).

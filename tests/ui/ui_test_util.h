@@ -3,6 +3,7 @@
 // without autosave, a bare ImGui context (ImGui's example_null) and frames of the editor's loop on it.
 
 #include "editor.h"
+#include "script.h"
 
 #include "spin/obj_io.h"
 #include "spin/primitives.h"
@@ -108,6 +109,22 @@ inline bool waitUntilIdle(Editor& editor, double timeoutSeconds = 120) {
   }
   editor.pollSolver();
   return true;
+}
+
+/// Parses `text` against the editor's command table and runs it as the frame loop would (poll, tick, a frame's
+/// pause), relative paths from `dir`. @return "" when it ran to its end, else the parse or run error
+inline std::string runScript(Editor& editor, const std::string& text, const std::string& dir,
+                             const std::string& name = "script.txt") {
+  std::vector<ScriptCommand> commands;
+  const Status parsed = parseScriptText(text, name, editor.scriptTable(), commands);
+  if (!parsed.ok()) return parsed.message;
+  ScriptRunner runner(commands, name, dir);
+  for (int frames = 0; runner.step(editor.scriptTable()) == ScriptRunner::State::Running && frames < 200000; ++frames) {
+    editor.pollSolver();
+    editor.tick();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return runner.state() == ScriptRunner::State::Done ? "" : runner.error().empty() ? "did not finish" : runner.error();
 }
 
 } // namespace spin::app::testing

@@ -87,7 +87,7 @@ bool BumpTool::cancelInteraction() {
 void BumpTool::openImageDialog() {
   const Document& doc = parts_.document;
   parts_.dialogs.open("Open displacement image (conformal bump)", FileDialogMode::Open, kImageExtensions,
-                      path_.empty() ? (doc.loaded() ? fs::path(doc.path).parent_path().string() : "") : path_,
+                      path_.empty() ? (doc.loaded() ? doc.folder() : "") : path_,
                       [this](const std::string& p) { loadImage(p); });
 }
 

@@ -165,10 +165,8 @@ void FlowTool::drawPanel() {
   }
   ImGui::BeginDisabled(surfaces_.empty());
   if (ImGui::Button("Export steps as OBJs...")) {
-    const fs::path folder = fs::path(doc.path).parent_path();
     parts_.dialogs.open("Export the flow's steps (PREFIX_001.obj, ...)", FileDialogMode::Save, {".obj"},
-                        (folder / (fs::path(doc.path).stem().string() + "-flow.obj")).string(),
-                        [this](const std::string& p) {
+                        doc.besideMesh("-flow.obj"), [this](const std::string& p) {
                           const fs::path path(p);
                           exportSequence((path.parent_path() / path.stem()).string());
                         });

@@ -106,7 +106,7 @@ void ProjectionTool::openTargetDialog() {
   const Document& doc = parts_.document;
   if (!doc.loaded()) return;
   parts_.dialogs.open("Open the target of a projection (same vertices and faces)", FileDialogMode::Open,
-                      kMeshExtensions, path_.empty() ? fs::path(doc.path).parent_path().string() : path_,
+                      kMeshExtensions, path_.empty() ? doc.folder() : path_,
                       [this](const std::string& p) { loadTarget(p); });
 }
 

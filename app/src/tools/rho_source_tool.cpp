@@ -196,34 +196,24 @@ void RhoSourceTool::update() {
 
 // === Dialogs
 
-namespace {
-std::string folderOf(const Document& doc) {
-  return doc.loaded() ? fs::path(doc.path).parent_path().string() : std::string(".");
-}
-std::string stemOf(const Document& doc) {
-  return doc.loaded() ? fs::path(doc.path).stem().string() : std::string("spinpaint");
-}
-} // namespace
-
 void RhoSourceTool::openImageDialog() {
   const Document& doc = parts_.document;
   parts_.dialogs.open("Open ρ image", FileDialogMode::Open, kImageExtensions,
-                      doc.image.path.empty() ? (doc.loaded() ? folderOf(doc) : std::string()) : doc.image.path,
+                      doc.image.path.empty() ? (doc.loaded() ? doc.folder() : std::string()) : doc.image.path,
                       [this](const std::string& p) { loadImage(p, parts_.document.image.scale); });
 }
 
 void RhoSourceTool::openImportDialog() {
   const Document& doc = parts_.document;
   if (!doc.loaded()) return;
-  parts_.dialogs.open("Import ρ (one value per face)", FileDialogMode::Open, {".txt"}, folderOf(doc),
+  parts_.dialogs.open("Import ρ (one value per face)", FileDialogMode::Open, {".txt"}, doc.folder(),
                       [this](const std::string& p) { importFile(p); });
 }
 
 void RhoSourceTool::openExportFileDialog() {
   const Document& doc = parts_.document;
   if (!doc.loaded()) return;
-  parts_.dialogs.open("Export ρ (one value per face)", FileDialogMode::Save, {".txt"},
-                      (fs::path(folderOf(doc)) / (stemOf(doc) + "-rho.txt")).string(),
+  parts_.dialogs.open("Export ρ (one value per face)", FileDialogMode::Save, {".txt"}, doc.besideMesh("-rho.txt"),
                       [this](const std::string& p) { exportFile(p); });
 }
 
@@ -231,8 +221,7 @@ void RhoSourceTool::openExportImageDialog() {
   const Document& doc = parts_.document;
   if (!doc.loaded()) return;
   parts_.dialogs.open(
-      "Export ρ image (through the UVs)", FileDialogMode::Save, {".png"},
-      (fs::path(folderOf(doc)) / (stemOf(doc) + "-rho.png")).string(),
+      "Export ρ image (through the UVs)", FileDialogMode::Save, {".png"}, doc.besideMesh("-rho.png"),
       [this](const std::string& p) { exportImage(p, imageBits_); },
       [this] {
         ImGui::RadioButton("16 bit", &imageBits_, 16);

@@ -205,10 +205,8 @@ void SpectrumTool::drawPanel() {
     tooltip("0: the original surface (lambda = 1); 1: the Dirac sphere");
   }
   if (ImGui::Button("Export JSON...")) {
-    const fs::path folder = fs::path(doc.path).parent_path();
     parts_.dialogs.open("Export the spectrum (spinpaint-cli spectrum --json)", FileDialogMode::Save, {".json"},
-                        (folder / (fs::path(doc.path).stem().string() + "-spectrum.json")).string(),
-                        [this](const std::string& p) { exportJson(p); });
+                        doc.besideMesh("-spectrum.json"), [this](const std::string& p) { exportJson(p); });
   }
   tooltip("the selected sphere exports as any surface: File > Export deformed OBJ");
 }
