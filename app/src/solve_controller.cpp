@@ -169,7 +169,10 @@ bool SolveController::take() {
   last_.result.lambda.resize(0, 4);
   lastError_.clear();
   char text[160];
-  if (last_.kind == SolveSummary::Kind::Reconstruction)
+  if (last_.kind == SolveSummary::Kind::Preview) // its residual is against the old factor: not a convergence
+    std::snprintf(text, sizeof text, "live preview in %.2f s (%d steps of the previous factor), Q_mean %.4f",
+                  outcome->seconds, last_.result.iterations, last_.result.qMean);
+  else if (last_.kind == SolveSummary::Kind::Reconstruction)
     std::snprintf(text, sizeof text, "surface of the given λ in %.2f s: Q_mean %.4f", outcome->seconds,
                   last_.result.qMean);
   else

@@ -21,7 +21,9 @@ void drawSolveSummary(const SolveSummary& summary, bool detailed) {
   }
   if (summary.kind == SolveSummary::Kind::Projection) row("surface", "a projection");
   row("γ", format("%.10g", r.eigenvalue));
-  row("residual", format("%.3g", r.eigenResidual) + (r.converged ? " (converged)" : " (not converged)"));
+  row("residual", format("%.3g", r.eigenResidual) + (summary.kind == SolveSummary::Kind::Preview ? " (a live preview)"
+                                                     : r.converged                               ? " (converged)"
+                                                                                                 : " (not converged)"));
   if (detailed) row("residual floor", format("%.3g", r.residualFloor));
   row("solves", r.iterations);
   row("Q_mean", format("%.6f", r.qMean));

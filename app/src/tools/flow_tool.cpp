@@ -159,8 +159,8 @@ void FlowTool::drawPanel() {
   if (flowing_) ImGui::Text("t = %.3g%s", t_, t_ >= 1 - 1e-9 ? " (mean curvature gone)" : "");
   if (!energies_.empty()) {
     std::vector<float> values(energies_.begin(), energies_.end());
-    ImGui::PlotLines("##willmore", values.data(), static_cast<int>(values.size()), 0, nullptr, 0.0f, FLT_MAX,
-                     ImVec2(-1, 70));
+    ImGui::PlotLines("##willmore", values.data(), static_cast<int>(values.size()), 0, "Willmore energy", FLT_MAX,
+                     FLT_MAX, ImVec2(ImGui::GetContentRegionAvail().x, 70)); // 1.86 takes no negative width here
     ImGui::Text("Willmore energy %.5g -> %.5g (%zu steps)", energies_.front(), energies_.back(), energies_.size() - 1);
   }
   ImGui::BeginDisabled(surfaces_.empty());
