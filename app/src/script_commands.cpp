@@ -53,12 +53,6 @@ void Editor::addScriptCommands() {
                     scriptNumber(a[0], x);
                     return ctx.seconds() >= x;
                   }});
-  t.add("undo", {0, 0, nullptr, [this](const ScriptArgs&, ScriptContext& ctx) {
-                   return undo() ? true : ctx.fail("nothing to undo");
-                 }});
-  t.add("redo", {0, 0, nullptr, [this](const ScriptArgs&, ScriptContext& ctx) {
-                   return redo() ? true : ctx.fail("nothing to redo");
-                 }});
   t.add("export", {1, 2,
                    [](const ScriptArgs& a) {
                      return a.size() == 2 && a[1] != "normalised" && a[1] != "normalized" && a[1] != "original"
@@ -136,6 +130,18 @@ void Editor::addScriptCommands() {
                      return ctx.fail(s.str());
                    }});
   t.add("quit", {0, 0, nullptr, [](const ScriptArgs&, ScriptContext&) { return true; }});
+
+  // Actions that scripts share with menus and keys: the same run, and an action that is not available fails
+  // with what a key press would say ("nothing to undo").
+  const std::pair<const char*, Action> shared[] = {{"solve", Action::Solve},    {"cancel", Action::CancelSolve},
+                                                   {"undo", Action::Undo},      {"redo", Action::Redo},
+                                                   {"reset", Action::ResetRho}, {"frame", Action::FrameAll}};
+  for (const auto& [name, action] : shared)
+    t.add(name, {0, 0, nullptr, [this, action = action](const ScriptArgs&, ScriptContext& ctx) {
+                   if (actions_.run(action)) return true;
+                   const std::string& why = actions_.unavailable(action);
+                   return ctx.fail(why.empty() ? actions_.label(action) + " is not available now" : why);
+                 }});
 
   t.addQuantity("undo-depth",
                 [this](std::string&) -> std::optional<double> { return static_cast<double>(undoDepth()); });

@@ -107,10 +107,6 @@ void DisplayPanel::addScriptCommands(ScriptTable& table) {
                          }
                          return true;
                        }});
-  table.add("frame", {0, 0, nullptr, [&v](const ScriptArgs&, ScriptContext&) {
-                        v.frameAll();
-                        return true;
-                      }});
 }
 
 } // namespace spin::app

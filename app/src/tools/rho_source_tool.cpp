@@ -311,10 +311,6 @@ void RhoSourceTool::addScriptCommands(ScriptTable& table) {
                        scriptNumber(a[0], g);
                        return ctx.check(setGain(g));
                      }});
-  table.add("reset", {0, 0, nullptr, [this](const ScriptArgs&, ScriptContext&) {
-                        reset();
-                        return true;
-                      }});
   const auto rho = [this] { return parts_.document.effectiveRho(); };
   table.addQuantity("rho-min", [rho](std::string&) -> std::optional<double> {
     const Eigen::VectorXd r = rho();

@@ -92,13 +92,6 @@ void SolverPanel::addScriptCommands(ScriptTable& table) {
                              scriptOnOff(a[0], solve.autoSolve());
                              return true;
                            }});
-  table.add("solve", {0, 0, nullptr, [&solve](const ScriptArgs&, ScriptContext& ctx) {
-                        return solve.requestSolve() != 0 ? true : ctx.fail("nothing to solve: open a mesh first");
-                      }});
-  table.add("cancel", {0, 0, nullptr, [&solve](const ScriptArgs&, ScriptContext&) {
-                         solve.cancel();
-                         return true;
-                       }});
   // The last solve's numbers.
   const auto solved = [&solve](const char* key, std::string& why, double value) -> std::optional<double> {
     if (solve.last().valid) return value;
