@@ -358,8 +358,11 @@ SpinResult SpinSolver::reconstruct(const Eigen::MatrixX4d& lambda, const SpinOpt
 
 SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel) {
   Internals& d = *d_;
+  // The preview's factor is of the free problem's E, and its reconstruction the plain Poisson solve: under a
+  // boundary condition (Sec. 5.7) it would show the free boundary's surface, so that path solves in full.
+  const bool constrained = !d.mesh->closed() && options.boundary != BoundaryCondition::Free;
   const bool usable = d.setup.ok() && d.factorValid && d.haveLambda && rho.size() == d.mesh->nFaces() &&
-                      rho.allFinite() && d.factorVariant == options.variant;
+                      rho.allFinite() && d.factorVariant == options.variant && !constrained;
   if (!usable) return solve(rho, options, cancel);
 
   SpinResult result;

@@ -90,7 +90,9 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
       const Eigen::Matrix4d block = q.leftMatrix();
       for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) {
-          if (block(r, c) == 0.0) continue;
+          // Every entry of an off-diagonal block, zero or not: the pattern must not depend on rho (a component
+          // that is exactly 0 for one rho and not for the next would change it under the kept analysis).
+          if (j == k && r != c) continue; // a diagonal block is real: the identity's pattern
           e.emplace_back(4 * j + r, 4 * k + c, block(r, c));
           if (j != k) e.emplace_back(4 * k + c, 4 * j + r, block(r, c));
         }
@@ -110,10 +112,19 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
   // analysis kept for the next solve on this mesh (the pattern depends only on which vertices are boundary).
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Upper>& f = boundaryFactor;
   const Eigen::SparseMatrix<double> upper = Ered.triangularView<Eigen::Upper>();
-  if (!boundaryAnalyzed || boundaryFactorSize != upper.rows()) {
+  // The analysis is kept while the pattern is the same (it depends on which vertices are boundary, and now on
+  // nothing else; checked, so a change can never meet a stale analysis).
+  const bool samePattern =
+      boundaryAnalyzed && boundaryFactorSize == upper.rows() && boundaryPatternNonZeros == upper.nonZeros() &&
+      std::equal(upper.outerIndexPtr(), upper.outerIndexPtr() + upper.outerSize() + 1, boundaryPatternOuter.begin()) &&
+      std::equal(upper.innerIndexPtr(), upper.innerIndexPtr() + upper.nonZeros(), boundaryPatternInner.begin());
+  if (!samePattern) {
     f.analyzePattern(upper);
     boundaryAnalyzed = f.info() == Eigen::Success;
     boundaryFactorSize = upper.rows();
+    boundaryPatternNonZeros = upper.nonZeros();
+    boundaryPatternOuter.assign(upper.outerIndexPtr(), upper.outerIndexPtr() + upper.outerSize() + 1);
+    boundaryPatternInner.assign(upper.innerIndexPtr(), upper.innerIndexPtr() + upper.nonZeros());
   }
   double diag = 0;
   for (int i = 0; i < Ered.rows(); ++i) diag += Ered.coeff(i, i);

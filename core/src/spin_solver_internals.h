@@ -235,6 +235,8 @@ struct SpinSolver::Internals {
   SupernodalFactor<Eigen::SparseMatrix<double>, Eigen::Upper> boundaryFactor{false}; // real reduced form; AMD
   bool boundaryAnalyzed = false;
   Eigen::Index boundaryFactorSize = 0;
+  Eigen::Index boundaryPatternNonZeros = 0; // the analysed pattern, to check the next one
+  std::vector<int> boundaryPatternOuter, boundaryPatternInner;
   double constraintResidual = 0; // of the last constrained reconstruction: worst |sin| of an edge's angle
   Status constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm);
   Status reconstruct(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result);

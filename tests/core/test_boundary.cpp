@@ -77,6 +77,34 @@ TEST(Boundary, KeptTangentsMakeABumpOnACapConformal) {
   EXPECT_LT(angleSoft, 0.2 * angleFree);
 }
 
+// A live preview under a boundary condition is the constrained surface, not the free boundary's (the preview's
+// factor and reconstruction are the free problem's: it used to show that surface, the editor's drag would too).
+TEST(Boundary, APreviewUnderABoundaryConditionIsTheConstrainedSurface) {
+  auto cap = capMesh();
+  SpinSolver solver(cap);
+  SpinOptions free, keep;
+  free.placement = keep.placement = Placement::Unit;
+  keep.boundary = BoundaryCondition::Keep;
+  const Eigen::VectorXd first = capBump(*cap, 3.0), second = capBump(*cap, 5.0);
+  ASSERT_TRUE(solver.solve(first, free).status.ok()); // a free factor and lambda: what a preview would reuse
+  const SpinResult freePreview = solver.preview(second, free);
+  ASSERT_TRUE(solver.solve(first, keep).status.ok());
+  const SpinResult preview = solver.preview(second, keep);
+  ASSERT_TRUE(preview.status.ok()) << preview.status.message;
+  const SpinResult converged = solver.solve(second, keep);
+  ASSERT_TRUE(converged.status.ok());
+  const double radius = cap->V.rowwise().norm().maxCoeff();
+  EXPECT_LT((preview.positions - converged.positions).rowwise().norm().maxCoeff(), 1e-6 * radius);
+  EXPECT_LT(worstBoundaryAngle(*cap, preview.positions, solver.boundaryTangents()), 0.01);
+  EXPECT_GT((preview.positions - freePreview.positions).rowwise().norm().maxCoeff(), 1e-2 * radius);
+  // And the same as a fresh solver's: the boundary factor's kept analysis must fit the next rho's matrix (its
+  // pattern once followed rho's exact zeros, and the second solve on a solver stalled at a residual of 17).
+  SpinSolver fresh(cap);
+  const SpinResult once = fresh.solve(second, keep);
+  ASSERT_TRUE(once.status.ok());
+  EXPECT_LT((once.positions - converged.positions).rowwise().norm().maxCoeff(), 1e-6 * radius);
+}
+
 // Figure 16, bottom: a flat square with new boundary tangents (tilted out of the plane by 25 sin 2phi degrees)
 // and rho = 0 becomes a saddle, conformally.
 TEST(Boundary, GivenTangentsLiftAFlatSquareIntoASaddle) {

@@ -135,7 +135,8 @@ public:
   /// Live-preview update: options.previewIterations preconditioned steps with the factor of the last solve()
   /// (no refactorisation), warm-started from the last lambda: the correction of the factor, with the factored
   /// matrix's own smallest eigenvector deflated, and Rayleigh-Ritz over the quaternionic span of lambda and the
-  /// correction. Falls back to solve() when there is no previous factor for this variant.
+  /// correction. Falls back to solve() when there is no previous factor for this variant, and under a boundary
+  /// condition (its factor and reconstruction are the free problem's).
   SpinResult preview(const Eigen::VectorXd& rhoPerFace, const SpinOptions& options,
                      const CancelToken& cancel = CancelToken());
 
