@@ -81,7 +81,7 @@ void printWarnings(const ObjModel& model) {
 // === Shared by apply, render and flow: the solve options, loading and rho.
 const std::set<std::string> kSolveOptions = {"--rho-image", "--scale",         "--rho-file",  "--rho-const",
                                              "--variant",   "--place",         "--tolerance", "--max-iterations",
-                                             "--boundary",  "--boundary-edges"};
+                                             "--boundary",  "--boundary-edges", "--boundary-tangent"};
 
 // Parses the solve options; returns a usage message or "".
 std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale, double& rhoConst) {
@@ -110,17 +110,30 @@ std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale
       return "--boundary is free, keep, rotate:DEGREES or file:PATH";
     }
   }
+  if (a.has("--boundary-tangent")) {
+    const std::string t = a.get("--boundary-tangent");
+    if (t != "outgoing" && t != "central") return "--boundary-tangent is outgoing or central";
+    options.boundaryTangent = t == "central" ? BoundaryTangent::Central : BoundaryTangent::Outgoing;
+  }
   if (a.has("--boundary-edges")) {
     const std::string e = a.get("--boundary-edges");
-    if (e != "exact" && e != "soft") return "--boundary-edges is exact or soft";
-    options.exactBoundaryEdges = e == "exact";
+    double weight = 0;
+    if (e.rfind("weighted:", 0) == 0 && parseNumber(e.substr(9), weight) && weight > 0) {
+      options.exactBoundaryEdges = true;
+      options.boundaryEdgeWeight = weight;
+    } else if (e == "exact" || e == "soft") {
+      options.exactBoundaryEdges = e == "exact";
+    } else {
+      return "--boundary-edges is exact, soft or weighted:K (K > 0)";
+    }
   }
   return "";
 }
 
 Status loadBoundaryTangents(const Args& a, const TriMesh& mesh, SpinSolver& solver, SpinOptions& options) {
   if (options.boundary != BoundaryCondition::Given) return Status::success();
-  return readTangentFile(a.get("--boundary").substr(5), mesh, solver.boundaryTangents(), options.targetTangents);
+  return readTangentFile(a.get("--boundary").substr(5), mesh, solver.boundaryTangents(options.boundaryTangent),
+                         options.targetTangents);
 }
 
 Status loadInput(const std::string& input, Loaded& l) {

@@ -4,6 +4,7 @@
 
 #include "spin/spin_solver.h"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -49,6 +50,10 @@ int cmdApply(int argc, char** argv) {
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
   const SpinResult r = solver.solve(rho, options);
   if (!r.status.ok()) return fail(exitCodeFor(r.status), "solve failed: " + r.status.message);
+  if (options.exactBoundaryEdges && r.boundaryEdgeWeight > 0 && r.boundaryEdgeWeight < options.boundaryEdgeWeight)
+    std::cerr << "spinpaint-cli: warning: the boundary's targets cannot all be met without folding the rim (no "
+                 "closed boundary has these tangents): a compromise of weight "
+              << r.boundaryEdgeWeight << " was used (README, \"Boundaries\")\n";
 
   // Write: the result in the file's vertex order; unused `v` keep their position.
   t0 = now();
@@ -63,6 +68,10 @@ int cmdApply(int argc, char** argv) {
             {"variant", variantName(options.variant)},
             {"placement", placementName(options.placement)},
             {"boundary", a.get("--boundary", "free")},
+            {"boundary_tangent", boundaryTangentName(options.boundaryTangent)},
+            {"boundary_edges", !options.exactBoundaryEdges ? "soft"
+                               : std::isinf(options.boundaryEdgeWeight) ? "exact"
+                                                                         : "weighted"},
             {"tolerance", options.tolerance},
             {"eigenvalue", r.eigenvalue},
             {"eigen_residual", r.eigenResidual},
@@ -76,6 +85,7 @@ int cmdApply(int argc, char** argv) {
             {"q_max", r.qMax},
             {"rho_min", rho.minCoeff()},
             {"rho_max", rho.maxCoeff()}};
+  j["boundary_edge_weight"] = std::isinf(r.boundaryEdgeWeight) ? json(nullptr) : json(r.boundaryEdgeWeight);
   j.update(meshJson(*mesh));
   const double load = tRead + tBuild + tRho;
   j["seconds"] = {

@@ -23,7 +23,7 @@ const Command kCommands[] = {
      "  spinpaint-cli apply IN.obj -o OUT.obj (--rho-image IMG [--scale S] | --rho-file F | --rho-const C)\n"
      "                [--variant standard|generalized|spinxform] [--place original|unit] [--tolerance T]\n"
      "                [--max-iterations N] [--boundary free|keep|rotate:DEGREES|file:PATH]\n"
-     "                [--boundary-edges exact|soft] [--json]\n"},
+     "                [--boundary-edges soft|exact|weighted:K] [--boundary-tangent central|outgoing] [--json]\n"},
 #ifdef SPIN_HAVE_RENDER
     {"render", cmdRender,
      "  spinpaint-cli render IN.obj -o OUT.png [--deformed-with] [the apply options: --rho-image IMG | --rho-file F |\n"

@@ -97,8 +97,9 @@ Status SpinSolver::Internals::reconstruct(const Eigen::VectorXcd& lambdaComplex,
     return Status::fail(StatusCode::FactorizationFailed, "the Poisson solve failed");
   Eigen::MatrixX3d multiplierTerm = Eigen::MatrixX3d::Zero(nV, 3); // C^T mu of the constrained problem
   if (options.boundary != BoundaryCondition::Free && options.exactBoundaryEdges && boundaryTarget.rows() == nV) {
-    const Status c = constrainBoundaryEdges(f, multiplierTerm);
+    const Status c = constrainBoundaryEdges(f, multiplierTerm, options.boundaryEdgeWeight);
     if (!c.ok()) return c;
+    result.boundaryEdgeWeight = boundaryEdgeWeightUsed;
   }
   result.poissonResidual = (laplacian * f + multiplierTerm - b).norm() / std::max(b.norm(), 1e-300);
   double misfit = 0, norm = 0;
@@ -213,8 +214,8 @@ const SetupTimes& SpinSolver::setupTimes() const {
 const TriMesh& SpinSolver::mesh() const {
   return *d_->mesh;
 }
-Eigen::MatrixX3d SpinSolver::boundaryTangents() const {
-  return d_->tangents();
+Eigen::MatrixX3d SpinSolver::boundaryTangents(BoundaryTangent kind) const {
+  return d_->tangents(kind);
 }
 void SpinSolver::resetWarmStart() {
   d_->haveLambda = false;

@@ -8,12 +8,17 @@
 
 namespace spin {
 
-Eigen::MatrixX3d SpinSolver::Internals::tangents() const {
+const char* boundaryTangentName(BoundaryTangent t) {
+  return t == BoundaryTangent::Central ? "central" : "outgoing";
+}
+
+Eigen::MatrixX3d SpinSolver::Internals::tangents(BoundaryTangent kind) const {
   Eigen::MatrixX3d T = Eigen::MatrixX3d::Zero(mesh->nVertices(), 3);
   for (const std::vector<int>& loop : mesh->boundaryLoops)
     for (size_t i = 0; i < loop.size(); ++i) {
-      const int a = loop[i], b = loop[(i + 1) % loop.size()];
-      T.row(a) = (mesh->V.row(b) - mesh->V.row(a)).normalized();
+      const int a = loop[i], b = loop[(i + 1) % loop.size()], before = loop[(i + loop.size() - 1) % loop.size()];
+      T.row(a) = kind == BoundaryTangent::Central ? (mesh->V.row(b) - mesh->V.row(before)).normalized()
+                                                  : (mesh->V.row(b) - mesh->V.row(a)).normalized();
     }
   return T;
 }
@@ -27,7 +32,8 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
                                               Stopwatch& sw) {
   const TriMesh& m = *mesh;
   const int nV = m.nVertices();
-  const Eigen::MatrixX3d T = tangents();
+  const Eigen::MatrixX3d T = tangents(options.boundaryTangent);
+  boundaryTangentKind = options.boundaryTangent;
   const Eigen::MatrixX3d N = vertexNormals(m.V, m.F);
   // Unknown offsets: 4 per interior vertex, 2 per boundary vertex.
   std::vector<int> offset(nV + 1, 0);
@@ -180,7 +186,8 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
 // the Schur system (C K^-1 C^T) mu = C f0 (f0 the unconstrained solution) and f = f0 - K^-1 C^T mu. C K^-1 C^T
 // needs L^-1 (e_b - e_a) only at the boundary vertices: one Laplacian solve per boundary edge, in blocks. A planar
 // rim makes the normal constraints sum to zero (rank one short): the Schur system gets a tiny diagonal shift.
-Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm) {
+Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm,
+                                                     double weight) {
   const TriMesh& m = *mesh;
   const int nV = m.nVertices(), pinned = nV - 1;
   struct Edge {
@@ -190,8 +197,11 @@ Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen:
   std::vector<Edge> edges;
   for (const std::vector<int>& loop : m.boundaryLoops)
     for (std::size_t i = 0; i < loop.size(); ++i) {
-      Edge e{loop[i], loop[(i + 1) % loop.size()], {}};
-      const Eigen::Vector3d d = boundaryTarget.row(e.a).transpose();
+      // The tangent of vertex v as it was defined, now of the new surface, parallel to T~_v: the outgoing edge
+      // v -> next, or with central tangents the chord previous -> next.
+      const int v = loop[i], next = loop[(i + 1) % loop.size()], before = loop[(i + loop.size() - 1) % loop.size()];
+      Edge e{boundaryTangentKind == BoundaryTangent::Central ? before : v, next, {}};
+      const Eigen::Vector3d d = boundaryTarget.row(v).transpose();
       if (!(d.norm() > 0.5)) continue; // no target at this vertex
       e.n[0] = d.unitOrthogonal();
       e.n[1] = d.cross(e.n[0]).normalized();
@@ -244,27 +254,63 @@ Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen:
   // zero force), so a tiny diagonal shift makes it definite without changing f.
   Eigen::MatrixXd Ssym = 0.5 * (S + S.transpose());
   Ssym.diagonal().array() += 1e-12 * Ssym.diagonal().cwiseAbs().maxCoeff();
-  const Eigen::LLT<Eigen::MatrixXd> llt(Ssym);
-  if (llt.info() != Eigen::Success)
-    return Status::fail(StatusCode::NotConverged, "the boundary-edge constraints could not be solved");
-  const Eigen::VectorXd mu = llt.solve(r);
-  // f = f0 - K^-1 C^T mu, with C^T mu = sum over rows of mu n (at b) and -mu n (at a).
-  multiplierTerm.setZero();
-  for (int e = 0; e < ne; ++e)
-    for (int i = 0; i < 2; ++i) {
-      const Eigen::RowVector3d w = mu[2 * e + i] * edges[e].n[i].transpose();
-      multiplierTerm.row(edges[e].b) += w;
-      multiplierTerm.row(edges[e].a) -= w;
+  // The faces at the rim, where targets that no closed boundary can meet (a uniform turn of a curved rim's
+  // tangents) make exact constraints collapse or fold edges.
+  std::vector<int> rimFaces;
+  for (int face = 0; face < m.nFaces(); ++face)
+    for (int c = 0; c < 3; ++c)
+      if (m.isBoundaryVertex[m.F(face, c)]) {
+        rimFaces.push_back(face);
+        break;
+      }
+  Eigen::MatrixX3i rimF(static_cast<Eigen::Index>(rimFaces.size()), 3);
+  for (std::size_t k = 0; k < rimFaces.size(); ++k) rimF.row(static_cast<Eigen::Index>(k)) = m.F.row(rimFaces[k]);
+  const Eigen::MatrixX3d f0 = f;
+  // A finite weight kappa: the penalty (kappa / 2) |C f|^2 instead of C f = 0, i.e. (S + I / kappa) mu = r
+  // (Woodbury on K + kappa C^T C): kappa -> infinity is exact, kappa -> 0 the plain Poisson solve. The weight
+  // asked for first; where it folds an edge against its target or makes a rim triangle degenerate (quasi-
+  // conformal error above kMaxRimQ), ten times less, down to 1e-2 (about the plain solve): the compromise that
+  // keeps the rim sound.
+  constexpr double kMaxRimQ = 5.0;
+  std::vector<double> weights = {weight};
+  for (double w : {100.0, 10.0, 1.0, 0.1, 0.01})
+    if (w < weight) weights.push_back(w);
+  for (std::size_t attempt = 0; attempt < weights.size(); ++attempt) {
+    const double w = weights[attempt];
+    Eigen::MatrixXd A = Ssym;
+    if (std::isfinite(w) && w > 0) A.diagonal().array() += 1.0 / w;
+    const Eigen::LLT<Eigen::MatrixXd> llt(A);
+    if (llt.info() != Eigen::Success)
+      return Status::fail(StatusCode::NotConverged, "the boundary-edge constraints could not be solved");
+    const Eigen::VectorXd mu = llt.solve(r);
+    // f = f0 - K^-1 C^T mu, with C^T mu = sum over rows of mu n (at b) and -mu n (at a).
+    multiplierTerm.setZero();
+    for (int e = 0; e < ne; ++e)
+      for (int i = 0; i < 2; ++i) {
+        const Eigen::RowVector3d term = mu[2 * e + i] * edges[e].n[i].transpose();
+        multiplierTerm.row(edges[e].b) += term;
+        multiplierTerm.row(edges[e].a) -= term;
+      }
+    Eigen::MatrixX3d shiftTerm = multiplierTerm;
+    shiftTerm.row(pinned).setZero();
+    f = f0;
+    f.topRows(nV - 1) -= lap.solve(shiftTerm.topRows(nV - 1));
+    if (lap.info() != Eigen::Success || !f.allFinite())
+      return Status::fail(StatusCode::FactorizationFailed, "the constrained Poisson solve failed");
+    bool folded = false;
+    for (const Edge& e : edges) {
+      const Eigen::Vector3d d = (f.row(e.b) - f.row(e.a)).transpose();
+      folded = folded || !(d.dot(e.n[0].cross(e.n[1])) > 0); // against (or across) its target
     }
-  Eigen::MatrixX3d shiftTerm = multiplierTerm;
-  shiftTerm.row(pinned).setZero();
-  f.topRows(nV - 1) -= lap.solve(shiftTerm.topRows(nV - 1));
-  if (lap.info() != Eigen::Success || !f.allFinite())
-    return Status::fail(StatusCode::FactorizationFailed, "the constrained Poisson solve failed");
+    const double rimQ = rimFaces.empty() ? 1.0 : quasiConformalError(m.V, f, rimF).maxCoeff();
+    boundaryEdgeWeightUsed = w;
+    if (!folded && rimQ <= kMaxRimQ) break;
+  }
   double worst = 0;
   for (const Edge& e : edges) {
     const Eigen::Vector3d d = (f.row(e.b) - f.row(e.a)).transpose();
-    worst = std::max(worst, d.cross(boundaryTarget.row(e.a).transpose()).norm() / std::max(d.norm(), 1e-300));
+    const Eigen::Vector3d target = e.n[0].cross(e.n[1]); // the edge's target direction
+    worst = std::max(worst, d.cross(target).norm() / std::max(d.norm(), 1e-300));
   }
   constraintResidual = worst;
   return Status::success();

@@ -228,7 +228,8 @@ struct SpinSolver::Internals {
 
   Status factorize(EigenVariant variant);
   void solveWithBoundary(const SpinOptions& options, const CancelToken& cancel, SpinResult& result, Stopwatch& sw);
-  Eigen::MatrixX3d tangents() const;
+  Eigen::MatrixX3d tangents(BoundaryTangent kind) const;
+  BoundaryTangent boundaryTangentKind = BoundaryTangent::Outgoing; // of the last boundary solve
   // The unit target tangents of the boundary vertices of the last boundary-constrained solve (#V, zero inside):
   // the reconstruction makes every boundary edge parallel to the target at its start.
   Eigen::MatrixX3d boundaryTarget;
@@ -238,7 +239,8 @@ struct SpinSolver::Internals {
   Eigen::Index boundaryPatternNonZeros = 0; // the analysed pattern, to check the next one
   std::vector<int> boundaryPatternOuter, boundaryPatternInner;
   double constraintResidual = 0; // of the last constrained reconstruction: worst |sin| of an edge's angle
-  Status constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm);
+  double boundaryEdgeWeightUsed = 0; // of the last constrained reconstruction (infinite: exact)
+  Status constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm, double weight);
   Status reconstruct(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result);
   void finish(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result, Stopwatch& sw);
 };

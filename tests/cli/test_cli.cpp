@@ -167,7 +167,8 @@ TEST_F(Cli, BoundaryConditionsFromTheCommandLine) {
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find(":1:"), std::string::npos) << r.err;
   EXPECT_EQ(cli("apply " + out("grid.obj") + " --rho-const 0 --boundary sideways -o " + out("x.obj")).code, 2);
-  // The edge mode: exact (default) or soft; anything else is a usage error.
+  // The edge mode: soft (default), exact or weighted:K, the tangent central (default) or outgoing; anything else
+  // is a usage error.
   EXPECT_EQ(
       cli("apply " + out("grid.obj") + " --rho-const 0.5 --boundary keep --boundary-edges soft -o " + out("s.obj"))
           .code,
@@ -175,6 +176,16 @@ TEST_F(Cli, BoundaryConditionsFromTheCommandLine) {
   EXPECT_EQ(
       cli("apply " + out("grid.obj") + " --rho-const 0 --boundary keep --boundary-edges loose -o " + out("y.obj")).code,
       2);
+  r = cli("apply " + out("grid.obj") + " --rho-const 0 --boundary keep --boundary-edges weighted:10 "
+          "--boundary-tangent outgoing -o " + out("w.obj") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json jw = nlohmann::json::parse(r.out);
+  EXPECT_EQ(jw["boundary_edges"], "weighted");
+  EXPECT_EQ(jw["boundary_tangent"], "outgoing");
+  EXPECT_EQ(jw["boundary_edge_weight"].get<double>(), 10.0);
+  for (const char* bad : {"--boundary-edges weighted:0", "--boundary-edges weighted:x", "--boundary-tangent left"})
+    EXPECT_EQ(cli("apply " + out("grid.obj") + " --rho-const 0 --boundary keep " + bad + " -o " + out("y.obj")).code, 2)
+        << bad;
   EXPECT_FALSE(fs::exists(out("x.obj")));
 }
 

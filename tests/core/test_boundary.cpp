@@ -52,6 +52,8 @@ TEST(Boundary, KeptTangentsMakeABumpOnACapConformal) {
   SpinOptions free, keep, soft;
   free.placement = keep.placement = soft.placement = Placement::Unit; // no rotation: angles are comparable
   keep.boundary = soft.boundary = BoundaryCondition::Keep;
+  keep.boundaryTangent = soft.boundaryTangent = BoundaryTangent::Outgoing; // the paper's tangent (Sec. 7.4)
+  keep.exactBoundaryEdges = true;
   soft.exactBoundaryEdges = false;
   const SpinResult rf = solver.solve(rho, free), rk = solver.solve(rho, keep), rs = solver.solve(rho, soft);
   ASSERT_TRUE(rf.status.ok() && rk.status.ok() && rs.status.ok()) << rk.status.message;
@@ -85,6 +87,8 @@ TEST(Boundary, APreviewUnderABoundaryConditionIsTheConstrainedSurface) {
   SpinOptions free, keep;
   free.placement = keep.placement = Placement::Unit;
   keep.boundary = BoundaryCondition::Keep;
+  keep.boundaryTangent = BoundaryTangent::Outgoing;
+  keep.exactBoundaryEdges = true;
   const Eigen::VectorXd first = capBump(*cap, 3.0), second = capBump(*cap, 5.0);
   ASSERT_TRUE(solver.solve(first, free).status.ok()); // a free factor and lambda: what a preview would reuse
   const SpinResult freePreview = solver.preview(second, free);
@@ -113,6 +117,8 @@ TEST(Boundary, GivenTangentsLiftAFlatSquareIntoASaddle) {
   const Eigen::MatrixX3d T = solver.boundaryTangents();
   SpinOptions o;
   o.boundary = BoundaryCondition::Given;
+  o.boundaryTangent = BoundaryTangent::Outgoing;
+  o.exactBoundaryEdges = true;
   o.targetTangents.assign(disk->nVertices(), Eigen::Vector3d::Zero());
   for (int v = 0; v < disk->nVertices(); ++v)
     if (disk->isBoundaryVertex[v]) {
@@ -135,6 +141,8 @@ TEST(Boundary, GivenTangentsLiftAFlatSquareIntoASaddle) {
   // turned by 180 degrees in its plane, still flat and conformal.
   SpinOptions reversed;
   reversed.boundary = BoundaryCondition::Given;
+  reversed.boundaryTangent = BoundaryTangent::Outgoing;
+  reversed.exactBoundaryEdges = true;
   reversed.targetTangents.assign(disk->nVertices(), Eigen::Vector3d::Zero());
   for (int v = 0; v < disk->nVertices(); ++v) reversed.targetTangents[v] = -T.row(v).transpose();
   const SpinResult flipped = solver.solve(Eigen::VectorXd::Zero(disk->nFaces()), reversed);
@@ -163,6 +171,8 @@ TEST(Boundary, ANewBoundaryShapeKeepsTheSurfaceConformal) {
   const Eigen::MatrixX3d N = vertexNormals(cap->V, cap->F);
   SpinOptions o;
   o.boundary = BoundaryCondition::Given;
+  o.boundaryTangent = BoundaryTangent::Outgoing;
+  o.exactBoundaryEdges = true;
   o.targetTangents.assign(cap->nVertices(), Eigen::Vector3d::Zero());
   for (int v = 0; v < cap->nVertices(); ++v) {
     if (!cap->isBoundaryVertex[v]) continue;
@@ -180,5 +190,69 @@ TEST(Boundary, ANewBoundaryShapeKeepsTheSurfaceConformal) {
   for (int v = 0; v < cap->nVertices(); ++v) target.row(v) = o.targetTangents[v].transpose();
   EXPECT_LT(worstBoundaryAngle(*cap, r.positions, target), 0.01);
 }
+} // namespace
+} // namespace spin
+
+namespace spin {
+namespace {
+
+/// The largest angle (degrees) between the new boundary's tangents, as `kind` defines them, and their targets.
+double worstTangentAngle(const TriMesh& m, const Eigen::MatrixX3d& positions, const Eigen::MatrixX3d& target,
+                         BoundaryTangent kind) {
+  double worst = 0;
+  for (const auto& loop : m.boundaryLoops)
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const int v = loop[i], next = loop[(i + 1) % loop.size()], before = loop[(i + loop.size() - 1) % loop.size()];
+      const int from = kind == BoundaryTangent::Central ? before : v;
+      const Eigen::Vector3d e = (positions.row(next) - positions.row(from)).transpose().normalized();
+      worst = std::max(worst, std::acos(std::min(1.0, e.dot(target.row(v).transpose().normalized()))) * 180 / M_PI);
+    }
+  return worst;
+}
+
+// The central tangent (the chord from the previous to the next boundary vertex) is more conformal than the
+// outgoing edge: with kept tangents and the bump, soft edges, Q_mean 1.0171 against 1.0267 (measured); and exact
+// central tangents meet their targets.
+TEST(Boundary, CentralTangentsAreMoreConformalThanOutgoingEdges) {
+  auto cap = capMesh();
+  SpinSolver solver(cap);
+  const Eigen::VectorXd rho = capBump(*cap, 5.0);
+  SpinOptions central, outgoing, exact;
+  central.placement = outgoing.placement = exact.placement = Placement::Unit;
+  central.boundary = outgoing.boundary = exact.boundary = BoundaryCondition::Keep;
+  outgoing.boundaryTangent = BoundaryTangent::Outgoing;
+  exact.exactBoundaryEdges = true; // central, the default tangent
+  const SpinResult rc = solver.solve(rho, central), ro = solver.solve(rho, outgoing), re = solver.solve(rho, exact);
+  ASSERT_TRUE(rc.status.ok() && ro.status.ok() && re.status.ok());
+  std::printf("  kept tangents, soft: central Q_mean %.4f, outgoing %.4f; exact central %.4f\n", rc.qMean, ro.qMean,
+              re.qMean);
+  EXPECT_LT(rc.qMean - 1.0, 0.8 * (ro.qMean - 1.0));
+  EXPECT_LT(re.qMean, ro.qMean);
+  const Eigen::MatrixX3d T = solver.boundaryTangents(BoundaryTangent::Central);
+  EXPECT_LT(worstTangentAngle(*cap, re.positions, T, BoundaryTangent::Central), 0.01);
+  EXPECT_TRUE(std::isinf(re.boundaryEdgeWeight)); // exactly, no compromise needed
+  EXPECT_LT(worstTangentAngle(*cap, rc.positions, T, BoundaryTangent::Central), 10.0);
+}
+
+// No degenerate triangle with a boundary condition: every tangent turned by up to 45 degrees (targets a curved
+// rim cannot close; the exact constraints once folded edges there, Q_max 116 on a coarse cap at 20 degrees), on
+// the cap and on a flat square (where a turn is a rigid rotation), in every mode.
+TEST(Boundary, NoDegenerateTriangleForTurnsUpTo45Degrees) {
+  for (auto mesh : {capMesh(), test::diskMesh(24)}) {
+    SpinSolver solver(mesh);
+    for (double degrees : {10.0, 20.0, 30.0, 45.0})
+      for (int mode = 0; mode < 3; ++mode) {
+        SpinOptions o;
+        o.boundary = BoundaryCondition::Rotate;
+        o.rotateDegrees = degrees;
+        o.exactBoundaryEdges = mode > 0;
+        if (mode == 2) o.boundaryTangent = BoundaryTangent::Outgoing;
+        const SpinResult r = solver.solve(Eigen::VectorXd::Zero(mesh->nFaces()), o);
+        ASSERT_TRUE(r.status.ok()) << r.status.message;
+        EXPECT_LT(r.qMax, 5.0) << degrees << " degrees, mode " << mode << (mesh->nVertices() < 700 ? " square" : " cap");
+      }
+  }
+}
+
 } // namespace
 } // namespace spin

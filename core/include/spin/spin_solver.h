@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -43,15 +44,31 @@ enum class BoundaryCondition {
   Given   // targetTangents: a unit target tangent per boundary vertex
 };
 
+/// The tangent T of a boundary vertex, which a boundary condition turns into T~ (Sec. 7.4).
+enum class BoundaryTangent {
+  Outgoing, // the boundary edge leaving the vertex (the paper's choice)
+  Central   // the normalised difference of the next and the previous boundary vertex (both edges' average)
+};
+const char* boundaryTangentName(BoundaryTangent t);
+
 struct SpinOptions {
   EigenVariant variant = EigenVariant::Standard;
   BoundaryCondition boundary = BoundaryCondition::Free;
   double rotateDegrees = 0;                    // for Rotate
+  // Central by default: measured more conformal than the outgoing edge on every boundary case of the tests and
+  // the README (Q_mean 1.0555 against 1.0925 on the coarse bumpy cap; README, "Boundaries").
+  BoundaryTangent boundaryTangent = BoundaryTangent::Central;
   std::vector<Eigen::Vector3d> targetTangents; // for Given: #V (TriMesh order), used at boundary vertices
-  // With a boundary condition: the reconstruction makes every boundary edge parallel to the target tangent at
-  // its start (a constrained Poisson solve; Sec. 5.7's "edges parallel to T~"). false: the plain Poisson solve,
-  // edges within a few degrees and slightly more conformal (README, "Boundaries").
-  bool exactBoundaryEdges = true;
+  // With a boundary condition: the reconstruction makes the new boundary's tangents (as boundaryTangent defines
+  // them) parallel to their targets (a constrained Poisson solve; Sec. 5.7's "edges parallel to T~"), falling
+  // back to a weighted compromise where that would fold an edge or make a rim triangle degenerate. false (the
+  // default): the plain Poisson solve, tangents within a few degrees and more conformal (README, "Boundaries").
+  bool exactBoundaryEdges = false;
+  // With exactBoundaryEdges: the weight of the edge directions against the Poisson energy. Infinite: every
+  // boundary edge exactly parallel to its target (Lagrange multipliers); finite: a least-squares compromise
+  // (the penalty weight * |component of the edge across its target|^2 added to the Poisson energy), which can
+  // follow targets that no closed boundary can meet without collapsing edges.
+  double boundaryEdgeWeight = HUGE_VAL;
   Placement placement = Placement::Original;
   double tolerance = 1e-10;   // relative eigen residual |E l - gamma l| / (|gamma| |l|) to stop at
   int maxIterations = 100;    // linear solves before NotConverged
@@ -110,6 +127,7 @@ struct SpinResult {
   double poissonResidual = 0;       // |L f - b| / |b| of the Poisson system
   double integrabilityResidual = 0; // sum w |df - e~|^2 / sum w |e~|^2 (Sec. 5.6's r, relative)
   double shift = 0;                 // diagonal shift used in the factorisation (0 unless E was singular)
+  double boundaryEdgeWeight = 0;    // the weight the boundary edges' directions got (infinite: exact; 0: none)
   bool preview = false;             // from preview(): previous factor, fixed number of steps
   Eigen::VectorXd qcPerFace;        // #F quasi-conformal error (Sec. 6.1)
   double qMean = 1, qMax = 1;
@@ -144,8 +162,9 @@ public:
   /// placement and quality only (e.g. the Dirac spheres of Figure 9). Leaves the warm start alone.
   SpinResult reconstruct(const Eigen::MatrixX4d& lambda, const SpinOptions& options);
 
-  /// The unit tangents T of the boundary vertices (#V, zero inside): the outgoing boundary edge (Sec. 7.4).
-  Eigen::MatrixX3d boundaryTangents() const;
+  /// The unit tangents T of the boundary vertices (#V, zero inside): the outgoing boundary edge (Sec. 7.4), or
+  /// the central difference.
+  Eigen::MatrixX3d boundaryTangents(BoundaryTangent kind = BoundaryTangent::Outgoing) const;
 
   /// Forgets the previous lambda (the next solve starts from lambda = 1).
   void resetWarmStart();
