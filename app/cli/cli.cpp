@@ -79,8 +79,8 @@ void printWarnings(const ObjModel& model) {
 }
 
 // === Shared by apply, render and flow: the solve options, loading and rho.
-const std::set<std::string> kSolveOptions = {"--rho-image", "--scale",         "--rho-file",  "--rho-const",
-                                             "--variant",   "--place",         "--tolerance", "--max-iterations",
+const std::set<std::string> kSolveOptions = {"--rho-image", "--scale",          "--rho-file",        "--rho-const",
+                                             "--variant",   "--place",          "--tolerance",       "--max-iterations",
                                              "--boundary",  "--boundary-edges", "--boundary-tangent"};
 
 // Parses the solve options; returns a usage message or "".

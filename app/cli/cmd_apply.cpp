@@ -69,9 +69,9 @@ int cmdApply(int argc, char** argv) {
             {"placement", placementName(options.placement)},
             {"boundary", a.get("--boundary", "free")},
             {"boundary_tangent", boundaryTangentName(options.boundaryTangent)},
-            {"boundary_edges", !options.exactBoundaryEdges ? "soft"
+            {"boundary_edges", !options.exactBoundaryEdges              ? "soft"
                                : std::isinf(options.boundaryEdgeWeight) ? "exact"
-                                                                         : "weighted"},
+                                                                        : "weighted"},
             {"tolerance", options.tolerance},
             {"eigenvalue", r.eigenvalue},
             {"eigen_residual", r.eigenResidual},

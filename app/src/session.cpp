@@ -162,6 +162,11 @@ Status writeSession(const std::string& path, const SessionData& s) {
                  {"max_iterations", s.solver.maxIterations},
                  {"boundary", kBoundaries[boundary]},
                  {"rotate_degrees", s.solver.rotateDegrees},
+                 {"boundary_tangent", boundaryTangentName(s.solver.boundaryTangent)},
+                 {"boundary_edges", !s.solver.exactBoundaryEdges              ? "soft"
+                                    : std::isinf(s.solver.boundaryEdgeWeight) ? "exact"
+                                                                              : "weighted"},
+                 {"boundary_edge_weight", std::isinf(s.solver.boundaryEdgeWeight) ? 0.0 : s.solver.boundaryEdgeWeight},
                  {"auto_solve", s.autoSolve}};
   const render::OrbitCamera& c = s.camera;
   j["camera"] = {{"target", {c.target.x, c.target.y, c.target.z}},
@@ -280,6 +285,21 @@ Status readSession(const std::string& path, SessionData& out) {
                         : boundary == 2 ? BoundaryCondition::Rotate
                                         : BoundaryCondition::Free;
     sr.number("rotate_degrees", s.solver.rotateDegrees, -1e6, 1e6);
+    std::string tangent, edges;
+    sr.string("boundary_tangent", tangent);
+    if (tangent == "outgoing" || tangent == "central")
+      s.solver.boundaryTangent = tangent == "central" ? BoundaryTangent::Central : BoundaryTangent::Outgoing;
+    else if (!tangent.empty())
+      sr.fail("solver.boundary_tangent", "is \"" + tangent + "\", not central or outgoing");
+    sr.string("boundary_edges", edges);
+    if (edges == "soft" || edges == "exact" || edges == "weighted") {
+      s.solver.exactBoundaryEdges = edges != "soft";
+      double weight = 0;
+      sr.number("boundary_edge_weight", weight, 0, 1e12);
+      s.solver.boundaryEdgeWeight = edges == "weighted" && weight > 0 ? weight : HUGE_VAL;
+    } else if (!edges.empty()) {
+      sr.fail("solver.boundary_edges", "is \"" + edges + "\", not soft, exact or weighted");
+    }
     sr.boolean("auto_solve", s.autoSolve);
     if (!sr.ok()) return Status::invalid(sr.error());
   }

@@ -176,8 +176,10 @@ TEST_F(Cli, BoundaryConditionsFromTheCommandLine) {
   EXPECT_EQ(
       cli("apply " + out("grid.obj") + " --rho-const 0 --boundary keep --boundary-edges loose -o " + out("y.obj")).code,
       2);
-  r = cli("apply " + out("grid.obj") + " --rho-const 0 --boundary keep --boundary-edges weighted:10 "
-          "--boundary-tangent outgoing -o " + out("w.obj") + " --json");
+  r = cli("apply " + out("grid.obj") +
+          " --rho-const 0 --boundary keep --boundary-edges weighted:10 "
+          "--boundary-tangent outgoing -o " +
+          out("w.obj") + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json jw = nlohmann::json::parse(r.out);
   EXPECT_EQ(jw["boundary_edges"], "weighted");

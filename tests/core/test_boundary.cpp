@@ -249,7 +249,8 @@ TEST(Boundary, NoDegenerateTriangleForTurnsUpTo45Degrees) {
         if (mode == 2) o.boundaryTangent = BoundaryTangent::Outgoing;
         const SpinResult r = solver.solve(Eigen::VectorXd::Zero(mesh->nFaces()), o);
         ASSERT_TRUE(r.status.ok()) << r.status.message;
-        EXPECT_LT(r.qMax, 5.0) << degrees << " degrees, mode " << mode << (mesh->nVertices() < 700 ? " square" : " cap");
+        EXPECT_LT(r.qMax, 5.0) << degrees << " degrees, mode " << mode
+                               << (mesh->nVertices() < 700 ? " square" : " cap");
       }
   }
 }

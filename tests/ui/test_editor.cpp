@@ -333,6 +333,9 @@ TEST(Editor, SessionRoundTripRestoresTheSameResult) {
     ASSERT_TRUE(editor.setRhoGain(1.5).ok());
     editor.camera().azimuth = 71.5f;
     editor.solveOptions().tolerance = 1e-11;
+    editor.solveOptions().boundaryTangent = BoundaryTangent::Outgoing; // the boundary's settings too
+    editor.solveOptions().exactBoundaryEdges = true;
+    editor.solveOptions().boundaryEdgeWeight = 7.0;
     ASSERT_TRUE(waitForSolve(editor));
     ASSERT_TRUE(editor.document().hasDeformed);
     EXPECT_TRUE(editor.unsavedChanges());
@@ -353,6 +356,9 @@ TEST(Editor, SessionRoundTripRestoresTheSameResult) {
   EXPECT_TRUE(editor.brush().mirror[1]);
   EXPECT_EQ(editor.camera().azimuth, 71.5f);
   EXPECT_EQ(editor.solveOptions().tolerance, 1e-11);
+  EXPECT_EQ(editor.solveOptions().boundaryTangent, BoundaryTangent::Outgoing);
+  EXPECT_TRUE(editor.solveOptions().exactBoundaryEdges);
+  EXPECT_EQ(editor.solveOptions().boundaryEdgeWeight, 7.0);
   EXPECT_FALSE(editor.unsavedChanges());
   ASSERT_TRUE(waitForSolve(editor));
   ASSERT_TRUE(editor.document().hasDeformed);

@@ -54,7 +54,7 @@ const char* boundaryTangentName(BoundaryTangent t);
 struct SpinOptions {
   EigenVariant variant = EigenVariant::Standard;
   BoundaryCondition boundary = BoundaryCondition::Free;
-  double rotateDegrees = 0;                    // for Rotate
+  double rotateDegrees = 0; // for Rotate
   // Central by default: measured more conformal than the outgoing edge on every boundary case of the tests and
   // the README (Q_mean 1.0555 against 1.0925 on the coarse bumpy cap; README, "Boundaries").
   BoundaryTangent boundaryTangent = BoundaryTangent::Central;
