@@ -16,6 +16,7 @@ add_executable(spin_core_tests
   core/test_rho_filters.cpp
   core/test_dirac_spectrum.cpp
   core/test_boundary.cpp
+  core/test_boundary_edit.cpp
   core/test_projection.cpp
   core/test_willmore.cpp
   core/test_brush.cpp

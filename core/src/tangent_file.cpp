@@ -1,5 +1,7 @@
 #include "spin/tangent_file.h"
 
+#include "spin/atomic_write.h"
+
 #include <cstdio>
 #include <fstream>
 
@@ -34,6 +36,23 @@ Status readTangentFile(const std::string& path, const TriMesh& mesh, const Eigen
     out[v] = tangent.normalized();
   }
   return Status::success();
+}
+
+Status writeTangentFile(const std::string& path, const TriMesh& mesh, const std::vector<Eigen::Vector3d>& tangents) {
+  if (static_cast<int>(tangents.size()) != mesh.nVertices())
+    return Status::invalid(path + ": one tangent per vertex is needed");
+  std::string text = "# SpinPaint boundary tangents: vertex (as numbered in the OBJ file) tx ty tz\n";
+  char line[160];
+  for (const std::vector<int>& loop : mesh.boundaryLoops)
+    for (int v : loop) {
+      const Eigen::Vector3d& t = tangents[v];
+      if (!t.allFinite() || t.norm() < 1e-12)
+        return Status::invalid(path + ": the tangent of vertex " + std::to_string(mesh.vertexToObj[v] + 1) +
+                               " is zero or not finite");
+      std::snprintf(line, sizeof line, "%d %.17g %.17g %.17g\n", mesh.vertexToObj[v] + 1, t.x(), t.y(), t.z());
+      text += line;
+    }
+  return writeTextAtomically(path, text);
 }
 
 } // namespace spin

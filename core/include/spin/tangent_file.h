@@ -17,4 +17,8 @@ namespace spin {
 Status readTangentFile(const std::string& path, const TriMesh& mesh, const Eigen::MatrixX3d& current,
                        std::vector<Eigen::Vector3d>& out);
 
+/// Writes one `vertex tx ty tz` line per boundary vertex (OBJ numbering, loop order), the file readTangentFile
+/// reads back: written to a temporary file and renamed, so a failure leaves no partial file.
+Status writeTangentFile(const std::string& path, const TriMesh& mesh, const std::vector<Eigen::Vector3d>& tangents);
+
 } // namespace spin

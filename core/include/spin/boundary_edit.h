@@ -1,0 +1,43 @@
+#pragma once
+// Editing boundary tangents (paper Sec. 5.7, 7.4): handles on the boundary loops that turn the target tangent T~
+// in the surface's frame at their vertex — a twist about the normal N (the boundary bends within the surface)
+// and a tilt about B = N x T (the boundary leaves the surface, the paper's saddle) — interpolated between the
+// handles along each loop by arc length, so one handle turns a whole stretch smoothly.
+
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace spin {
+
+struct BoundaryHandle {
+  int vertex = -1;         // a boundary vertex (TriMesh numbering)
+  double twistDegrees = 0; // about the normal N
+  double tiltDegrees = 0;  // about B = N x T
+};
+
+/// Twist and tilt (degrees) at every vertex (#V; 0 off the boundary): on each loop, between consecutive handles
+/// (in loop order, periodic) the angles blend by arc length with a cosine ease, so they are exact at the handles,
+/// continuous with a continuous slope along the loop, and constant with one handle; a loop without handles gets
+/// 0 (its tangents are kept). Handles on other vertices are ignored.
+void interpolateHandles(const TriMesh& mesh, const std::vector<BoundaryHandle>& handles, Eigen::VectorXd& twist,
+                        Eigen::VectorXd& tilt);
+
+/// The target tangents (#V, zero off the boundary): T turned by `twist` about N, then by `tilt`
+/// about N x T, at every boundary vertex. T and N are #V by 3 unit fields (tangents, vertex normals).
+std::vector<Eigen::Vector3d> turnedTangents(const TriMesh& mesh, const Eigen::MatrixX3d& T, const Eigen::MatrixX3d& N,
+                                            const Eigen::VectorXd& twist, const Eigen::VectorXd& tilt);
+
+/// The tangents of a loop projected onto its best-fit (least-squares) plane, normalised: the targets that flatten
+/// the boundary (Figure 17). Only the loops' vertices are set; the rest are zero.
+std::vector<Eigen::Vector3d> flattenedTangents(const TriMesh& mesh, const Eigen::MatrixX3d& T);
+
+/// The tangents of a second immersion of the same mesh (its boundary vertices in the same loops): the target of a
+/// boundary from another shape (Sec. 7.4's recipe for Figures 7 and 15), defined as `kind` defines T.
+std::vector<Eigen::Vector3d> tangentsOf(const TriMesh& mesh, const Eigen::MatrixX3d& positions, bool central);
+
+/// The nearest boundary vertex to a point (-1 without a boundary).
+int nearestBoundaryVertex(const TriMesh& mesh, const Eigen::Vector3d& point);
+
+} // namespace spin
