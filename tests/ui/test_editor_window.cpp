@@ -3,6 +3,7 @@
 
 #include "spin/obj_io.h"
 #include "spin/rho_source.h"
+#include "window_test_util.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -39,11 +40,9 @@ std::string readText(const std::string& path) {
 }
 
 int runEditor(const std::string& args, const std::string& env = "") {
-  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x800x24' env LIBGL_ALWAYS_SOFTWARE=1 " + env + " " +
-                          std::string(SPIN_EDITOR) + " --no-recent --size 1000x600 " + args + " > " + kDir +
-                          "/log.txt 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return spin::test::runInXvfb("env LIBGL_ALWAYS_SOFTWARE=1 " + env + " " + std::string(SPIN_EDITOR) +
+                                   " --no-recent --size 1000x600 " + args,
+                               kDir + "/log.txt");
 }
 
 Shot load(const std::string& path) {

@@ -3,6 +3,8 @@
 // projection, the Willmore flow and the Dirac spectrum run one after another on the demo with their
 // expectations checked by the script, and the window shows their panels. Skipped where xvfb-run is missing.
 
+#include "window_test_util.h"
+
 #include <gtest/gtest.h>
 #include <stb_image.h>
 
@@ -29,9 +31,9 @@ int run(const std::string& cmd) {
 
 int runScript(const std::string& name, const std::string& text) {
   std::ofstream(kDir + "/" + name) << text;
-  return run("xvfb-run -a -s '-screen 0 1280x800x24' env LIBGL_ALWAYS_SOFTWARE=1 " + std::string(SPIN_EDITOR) +
-             " --no-recent --no-autosave --size 1200x760 --script " + kDir + "/" + name + " > " + kDir + "/" + name +
-             ".log 2>&1");
+  return spin::test::runInXvfb("env LIBGL_ALWAYS_SOFTWARE=1 " + std::string(SPIN_EDITOR) +
+                                   " --no-recent --no-autosave --size 1200x760 --script " + kDir + "/" + name,
+                               kDir + "/" + name + ".log");
 }
 
 std::string readText(const std::string& path) {
