@@ -52,9 +52,13 @@ std::vector<Eigen::Vector3d> turnedTangents(const TriMesh& m, const Eigen::Matri
     if (!m.isBoundaryVertex[v]) continue;
     const Eigen::Vector3d t = T.row(v).transpose(), n = N.row(v).transpose().normalized();
     const double a = twist[v] * M_PI / 180, b = tilt[v] * M_PI / 180;
-    const Eigen::Vector3d twisted = Eigen::AngleAxisd(a, n) * t;   // within the surface
-    const Eigen::Vector3d axis = n.cross(twisted).normalized();    // B of the twisted tangent
-    out[v] = (Eigen::AngleAxisd(-b, axis) * twisted).normalized(); // up towards N for b > 0
+    const Eigen::Vector3d twisted = Eigen::AngleAxisd(a, n) * t; // within the surface
+    const Eigen::Vector3d axis = n.cross(twisted);               // B of the twisted tangent
+    if (axis.norm() < 1e-12) {                                   // a tangent along N: no tilt axis
+      out[v] = twisted.normalized();
+      continue;
+    }
+    out[v] = (Eigen::AngleAxisd(-b, axis.normalized()) * twisted).normalized(); // up towards N for b > 0
   }
   return out;
 }
@@ -84,6 +88,38 @@ std::vector<Eigen::Vector3d> tangentsOf(const TriMesh& m, const Eigen::MatrixX3d
       out[v] = (X.row(next) - X.row(central ? before : v)).transpose().normalized();
     }
   return out;
+}
+
+bool BoundarySpec::keepsTangents() const {
+  if (!active || base) return false;
+  if (twistAll != 0 || tiltAll != 0) return false;
+  for (const BoundaryHandle& h : handles)
+    if (h.twistDegrees != 0 || h.tiltDegrees != 0) return false;
+  return true;
+}
+
+bool BoundarySpec::operator==(const BoundarySpec& o) const {
+  if (active != o.active || base != o.base || baseSource != o.baseSource || twistAll != o.twistAll ||
+      tiltAll != o.tiltAll || handles.size() != o.handles.size())
+    return false;
+  for (std::size_t i = 0; i < handles.size(); ++i)
+    if (handles[i].vertex != o.handles[i].vertex || handles[i].twistDegrees != o.handles[i].twistDegrees ||
+        handles[i].tiltDegrees != o.handles[i].tiltDegrees)
+      return false;
+  return true;
+}
+
+std::vector<Eigen::Vector3d> boundaryTargets(const TriMesh& m, const BoundarySpec& spec, const Eigen::MatrixX3d& T,
+                                             const Eigen::MatrixX3d& N) {
+  Eigen::VectorXd twist, tilt;
+  interpolateHandles(m, spec.handles, twist, tilt);
+  for (int v = 0; v < m.nVertices(); ++v)
+    if (m.isBoundaryVertex[v]) twist[v] += spec.twistAll, tilt[v] += spec.tiltAll;
+  if (!spec.base || static_cast<int>(spec.base->size()) != m.nVertices()) return turnedTangents(m, T, N, twist, tilt);
+  Eigen::MatrixX3d B = T;
+  for (int v = 0; v < m.nVertices(); ++v)
+    if (m.isBoundaryVertex[v] && (*spec.base)[v].norm() > 1e-12) B.row(v) = (*spec.base)[v].normalized().transpose();
+  return turnedTangents(m, B, N, twist, tilt);
 }
 
 int nearestBoundaryVertex(const TriMesh& m, const Eigen::Vector3d& p) {

@@ -209,6 +209,53 @@ TEST(BoundaryEdit, TangentFileRoundTrip) {
   EXPECT_EQ(files, 1u); // no temporary file left behind
 }
 
+// A spec's targets: T without a base or turns (keep), the whole-loop offsets added to the handles' angles, and
+// a base turned in its own frame; the spec's equality sees every field.
+TEST(BoundaryEdit, ASpecsTargetsTurnItsBase) {
+  auto cap = test::capMesh();
+  SpinSolver solver(cap);
+  const Eigen::MatrixX3d T = solver.boundaryTangents(BoundaryTangent::Central);
+  const Eigen::MatrixX3d N = vertexNormals(cap->V, cap->F);
+  const std::vector<int>& loop = cap->boundaryLoops[0];
+  BoundarySpec spec;
+  spec.active = true;
+  EXPECT_TRUE(spec.keepsTangents());
+  std::vector<Eigen::Vector3d> t = boundaryTargets(*cap, spec, T, N);
+  for (int v : loop) EXPECT_LT((t[v] - T.row(v).transpose()).norm(), 1e-14);
+  // A handle at 10 degrees plus a twist of all by 5: 15 degrees everywhere (one handle is constant).
+  spec.handles = {{loop[4], 10, 0}};
+  spec.twistAll = 5;
+  EXPECT_FALSE(spec.keepsTangents());
+  t = boundaryTargets(*cap, spec, T, N);
+  const Eigen::VectorXd fifteen = Eigen::VectorXd::Constant(cap->nVertices(), 15);
+  const std::vector<Eigen::Vector3d> expected =
+      turnedTangents(*cap, T, N, fifteen, Eigen::VectorXd::Zero(cap->nVertices()));
+  for (int v : loop) EXPECT_LT((t[v] - expected[v]).norm(), 1e-12);
+  // A base (here the reversed tangents) is what the turns act on.
+  auto reversed = std::make_shared<std::vector<Eigen::Vector3d>>(cap->nVertices(), Eigen::Vector3d::Zero());
+  for (int v : loop) (*reversed)[v] = -T.row(v).transpose();
+  spec.base = reversed;
+  spec.handles.clear();
+  spec.twistAll = 0;
+  spec.tiltAll = 30;
+  t = boundaryTargets(*cap, spec, T, N);
+  for (int v : loop) {
+    EXPECT_NEAR(degreesBetween(t[v], -T.row(v).transpose()), 30.0, 1e-9);
+    EXPECT_GT(t[v].dot(N.row(v).normalized()), 0.4); // towards N: sin 30 plus the small normal part of -T
+  }
+  BoundarySpec other = spec;
+  EXPECT_TRUE(other == spec);
+  other.handles.push_back({loop[0], 0, 0});
+  EXPECT_TRUE(other != spec);
+  other = spec;
+  other.base.reset();
+  EXPECT_TRUE(other != spec);
+  other = spec;
+  other.active = false;
+  EXPECT_TRUE(other != spec);
+  EXPECT_FALSE(other.keepsTangents());
+}
+
 // A handle's twist drives a real boundary solve: the new boundary edges follow the interpolated targets (exact
 // edges) and no rim triangle degenerates.
 TEST(BoundaryEdit, AHandleTwistIsSolvedConformally) {

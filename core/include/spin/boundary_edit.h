@@ -7,6 +7,8 @@
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
+#include <memory>
+#include <string>
 #include <vector>
 
 namespace spin {
@@ -36,6 +38,27 @@ std::vector<Eigen::Vector3d> flattenedTangents(const TriMesh& mesh, const Eigen:
 /// The tangents of a second immersion of the same mesh (its boundary vertices in the same loops): the target of a
 /// boundary from another shape (Sec. 7.4's recipe for Figures 7 and 15), defined as `kind` defines T.
 std::vector<Eigen::Vector3d> tangentsOf(const TriMesh& mesh, const Eigen::MatrixX3d& positions, bool central);
+
+/// A boundary condition as the editor builds it: a base target per boundary vertex (the tangents T themselves,
+/// or tangents flattened, taken from another mesh or read from a file), turned by the handles' interpolated
+/// angles plus a twist and a tilt of every loop alike.
+struct BoundarySpec {
+  bool active = false; // false: the natural (free) boundary, the rest is kept for when it is turned on again
+  std::shared_ptr<const std::vector<Eigen::Vector3d>> base; // #V base targets; null: T (kept tangents)
+  std::string baseSource;                                   // what base came from ("flatten", a path), "" for T
+  std::vector<BoundaryHandle> handles;
+  double twistAll = 0, tiltAll = 0; // degrees, added to the handles' angles on every loop
+  /// Whether it prescribes T~ = T (active, no base, no turn).
+  bool keepsTangents() const;
+  bool operator==(const BoundarySpec& o) const;
+  bool operator!=(const BoundarySpec& o) const { return !(*this == o); }
+};
+
+/// The target tangents of a spec (#V, zero inside): at every boundary vertex the base target (T without a base)
+/// turned by twist about N and tilt about N x base, the angles being the handles' interpolation plus the
+/// whole-loop offsets. T and N are #V by 3 (SpinSolver::boundaryTangents(), vertexNormals()).
+std::vector<Eigen::Vector3d> boundaryTargets(const TriMesh& mesh, const BoundarySpec& spec, const Eigen::MatrixX3d& T,
+                                             const Eigen::MatrixX3d& N);
 
 /// The nearest boundary vertex to a point (-1 without a boundary).
 int nearestBoundaryVertex(const TriMesh& mesh, const Eigen::Vector3d& point);
