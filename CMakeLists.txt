@@ -90,7 +90,9 @@ if(SPIN_BUILD_GUI)
     ${PROJECT_SOURCE_DIR}/shaders/mesh.vert
     ${PROJECT_SOURCE_DIR}/shaders/mesh.frag
     ${PROJECT_SOURCE_DIR}/shaders/overlay.vert
-    ${PROJECT_SOURCE_DIR}/shaders/overlay.frag)
+    ${PROJECT_SOURCE_DIR}/shaders/overlay.frag
+    ${PROJECT_SOURCE_DIR}/shaders/lines.vert
+    ${PROJECT_SOURCE_DIR}/shaders/lines.frag)
   string(REPLACE ";" "|" SPIN_SHADER_LIST "${SPIN_SHADERS}") # a list would split into several arguments
   add_custom_command(
     OUTPUT ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp

@@ -7,4 +7,6 @@ extern const char* const mesh_vert;
 extern const char* const mesh_frag;
 extern const char* const overlay_vert;
 extern const char* const overlay_frag;
+extern const char* const lines_vert;
+extern const char* const lines_frag;
 } // namespace spin::render::shaders

@@ -100,6 +100,10 @@ struct Renderer::Internals {
   GLuint uvBuffer = 0, rhoBuffer = 0, qualityBuffer = 0, maskBuffer = 0;
   bool hasMask = false;
   GLuint overlayVao = 0, overlayBuffer = 0;
+  GLuint linesProgram = 0, linesVao = 0, linesBuffer = 0;
+  const LineSet* uploadedLines = nullptr; // the set linesBuffer holds
+  std::weak_ptr<const LineSet> uploadedLinesOwner;
+  int nLineCorners = 0;
   GLuint texture = 0;
   int nCorners = 0;
   Eigen::MatrixX3i F;
@@ -128,6 +132,60 @@ struct Renderer::Internals {
     radius[s] = static_cast<float>((positions.rowwise() - mid).rowwise().norm().maxCoeff());
   }
 
+  void drawLines(const OrbitCamera& camera, const LineSet& lines, const std::shared_ptr<const LineSet>& owner,
+                 const Viewport& vp) {
+    if (uploadedLines != &lines || uploadedLinesOwner.lock() != owner) {
+      // Two triangles per segment: corners (a, -1) (a, +1) (b, -1) and (b, -1) (a, +1) (b, +1), b's side flipped
+      // (its "other" end is a, so its normal points the other way).
+      const std::size_t n = std::min(lines.size(), lines.points.size() / 6);
+      std::vector<float> data;
+      data.reserve(n * 6 * 11);
+      for (std::size_t i = 0; i < n; ++i) {
+        const float* a = &lines.points[6 * i];
+        const float* b = a + 3;
+        const float* c = &lines.colors[4 * i];
+        const auto corner = [&](const float* self, const float* other, float side) {
+          data.insert(data.end(), self, self + 3);
+          data.insert(data.end(), other, other + 3);
+          data.push_back(side);
+          data.insert(data.end(), c, c + 4);
+        };
+        corner(a, b, -1), corner(a, b, 1), corner(b, a, 1);
+        corner(b, a, 1), corner(a, b, 1), corner(b, a, -1);
+      }
+      glBindBuffer(GL_ARRAY_BUFFER, linesBuffer);
+      glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_DYNAMIC_DRAW);
+      nLineCorners = static_cast<int>(n * 6);
+      uploadedLines = &lines;
+      uploadedLinesOwner = owner;
+    }
+    const float aspect = static_cast<float>(vp.width) / static_cast<float>(vp.height);
+    glUseProgram(linesProgram);
+    glUniformMatrix4fv(glGetUniformLocation(linesProgram, "uView"), 1, GL_FALSE, glm::value_ptr(camera.view()));
+    glUniformMatrix4fv(glGetUniformLocation(linesProgram, "uProjection"), 1, GL_FALSE,
+                       glm::value_ptr(camera.projection(aspect)));
+    glUniform2f(glGetUniformLocation(linesProgram, "uViewportSize"), static_cast<float>(vp.width),
+                static_cast<float>(vp.height));
+    glUniform1f(glGetUniformLocation(linesProgram, "uWidth"), lines.width);
+    glUniform1f(glGetUniformLocation(linesProgram, "uDepthBias"), 2e-4f);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glBindVertexArray(linesVao);
+    if (lines.hiddenAlpha > 0) { // behind the surface: faint
+      glDepthFunc(GL_GREATER);
+      glUniform1f(glGetUniformLocation(linesProgram, "uAlphaScale"), lines.hiddenAlpha);
+      glDrawArrays(GL_TRIANGLES, 0, nLineCorners);
+    }
+    glDepthFunc(GL_LEQUAL);
+    glUniform1f(glGetUniformLocation(linesProgram, "uAlphaScale"), 1.0f);
+    glDrawArrays(GL_TRIANGLES, 0, nLineCorners);
+    glBindVertexArray(0);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+
   void uploadFaceScalar(GLuint buffer, const Eigen::VectorXd& perFace) {
     std::vector<float> data(nCorners, 0.0f);
     for (int f = 0; f < F.rows() && f < perFace.size(); ++f)
@@ -142,6 +200,9 @@ Renderer::Renderer() : d_(std::make_unique<Internals>()) {}
 Renderer::~Renderer() {
   glDeleteProgram(d_->meshProgram);
   glDeleteProgram(d_->overlayProgram);
+  glDeleteProgram(d_->linesProgram);
+  glDeleteVertexArrays(1, &d_->linesVao);
+  glDeleteBuffers(1, &d_->linesBuffer);
   glDeleteVertexArrays(3, d_->vao);
   glDeleteBuffers(3, d_->positionNormal);
   glDeleteBuffers(1, &d_->uvBuffer);
@@ -168,6 +229,8 @@ std::unique_ptr<Renderer> Renderer::create(std::string* error) {
   if (!d.meshProgram) return nullptr;
   d.overlayProgram = link(shaders::overlay_vert, fragmentSource(shaders::overlay_frag), error);
   if (!d.overlayProgram) return nullptr;
+  d.linesProgram = link(shaders::lines_vert, fragmentSource(shaders::lines_frag), error);
+  if (!d.linesProgram) return nullptr;
   glGenVertexArrays(3, d.vao);
   glGenBuffers(3, d.positionNormal);
   glGenBuffers(1, &d.uvBuffer);
@@ -183,6 +246,18 @@ std::unique_ptr<Renderer> Renderer::create(std::string* error) {
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 3 * sizeof(float), reinterpret_cast<void*>(2 * sizeof(float)));
+  // Lines: per corner this end (3), the other end (3), the side (1) and the colour (4).
+  glGenVertexArrays(1, &d.linesVao);
+  glGenBuffers(1, &d.linesBuffer);
+  glBindVertexArray(d.linesVao);
+  glBindBuffer(GL_ARRAY_BUFFER, d.linesBuffer);
+  const GLsizei stride = 11 * sizeof(float);
+  const int sizes[4] = {3, 3, 1, 4}, offsets[4] = {0, 3, 6, 7};
+  for (int k = 0; k < 4; ++k) {
+    glEnableVertexAttribArray(k);
+    glVertexAttribPointer(k, sizes[k], GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(static_cast<std::uintptr_t>(offsets[k] * sizeof(float))));
+  }
   glBindVertexArray(0);
   return r;
 }
@@ -348,6 +423,8 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
     glDisable(GL_BLEND);
     glUniform1f(glGetUniformLocation(d.meshProgram, "uAlpha"), 1.0f);
   }
+
+  if (o.lines && o.lines->size() > 0) d.drawLines(camera, *o.lines, o.lines, vp);
 
   if (o.colorBar && (o.view == View::Rho || o.view == View::QuasiConformal)) {
     // A vertical bar at the right edge: bottom = -range (rho) or Q = 1, top = +range or Q = 1.5.

@@ -304,5 +304,59 @@ TEST_F(RenderTest, TheGhostShowsTheTargetOverTheSurface) {
   EXPECT_EQ(draw(o).rgba, plain.rgba);
 }
 
+// Lines over a surface: a red ring around the sphere's equator, seen from above the equator, is full red where
+// it passes in front of the sphere and faint where the sphere hides it; no lines, no change.
+TEST_F(RenderTest, LinesAreDepthTestedAndFaintWhereHidden) {
+  camera_.azimuth = 0;
+  camera_.elevation = 35;
+  DrawOptions o;
+  o.view = View::Smooth;
+  const Image plain = draw(o);
+  auto ring = std::make_shared<LineSet>();
+  ring->width = 3.0f;
+  const float red[4] = {0.95f, 0.1f, 0.1f, 1.0f};
+  const int n = 96;
+  for (int i = 0; i < n; ++i) {
+    const double t0 = 2 * M_PI * i / n, t1 = 2 * M_PI * (i + 1) / n;
+    const float a[3] = {static_cast<float>(1.01 * std::cos(t0)), 0.0f, static_cast<float>(1.01 * std::sin(t0))};
+    const float b[3] = {static_cast<float>(1.01 * std::cos(t1)), 0.0f, static_cast<float>(1.01 * std::sin(t1))};
+    ring->add(a, b, red);
+  }
+  o.lines = ring;
+  const Image lined = draw(o);
+  // Columns through the middle: the ring crosses twice, once in front (lower on screen, the camera looks down)
+  // and once behind the sphere (higher). Count strongly red and faintly red (reddish, not saturated) pixels.
+  int strong = 0, faint = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = kSize / 2 - 10; x < kSize / 2 + 10; ++x) {
+      const std::uint8_t *p = lined.at(x, y), *q = plain.at(x, y);
+      const int redder = (int(p[0]) - int(p[1])) - (int(q[0]) - int(q[1]));
+      if (redder > 150)
+        ++strong;
+      else if (redder > 20)
+        ++faint;
+    }
+  EXPECT_GT(strong, 40); // 20 columns, a line 3 pixels wide in front
+  EXPECT_GT(faint, 40);  // and behind
+  compareWithGolden("lines", lined);
+  // The same set drawn again is the same picture (uploaded once); a null set draws nothing.
+  EXPECT_EQ(draw(o).rgba, lined.rgba);
+  o.lines.reset();
+  EXPECT_EQ(draw(o).rgba, plain.rgba);
+  // Hidden parts can be left out.
+  auto visibleOnly = std::make_shared<LineSet>(*ring);
+  visibleOnly->hiddenAlpha = 0;
+  o.lines = visibleOnly;
+  const Image front = draw(o);
+  int faintLeft = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = kSize / 2 - 10; x < kSize / 2 + 10; ++x) {
+      const int redder =
+          (int(front.at(x, y)[0]) - int(front.at(x, y)[1])) - (int(plain.at(x, y)[0]) - int(plain.at(x, y)[1]));
+      faintLeft += redder > 20 && redder <= 150;
+    }
+  EXPECT_LT(faintLeft, faint / 4); // only antialiasing-free edges of the front line remain
+}
+
 } // namespace
 } // namespace spin::render

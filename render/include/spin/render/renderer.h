@@ -36,6 +36,22 @@ bool parseView(const std::string& name, View& out);
 /// The surfaces a renderer holds: the mesh as read, the solution, and a target (a projection's deformation).
 enum class Surface { Original, Deformed, Target };
 
+/// Lines over a surface (boundary loops, tangent arrows): segments in the surface's coordinates, a colour each,
+/// drawn as quads `width` pixels wide, depth-tested against the surface with a small bias towards the camera;
+/// where the surface hides them they are drawn with their alpha times hiddenAlpha (0: not at all).
+struct LineSet {
+  std::vector<float> points; // 6 floats per segment: x0 y0 z0 x1 y1 z1
+  std::vector<float> colors; // 4 floats per segment: r g b a
+  float width = 2.0f;
+  float hiddenAlpha = 0.3f;
+  void add(const float a[3], const float b[3], const float rgba[4]) {
+    points.insert(points.end(), a, a + 3);
+    points.insert(points.end(), b, b + 3);
+    colors.insert(colors.end(), rgba, rgba + 4);
+  }
+  std::size_t size() const { return colors.size() / 4; }
+};
+
 struct DrawOptions {
   View view = View::Texture;
   Surface surface = Surface::Deformed;
@@ -56,6 +72,9 @@ struct DrawOptions {
   bool ghost = false;
   float ghostColor[3] = {0.45f, 0.95f, 0.75f};
   float ghostAlpha = 0.35f;
+  // Lines over this surface (in its coordinates); none when null. A renderer uploads a set once and draws it
+  // again while the same set is given.
+  std::shared_ptr<const LineSet> lines;
 };
 
 /// Pixel rectangle to draw into, in the current framebuffer (origin bottom-left, as glViewport).
