@@ -12,6 +12,28 @@ const char* boundaryTangentName(BoundaryTangent t) {
   return t == BoundaryTangent::Central ? "central" : "outgoing";
 }
 
+namespace {
+// The rotation taking t to target about t x target (any axis orthogonal to t for opposite vectors).
+Eigen::Quaterniond turnOf(const Eigen::Vector3d& t, const Eigen::Vector3d& target) {
+  const Eigen::Vector3d a = t.normalized(), b = target.normalized();
+  if (a.dot(b) < -1 + 1e-12) return Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, a.unitOrthogonal()));
+  return Eigen::Quaterniond::FromTwoVectors(a, b);
+}
+} // namespace
+
+Eigen::Vector3d boundaryEdgeTarget(const Eigen::Vector3d& edge, const Eigen::Vector3d& tangentA,
+                                   const Eigen::Vector3d& targetA, const Eigen::Vector3d& tangentB,
+                                   const Eigen::Vector3d& targetB, BoundaryTangent kind) {
+  const Eigen::Quaterniond qa = turnOf(tangentA, targetA);
+  if (kind == BoundaryTangent::Outgoing) return (qa * edge.normalized()).normalized();
+  Eigen::Quaterniond qb = turnOf(tangentB, targetB);
+  if (qa.coeffs().dot(qb.coeffs()) < 0) qb.coeffs() = -qb.coeffs(); // the same rotation, the nearer sign
+  Eigen::Quaterniond mean(qa.coeffs() + qb.coeffs());
+  if (mean.norm() < 1e-9) mean = qa;
+  mean.normalize();
+  return (mean * edge.normalized()).normalized();
+}
+
 Eigen::MatrixX3d SpinSolver::Internals::tangents(BoundaryTangent kind) const {
   Eigen::MatrixX3d T = Eigen::MatrixX3d::Zero(mesh->nVertices(), 3);
   for (const std::vector<int>& loop : mesh->boundaryLoops)
@@ -34,6 +56,7 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
   const int nV = m.nVertices();
   const Eigen::MatrixX3d T = tangents(options.boundaryTangent);
   boundaryTangentKind = options.boundaryTangent;
+  boundaryTangentField = T;
   const Eigen::MatrixX3d N = vertexNormals(m.V, m.F);
   // Unknown offsets: 4 per interior vertex, 2 per boundary vertex.
   std::vector<int> offset(nV + 1, 0);
@@ -197,12 +220,17 @@ Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen:
   std::vector<Edge> edges;
   for (const std::vector<int>& loop : m.boundaryLoops)
     for (std::size_t i = 0; i < loop.size(); ++i) {
-      // The tangent of vertex v as it was defined, now of the new surface, parallel to T~_v: the outgoing edge
-      // v -> next, or with central tangents the chord previous -> next.
-      const int v = loop[i], next = loop[(i + 1) % loop.size()], before = loop[(i + loop.size() - 1) % loop.size()];
-      Edge e{boundaryTangentKind == BoundaryTangent::Central ? before : v, next, {}};
-      const Eigen::Vector3d d = boundaryTarget.row(v).transpose();
-      if (!(d.norm() > 0.5)) continue; // no target at this vertex
+      // Every boundary edge v -> next, parallel to its target (boundaryEdgeTarget): T~_v for outgoing tangents,
+      // the edge turned by the mean of its ends' turns for central ones. (Constraining the central chords
+      // previous -> next instead leaves the even and the odd vertices of a loop free to slide against each
+      // other: a zigzag that folded rim triangles at a 3 degree turn.)
+      const int v = loop[i], next = loop[(i + 1) % loop.size()];
+      Edge e{v, next, {}};
+      if (!(boundaryTarget.row(v).norm() > 0.5) || !(boundaryTarget.row(next).norm() > 0.5)) continue; // no target
+      const Eigen::Vector3d d =
+          boundaryEdgeTarget((m.V.row(next) - m.V.row(v)).transpose(), boundaryTangentField.row(v).transpose(),
+                             boundaryTarget.row(v).transpose(), boundaryTangentField.row(next).transpose(),
+                             boundaryTarget.row(next).transpose(), boundaryTangentKind);
       e.n[0] = d.unitOrthogonal();
       e.n[1] = d.cross(e.n[0]).normalized();
       edges.push_back(e);

@@ -233,12 +233,13 @@ struct SpinSolver::Internals {
   // The unit target tangents of the boundary vertices of the last boundary-constrained solve (#V, zero inside):
   // the reconstruction makes every boundary edge parallel to the target at its start.
   Eigen::MatrixX3d boundaryTarget;
+  Eigen::MatrixX3d boundaryTangentField; // the T the targets turned (of boundaryTangentKind)
   SupernodalFactor<Eigen::SparseMatrix<double>, Eigen::Upper> boundaryFactor{false}; // real reduced form; AMD
   bool boundaryAnalyzed = false;
   Eigen::Index boundaryFactorSize = 0;
   Eigen::Index boundaryPatternNonZeros = 0; // the analysed pattern, to check the next one
   std::vector<int> boundaryPatternOuter, boundaryPatternInner;
-  double constraintResidual = 0; // of the last constrained reconstruction: worst |sin| of an edge's angle
+  double constraintResidual = 0;     // of the last constrained reconstruction: worst |sin| of an edge's angle
   double boundaryEdgeWeightUsed = 0; // of the last constrained reconstruction (infinite: exact)
   Status constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm, double weight);
   Status reconstruct(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result);

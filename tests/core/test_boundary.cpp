@@ -210,9 +210,26 @@ double worstTangentAngle(const TriMesh& m, const Eigen::MatrixX3d& positions, co
   return worst;
 }
 
+/// The largest angle (degrees) between the new boundary edges and their targets (boundaryEdgeTarget).
+double worstEdgeAngle(const TriMesh& m, const Eigen::MatrixX3d& positions, const Eigen::MatrixX3d& T,
+                      const Eigen::MatrixX3d& target, BoundaryTangent kind) {
+  double worst = 0;
+  for (const auto& loop : m.boundaryLoops)
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const int a = loop[i], b = loop[(i + 1) % loop.size()];
+      const Eigen::Vector3d want =
+          boundaryEdgeTarget((m.V.row(b) - m.V.row(a)).transpose(), T.row(a).transpose(), target.row(a).transpose(),
+                             T.row(b).transpose(), target.row(b).transpose(), kind);
+      const Eigen::Vector3d e = (positions.row(b) - positions.row(a)).transpose();
+      worst = std::max(worst, std::atan2(e.cross(want).norm(), e.dot(want)) * 180 / M_PI);
+    }
+  return worst;
+}
+
 // The central tangent (the chord from the previous to the next boundary vertex) is more conformal than the
-// outgoing edge: with kept tangents and the bump, soft edges, Q_mean 1.0171 against 1.0267 (measured); and exact
-// central tangents meet their targets.
+// outgoing edge: with kept tangents and the bump, soft edges, Q_mean 1.0171 against 1.0267 (measured); and with
+// exact edges (each boundary edge along its old direction turned by its ends' mean turn) the new edges meet their
+// targets, Q_mean 1.0191.
 TEST(Boundary, CentralTangentsAreMoreConformalThanOutgoingEdges) {
   auto cap = capMesh();
   SpinSolver solver(cap);
@@ -229,7 +246,9 @@ TEST(Boundary, CentralTangentsAreMoreConformalThanOutgoingEdges) {
   EXPECT_LT(rc.qMean - 1.0, 0.8 * (ro.qMean - 1.0));
   EXPECT_LT(re.qMean, ro.qMean);
   const Eigen::MatrixX3d T = solver.boundaryTangents(BoundaryTangent::Central);
-  EXPECT_LT(worstTangentAngle(*cap, re.positions, T, BoundaryTangent::Central), 0.01);
+  EXPECT_LT(worstEdgeAngle(*cap, re.positions, T, T, BoundaryTangent::Central), 0.01);
+  // Kept tangents' edge targets are the old edges themselves.
+  EXPECT_LT(worstEdgeAngle(*cap, cap->V, T, T, BoundaryTangent::Central), 1e-9);
   EXPECT_TRUE(std::isinf(re.boundaryEdgeWeight)); // exactly, no compromise needed
   EXPECT_LT(worstTangentAngle(*cap, rc.positions, T, BoundaryTangent::Central), 10.0);
 }

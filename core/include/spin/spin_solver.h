@@ -50,6 +50,12 @@ enum class BoundaryTangent {
   Central   // the normalised difference of the next and the previous boundary vertex (both edges' average)
 };
 const char* boundaryTangentName(BoundaryTangent t);
+/// The target direction of the boundary edge a -> b (direction `edge` before), from the tangents T and targets
+/// T~ at its ends: the edge turned by the rotation that takes T_a to T~_a (Outgoing: T_a is the edge, so this is
+/// T~_a), or by the mean of the rotations at a and b (Central). Kept tangents give the edge itself.
+Eigen::Vector3d boundaryEdgeTarget(const Eigen::Vector3d& edge, const Eigen::Vector3d& tangentA,
+                                   const Eigen::Vector3d& targetA, const Eigen::Vector3d& tangentB,
+                                   const Eigen::Vector3d& targetB, BoundaryTangent kind);
 
 struct SpinOptions {
   EigenVariant variant = EigenVariant::Standard;
