@@ -178,7 +178,10 @@ if(SPIN_BUILD_GUI)
     app/src/tools/projection_tool.cpp
     app/src/tools/rho_source_tool.cpp
     app/src/tools/solver_panel.cpp
-    app/src/tools/spectrum_tool.cpp)
+    app/src/tools/spectrum_tool.cpp
+    app/src/tools/boundary_tool.cpp
+    app/src/tools/boundary_tool_view.cpp
+    app/src/tools/boundary_tool_script.cpp)
   target_include_directories(spin_editor PUBLIC app/src)
   # GLFW's header for its key codes only (keymap.cpp); nothing of GLFW is linked here.
   target_include_directories(spin_editor PRIVATE ${GLFW_INCLUDE_DIRS})

@@ -29,6 +29,8 @@ enum class Action {
   BrushLarger,
   AdjustBrushRadius, // F: the mouse sets the radius until a click (Esc or right click restores it)
   ResetRho,
+  ToggleBoundaryHandles, // H: mouse editing of the boundary's handles
+  DeleteBoundaryHandle,  // Delete: the selected handle
   Undo,
   Redo,
   Quit

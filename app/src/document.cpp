@@ -2,6 +2,8 @@
 
 #include "file_dialog.h"
 
+#include "spin/geometry.h"
+
 #include <algorithm>
 #include <filesystem>
 
@@ -149,6 +151,8 @@ void Document::restore(DocumentState s) {
   image.scale = s.scale;
   if (mask.size() != s.mask.size() || mask != s.mask) maskChanged();
   mask = std::move(s.mask);
+  if (boundary != s.boundary) boundaryChanged();
+  boundary = std::move(s.boundary);
   rhoChanged();
 }
 
@@ -212,6 +216,8 @@ void Document::adopt(PreparedMesh p) {
   dirty = false;
   history.clear(); // rho of another mesh cannot come back
   mask.resize(0);
+  boundary = BoundarySpec{};
+  boundaryChanged();
   target.reset();
   targetChanged();
   deformed = mesh->V;
@@ -222,6 +228,46 @@ void Document::adopt(PreparedMesh p) {
   rhoChanged();
   maskChanged();
   deformedChanged();
+}
+
+const Eigen::MatrixX3d& Document::boundaryTangents(BoundaryTangent kind) const {
+  BoundaryCache& c = tangentCache_[kind == BoundaryTangent::Central ? 1 : 0];
+  if (!loaded()) {
+    c.value.resize(0, 3);
+    return c.value;
+  }
+  if (c.meshVersion != meshVersion || c.kind < 0) {
+    const std::vector<Eigen::Vector3d> t = tangentsOf(*mesh, mesh->V, kind == BoundaryTangent::Central);
+    c.value = Eigen::MatrixX3d::Zero(mesh->nVertices(), 3);
+    for (int v = 0; v < mesh->nVertices(); ++v) c.value.row(v) = t[v].transpose();
+    c.meshVersion = meshVersion, c.kind = static_cast<int>(kind);
+  }
+  return c.value;
+}
+
+const Eigen::MatrixX3d& Document::vertexNormalField() const {
+  BoundaryCache& c = normalCache_;
+  if (!loaded()) {
+    c.value.resize(0, 3);
+    return c.value;
+  }
+  if (c.meshVersion != meshVersion || c.kind < 0) {
+    c.value = vertexNormals(mesh->V, mesh->F);
+    c.meshVersion = meshVersion, c.kind = 0;
+  }
+  return c.value;
+}
+
+std::shared_ptr<const std::vector<Eigen::Vector3d>> Document::boundaryTargets(BoundaryTangent kind) const {
+  BoundaryCache& c = targetCache_;
+  if (!loaded()) return nullptr;
+  if (!c.targets || c.meshVersion != meshVersion || c.revision != boundaryRevision ||
+      c.kind != static_cast<int>(kind)) {
+    c.targets = std::make_shared<const std::vector<Eigen::Vector3d>>(
+        spin::boundaryTargets(*mesh, boundary, boundaryTangents(kind), vertexNormalField()));
+    c.meshVersion = meshVersion, c.revision = boundaryRevision, c.kind = static_cast<int>(kind);
+  }
+  return c.targets;
 }
 
 Status Document::recomputeRhoFromImage() {

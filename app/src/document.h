@@ -7,10 +7,12 @@
 // uploads what changed before it draws. An edit that the user can undo starts with beginEdit(), which saves
 // the state before it in the history.
 
+#include "spin/boundary_edit.h"
 #include "spin/brush.h"
 #include "spin/bvh.h"
 #include "spin/obj_io.h"
 #include "spin/rho_source.h"
+#include "spin/spin_solver.h"
 #include "spin/status.h"
 #include "spin/tri_mesh.h"
 
@@ -70,7 +72,12 @@ struct DocumentState {
   double gain = 1.0;
   double scale = 5.0;
   Eigen::VectorXd mask; // empty: no mask
-  std::size_t bytes() const { return static_cast<std::size_t>(rho.size() + mask.size()) * sizeof(double); }
+  BoundarySpec boundary;
+  std::size_t bytes() const {
+    return static_cast<std::size_t>(rho.size() + mask.size()) * sizeof(double) +
+           boundary.handles.size() * sizeof(BoundaryHandle) +
+           (boundary.base ? boundary.base->size() * sizeof(Eigen::Vector3d) : 0);
+  }
 };
 
 /// Undo and redo stacks of document states, bounded in memory (the oldest go first).
@@ -116,6 +123,16 @@ public:
   /// The mask's value at face f (1 without a mask).
   double maskAt(int f) const { return mask.size() ? mask[f] : 1.0; }
 
+  // === The boundary condition (open meshes): free, or target tangents built from handles and whole-loop turns
+  BoundarySpec boundary;
+  void boundaryChanged() { ++boundaryRevision; }
+  /// The tangents T of the boundary vertices (#V by 3, zero inside) and the vertex normals N of the original
+  /// surface: the frame the boundary's handles turn in (computed once per mesh and kind).
+  const Eigen::MatrixX3d& boundaryTangents(BoundaryTangent kind) const;
+  const Eigen::MatrixX3d& vertexNormalField() const;
+  /// The target tangents T~ of `boundary` (#V, zero inside), cached until the boundary or the kind changes.
+  std::shared_ptr<const std::vector<Eigen::Vector3d>> boundaryTargets(BoundaryTangent kind) const;
+
   // === The last good solution
   Eigen::MatrixX3d deformed;         // #V by 3
   bool hasDeformed = false;          // deformed holds a solution of this mesh
@@ -127,7 +144,7 @@ public:
   void targetChanged() { ++targetRevision; }
 
   // === Change tracking: the viewport uploads what changed since it last drew
-  std::uint64_t rhoRevision = 0, maskRevision = 0, deformedRevision = 0, targetRevision = 0;
+  std::uint64_t rhoRevision = 0, maskRevision = 0, deformedRevision = 0, targetRevision = 0, boundaryRevision = 0;
   void rhoChanged() { ++rhoRevision; }
   void maskChanged() { ++maskRevision; }
   void deformedChanged() { ++deformedRevision; }
@@ -140,8 +157,8 @@ public:
   /// Before an undoable edit: saves the state in the history and marks the document edited.
   void beginEdit();
   void markEdited() { dirty = true, ++editCount; }
-  DocumentState state() const { return {rho, gain, image.scale, mask}; }
-  /// Puts a state back (rho, gain, scale, mask) and marks the document edited.
+  DocumentState state() const { return {rho, gain, image.scale, mask, boundary}; }
+  /// Puts a state back (rho, gain, scale, mask, boundary) and marks the document edited.
   void restore(DocumentState state);
   bool undo();
   bool redo();
@@ -165,6 +182,15 @@ public:
   Status recomputeRhoFromImage();
 
 private:
+  // Caches of the boundary's frames and targets, keyed by what they were made from.
+  struct BoundaryCache {
+    std::uint64_t meshVersion = 0, revision = 0;
+    int kind = -1;
+    Eigen::MatrixX3d value;
+    std::shared_ptr<const std::vector<Eigen::Vector3d>> targets;
+  };
+  mutable BoundaryCache tangentCache_[2], normalCache_, targetCache_;
+
   std::optional<DocumentState> previewBase_;
   const void* previewOwner_ = nullptr;
   bool previewWasDirty_ = false;

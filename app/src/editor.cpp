@@ -1,6 +1,7 @@
 #include "editor.h"
 
 #include "keymap.h"
+#include "tools/boundary_tool.h"
 #include "tools/brush_tool.h"
 #include "tools/bump_tool.h"
 #include "tools/display_panel.h"
@@ -15,6 +16,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -43,10 +45,16 @@ Editor::Editor(EditorSettings settings)
   tools_.push_back(std::make_unique<ProjectionTool>(parts));
   tools_.push_back(std::make_unique<FlowTool>(parts));
   tools_.push_back(std::make_unique<SpectrumTool>(parts));
+  tools_.push_back(std::make_unique<BoundaryTool>(parts));
   tools_.push_back(std::make_unique<SolverPanel>(parts));
   tools_.push_back(std::make_unique<DisplayPanel>(parts));
   addScriptCommands();
-  for (const std::unique_ptr<Tool>& t : tools_) t->addScriptCommands(script_);
+  for (const std::unique_ptr<Tool>& t : tools_) {
+    t->addScriptCommands(script_);
+    inputOrder_.push_back(t.get());
+  }
+  std::stable_sort(inputOrder_.begin(), inputOrder_.end(),
+                   [](const Tool* a, const Tool* b) { return a->inputPriority() > b->inputPriority(); });
 }
 
 Editor::~Editor() = default;
@@ -125,7 +133,7 @@ void Editor::handleSceneInput() {
   viewport_.setFramebufferScale(io.DisplayFramebufferScale.x, io.DisplayFramebufferScale.y);
   const bool overScene = !io.WantCaptureMouse && viewport_.sceneRect().contains(io.MousePos.x, io.MousePos.y);
   const SceneInput input{io, overScene, viewport_.dragging()};
-  for (const std::unique_ptr<Tool>& t : tools_)
+  for (Tool* t : inputOrder_)
     if (t->handleSceneInput(input)) return;
   viewport_.navigate(io, overScene);
 }

@@ -136,6 +136,7 @@ public:
   bool& autoSolve() { return solve_.autoSolve(); }
   SpinOptions& solveOptions() { return solve_.options(); }
   const SolveSummary& lastSolve() const { return solve_.last(); }
+  int previewsShown() const { return solve_.previewsShown(); }
   const std::string& lastSolveError() const { return solve_.lastError(); }
   SolveProgress solveProgress() const { return solve_.progress(); }
   /// Called on the solver thread when an outcome is ready (the platform layer wakes its event loop).
@@ -188,6 +189,7 @@ public:
   SurfaceMode surfaceMode() const { return viewport_.surfaceMode; }
   render::DrawOptions& drawOptions() { return viewport_.draw; }
   render::OrbitCamera& camera() { return viewport_.camera; }
+  const Viewport& viewport() const { return viewport_; }
 
   // === State for the platform layer, scripts and tests
   const Document& document() const { return doc_; }
@@ -236,6 +238,7 @@ private:
   ActionTable actions_;
   SessionController session_;
   std::vector<std::unique_ptr<Tool>> tools_; // in the Tools panel's order
+  std::vector<Tool*> inputOrder_;            // the same, by input priority (Tool::inputPriority)
   BrushTool* brush_ = nullptr;
   RhoSourceTool* rhoSource_ = nullptr;
   BumpTool* bump_ = nullptr;

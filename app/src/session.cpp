@@ -153,9 +153,25 @@ Status writeSession(const std::string& path, const SessionData& s) {
   if (!s.rhoImagePath.empty()) j["rho_image"] = s.rhoImagePath;
   j["rho_scale"] = s.rhoScale;
   j["brush"] = toJson(s.brush, s.brushEnabled);
-  const int boundary = s.solver.boundary == BoundaryCondition::Keep     ? 1
-                       : s.solver.boundary == BoundaryCondition::Rotate ? 2
-                                                                        : 0; // Given needs a file: not kept
+  // solver.boundary for older readers; the "boundary" object is what this version reads back.
+  int boundary = s.solver.boundary == BoundaryCondition::Keep     ? 1
+                 : s.solver.boundary == BoundaryCondition::Rotate ? 2
+                                                                  : 0;
+  if (s.boundary.present) boundary = s.boundary.active ? 1 : 0;
+  if (s.boundary.present) {
+    json handles = json::array(), base = json::array();
+    for (const SessionBoundary::Handle& h : s.boundary.handles)
+      handles.push_back({{"vertex", h.vertex}, {"twist", h.twist}, {"tilt", h.tilt}});
+    for (const auto& [vertex, t] : s.boundary.base) base.push_back({vertex, t.x(), t.y(), t.z()});
+    j["boundary"] = {{"active", s.boundary.active},
+                     {"twist", s.boundary.twistAll},
+                     {"tilt", s.boundary.tiltAll},
+                     {"handles", handles}};
+    if (!s.boundary.base.empty()) {
+      j["boundary"]["base"] = base;
+      j["boundary"]["base_source"] = s.boundary.baseSource;
+    }
+  }
   j["solver"] = {{"variant", variantName(s.solver.variant)},
                  {"placement", placementName(s.solver.placement)},
                  {"tolerance", s.solver.tolerance},
@@ -302,6 +318,55 @@ Status readSession(const std::string& path, SessionData& out) {
     }
     sr.boolean("auto_solve", s.autoSolve);
     if (!sr.ok()) return Status::invalid(sr.error());
+  }
+  if (const json* b = r.find("boundary", false)) {
+    Reader br(path, *b, "boundary");
+    SessionBoundary& sb = s.boundary;
+    sb.present = true;
+    br.boolean("active", sb.active);
+    br.number("twist", sb.twistAll, -1e4, 1e4);
+    br.number("tilt", sb.tiltAll, -1e4, 1e4);
+    br.string("base_source", sb.baseSource);
+    const auto vertexNumber = [&](const json& v, long& out) {
+      if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > s.nVertices * 16LL + (1LL << 20))
+        return false;
+      out = static_cast<long>(v.get<long long>());
+      return true;
+    };
+    if (const json* hs = br.find("handles", false)) {
+      if (!hs->is_array() || hs->size() > 100000) br.fail("boundary.handles", "is not an array of handles");
+      for (std::size_t i = 0; br.ok() && i < hs->size(); ++i) {
+        const std::string where = "boundary.handles[" + std::to_string(i) + "]";
+        Reader hr(path, (*hs)[i], where);
+        SessionBoundary::Handle h;
+        const json* v = hr.find("vertex", true);
+        if (v && !vertexNumber(*v, h.vertex)) hr.fail(where + ".vertex", "is not a vertex number (1, 2, ...)");
+        hr.number("twist", h.twist, -1e4, 1e4);
+        hr.number("tilt", h.tilt, -1e4, 1e4);
+        if (!hr.ok()) return Status::invalid(hr.error());
+        sb.handles.push_back(h);
+      }
+    }
+    if (const json* base = br.find("base", false)) {
+      if (!base->is_array() || base->size() > static_cast<std::size_t>(s.nVertices))
+        br.fail("boundary.base", "is not an array of at most mesh_vertices [vertex, tx, ty, tz]");
+      for (std::size_t i = 0; br.ok() && i < base->size(); ++i) {
+        const json& e = (*base)[i];
+        long vertex = 0;
+        Eigen::Vector3d t;
+        bool good = e.is_array() && e.size() == 4 && vertexNumber(e[0], vertex);
+        for (int k = 0; good && k < 3; ++k) {
+          good = e[static_cast<std::size_t>(k + 1)].is_number() &&
+                 std::isfinite(e[static_cast<std::size_t>(k + 1)].get<double>());
+          if (good) t[k] = e[static_cast<std::size_t>(k + 1)].get<double>();
+        }
+        if (!good || t.norm() < 1e-12)
+          br.fail("boundary.base[" + std::to_string(i) + "]", "is not [vertex, tx, ty, tz] with a non-zero tangent");
+        else
+          sb.base.emplace_back(vertex, t);
+      }
+    }
+    if (!br.ok()) return Status::invalid(br.error());
   }
   if (const json* c = r.find("camera", false)) {
     Reader cr(path, *c, "camera");

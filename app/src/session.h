@@ -6,6 +6,7 @@
 //   mesh_vertices / mesh_faces (checked on load: rho is per face and must fit the mesh),
 //   rho (painted, per face, exact doubles), rho_gain, rho_image / rho_scale (the image rho came from, if any),
 //   mask (per face in [0, 1], only when there is one),
+//   boundary (free or active, the whole-loop twist and tilt, the handles, the base targets when not T),
 //   brush, solver, camera and display settings.
 //
 // Writing is atomic (temporary file, then rename). Reading validates every field before anything is used: a
@@ -19,8 +20,25 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace spin::app {
+
+/// The boundary condition of a session (the document's BoundarySpec with vertices numbered as in the OBJ file,
+/// 1-based, so the session reads without the mesh).
+struct SessionBoundary {
+  bool present = false; // the session has a "boundary" object (older ones have solver.boundary only)
+  bool active = false;
+  double twistAll = 0, tiltAll = 0;
+  struct Handle {
+    long vertex = 0;
+    double twist = 0, tilt = 0;
+  };
+  std::vector<Handle> handles;
+  std::string baseSource;
+  std::vector<std::pair<long, Eigen::Vector3d>> base; // OBJ vertex and base target; empty: T
+};
 
 struct SessionData {
   std::string meshPath; // absolute when written by the editor
@@ -32,7 +50,8 @@ struct SessionData {
   double rhoScale = 5.0;
   Brush brush;
   bool brushEnabled = false;
-  SpinOptions solver; // variant, placement, tolerance, maxIterations, boundary, rotateDegrees
+  SpinOptions solver; // variant, placement, tolerance, maxIterations, the boundary's tangent and edge mode
+  SessionBoundary boundary;
   bool autoSolve = true;
   render::OrbitCamera camera;
   render::DrawOptions draw; // view, wireframe, uvScale, rhoRange, textureRepeat, colorBar, background

@@ -7,20 +7,31 @@ namespace spin::app {
 SolveController::SolveController(Document& document, Messages& messages, bool autoSolve)
     : doc_(document), messages_(messages), autoSolve_(autoSolve) {}
 
-SolveJob SolveController::job(bool preview) const {
+SolveJob SolveController::job(bool preview, bool withBoundary) const {
   SolveJob job;
   job.mesh = doc_.mesh;
   job.meshVersion = doc_.meshVersion;
   job.rho = doc_.effectiveRho();
   job.options = options_;
+  job.options.boundary = BoundaryCondition::Free;
+  job.options.targetTangents.clear();
+  const BoundarySpec& b = doc_.boundary;
+  if (withBoundary && b.active && doc_.mesh && !doc_.mesh->closed()) {
+    if (b.keepsTangents()) {
+      job.options.boundary = BoundaryCondition::Keep;
+    } else {
+      job.options.boundary = BoundaryCondition::Given;
+      job.options.targetTangents = *doc_.boundaryTargets(options_.boundaryTangent);
+    }
+  }
   job.preview = preview;
   return job;
 }
 
 std::uint64_t SolveController::submit(SolveJob job, SolveSummary::Kind kind) {
-  submittedOptions_ = options_;
-  submittedKind_ = kind;
+  Submitted what{kind, job.options};
   awaiting_ = worker_.submit(std::move(job));
+  submitted_[awaiting_] = std::move(what);
   newest_ = awaiting_;
   return awaiting_;
 }
@@ -58,7 +69,7 @@ std::uint64_t SolveController::requestReconstruction(std::shared_ptr<const Eigen
                                                      std::shared_ptr<const Eigen::MatrixX3d> placeOnto,
                                                      const void* owner) {
   if (!doc_.loaded() || !lambda) return 0;
-  SolveJob j = job(false);
+  SolveJob j = job(false, false);
   j.tag = reinterpret_cast<std::uintptr_t>(owner);
   j.lambda = std::move(lambda);
   j.placeOnto = std::move(placeOnto);
@@ -69,7 +80,7 @@ std::uint64_t SolveController::requestReconstruction(std::shared_ptr<const Eigen
 std::uint64_t SolveController::requestProjection(std::shared_ptr<const Eigen::MatrixX3d> target, double blend,
                                                  const void* owner) {
   if (!doc_.loaded() || !target) return 0;
-  SolveJob j = job(false);
+  SolveJob j = job(false, false);
   j.tag = reinterpret_cast<std::uintptr_t>(owner);
   j.projectOnto = target;
   j.placeOnto = std::move(target);
@@ -93,6 +104,7 @@ void SolveController::cancel() {
   awaiting_ = 0;
   liveInFlight_ = false;
   wanted_.reset();
+  submitted_.clear();
   messages_.info("solve cancelled");
 }
 
@@ -103,6 +115,8 @@ void SolveController::meshChanged() {
   wanted_.reset();
   last_ = SolveSummary{};
   lastError_.clear();
+  previewsShown_ = 0;
+  submitted_.clear();
 }
 
 bool SolveController::poll() {
@@ -125,8 +139,11 @@ bool SolveController::take() {
     return false;
   }
   if (outcome->generation >= awaiting_) awaiting_ = 0;
-  if (outcome->meshVersion != doc_.meshVersion || !doc_.loaded()) return false; // a mesh we closed
-  if (outcome->generation < doc_.shownGeneration) return false;                 // older than what is shown
+  Submitted asked;
+  if (const auto it = submitted_.find(outcome->generation); it != submitted_.end()) asked = std::move(it->second);
+  submitted_.erase(submitted_.begin(), submitted_.upper_bound(outcome->generation)); // older ones never come
+  if (outcome->meshVersion != doc_.meshVersion || !doc_.loaded()) return false;      // a mesh we closed
+  if (outcome->generation < doc_.shownGeneration) return false;                      // older than what is shown
 
   SpinResult& r = outcome->result;
   if (!r.status.ok()) {
@@ -151,12 +168,10 @@ bool SolveController::take() {
   last_.setupTimes = outcome->setupTimes;
   last_.solverRebuilt = outcome->solverRebuilt;
   last_.seconds = outcome->seconds;
-  last_.options = submittedOptions_;
+  last_.options = std::move(asked.options);
   last_.owner = reinterpret_cast<const void*>(outcome->tag);
-  last_.kind = outcome->mu.rows() > 0                                 ? SolveSummary::Kind::Projection
-               : r.preview                                            ? SolveSummary::Kind::Preview
-               : submittedKind_ == SolveSummary::Kind::Reconstruction ? SolveSummary::Kind::Reconstruction
-                                                                      : SolveSummary::Kind::Solve;
+  last_.kind = outcome->mu.rows() > 0 ? SolveSummary::Kind::Projection : asked.kind;
+  if (last_.kind == SolveSummary::Kind::Preview) ++previewsShown_;
   if (outcome->mu.rows() > 0) {
     auto fit = std::make_shared<ProjectionFit>();
     fit->mu = std::move(outcome->mu);
@@ -169,9 +184,12 @@ bool SolveController::take() {
   last_.result.lambda.resize(0, 4);
   lastError_.clear();
   char text[160];
-  if (last_.kind == SolveSummary::Kind::Preview) // its residual is against the old factor: not a convergence
+  if (last_.kind == SolveSummary::Kind::Preview && last_.result.preview) // its residual is against the old factor
     std::snprintf(text, sizeof text, "live preview in %.2f s (%d steps of the previous factor), Q_mean %.4f",
                   outcome->seconds, last_.result.iterations, last_.result.qMean);
+  else if (last_.kind == SolveSummary::Kind::Preview)
+    std::snprintf(text, sizeof text, "live preview in %.2f s (a full solve: %d solves), Q_mean %.4f", outcome->seconds,
+                  last_.result.iterations, last_.result.qMean);
   else if (last_.kind == SolveSummary::Kind::Reconstruction)
     std::snprintf(text, sizeof text, "surface of the given λ in %.2f s: Q_mean %.4f", outcome->seconds,
                   last_.result.qMean);

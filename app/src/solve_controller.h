@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -75,13 +76,17 @@ public:
   bool solving() const { return worker_.busy() || awaiting_ != 0; }
   SolveProgress progress() const { return worker_.progress(); }
   const SolveSummary& last() const { return last_; }
+  /// Live previews shown since the mesh was opened.
+  int previewsShown() const { return previewsShown_; }
   /// Why the newest solve failed ("" after a success).
   const std::string& lastError() const { return lastError_; }
   /// Called on the solver thread when an outcome is ready (the platform layer wakes its event loop).
   void setOnOutcome(std::function<void()> callback) { worker_.setOnOutcome(std::move(callback)); }
 
 private:
-  SolveJob job(bool preview) const;
+  /// A job of the document as it is; `withBoundary`: under the document's boundary condition (solves and
+  /// previews), else the free boundary (reconstructions and projections of a given deformation).
+  SolveJob job(bool preview, bool withBoundary = true) const;
   std::uint64_t submit(SolveJob job, SolveSummary::Kind kind);
   void submitThrottled(SolveJob job, SolveSummary::Kind kind);
   bool take(); // poll's part that shows a finished outcome
@@ -90,14 +95,21 @@ private:
   Messages& messages_;
   SolverWorker worker_;
   SpinOptions options_;
-  SpinOptions submittedOptions_; // of the newest request (the only one whose outcome is shown)
+  // What each request in flight asked for (its kind and options), by generation: an outcome is labelled by its
+  // own request, also when a newer one was sent meanwhile.
+  struct Submitted {
+    SolveSummary::Kind kind = SolveSummary::Kind::Solve;
+    SpinOptions options;
+  };
+  std::map<std::uint64_t, Submitted> submitted_;
   bool autoSolve_ = true;
   std::uint64_t awaiting_ = 0;     // generation submitted and not answered yet (0 = none)
   bool liveInFlight_ = false;      // a throttled job (preview, reconstruction) is running
   std::optional<SolveJob> wanted_; // the newest throttled job, waiting for the running one
-  SolveSummary::Kind wantedKind_ = SolveSummary::Kind::Preview, submittedKind_ = SolveSummary::Kind::Solve;
+  SolveSummary::Kind wantedKind_ = SolveSummary::Kind::Preview;
   std::uint64_t newest_ = 0;
   SolveSummary last_;
+  int previewsShown_ = 0;
   std::string lastError_;
 };
 

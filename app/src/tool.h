@@ -53,6 +53,8 @@ public:
   virtual bool openByDefault() const { return false; }
   /// The panel's widgets (inside its header; ImGui calls only).
   virtual void drawPanel() = 0;
+  /// Tools with a higher priority see scene input first (default 0, in the Tools panel's order).
+  virtual int inputPriority() const { return 0; }
   /// Scene input before the camera gets it. @return true when the tool used it (the camera does not move)
   virtual bool handleSceneInput(const SceneInput&) { return false; }
   /// Esc: ends an interaction in progress (a radius drag, a preview). @return true when there was one

@@ -140,6 +140,31 @@ std::optional<SurfaceHit> Viewport::pick(float windowX, float windowY) const {
   return std::nullopt;
 }
 
+std::optional<render::Surface> Viewport::surfaceAt(float windowX, float windowY) const {
+  if (framebufferHeight_ <= 0) return std::nullopt;
+  const int px = static_cast<int>(windowX * scaleX_);
+  const int py = framebufferHeight_ - 1 - static_cast<int>(windowY * scaleY_);
+  for (const auto& [surface, vp] : layout(sceneViewport_))
+    if (px >= vp.x && py >= vp.y && px < vp.x + vp.width && py < vp.y + vp.height) return surface;
+  return std::nullopt;
+}
+
+std::optional<Eigen::Vector2f> Viewport::toWindow(const Eigen::Vector3d& point, render::Surface surface) const {
+  if (framebufferHeight_ <= 0) return std::nullopt;
+  for (const auto& [shown, vp] : layout(sceneViewport_)) {
+    if (shown != surface || vp.width <= 0 || vp.height <= 0) continue;
+    const float aspect = static_cast<float>(vp.width) / static_cast<float>(vp.height);
+    const glm::vec4 clip =
+        camera.projection(aspect) * camera.view() *
+        glm::vec4(static_cast<float>(point.x()), static_cast<float>(point.y()), static_cast<float>(point.z()), 1.0f);
+    if (clip.w <= 1e-9f) return std::nullopt;
+    const float px = vp.x + (clip.x / clip.w + 1.0f) * 0.5f * vp.width;
+    const float py = vp.y + (clip.y / clip.w + 1.0f) * 0.5f * vp.height; // framebuffer pixels, origin bottom-left
+    return Eigen::Vector2f(px / scaleX_, (framebufferHeight_ - py) / scaleY_);
+  }
+  return std::nullopt;
+}
+
 void Viewport::navigate(const ImGuiIO& io, bool overScene) {
   if (dragButton_ < 0 && overScene) {
     for (int button : {0, 2}) {

@@ -80,6 +80,11 @@ public:
   // === Input
   /// The surface point under window coordinates (original or deformed view), mapped to the original surface.
   std::optional<SurfaceHit> pick(float windowX, float windowY) const;
+  /// The surface laid out under window coordinates (nothing outside the view).
+  std::optional<render::Surface> surfaceAt(float windowX, float windowY) const;
+  /// Window coordinates (points) of a point drawn on `surface` (in that surface's coordinates) where it is laid
+  /// out now; nothing where it is not shown or the point is behind the camera. Needs a drawn scene.
+  std::optional<Eigen::Vector2f> toWindow(const Eigen::Vector3d& point, render::Surface surface) const;
   /// Orbit, pan, zoom and double-click from ImGui's mouse state (overScene: the cursor is over the view and
   /// ImGui does not want the mouse).
   void navigate(const ImGuiIO& io, bool overScene);

@@ -82,8 +82,10 @@ TEST(BumpTool, ABumpOnAFlatSquareRisesByItsAmplitudeConformally) {
   writeBumpImage(dir + "/bump.png");
   Editor editor(testSettings("", false));
   ASSERT_TRUE(editor.openMesh(dir + "/square.obj").ok());
-  editor.solveOptions().boundary = BoundaryCondition::Keep; // the paper's setting: boundary tangents kept
-  ASSERT_EQ(runScript(editor, "bump bump.png 0.1 replace\nsolve\nwait\nexpect converged == 1\n", dir, "b.txt"), "");
+  // The paper's setting: boundary tangents kept.
+  ASSERT_EQ(
+      runScript(editor, "boundary keep\nbump bump.png 0.1 replace\nsolve\nwait\nexpect converged == 1\n", dir, "b.txt"),
+      "");
   const Eigen::MatrixX3d& f = editor.document().deformed;
   // Height of the centre above the rim's mean plane (the kept tangents keep the rim flat).
   double rim = 0;

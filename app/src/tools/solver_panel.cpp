@@ -108,6 +108,7 @@ void SolverPanel::addScriptCommands(ScriptTable& table) {
   table.addQuantity("iterations", [&solve, solved](std::string& why) {
     return solved("iterations", why, solve.last().result.iterations);
   });
+  table.addQuantity("previews", [&solve](std::string&) -> std::optional<double> { return solve.previewsShown(); });
   table.addQuantity("solved",
                     [this](std::string&) -> std::optional<double> { return parts_.document.hasDeformed ? 1 : 0; });
   table.addQuantity("converged", [&solve](std::string&) -> std::optional<double> {
