@@ -50,7 +50,7 @@ const Command kCommands[] = {
      "  spinpaint-cli generate uv-sphere|icosphere|cube-sphere [--resolution N] -o OUT.obj\n"
      "  spinpaint-cli generate bumps-image [--resolution PIXELS] -o OUT.png\n"
      "  spinpaint-cli generate demo [--resolution N] -o FOLDER   (demo.obj, demo.mtl, demo_texture.png, "
-     "demo_rho.png)\n"},
+     "demo_rho.png, demo_cap.obj)\n"},
 };
 
 } // namespace

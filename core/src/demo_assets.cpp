@@ -10,12 +10,53 @@
 
 namespace spin {
 
+namespace {
+
+// The faces of the northern hemisphere (y > 0; the atlas' seam is on the equator, so the cut is an edge loop) and
+// only the vertices and texture coordinates they use: an open, textured disc for boundary editing.
+ObjModel northernHemisphere(const ObjModel& sphere) {
+  ObjModel cap;
+  cap.mtllibs = sphere.mtllibs;
+  cap.materialNames = sphere.materialNames;
+  std::vector<int> newV(sphere.positions.size(), -1), newVT(sphere.texcoords.size(), -1);
+  for (int p = 0; p < sphere.nPolygons(); ++p) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    const int first = sphere.polyStart[p], end = sphere.polyStart[p + 1];
+    for (int c = first; c < end; ++c) centroid += sphere.positions[sphere.cornerV[c]];
+    if (centroid.y() <= 0) continue;
+    for (int c = first; c < end; ++c) {
+      int& v = newV[sphere.cornerV[c]];
+      if (v < 0)
+        v = static_cast<int>(cap.positions.size()), cap.positions.push_back(sphere.positions[sphere.cornerV[c]]);
+      int vt = -1;
+      if (sphere.cornerVT[c] >= 0) {
+        int& t = newVT[sphere.cornerVT[c]];
+        if (t < 0)
+          t = static_cast<int>(cap.texcoords.size()), cap.texcoords.push_back(sphere.texcoords[sphere.cornerVT[c]]);
+        vt = t;
+      }
+      cap.cornerV.push_back(v);
+      cap.cornerVT.push_back(vt);
+      cap.cornerVN.push_back(-1);
+    }
+    cap.polyStart.push_back(static_cast<int>(cap.cornerV.size()));
+    cap.polyMaterial.push_back(sphere.polyMaterial[p]);
+    cap.polyLine.push_back(0);
+  }
+  return cap;
+}
+
+} // namespace
+
 Status writeDemoAssets(const std::string& folder, int N) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) return Status::fail(StatusCode::IoError, folder + ": cannot create folder (" + ec.message() + ")");
   const ObjModel model = texturedSphere(N, "demo.mtl", "demo");
   Status s = writeObj(folder + "/demo.obj", model, model.positions);
+  if (!s.ok()) return s;
+  const ObjModel cap = northernHemisphere(model);
+  s = writeObj(folder + "/demo_cap.obj", cap, cap.positions);
   if (!s.ok()) return s;
   s = writeTextAtomically(folder + "/demo.mtl", "# SpinPaint demo material (spinpaint-cli generate demo)\n"
                                                 "newmtl demo\nKa 0 0 0\nKd 1 1 1\nKs 0 0 0\n"

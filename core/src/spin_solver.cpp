@@ -220,6 +220,9 @@ Eigen::MatrixX3d SpinSolver::boundaryTangents(BoundaryTangent kind) const {
 void SpinSolver::resetWarmStart() {
   d_->haveLambda = false;
 }
+void SpinSolver::setBoundarySchurLimit(int boundaryVertices) {
+  d_->schurLimit = boundaryVertices;
+}
 
 SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel) {
   Internals& d = *d_;
@@ -247,7 +250,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
   if (!m.closed() && options.boundary != BoundaryCondition::Free) {
     if (variant != EigenVariant::Standard)
       return result.status = Status::invalid("boundary conditions are implemented for the standard variant"), result;
-    d.solveWithBoundary(options, cancel, result, sw);
+    d.solveWithBoundary(rho, options, cancel, result, sw);
     return result;
   }
 
@@ -359,11 +362,21 @@ SpinResult SpinSolver::reconstruct(const Eigen::MatrixX4d& lambda, const SpinOpt
 
 SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel) {
   Internals& d = *d_;
-  // The preview's factor is of the free problem's E, and its reconstruction the plain Poisson solve: under a
-  // boundary condition (Sec. 5.7) it would show the free boundary's surface, so that path solves in full.
+  // Under a boundary condition (Sec. 5.7) the preview steps with the last boundary solve's factor (the free
+  // factor and the plain reconstruction would show the free boundary's surface); without one yet, it solves.
   const bool constrained = !d.mesh->closed() && options.boundary != BoundaryCondition::Free;
-  const bool usable = d.setup.ok() && d.factorValid && d.haveLambda && rho.size() == d.mesh->nFaces() &&
-                      rho.allFinite() && d.factorVariant == options.variant && !constrained;
+  const bool inputOk = d.setup.ok() && d.haveLambda && rho.size() == d.mesh->nFaces() && rho.allFinite();
+  if (constrained) {
+    if (!inputOk || !d.boundaryReady() || options.variant != EigenVariant::Standard) return solve(rho, options, cancel);
+    SpinResult result;
+    result.preview = true;
+    Stopwatch sw;
+    d.assembler->assemble(rho, d.standardScale, DiracProduct::AhMA, d.Enew);
+    result.times.assembly = sw.lap();
+    d.previewWithBoundary(rho, d.Enew, options, cancel, result, sw);
+    return result;
+  }
+  const bool usable = inputOk && d.factorValid && d.factorVariant == options.variant;
   if (!usable) return solve(rho, options, cancel);
 
   SpinResult result;

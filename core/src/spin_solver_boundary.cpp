@@ -48,44 +48,39 @@ Eigen::MatrixX3d SpinSolver::Internals::tangents(BoundaryTangent kind) const {
 // Sec. 5.7: at a boundary vertex lambda = W (a + b T~) with real a, b, where W = cos(theta/2) + w sin(theta/2)
 // turns T into T~. U maps the reduced unknowns (4 per interior vertex, 2 per boundary vertex) to lambda, and
 // Eq. 7 becomes (AVU)*(AVU) l^ = gamma l^ with lambda = V U l^. The pair (a, b) is real, which the complex form
-// cannot express, so this path works on the real 4|V| form (stored as complex with zero imaginary parts to
-// reuse the Lanczos solver); it is correct rather than fast.
-void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const CancelToken& cancel, SpinResult& result,
-                                              Stopwatch& sw) {
+// cannot express, so this path works on the real reduced form U^T E_real U.
+//
+// What a drag of the boundary's targets changes is U at the boundary vertices only, so the reduced matrix is
+// assembled block by block straight into a pattern kept per mesh (each block of E, 4 x 4 real, turned by the
+// 4 x 2 columns of U at a boundary end), the factor's symbolic analysis is kept, the eigen iteration starts from
+// the last lambda, and a preview takes preconditioned steps with the last factor instead of a new one.
+
+Status SpinSolver::Internals::boundaryColumns(const SpinOptions& options) {
   const TriMesh& m = *mesh;
   const int nV = m.nVertices();
-  const Eigen::MatrixX3d T = tangents(options.boundaryTangent);
-  boundaryTangentKind = options.boundaryTangent;
-  boundaryTangentField = T;
-  const Eigen::MatrixX3d N = vertexNormals(m.V, m.F);
-  // Unknown offsets: 4 per interior vertex, 2 per boundary vertex.
-  std::vector<int> offset(nV + 1, 0);
-  for (int v = 0; v < nV; ++v) offset[v + 1] = offset[v] + (m.isBoundaryVertex[v] ? 2 : 4);
-  const int nDof = offset[nV];
+  if (boundaryTangentField.rows() != nV || boundaryTangentKind != options.boundaryTangent) {
+    boundaryTangentField = tangents(options.boundaryTangent);
+    boundaryTangentKind = options.boundaryTangent;
+  }
+  if (boundaryNormals.rows() != nV) boundaryNormals = vertexNormals(m.V, m.F);
+  const Eigen::MatrixX3d& T = boundaryTangentField;
+  if (options.boundary == BoundaryCondition::Given && static_cast<int>(options.targetTangents.size()) != nV)
+    return Status::invalid("target tangents: one per vertex is needed");
   boundaryTarget = Eigen::MatrixX3d::Zero(nV, 3);
-  std::vector<Eigen::Triplet<double>> u;
+  boundaryU.resize(nV);
   for (int v = 0; v < nV; ++v) {
-    if (!m.isBoundaryVertex[v]) {
-      for (int k = 0; k < 4; ++k) u.emplace_back(4 * v + k, offset[v] + k, 1.0);
-      continue;
-    }
+    if (!m.isBoundaryVertex[v]) continue;
     const Eigen::Vector3d t = T.row(v).transpose();
     Eigen::Vector3d target = t;
     if (options.boundary == BoundaryCondition::Rotate) {
       const double angle = options.rotateDegrees * M_PI / 180.0;
-      const Eigen::Vector3d n = N.row(v).transpose();
+      const Eigen::Vector3d n = boundaryNormals.row(v).transpose();
       target = std::cos(angle) * t + std::sin(angle) * n.cross(t) + (1 - std::cos(angle)) * n.dot(t) * n;
     } else if (options.boundary == BoundaryCondition::Given) {
-      if (static_cast<int>(options.targetTangents.size()) != nV) {
-        result.status = Status::invalid("target tangents: one per vertex is needed");
-        return;
-      }
       target = options.targetTangents[v];
-      if (!target.allFinite() || target.norm() < 1e-12) {
-        result.status = Status::invalid("the target tangent at vertex " + std::to_string(m.vertexToObj[v] + 1) +
-                                        " is zero or not finite");
-        return;
-      }
+      if (!target.allFinite() || target.norm() < 1e-12)
+        return Status::invalid("the target tangent at vertex " + std::to_string(m.vertexToObj[v] + 1) +
+                               " is zero or not finite");
     }
     target.normalize();
     boundaryTarget.row(v) = target.transpose();
@@ -93,95 +88,241 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
     const double c = std::max(-1.0, std::min(1.0, t.dot(target)));
     const double theta = std::acos(c);
     Eigen::Vector3d w = t.cross(target);
-    if (w.norm() < 1e-12) w = N.row(v).transpose().cross(t); // parallel or opposite tangents
+    if (w.norm() < 1e-12) w = boundaryNormals.row(v).transpose().cross(t); // parallel or opposite tangents
     if (w.norm() < 1e-12) w = t.unitOrthogonal();
     w.normalize();
-    Quaternion W(std::cos(theta / 2), -w.x() * std::sin(theta / 2), -w.y() * std::sin(theta / 2),
-                 -w.z() * std::sin(theta / 2));
+    const Quaternion W(std::cos(theta / 2), -w.x() * std::sin(theta / 2), -w.y() * std::sin(theta / 2),
+                       -w.z() * std::sin(theta / 2));
     const Quaternion c1 = W, c2 = W * Quaternion::imaginary(target);
-    const double col1[4] = {c1.w, c1.x, c1.y, c1.z}, col2[4] = {c2.w, c2.x, c2.y, c2.z};
-    for (int k = 0; k < 4; ++k) {
-      u.emplace_back(4 * v + k, offset[v], col1[k]);
-      u.emplace_back(4 * v + k, offset[v] + 1, col2[k]);
-    }
+    boundaryU[v].col(0) << c1.w, c1.x, c1.y, c1.z;
+    boundaryU[v].col(1) << c2.w, c2.x, c2.y, c2.z;
   }
-  Eigen::SparseMatrix<double> U(4 * nV, nDof);
-  U.setFromTriplets(u.begin(), u.end());
+  return Status::success();
+}
 
-  // The real symmetric 4|V| form of E = V A^H M_F A V from the complex upper triangle.
-  std::vector<Eigen::Triplet<double>> e;
+// A pattern (upper triangle, real) of E's real form with 4 unknowns per vertex, or 2 at the vertices turned by
+// U, and where each block of E lands in it: built once per mesh (which vertices are boundary decides it).
+void BlockLayout::build(const ComplexMatrix& E, const std::vector<char>& turned) {
+  const int nV = static_cast<int>(turned.size());
+  reduced = turned;
+  offset.assign(nV + 1, 0);
+  for (int v = 0; v < nV; ++v) offset[v + 1] = offset[v] + (turned[v] ? 2 : 4);
+  const auto size = [&](int v) { return offset[v + 1] - offset[v]; };
+  // The blocks (j, k), j <= k, in the order of E's upper triangle: column 2k, rows 2j and 2j + 1.
+  blocks.clear();
+  std::vector<Eigen::Triplet<double>> pattern;
   for (int col = 0; col < E.outerSize(); col += 2) {
     const int k = col / 2;
     for (int p = E.outerIndexPtr()[col]; p < E.outerIndexPtr()[col + 1]; p += 2) {
       const int j = E.innerIndexPtr()[p] / 2;
-      const Quaternion q = j == k ? Quaternion::real(E.valuePtr()[p].real())
-                                  : Quaternion::fromComplex(E.valuePtr()[p], E.valuePtr()[p + 1]);
-      const Eigen::Matrix4d block = q.leftMatrix();
-      for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) {
-          // Every entry of an off-diagonal block, zero or not: the pattern must not depend on rho (a component
-          // that is exactly 0 for one rho and not for the next would change it under the kept analysis).
-          if (j == k && r != c) continue; // a diagonal block is real: the identity's pattern
-          e.emplace_back(4 * j + r, 4 * k + c, block(r, c));
-          if (j != k) e.emplace_back(4 * k + c, 4 * j + r, block(r, c));
-        }
+      blocks.push_back({j, k, p, 0});
+      for (int c = 0; c < size(k); ++c)
+        for (int r = 0; r < size(j); ++r)
+          if (j != k || r <= c) pattern.emplace_back(offset[j] + r, offset[k] + c, 0.0);
       if (j == k) break; // the diagonal block is the last of its column
     }
   }
-  Eigen::SparseMatrix<double> Er(4 * nV, 4 * nV);
-  Er.setFromTriplets(e.begin(), e.end());
-  const Eigen::SparseMatrix<double> Ut = U.transpose();
-  const Eigen::SparseMatrix<double> Ered = Ut * Er * U;
-  ComplexMatrix Ec = ComplexMatrix(Ered.cast<std::complex<double>>()).triangularView<Eigen::Upper>();
-  Ec.makeCompressed();
+  matrix.resize(offset[nV], offset[nV]);
+  matrix.setFromTriplets(pattern.begin(), pattern.end());
+  matrix.makeCompressed();
+  // A block's column is contiguous (rows offset[j] .. offset[j] + size(j) - 1): keep where each starts.
+  slots.clear();
+  const int* outer = matrix.outerIndexPtr();
+  const int* inner = matrix.innerIndexPtr();
+  for (LayoutBlock& b : blocks) {
+    b.slots = static_cast<int>(slots.size());
+    for (int c = 0; c < size(b.k); ++c) {
+      const int column = offset[b.k] + c;
+      slots.push_back(
+          static_cast<int>(std::lower_bound(inner + outer[column], inner + outer[column + 1], offset[b.j]) - inner));
+    }
+  }
+  ready = true;
+}
+
+// The values: per block of E, the 4 x 4 real matrix of its quaternion, turned by U at each turned end.
+void BlockLayout::assemble(const ComplexMatrix& E, const std::vector<Eigen::Matrix<double, 4, 2>>& U) {
+  double* values = matrix.valuePtr();
+  for (const LayoutBlock& b : blocks) {
+    const int j = b.j, k = b.k;
+    const bool bj = reduced[j], bk = reduced[k];
+    const int* slot = &slots[b.slots];
+    if (j == k) { // a real diagonal entry r: r U^T U = r I (U's columns are orthonormal)
+      const double r = E.valuePtr()[b.entry].real();
+      for (int c = 0; c < offset[k + 1] - offset[k]; ++c)
+        for (int row = 0; row <= c; ++row) values[slot[c] + row] = row == c ? r : 0.0;
+      continue;
+    }
+    const Quaternion q = Quaternion::fromComplex(E.valuePtr()[b.entry], E.valuePtr()[b.entry + 1]);
+    const Eigen::Matrix4d B = q.leftMatrix();
+    if (!bj && !bk) {
+      for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) values[slot[c] + r] = B(r, c);
+    } else if (bj && bk) {
+      const Eigen::Matrix2d R = U[j].transpose() * B * U[k];
+      for (int c = 0; c < 2; ++c)
+        for (int r = 0; r < 2; ++r) values[slot[c] + r] = R(r, c);
+    } else if (bj) {
+      const Eigen::Matrix<double, 2, 4> R = U[j].transpose() * B;
+      for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 2; ++r) values[slot[c] + r] = R(r, c);
+    } else {
+      const Eigen::Matrix<double, 4, 2> R = B * U[k];
+      for (int c = 0; c < 2; ++c)
+        for (int r = 0; r < 4; ++r) values[slot[c] + r] = R(r, c);
+    }
+  }
+}
+
+// lambda (complex form, scaled by V) and the reduced unknowns: l^ = U^T (lambda / V), lambda = V U l^.
+Eigen::VectorXd SpinSolver::Internals::toReduced(const Eigen::VectorXcd& lambdaComplex) const {
+  const TriMesh& m = *mesh;
+  const std::vector<int>& offset = reducedLayout.offset;
+  const Eigen::MatrixX4d q = fromComplexForm(lambdaComplex);
+  Eigen::VectorXd x(offset.back());
+  for (int v = 0; v < m.nVertices(); ++v) {
+    const Eigen::Vector4d l = q.row(v).transpose() / standardScale[v];
+    if (m.isBoundaryVertex[v])
+      x.segment<2>(offset[v]) = boundaryU[v].transpose() * l;
+    else
+      x.segment<4>(offset[v]) = l;
+  }
+  return x;
+}
+
+Eigen::VectorXcd SpinSolver::Internals::fromReduced(const Eigen::VectorXd& x) const {
+  const TriMesh& m = *mesh;
+  const std::vector<int>& offset = reducedLayout.offset;
+  Eigen::MatrixX4d q(m.nVertices(), 4);
+  for (int v = 0; v < m.nVertices(); ++v) {
+    const Eigen::Vector4d l = m.isBoundaryVertex[v] ? Eigen::Vector4d(boundaryU[v] * x.segment<2>(offset[v]))
+                                                    : Eigen::Vector4d(x.segment<4>(offset[v]));
+    q.row(v) = l.transpose() * standardScale[v];
+  }
+  return toComplexForm(q);
+}
+
+namespace {
+double meanDiagonalOf(const Eigen::SparseMatrix<double>& upper) {
+  double diag = 0;
+  for (int i = 0; i < upper.outerSize(); ++i) diag += upper.valuePtr()[upper.outerIndexPtr()[i + 1] - 1];
+  return diag / upper.outerSize();
+}
+} // namespace
+
+// The solves with the reduced matrix of these targets: by the boundary Schur complement (a factor of Er per rho,
+// reused while only the targets change), or where that does not apply, a factor of the reduced matrix itself.
+// `exactFor`: the rho the solves must be exact for (the factor is refreshed when it is of another); null: any
+// factor will do (a preview's preconditioner). @return whether the solves are exact for the reduced matrix now
+Status SpinSolver::Internals::prepareBoundarySolves(const ComplexMatrix& Ecur, const Eigen::VectorXd* exactFor,
+                                                    SpinResult& result, bool& exact) {
+  const TriMesh& m = *mesh;
+  const int nV = m.nVertices();
+  exact = false;
+  if (!schurUnusable && !schur) {
+    std::vector<int> boundary;
+    for (const std::vector<int>& loop : m.boundaryLoops) boundary.insert(boundary.end(), loop.begin(), loop.end());
+    // The Schur route keeps L22 and Z dense (4|B| square each): 2 x 180 MB at the default 1200 vertices.
+    if (static_cast<int>(boundary.size()) <= schurLimit) {
+      fullLayout.build(Ecur, std::vector<char>(nV, 0));
+      schur = std::make_unique<BoundarySchur>();
+      if (!schur->analyze(fullLayout.matrix, boundary, reducedLayout.offset).ok()) schur.reset();
+    }
+    schurUnusable = !schur;
+  }
+  if (schur) {
+    const bool stale =
+        !schur->factored() || !(exactFor && schurRho.size() == exactFor->size() && schurRho == *exactFor);
+    if (stale && (exactFor || !schur->factored())) {
+      if (!exactFor) return Status::fail(StatusCode::InternalError, "no boundary factor to precondition with");
+      fullLayout.assemble(Ecur, boundaryU);
+      const double diag = meanDiagonalOf(fullLayout.matrix);
+      Status s;
+      for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
+        s = schur->factorize(fullLayout.matrix, relative * diag);
+        result.shift = relative * diag;
+        if (s.ok()) break;
+      }
+      if (!s.ok()) return s;
+      schurRho = *exactFor;
+    }
+    const Status s = schur->setColumns(boundaryU);
+    if (!s.ok()) return s;
+    exact = exactFor && schurRho.size() == exactFor->size() && schurRho == *exactFor;
+    return Status::success();
+  }
+  // The reduced matrix's own factor (its analysis kept).
+  if (!exactFor) {
+    if (!boundaryFactorValid) return Status::fail(StatusCode::InternalError, "no boundary factor to precondition with");
+    return Status::success();
+  }
+  if (!boundaryAnalyzed) {
+    boundaryFactor.analyzePattern(reducedLayout.matrix);
+    boundaryAnalyzed = boundaryFactor.info() == Eigen::Success;
+    if (!boundaryAnalyzed)
+      return Status::fail(StatusCode::FactorizationFailed,
+                          "the symbolic analysis of the boundary-constrained E failed");
+  }
+  const double diag = meanDiagonalOf(reducedLayout.matrix);
+  for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
+    boundaryFactor.setShift(relative * diag);
+    boundaryFactor.factorize(reducedLayout.matrix);
+    result.shift = relative * diag;
+    if (boundaryFactor.info() == Eigen::Success) break;
+  }
+  if (boundaryFactor.info() != Eigen::Success)
+    return Status::fail(StatusCode::FactorizationFailed, "the boundary-constrained E could not be factorised");
+  boundaryFactorValid = exact = true;
+  return Status::success();
+}
+
+void SpinSolver::Internals::boundarySolve(const Eigen::VectorXd& y, Eigen::VectorXd& x) {
+  if (schur)
+    schur->solve(y, x);
+  else
+    x = boundaryFactor.solve(y);
+}
+
+void SpinSolver::Internals::solveWithBoundary(const Eigen::VectorXd& rho, const SpinOptions& options,
+                                              const CancelToken& cancel, SpinResult& result, Stopwatch& sw) {
+  const int nV = mesh->nVertices();
+  Status s = boundaryColumns(options);
+  if (!s.ok()) return void(result.status = s);
+  if (!reducedLayout.ready) {
+    std::vector<char> turned(mesh->isBoundaryVertex.begin(), mesh->isBoundaryVertex.end());
+    reducedLayout.build(E, turned);
+  }
+  reducedLayout.assemble(E, boundaryU);
   result.times.assembly += sw.lap();
   if (cancel.cancelled()) return void(result.status = Status::fail(StatusCode::Cancelled, "cancelled"));
-
-  // The reduced matrix is real: a real factorisation (a quarter of the complex one's flops), its symbolic
-  // analysis kept for the next solve on this mesh (the pattern depends only on which vertices are boundary).
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Upper>& f = boundaryFactor;
-  const Eigen::SparseMatrix<double> upper = Ered.triangularView<Eigen::Upper>();
-  // The analysis is kept while the pattern is the same (it depends on which vertices are boundary, and now on
-  // nothing else; checked, so a change can never meet a stale analysis).
-  const bool samePattern =
-      boundaryAnalyzed && boundaryFactorSize == upper.rows() && boundaryPatternNonZeros == upper.nonZeros() &&
-      std::equal(upper.outerIndexPtr(), upper.outerIndexPtr() + upper.outerSize() + 1, boundaryPatternOuter.begin()) &&
-      std::equal(upper.innerIndexPtr(), upper.innerIndexPtr() + upper.nonZeros(), boundaryPatternInner.begin());
-  if (!samePattern) {
-    f.analyzePattern(upper);
-    boundaryAnalyzed = f.info() == Eigen::Success;
-    boundaryFactorSize = upper.rows();
-    boundaryPatternNonZeros = upper.nonZeros();
-    boundaryPatternOuter.assign(upper.outerIndexPtr(), upper.outerIndexPtr() + upper.outerSize() + 1);
-    boundaryPatternInner.assign(upper.innerIndexPtr(), upper.innerIndexPtr() + upper.nonZeros());
-  }
-  double diag = 0;
-  for (int i = 0; i < Ered.rows(); ++i) diag += Ered.coeff(i, i);
-  diag /= Ered.rows();
-  for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
-    f.setShift(relative * diag);
-    f.factorize(upper);
-    result.shift = relative * diag;
-    if (f.info() == Eigen::Success) break;
-  }
+  bool exact = false;
+  s = prepareBoundarySolves(E, &rho, result, exact);
   result.times.factorization = sw.lap();
-  if (f.info() != Eigen::Success) {
-    result.status = Status::fail(StatusCode::FactorizationFailed, "the boundary-constrained E could not be factorised");
-    return;
+  if (!s.ok()) return void(result.status = s);
+  const Eigen::SparseMatrix<double>& upper = reducedLayout.matrix;
+  const double diag = meanDiagonalOf(upper);
+  // From the last lambda when there is one (a drag moves the targets a little), else lambda = 1: (1, 0, 0, 0)
+  // inside, (a, b) = (1, 0) at the boundary (exact when T~ = T).
+  Eigen::VectorXd start;
+  if (options.warmStart && haveLambda && lastLambda.size() == 2 * nV) start = toReduced(lastLambda);
+  if (start.size() == 0 || !(start.norm() > 0) || !start.allFinite()) {
+    start = Eigen::VectorXd::Zero(reducedLayout.offset.back());
+    for (int v = 0; v < nV; ++v) start[reducedLayout.offset[v]] = 1.0;
   }
-  // Start from lambda = 1: (1, 0, 0, 0) inside, (a, b) = (1, 0) at the boundary (exact when T~ = T).
-  Eigen::VectorXcd x0 = Eigen::VectorXcd::Zero(nDof);
-  for (int v = 0; v < nV; ++v) x0[offset[v]] = 1.0;
+  const ComplexMatrix Ec = upper.cast<std::complex<double>>();
   // Lanczos keeps real vectors real here (a real start, a real operator): solve the real part, and the imaginary
   // part too should rounding ever put one there.
+  Eigen::VectorXd re, im;
   const Apply applyInverse = [&](const Eigen::VectorXcd& in, Eigen::VectorXcd& out) {
-    const Eigen::VectorXd re = f.solve(Eigen::VectorXd(in.real()));
-    const Eigen::VectorXd im = in.imag().cwiseAbs().maxCoeff() > 0
-                                   ? Eigen::VectorXd(f.solve(Eigen::VectorXd(in.imag())))
-                                   : Eigen::VectorXd::Zero(in.size());
+    boundarySolve(in.real(), re);
+    if (in.imag().cwiseAbs().maxCoeff() > 0)
+      boundarySolve(in.imag(), im);
+    else
+      im.setZero(in.size());
     out = re.cast<std::complex<double>>() + std::complex<double>(0, 1) * im.cast<std::complex<double>>();
   };
-  EigenRun run = lanczosSmallest(applyInverse, Ec, x0, options.tolerance, options.maxIterations, diag, cancel);
+  EigenRun run = lanczosSmallest(applyInverse, Ec, start.cast<std::complex<double>>(), options.tolerance,
+                                 options.maxIterations, diag, cancel);
   result.iterations = run.solves;
   result.eigenvalue = run.gamma;
   result.eigenResidual = run.residual;
@@ -193,12 +334,80 @@ void SpinSolver::Internals::solveWithBoundary(const SpinOptions& options, const 
   Eigen::Index big = 0;
   run.x.cwiseAbs().maxCoeff(&big);
   const Eigen::VectorXd xr = (run.x * (std::conj(run.x[big]) / std::abs(run.x[big]))).real();
-  const Eigen::VectorXd lam = U * xr;
-  Eigen::MatrixX4d q(nV, 4);
-  for (int v = 0; v < nV; ++v) q.row(v) = lam.segment<4>(4 * v).transpose() * standardScale[v];
+  boundaryFactorVector = xr.normalized();
   const Status keep = run.status;
-  finish(toComplexForm(q), options, result, sw);
+  finish(fromReduced(xr), options, result, sw);
   if (result.status.ok() && !keep.ok()) result.status = keep;
+}
+
+// A live preview under a boundary condition: the reduced matrix of the new targets (and rho), and preconditioned
+// Rayleigh-Ritz steps from the last lambda, as the free preview does (there the quaternionic line of x is
+// searched too; here the boundary unknowns are real pairs, so the plain span {x, w, the previous step}). While
+// rho is that of the last boundary factor (a drag of the targets) the solves are exact for the new targets (the
+// Schur route) and the steps are those of inverse iteration; after a change of rho (painting under a boundary
+// condition) they are preconditioned by the old factor, whose smallest eigenvector is deflated out of each
+// correction (the factor amplifies it by 1 / gamma_old, and x is close to it).
+void SpinSolver::Internals::previewWithBoundary(const Eigen::VectorXd& rho, const ComplexMatrix& Enew,
+                                                const SpinOptions& options, const CancelToken& cancel,
+                                                SpinResult& result, Stopwatch& sw) {
+  Status s = boundaryColumns(options);
+  if (!s.ok()) return void(result.status = s);
+  reducedLayout.assemble(Enew, boundaryU);
+  result.times.assembly += sw.lap();
+  bool exact = false;
+  const bool sameRho = schur && schur->factored() && schurRho.size() == rho.size() && schurRho == rho;
+  s = prepareBoundarySolves(Enew, sameRho ? &rho : nullptr, result, exact);
+  result.times.factorization = sw.lap();
+  if (!s.ok()) return void(result.status = s);
+  const Eigen::SparseMatrix<double>& upper = reducedLayout.matrix;
+  const auto product = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+    return upper.selfadjointView<Eigen::Upper>() * v;
+  };
+  const double diag = meanDiagonalOf(upper);
+  Eigen::VectorXd x = toReduced(lastLambda).normalized(), Ex = product(x), previous, w;
+  const Eigen::VectorXd& k0 = boundaryFactorVector;
+  const bool deflate = !exact && k0.size() == x.size();
+  for (int it = 0; it < options.previewIterations; ++it) {
+    if (cancel.cancelled()) return void(result.status = Status::fail(StatusCode::Cancelled, "cancelled"));
+    const double mu = x.dot(Ex);
+    const Eigen::VectorXd r = Ex - mu * x;
+    cancel.report(result.iterations, r.norm() / std::max(std::abs(mu), 1e-300));
+    boundarySolve(r, w);
+    ++result.iterations;
+    if (deflate) w -= k0.dot(w) * k0;
+    // An orthonormal basis of span {x, w, previous} and its products, then the smallest Ritz pair.
+    std::vector<Eigen::VectorXd> basis = {x}, products = {Ex};
+    for (Eigen::VectorXd* candidate : {&w, &previous}) {
+      if (candidate->size() == 0) continue;
+      Eigen::VectorXd u = *candidate;
+      for (int pass = 0; pass < 2; ++pass)
+        for (const Eigen::VectorXd& b : basis) u -= b.dot(u) * b;
+      const double n = u.norm();
+      if (!(n > 1e-12) || !std::isfinite(n)) continue;
+      u /= n;
+      basis.push_back(u);
+      products.push_back(product(u));
+    }
+    const int n = static_cast<int>(basis.size());
+    Eigen::MatrixXd H(n, n);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) H(a, b) = basis[a].dot(products[b]);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> small(0.5 * (H + H.transpose()));
+    const Eigen::VectorXd y = small.eigenvectors().col(0);
+    Eigen::VectorXd next = Eigen::VectorXd::Zero(x.size()), Enext = Eigen::VectorXd::Zero(x.size());
+    for (int a = 0; a < n; ++a) next += y[a] * basis[a], Enext += y[a] * products[a];
+    previous = next - y[0] * x; // the step taken, for the next subspace (LOBPCG's conjugate direction)
+    const double norm = next.norm();
+    x = next / norm;
+    Ex = Enext / norm;
+  }
+  Ex = product(x); // afresh, for the reported residual
+  result.eigenvalue = x.dot(Ex);
+  result.eigenResidual = (Ex - result.eigenvalue * x).norm() / std::max(std::abs(result.eigenvalue), 1e-9 * diag);
+  result.converged = result.eigenResidual < options.tolerance;
+  result.times.iterations = sw.lap();
+  if (cancel.cancelled()) return void(result.status = Status::fail(StatusCode::Cancelled, "cancelled"));
+  finish(fromReduced(x), options, result, sw);
 }
 
 // Sec. 5.7 asks for boundary edges parallel to the prescribed tangents. lambda is prescribed at vertices, and

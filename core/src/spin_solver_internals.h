@@ -8,6 +8,8 @@
 #include "spin/geometry.h"
 #include "spin/quaternion.h"
 
+#include "boundary_schur.h"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
 #include <cfloat>
@@ -191,6 +193,24 @@ public:
   }
 };
 
+// E's real form in a pattern kept per mesh: 4 unknowns per vertex, or 2 at the `turned` vertices (the columns U
+// of Sec. 5.7), each block of E written straight into its place (no triplets, no products of sparse matrices).
+struct LayoutBlock {
+  int j, k;  // vertices, j <= k
+  int entry; // E's value index of the block's first complex entry (column 2k, row 2j)
+  int slots; // index into slots: the value index of each of the block's columns' first row
+};
+struct BlockLayout {
+  bool ready = false;
+  std::vector<char> reduced;
+  std::vector<int> offset; // #V + 1
+  std::vector<LayoutBlock> blocks;
+  std::vector<int> slots;
+  Eigen::SparseMatrix<double> matrix; // the upper triangle; values of the last assemble()
+  void build(const ComplexMatrix& E, const std::vector<char>& turned);
+  void assemble(const ComplexMatrix& E, const std::vector<Eigen::Matrix<double, 4, 2>>& U);
+};
+
 } // namespace solver_detail
 
 using namespace solver_detail;
@@ -227,18 +247,34 @@ struct SpinSolver::Internals {
   const Eigen::VectorXd& scaleFor(EigenVariant v) const { return v == EigenVariant::Standard ? standardScale : ones; }
 
   Status factorize(EigenVariant variant);
-  void solveWithBoundary(const SpinOptions& options, const CancelToken& cancel, SpinResult& result, Stopwatch& sw);
+  void solveWithBoundary(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel,
+                         SpinResult& result, Stopwatch& sw);
   Eigen::MatrixX3d tangents(BoundaryTangent kind) const;
   BoundaryTangent boundaryTangentKind = BoundaryTangent::Outgoing; // of the last boundary solve
   // The unit target tangents of the boundary vertices of the last boundary-constrained solve (#V, zero inside):
   // the reconstruction makes every boundary edge parallel to the target at its start.
   Eigen::MatrixX3d boundaryTarget;
-  Eigen::MatrixX3d boundaryTangentField; // the T the targets turned (of boundaryTangentKind)
-  SupernodalFactor<Eigen::SparseMatrix<double>, Eigen::Upper> boundaryFactor{false}; // real reduced form; AMD
-  bool boundaryAnalyzed = false;
-  Eigen::Index boundaryFactorSize = 0;
-  Eigen::Index boundaryPatternNonZeros = 0; // the analysed pattern, to check the next one
-  std::vector<int> boundaryPatternOuter, boundaryPatternInner;
+  Eigen::MatrixX3d boundaryTangentField;              // the T the targets turned (of boundaryTangentKind)
+  Eigen::MatrixX3d boundaryNormals;                   // vertex normals of the mesh
+  std::vector<Eigen::Matrix<double, 4, 2>> boundaryU; // per boundary vertex: U's columns W and W T~
+  BlockLayout reducedLayout;                          // 4 unknowns inside, 2 at the boundary (turned by U)
+  BlockLayout fullLayout;                             // 4 everywhere: Er, for the Schur route
+  std::unique_ptr<BoundarySchur> schur;
+  bool schurUnusable = false; // too large a boundary, or its analysis failed: the reduced matrix's own factor
+  int schurLimit = 1200;      // boundary vertices, at most (setBoundarySchurLimit)
+  Eigen::VectorXd schurRho;   // the rho the Schur route's factor is of
+  SupernodalFactor<Eigen::SparseMatrix<double>, Eigen::Upper> boundaryFactor{true}; // the reduced matrix's own
+  bool boundaryAnalyzed = false, boundaryFactorValid = false;
+  Eigen::VectorXd boundaryFactorVector; // the last boundary solve's eigenvector (reduced, unit)
+  bool boundaryReady() const { return (schur && schur->factored()) || boundaryFactorValid; }
+  Status prepareBoundarySolves(const ComplexMatrix& Ecur, const Eigen::VectorXd* exactFor, SpinResult& result,
+                               bool& exact);
+  void boundarySolve(const Eigen::VectorXd& y, Eigen::VectorXd& x);
+  Status boundaryColumns(const SpinOptions& options);
+  Eigen::VectorXd toReduced(const Eigen::VectorXcd& lambdaComplex) const;
+  Eigen::VectorXcd fromReduced(const Eigen::VectorXd& x) const;
+  void previewWithBoundary(const Eigen::VectorXd& rho, const ComplexMatrix& Enew, const SpinOptions& options,
+                           const CancelToken& cancel, SpinResult& result, Stopwatch& sw);
   double constraintResidual = 0;     // of the last constrained reconstruction: worst |sin| of an edge's angle
   double boundaryEdgeWeightUsed = 0; // of the last constrained reconstruction (infinite: exact)
   Status constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm, double weight);

@@ -80,7 +80,10 @@ TEST(Boundary, KeptTangentsMakeABumpOnACapConformal) {
 }
 
 // A live preview under a boundary condition is the constrained surface, not the free boundary's (the preview's
-// factor and reconstruction are the free problem's: it used to show that surface, the editor's drag would too).
+// factor and reconstruction were the free problem's: it used to show that surface, the editor's drag would too).
+// While rho stays (a drag of the targets) the preview's solves are exact for the new targets (the boundary's
+// Schur complement): 2 steps land within 1e-5 of the converged surface. After a change of rho (painting) they
+// are preconditioned by the last factor: closer with every step, and the boundary edges meet their targets.
 TEST(Boundary, APreviewUnderABoundaryConditionIsTheConstrainedSurface) {
   auto cap = capMesh();
   SpinSolver solver(cap);
@@ -90,23 +93,83 @@ TEST(Boundary, APreviewUnderABoundaryConditionIsTheConstrainedSurface) {
   keep.boundaryTangent = BoundaryTangent::Outgoing;
   keep.exactBoundaryEdges = true;
   const Eigen::VectorXd first = capBump(*cap, 3.0), second = capBump(*cap, 5.0);
+  const double radius = cap->V.rowwise().norm().maxCoeff();
   ASSERT_TRUE(solver.solve(first, free).status.ok()); // a free factor and lambda: what a preview would reuse
   const SpinResult freePreview = solver.preview(second, free);
-  ASSERT_TRUE(solver.solve(first, keep).status.ok());
-  const SpinResult preview = solver.preview(second, keep);
-  ASSERT_TRUE(preview.status.ok()) << preview.status.message;
-  const SpinResult converged = solver.solve(second, keep);
+  const SpinResult converged = SpinSolver(cap).solve(second, keep);
   ASSERT_TRUE(converged.status.ok());
+  // A change of rho: each preview step brings the surface closer.
+  double last = HUGE_VAL;
+  for (int steps : {1, 2, 4, 8}) {
+    ASSERT_TRUE(solver.solve(first, keep).status.ok());
+    SpinOptions o = keep;
+    o.previewIterations = steps;
+    const SpinResult preview = solver.preview(second, o);
+    ASSERT_TRUE(preview.status.ok()) << preview.status.message;
+    EXPECT_TRUE(preview.preview);
+    const double error = (preview.positions - converged.positions).rowwise().norm().maxCoeff() / radius;
+    std::printf("  preview after a change of rho, %d steps: %.2e of the radius from the converged surface\n", steps,
+                error);
+    EXPECT_LT(error, 0.6 * last);
+    last = error;
+    EXPECT_LT(worstBoundaryAngle(*cap, preview.positions, solver.boundaryTangents()), 0.01);
+    EXPECT_GT((preview.positions - freePreview.positions).rowwise().norm().maxCoeff(), 1e-2 * radius);
+  }
+  EXPECT_LT(last, 1e-3);
+  // A change of the targets at the same rho (a drag): exact solves, 2 steps.
+  const Eigen::MatrixX3d T = solver.boundaryTangents(BoundaryTangent::Outgoing);
+  const Eigen::MatrixX3d N = vertexNormals(cap->V, cap->F);
+  ASSERT_TRUE(solver.solve(second, keep).status.ok());
+  SpinOptions turned = keep;
+  turned.boundary = BoundaryCondition::Given;
+  turned.targetTangents.assign(cap->nVertices(), Eigen::Vector3d::Zero());
+  for (int v = 0; v < cap->nVertices(); ++v)
+    if (cap->isBoundaryVertex[v]) {
+      const double a = 10 * M_PI / 180 * std::sin(3 * std::atan2(cap->V(v, 1), cap->V(v, 0)));
+      const Eigen::Vector3d t = T.row(v).transpose(), n = N.row(v).transpose().normalized();
+      turned.targetTangents[v] = std::cos(a) * t + std::sin(a) * n.cross(t);
+    }
+  const SpinResult dragged = solver.preview(second, turned);
+  ASSERT_TRUE(dragged.status.ok()) << dragged.status.message;
+  const SpinResult target = SpinSolver(cap).solve(second, turned);
+  ASSERT_TRUE(target.status.ok());
+  const double dragError = (dragged.positions - target.positions).rowwise().norm().maxCoeff() / radius;
+  std::printf("  preview of new targets at the same rho: %.2e of the radius\n", dragError);
+  EXPECT_LT(dragError, 1e-5);
+  EXPECT_GT((target.positions - converged.positions).rowwise().norm().maxCoeff(), 1e-2 * radius); // it moved
+  // A converged solve after the preview is the fresh solver's surface (the kept analyses fit every matrix).
+  const SpinResult again = solver.solve(second, turned);
+  ASSERT_TRUE(again.status.ok());
+  EXPECT_LT((again.positions - target.positions).rowwise().norm().maxCoeff(), 1e-6 * radius);
+}
+
+// The two routes of a boundary solve, the boundary's Schur complement (the default) and a factor of the reduced
+// matrix (beyond 1200 boundary vertices), give the same surface, and the same previews after a drag.
+TEST(Boundary, TheSchurRouteAndTheReducedFactorAgree) {
+  auto cap = capMesh();
+  SpinSolver schur(cap), reduced(cap);
+  reduced.setBoundarySchurLimit(0);
+  SpinOptions o;
+  o.boundary = BoundaryCondition::Rotate;
+  const Eigen::VectorXd rho = capBump(*cap, 4.0);
   const double radius = cap->V.rowwise().norm().maxCoeff();
-  EXPECT_LT((preview.positions - converged.positions).rowwise().norm().maxCoeff(), 1e-6 * radius);
-  EXPECT_LT(worstBoundaryAngle(*cap, preview.positions, solver.boundaryTangents()), 0.01);
-  EXPECT_GT((preview.positions - freePreview.positions).rowwise().norm().maxCoeff(), 1e-2 * radius);
-  // And the same as a fresh solver's: the boundary factor's kept analysis must fit the next rho's matrix (its
-  // pattern once followed rho's exact zeros, and the second solve on a solver stalled at a residual of 17).
-  SpinSolver fresh(cap);
-  const SpinResult once = fresh.solve(second, keep);
-  ASSERT_TRUE(once.status.ok());
-  EXPECT_LT((once.positions - converged.positions).rowwise().norm().maxCoeff(), 1e-6 * radius);
+  for (double degrees : {0.0, 6.0, 12.0}) {
+    o.rotateDegrees = degrees;
+    const SpinResult a = degrees == 0 ? schur.solve(rho, o) : schur.preview(rho, o);
+    const SpinResult b = degrees == 0 ? reduced.solve(rho, o) : reduced.preview(rho, o);
+    ASSERT_TRUE(a.status.ok() && b.status.ok()) << a.status.message << b.status.message;
+    const SpinResult c = SpinSolver(cap).solve(rho, o);
+    ASSERT_TRUE(c.status.ok());
+    EXPECT_LT((a.positions - c.positions).rowwise().norm().maxCoeff(), 1e-5 * radius) << degrees;
+    // The reduced factor's preview is preconditioned by the factor of the old targets: near, not exact.
+    const double tolerance = degrees == 0 ? 1e-6 : 5e-2;
+    EXPECT_LT((b.positions - c.positions).rowwise().norm().maxCoeff(), tolerance * radius) << degrees;
+  }
+  o.rotateDegrees = 12;
+  const SpinResult a = schur.solve(rho, o), b = reduced.solve(rho, o);
+  ASSERT_TRUE(a.status.ok() && b.status.ok());
+  EXPECT_LT((a.positions - b.positions).rowwise().norm().maxCoeff(), 1e-6 * radius);
+  EXPECT_NEAR(a.qMean, b.qMean, 1e-8);
 }
 
 // Figure 16, bottom: a flat square with new boundary tangents (tilted out of the plane by 25 sin 2phi degrees)

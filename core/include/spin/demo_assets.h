@@ -10,8 +10,9 @@
 
 namespace spin {
 
-/// Writes demo.obj, demo.mtl, demo_texture.png (a graticule: hue by longitude, lines every 15 degrees) and
-/// demo_rho.png (14 bumps on a Fibonacci lattice) into `folder` (made when missing); N is the cube sphere's
+/// Writes demo.obj, demo.mtl, demo_texture.png (a graticule: hue by longitude, lines every 15 degrees),
+/// demo_rho.png (14 bumps on a Fibonacci lattice) and demo_cap.obj (the northern hemisphere of demo.obj, with its
+/// texture: an open mesh for boundary editing) into `folder` (made when missing); N is the cube sphere's
 /// resolution (even).
 Status writeDemoAssets(const std::string& folder, int N);
 

@@ -175,6 +175,11 @@ public:
   /// Forgets the previous lambda (the next solve starts from lambda = 1).
   void resetWarmStart();
 
+  /// Boundary conditions are solved through the boundary's Schur complement up to this many boundary vertices
+  /// (default 1200: its dense parts take 2 x (4 |B|)^2 doubles), through a factor of the reduced matrix beyond.
+  /// For tests and benchmarks; takes effect before the first boundary solve.
+  void setBoundarySchurLimit(int boundaryVertices);
+
 private:
   struct Internals;
   std::unique_ptr<Internals> d_;
