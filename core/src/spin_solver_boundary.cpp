@@ -453,39 +453,48 @@ Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen:
                             " boundary edges, more than the 3000 the exact "
                             "boundary-edge reconstruction takes (its constraint system is dense): use "
                             "--boundary-edges soft");
-  // Boundary vertices, for the rows of G = L^-1 (e_b - e_a) that S needs.
-  std::vector<int> rowOf(nV, -1), boundaryVertices;
-  for (const Edge& e : edges)
-    for (int v : {e.a, e.b})
-      if (rowOf[v] < 0) rowOf[v] = static_cast<int>(boundaryVertices.size()), boundaryVertices.push_back(v);
-  Eigen::MatrixXd G(boundaryVertices.size(), ne);
-  constexpr int kBlock = 64;
-  for (int first = 0; first < ne; first += kBlock) {
-    const int count = std::min(kBlock, ne - first);
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nV - 1, count);
-    for (int k = 0; k < count; ++k) {
-      const Edge& e = edges[first + k];
-      if (e.b != pinned) rhs(e.b, k) += 1.0;
-      if (e.a != pinned) rhs(e.a, k) -= 1.0;
+  // D[e, g] = G[b_e, g] - G[a_e, g] with G = L^-1 (e_b - e_a): the geometry of the edges' coupling, the same for
+  // every rho and every set of targets, so kept per edge set (one Laplacian solve per boundary edge: 0.25 s at
+  // 28k faces, once).
+  std::vector<int> key;
+  for (const Edge& e : edges) key.push_back(e.a), key.push_back(e.b);
+  if (key != edgeCouplingKey) {
+    std::vector<int> rowOf(nV, -1), boundaryVertices;
+    for (const Edge& e : edges)
+      for (int v : {e.a, e.b})
+        if (rowOf[v] < 0) rowOf[v] = static_cast<int>(boundaryVertices.size()), boundaryVertices.push_back(v);
+    Eigen::MatrixXd G(boundaryVertices.size(), ne);
+    constexpr int kBlock = 64;
+    for (int first = 0; first < ne; first += kBlock) {
+      const int count = std::min(kBlock, ne - first);
+      Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nV - 1, count);
+      for (int k = 0; k < count; ++k) {
+        const Edge& e = edges[first + k];
+        if (e.b != pinned) rhs(e.b, k) += 1.0;
+        if (e.a != pinned) rhs(e.a, k) -= 1.0;
+      }
+      const Eigen::MatrixXd sol = lap.solve(rhs);
+      if (lap.info() != Eigen::Success)
+        return Status::fail(StatusCode::FactorizationFailed, "the Poisson solve failed");
+      for (std::size_t r = 0; r < boundaryVertices.size(); ++r) {
+        const int v = boundaryVertices[r];
+        for (int k = 0; k < count; ++k) G(static_cast<Eigen::Index>(r), first + k) = v == pinned ? 0.0 : sol(v, k);
+      }
     }
-    const Eigen::MatrixXd sol = lap.solve(rhs);
-    if (lap.info() != Eigen::Success) return Status::fail(StatusCode::FactorizationFailed, "the Poisson solve failed");
-    for (std::size_t r = 0; r < boundaryVertices.size(); ++r) {
-      const int v = boundaryVertices[r];
-      for (int k = 0; k < count; ++k) G(static_cast<Eigen::Index>(r), first + k) = v == pinned ? 0.0 : sol(v, k);
-    }
+    edgeCoupling.resize(ne, ne);
+    for (int e = 0; e < ne; ++e) edgeCoupling.row(e) = G.row(rowOf[edges[e].b]) - G.row(rowOf[edges[e].a]);
+    edgeCouplingKey = std::move(key);
   }
-  // S[(e,i),(g,j)] = (n_ei . n_gj) (G[b_e, g] - G[a_e, g]); r[(e,i)] = n_ei . (f0_b - f0_a).
+  const Eigen::MatrixXd& D = edgeCoupling;
+  // S[(e,i),(g,j)] = (n_ei . n_gj) D[e, g]; r[(e,i)] = n_ei . (f0_b - f0_a).
   Eigen::MatrixXd S(nc, nc);
   Eigen::VectorXd r(nc);
   for (int e = 0; e < ne; ++e)
     for (int i = 0; i < 2; ++i) {
       const Eigen::Vector3d& n = edges[e].n[i];
       r[2 * e + i] = n.dot((f.row(edges[e].b) - f.row(edges[e].a)).transpose());
-      for (int g = 0; g < ne; ++g) {
-        const double diff = G(rowOf[edges[e].b], g) - G(rowOf[edges[e].a], g);
-        for (int j = 0; j < 2; ++j) S(2 * e + i, 2 * g + j) = n.dot(edges[g].n[j]) * diff;
-      }
+      for (int g = 0; g < ne; ++g)
+        for (int j = 0; j < 2; ++j) S(2 * e + i, 2 * g + j) = n.dot(edges[g].n[j]) * D(e, g);
     }
   // S is positive semi-definite; its null direction (a planar rim) meets a consistent right side (C^T maps it to
   // zero force), so a tiny diagonal shift makes it definite without changing f.

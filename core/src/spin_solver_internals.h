@@ -275,6 +275,8 @@ struct SpinSolver::Internals {
   Eigen::VectorXcd fromReduced(const Eigen::VectorXd& x) const;
   void previewWithBoundary(const Eigen::VectorXd& rho, const ComplexMatrix& Enew, const SpinOptions& options,
                            const CancelToken& cancel, SpinResult& result, Stopwatch& sw);
+  Eigen::MatrixXd edgeCoupling;      // of the exact edge constraints, per edge set (constrainBoundaryEdges)
+  std::vector<int> edgeCouplingKey;  // the edges (a, b, a, b, ...) it is of
   double constraintResidual = 0;     // of the last constrained reconstruction: worst |sin| of an edge's angle
   double boundaryEdgeWeightUsed = 0; // of the last constrained reconstruction (infinite: exact)
   Status constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen::MatrixX3d& multiplierTerm, double weight);

@@ -18,3 +18,7 @@ endif()
 add_executable(spin_bench_commands bench_commands.cpp)
 target_link_libraries(spin_bench_commands PRIVATE spin::core benchmark::benchmark)
 spin_warnings(spin_bench_commands)
+
+add_executable(spin_bench_boundary bench_boundary.cpp)
+target_link_libraries(spin_bench_boundary PRIVATE spin::core benchmark::benchmark)
+spin_warnings(spin_bench_boundary)
