@@ -133,7 +133,8 @@ add_executable(spinpaint-cli
   app/cli/cmd_project.cpp
   app/cli/cmd_spectrum.cpp
   app/cli/cmd_stats.cpp
-  app/cli/cmd_validate.cpp)
+  app/cli/cmd_validate.cpp
+  app/cli/validate_boundary.cpp)
 target_link_libraries(spinpaint-cli PRIVATE spin::core nlohmann_json::nlohmann_json)
 if(SPIN_BUILD_GUI)
   target_sources(spinpaint-cli PRIVATE app/cli/render_command.cpp app/cli/cmd_render.cpp)

@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include "spin/boundary_edit.h"
 #include "spin/dirac_spectrum.h"
 #include "spin/rho_source.h"
 #include "spin/tangent_file.h"
@@ -104,10 +105,11 @@ std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale
       options.boundary = BoundaryCondition::Keep;
     } else if (b.rfind("rotate:", 0) == 0 && parseNumber(b.substr(7), options.rotateDegrees)) {
       options.boundary = BoundaryCondition::Rotate;
-    } else if (b.rfind("file:", 0) == 0 && b.size() > 5) {
-      options.boundary = BoundaryCondition::Given; // the file is read once the mesh is loaded
+    } else if ((b.rfind("file:", 0) == 0 && b.size() > 5) || (b.rfind("mesh:", 0) == 0 && b.size() > 5) ||
+               b == "flatten") {
+      options.boundary = BoundaryCondition::Given; // the targets are made once the mesh is loaded
     } else {
-      return "--boundary is free, keep, rotate:DEGREES or file:PATH";
+      return "--boundary is free, keep, rotate:DEGREES, flatten, file:PATH or mesh:PATH";
     }
   }
   if (a.has("--boundary-tangent")) {
@@ -132,8 +134,29 @@ std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale
 
 Status loadBoundaryTangents(const Args& a, const TriMesh& mesh, SpinSolver& solver, SpinOptions& options) {
   if (options.boundary != BoundaryCondition::Given) return Status::success();
-  return readTangentFile(a.get("--boundary").substr(5), mesh, solver.boundaryTangents(options.boundaryTangent),
-                         options.targetTangents);
+  const std::string b = a.get("--boundary");
+  const Eigen::MatrixX3d T = solver.boundaryTangents(options.boundaryTangent);
+  if (b == "flatten") { // Figure 17: the tangents projected onto each loop's best-fit plane
+    options.targetTangents = flattenedTangents(mesh, T);
+    return Status::success();
+  }
+  if (b.rfind("mesh:", 0) == 0) { // Sec. 7.4: the tangents of another shape of the same mesh
+    const std::string path = b.substr(5);
+    ObjModel other;
+    Status s = readObj(path, other);
+    if (!s.ok()) return s;
+    if (other.positions.size() != static_cast<std::size_t>(mesh.objToVertex.size()))
+      return Status::invalid(path + " has " + std::to_string(other.positions.size()) + " vertices, the mesh " +
+                             std::to_string(mesh.objToVertex.size()) +
+                             ": --boundary mesh: needs another shape of the same mesh");
+    Eigen::MatrixX3d X(mesh.nVertices(), 3);
+    for (int v = 0; v < mesh.nVertices(); ++v) X.row(v) = other.positions[mesh.vertexToObj[v]].transpose();
+    options.targetTangents = tangentsOf(mesh, X, options.boundaryTangent == BoundaryTangent::Central);
+    for (const Eigen::Vector3d& t : options.targetTangents)
+      if (!t.allFinite()) return Status::invalid(path + ": two boundary vertices coincide: no tangent there");
+    return Status::success();
+  }
+  return readTangentFile(b.substr(5), mesh, T, options.targetTangents);
 }
 
 Status loadInput(const std::string& input, Loaded& l) {

@@ -76,6 +76,9 @@ Status loadRho(const Args& a, double scale, double rhoConst, Loaded& l);
 std::vector<Eigen::Vector3d> positionsInFileOrder(const ObjModel& model, const TriMesh& mesh,
                                                   const Eigen::MatrixX3d& positions);
 
+/// validate's boundary figures (7, 15, 16 bottom, 17) into `dir`: their keys into `out`, a line into `summary`.
+Status validateBoundaryFigures(const std::string& dir, json& out, std::string& summary);
+
 // === The commands (argv[1] is the command's name)
 int cmdApply(int argc, char** argv);
 int cmdRender(int argc, char** argv);

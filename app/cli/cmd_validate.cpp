@@ -1,4 +1,5 @@
-// spinpaint-cli validate: the paper's Figure 8 and Figure 12 as CSV (and PNG plots with gnuplot)
+// spinpaint-cli validate: the paper's Figure 8 and Figure 12 as CSV (and PNG plots with gnuplot), and the boundary
+// figures (validate_boundary.cpp)
 
 #include "cli.h"
 
@@ -17,13 +18,26 @@ namespace spin::cli {
 
 // === validate: the paper's Figure 8 (Dirac spectrum of the sphere) and Figure 12 (convergence) as CSV
 int cmdValidate(int argc, char** argv) {
-  const Args a = parseArgs(argc, argv, 2, {"-o"}, {"--json"});
+  const Args a = parseArgs(argc, argv, 2, {"-o"}, {"--json", "--boundary-only"});
   if (!a.error.empty()) return usageError(a.error);
   if (!a.positional.empty() || !a.has("-o")) return usageError("validate takes -o FOLDER");
   const std::string dir = a.get("-o");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return fail(kExitWriteFailed, dir + ": cannot create folder (" + ec.message() + ")");
+
+  // The boundary figures (7, 15, 16 bottom, 17): their files, and editor scripts that check the same numbers.
+  json j = {{"command", "validate"}};
+  std::string boundarySummary;
+  Status b = validateBoundaryFigures(dir, j, boundarySummary);
+  if (!b.ok()) return fail(exitCodeFor(b), b.message);
+  if (a.flags.count("--boundary-only")) {
+    if (a.flags.count("--json"))
+      std::cout << j.dump(2) << "\n";
+    else
+      std::printf("%s: %s\n", dir.c_str(), boundarySummary.c_str());
+    return kExitOk;
+  }
 
   // Figure 8: the 120 quaternionic eigenvalues of the 8000-face icosahedral unit sphere.
   Eigen::MatrixX3d V;
@@ -99,17 +113,17 @@ int cmdValidate(int argc, char** argv) {
     s = writeTextAtomically(dir + "/plots.gnuplot", script);
     plotted = s.ok() && std::system(("gnuplot '" + dir + "/plots.gnuplot' > /dev/null 2>&1").c_str()) == 0;
   }
-  json j = {{"command", "validate"},
-            {"figure8", dir + "/figure8_spectrum.csv"},
+  j.update({{"figure8", dir + "/figure8_spectrum.csv"},
             {"figure12", dir + "/figure12_convergence.csv"},
             {"figure12_slope", slope},
             {"spectrum_seconds", spec.seconds},
-            {"plots", plotted}};
+            {"plots", plotted}});
   if (a.flags.count("--json"))
     std::cout << j.dump(2) << "\n";
   else
-    std::printf("%s: Figure 8 (120 eigenvalues, %.1f s) and Figure 12 (fitted slope %.3f)%s\n", dir.c_str(),
-                spec.seconds, slope, plotted ? ", with PNG plots" : " (install gnuplot for PNG plots)");
+    std::printf("%s: Figure 8 (120 eigenvalues, %.1f s) and Figure 12 (fitted slope %.3f)%s; %s\n", dir.c_str(),
+                spec.seconds, slope, plotted ? ", with PNG plots" : " (install gnuplot for PNG plots)",
+                boundarySummary.c_str());
   return kExitOk;
 }
 

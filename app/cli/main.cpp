@@ -22,7 +22,7 @@ const Command kCommands[] = {
     {"apply", cmdApply,
      "  spinpaint-cli apply IN.obj -o OUT.obj (--rho-image IMG [--scale S] | --rho-file F | --rho-const C)\n"
      "                [--variant standard|generalized|spinxform] [--place original|unit] [--tolerance T]\n"
-     "                [--max-iterations N] [--boundary free|keep|rotate:DEGREES|file:PATH]\n"
+     "                [--max-iterations N] [--boundary free|keep|rotate:DEGREES|flatten|file:PATH|mesh:PATH]\n"
      "                [--boundary-edges soft|exact|weighted:K] [--boundary-tangent central|outgoing] [--json]\n"},
 #ifdef SPIN_HAVE_RENDER
     {"render", cmdRender,
@@ -43,7 +43,8 @@ const Command kCommands[] = {
      "  spinpaint-cli project ORIGINAL.obj DEFORMED.obj -o OUT.obj [--blend T] [--variant V] [--json]\n"},
     {"flow", cmdFlow, "  spinpaint-cli flow IN.obj --steps N --dt T -o PREFIX [--boundary B] [--json]\n"},
     {"validate", cmdValidate,
-     "  spinpaint-cli validate -o FOLDER [--json]   (Figure 8 and Figure 12 as CSV, PNG plots with gnuplot)\n"},
+     "  spinpaint-cli validate -o FOLDER [--boundary-only] [--json]   (Figures 8 and 12 as CSV, PNG plots with\n"
+     "                gnuplot; Figures 7, 15, 16 bottom, 17: meshes, targets, results and editor scripts)\n"},
     {"stats", cmdStats, "  spinpaint-cli stats ORIGINAL.obj DEFORMED.obj [--json]\n"},
     {"info", cmdInfo, "  spinpaint-cli info IN.obj [--json]\n"},
     {"generate", cmdGenerate,

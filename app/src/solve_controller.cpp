@@ -1,5 +1,7 @@
 #include "solve_controller.h"
 
+#include "ui_widgets.h"
+
 #include <cstdio>
 
 namespace spin::app {
@@ -199,6 +201,12 @@ bool SolveController::take() {
                   last_.result.iterations, last_.result.eigenResidual, last_.result.converged ? "" : " (not converged)",
                   last_.result.qMean);
   messages_.info(text);
+  const SpinOptions& o = last_.options;
+  if (last_.kind == SolveSummary::Kind::Solve && o.boundary != BoundaryCondition::Free && o.exactBoundaryEdges &&
+      last_.result.boundaryEdgeWeight > 0 && last_.result.boundaryEdgeWeight < o.boundaryEdgeWeight)
+    messages_.warning(format("the boundary's targets cannot all be met without folding the rim: the edges got "
+                             "weight %g instead (README, \"Boundaries\")",
+                             last_.result.boundaryEdgeWeight));
   return true;
 }
 
