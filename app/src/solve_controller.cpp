@@ -204,8 +204,7 @@ bool SolveController::take() {
   const SpinOptions& o = last_.options;
   if (last_.kind == SolveSummary::Kind::Solve && o.boundary != BoundaryCondition::Free && o.exactBoundaryEdges &&
       last_.result.boundaryEdgeWeight > 0 && last_.result.boundaryEdgeWeight < o.boundaryEdgeWeight)
-    messages_.warning(format("the boundary's targets cannot all be met without folding the rim: the edges got "
-                             "weight %g instead (README, \"Boundaries\")",
+    messages_.warning(format("exact edges would fold the rim: edge weight %g used (README, Boundaries)",
                              last_.result.boundaryEdgeWeight));
   return true;
 }

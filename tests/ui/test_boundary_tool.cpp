@@ -160,7 +160,8 @@ TEST_F(BoundaryFixture, ADragSendsPreviewsAndEndsOnTheConstrainedSolution) {
   const Eigen::Vector3d p = mesh().V.row(loop()[0]).transpose();
   const std::optional<Eigen::Vector2f> at = editor->viewport().toWindow(p, render::Surface::Deformed);
   ASSERT_TRUE(at);
-  // Across the arrow on screen (along the twist's direction N x T~ at its tip), 8 points: some 20 degrees.
+  // Across the arrow on screen (along the twist's direction N x T~ at its tip), 16 points: some 6 degrees (the
+  // lever is at least 150 points long).
   const Eigen::Vector3d t = (*tool->targets())[loop()[0]];
   const Eigen::Vector3d nv = vertexNormals(mesh().V, mesh().F).row(loop()[0]).transpose().normalized();
   const std::optional<Eigen::Vector2f> side =
@@ -169,7 +170,7 @@ TEST_F(BoundaryFixture, ADragSendsPreviewsAndEndsOnTheConstrainedSolution) {
   ASSERT_TRUE(side && tip);
   const Eigen::Vector2f across = (*side - *tip).normalized();
   ASSERT_TRUE(tool->beginDrag(0, at->x(), at->y()));
-  for (int step = 1; step <= 8; ++step) {
+  for (int step = 1; step <= 16; ++step) {
     tool->dragTo(at->x() + across.x() * step, at->y() + across.y() * step);
     headlessFrame(*editor, true);
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

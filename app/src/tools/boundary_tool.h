@@ -73,7 +73,8 @@ public:
   void endDrag();
   bool dragging() const { return drag_.has_value(); }
   /// A scripted drag of handle `handle` along window points a[first...] (2 numbers each), one per frame.
-  bool scriptDrag(int handle, const ScriptArgs& a, std::size_t first, ScriptContext& ctx);
+  bool scriptDrag(int handle, const ScriptArgs& a, std::size_t first, ScriptContext& ctx, bool twistOnly = false,
+                  bool tiltOnly = false);
 
   // === What the boundary does
   bool editingHandles() const { return editing_; }

@@ -7,7 +7,8 @@
 //   boundary handle add X Y Z                     (at the boundary vertex nearest to a point of the original)
 //   boundary handle set I twist DEG tilt DEG      (I counts from 1; either angle may be left out)
 //   boundary handle move I X Y Z | delete I
-//   boundary handle drag I SX SY SX SY ...        (a drag in window coordinates, a live preview per step)
+//   boundary handle drag I [twist|tilt] SX SY SX SY ...   (a drag in window coordinates, a live preview per
+//                                                 step; twist or tilt only as with Shift or Ctrl)
 //   export-tangents PATH
 // and the quantities boundary-edge-angle-max / -mean (degrees) and boundary-handles.
 
@@ -74,9 +75,11 @@ std::string checkBoundary(const ScriptArgs& a) {
     return "";
   }
   if (verb == "drag") {
-    if (a.size() < 7 || (a.size() - 3) % 2 != 0) return "'boundary handle drag' takes I and at least two points X Y";
+    const std::size_t first = a.size() > 3 && (a[3] == "twist" || a[3] == "tilt") ? 4 : 3;
+    if (a.size() < first + 4 || (a.size() - first) % 2 != 0)
+      return "'boundary handle drag' takes I, optionally twist or tilt, and at least two points X Y";
     double x = 0;
-    for (std::size_t i = 3; i < a.size(); ++i)
+    for (std::size_t i = first; i < a.size(); ++i)
       if (!number(a[i], x)) return "not a number: '" + a[i] + "'";
     return "";
   }
@@ -143,7 +146,9 @@ void BoundaryTool::addScriptCommands(ScriptTable& table) {
                                number(a[k + 1], a[k] == "twist" ? twist : tilt);
                              return ctx.check(setHandle(i, twist, tilt));
                            }
-                           return scriptDrag(i, a, 3, ctx); // drag
+                           // drag
+                           const bool only = a.size() > 3 && (a[3] == "twist" || a[3] == "tilt");
+                           return scriptDrag(i, a, only ? 4 : 3, ctx, only && a[3] == "twist", only && a[3] == "tilt");
                          }});
   table.add("export-tangents", {1, 1, nullptr, [this](const ScriptArgs& a, ScriptContext& ctx) {
                                   return ctx.check(exportTangents(ctx.resolve(a[0])));

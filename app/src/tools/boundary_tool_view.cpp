@@ -33,11 +33,11 @@ void addArrow(render::LineSet& lines, const Eigen::Vector3d& p, const Eigen::Vec
   addSegment(lines, tip, tip - 0.3 * length * d - 0.15 * length * side, color);
 }
 
-// The arrows' spacing in world units for the current zoom: about 70 points apart on screen, rounded to a power
+// The arrows' spacing in world units for the current zoom: about 90 points apart on screen, rounded to a power
 // of two so that it changes (and the lines are rebuilt) only when the zoom changes by a factor of two.
 int spacingExponent(const Viewport& viewport) {
   const double perUnit = std::max<double>(viewport.pointsPerUnit(), 1e-9);
-  return static_cast<int>(std::lround(std::log2(70.0 / perUnit)));
+  return static_cast<int>(std::lround(std::log2(90.0 / perUnit)));
 }
 
 } // namespace
@@ -64,13 +64,13 @@ std::shared_ptr<const render::LineSet> BoundaryTool::lines(render::Surface surfa
   LineCache& cache = lineCache_[s];
   if (cache.lines && std::equal(key, key + 6, cache.key)) return cache.lines;
   auto lines = std::make_shared<render::LineSet>();
-  lines->width = 2.5f;
+  lines->width = 3.0f;
   lines->hiddenAlpha = 0.25f;
   const Eigen::MatrixX3d& X = positionsOn(surface);
   const Eigen::MatrixX3d& T = tangents();
   const Eigen::MatrixX3d& N = doc.vertexNormalField();
   const std::vector<Eigen::Vector3d>* target = doc.boundary.active ? targets().get() : nullptr;
-  const double spacing = std::ldexp(1.0, exponent), length = 0.45 * spacing;
+  const double spacing = std::ldexp(1.0, exponent), length = 0.5 * spacing;
   for (const std::vector<int>& loop : doc.mesh->boundaryLoops) {
     const std::size_t n = loop.size();
     double loopLength = 0;
@@ -182,7 +182,10 @@ void BoundaryTool::dragTo(float x, float y, bool twistOnly, bool tiltOnly) {
   // (towards N): the 2 x 2 Jacobian, inverted in the least-squares sense (damped, for views along an axis).
   const Eigen::Vector3d p = positionsOn(d.surface).row(v).transpose();
   const Eigen::Vector3d t = (*targets())[v], n = doc.vertexNormalField().row(v).transpose().normalized();
-  const double length = 0.45 * std::ldexp(1.0, spacingExponent(parts_.viewport));
+  // The lever the mouse turns: the arrow, but at least 150 points long on screen (about 0.4 degrees a point),
+  // so that short arrows do not make the turn jumpy.
+  const double length = std::max(0.5 * std::ldexp(1.0, spacingExponent(parts_.viewport)),
+                                 150.0 / std::max<double>(parts_.viewport.pointsPerUnit(), 1e-9));
   Eigen::Vector3d twistDir = n.cross(t), tiltDir = n - n.dot(t) * t;
   if (twistDir.norm() < 1e-9) twistDir = t.unitOrthogonal();
   if (tiltDir.norm() < 1e-9) tiltDir = twistDir.cross(t);
@@ -287,7 +290,8 @@ void BoundaryTool::drawSceneOverlay() {
 
 // === A scripted drag
 
-bool BoundaryTool::scriptDrag(int handle, const ScriptArgs& a, std::size_t first, ScriptContext& ctx) {
+bool BoundaryTool::scriptDrag(int handle, const ScriptArgs& a, std::size_t first, ScriptContext& ctx, bool twistOnly,
+                              bool tiltOnly) {
   if (!hasBoundary()) return ctx.fail("the mesh has no boundary");
   if (handle < 0 || handle >= static_cast<int>(handles().size()))
     return ctx.fail("there is no boundary handle " + std::to_string(handle + 1));
@@ -313,7 +317,7 @@ bool BoundaryTool::scriptDrag(int handle, const ScriptArgs& a, std::size_t first
   }
   if (ctx.sample < ctx.samples.size()) {
     const Eigen::Vector3d& p = ctx.samples[ctx.sample++];
-    dragTo(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    dragTo(static_cast<float>(p.x()), static_cast<float>(p.y()), twistOnly, tiltOnly);
     if (ctx.sample < ctx.samples.size()) return false;
   }
   endDrag();
