@@ -201,7 +201,9 @@ Status writeSession(const std::string& path, const SessionData& s) {
   return writeTextAtomically(path, j.dump(1) + "\n");
 }
 
-Status readSession(const std::string& path, SessionData& out) {
+namespace {
+
+Status readSessionFields(const std::string& path, SessionData& out) {
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
   if (ec) return Status::invalid(path + ": cannot read the session (" + ec.message() + ")");
@@ -211,10 +213,11 @@ Status readSession(const std::string& path, SessionData& out) {
   json j;
   try {
     j = json::parse(in, nullptr, true, /*ignore_comments=*/false);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) { // a syntax error, or a number outside double range (406)
     return Status::invalid(path + ": not a valid session (JSON: " + e.what() + ")");
   }
-  if (!j.is_object() || j.value("format", std::string()) != "spinpaint-session")
+  const auto format = j.is_object() ? j.find("format") : j.end();
+  if (!j.is_object() || format == j.end() || !format->is_string() || *format != "spinpaint-session")
     return Status::invalid(path + ": not a SpinPaint session (no \"format\": \"spinpaint-session\")");
 
   SessionData s;
@@ -360,7 +363,7 @@ Status readSession(const std::string& path, SessionData& out) {
                  std::isfinite(e[static_cast<std::size_t>(k + 1)].get<double>());
           if (good) t[k] = e[static_cast<std::size_t>(k + 1)].get<double>();
         }
-        if (!good || t.norm() < 1e-12)
+        if (!good || t.stableNorm() < 1e-12)
           br.fail("boundary.base[" + std::to_string(i) + "]", "is not [vertex, tx, ty, tz] with a non-zero tangent");
         else
           sb.base.emplace_back(vertex, t);
@@ -403,6 +406,18 @@ Status readSession(const std::string& path, SessionData& out) {
   }
   out = std::move(s);
   return Status::success();
+}
+
+} // namespace
+
+// A session is untrusted input: the fields are checked one by one (Reader), and any exception left (a JSON
+// accessor on a type the checks missed, memory) becomes a message instead of escaping to the caller.
+Status readSession(const std::string& path, SessionData& out) {
+  try {
+    return readSessionFields(path, out);
+  } catch (const std::exception& e) {
+    return Status::invalid(path + ": not a valid session (" + e.what() + ")");
+  }
 }
 
 } // namespace spin::app

@@ -118,7 +118,8 @@ std::vector<Eigen::Vector3d> boundaryTargets(const TriMesh& m, const BoundarySpe
   if (!spec.base || static_cast<int>(spec.base->size()) != m.nVertices()) return turnedTangents(m, T, N, twist, tilt);
   Eigen::MatrixX3d B = T;
   for (int v = 0; v < m.nVertices(); ++v)
-    if (m.isBoundaryVertex[v] && (*spec.base)[v].norm() > 1e-12) B.row(v) = (*spec.base)[v].normalized().transpose();
+    if (m.isBoundaryVertex[v] && (*spec.base)[v].stableNorm() > 1e-12)
+      B.row(v) = (*spec.base)[v].stableNormalized().transpose();
   return turnedTangents(m, B, N, twist, tilt);
 }
 

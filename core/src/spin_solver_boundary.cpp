@@ -78,11 +78,11 @@ Status SpinSolver::Internals::boundaryColumns(const SpinOptions& options) {
       target = std::cos(angle) * t + std::sin(angle) * n.cross(t) + (1 - std::cos(angle)) * n.dot(t) * n;
     } else if (options.boundary == BoundaryCondition::Given) {
       target = options.targetTangents[v];
-      if (!target.allFinite() || target.norm() < 1e-12)
+      if (!target.allFinite() || target.stableNorm() < 1e-12)
         return Status::invalid("the target tangent at vertex " + std::to_string(m.vertexToObj[v] + 1) +
                                " is zero or not finite");
     }
-    target.normalize();
+    target.stableNormalize(); // a huge finite target would overflow the plain norm
     boundaryTarget.row(v) = target.transpose();
     // W with conj(W) T W = T~ (the rotation taking T to T~); for T~ = -T any axis orthogonal to T.
     const double c = std::max(-1.0, std::min(1.0, t.dot(target)));

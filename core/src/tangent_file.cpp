@@ -31,9 +31,9 @@ Status readTangentFile(const std::string& path, const TriMesh& mesh, const Eigen
     if (!mesh.isBoundaryVertex[v])
       return Status::invalid(where + "vertex " + std::to_string(vertex) + " is not on the boundary");
     const Eigen::Vector3d tangent(t[0], t[1], t[2]);
-    if (!tangent.allFinite() || tangent.norm() < 1e-12)
+    if (!tangent.allFinite() || tangent.stableNorm() < 1e-12)
       return Status::invalid(where + "the tangent of vertex " + std::to_string(vertex) + " is zero or not finite");
-    out[v] = tangent.normalized();
+    out[v] = tangent.stableNormalized(); // 1e300 would overflow the plain norm (found by fuzz_tangent_file)
   }
   return Status::success();
 }

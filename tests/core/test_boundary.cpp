@@ -304,8 +304,8 @@ TEST(Boundary, CentralTangentsAreMoreConformalThanOutgoingEdges) {
   exact.exactBoundaryEdges = true; // central, the default tangent
   const SpinResult rc = solver.solve(rho, central), ro = solver.solve(rho, outgoing), re = solver.solve(rho, exact);
   ASSERT_TRUE(rc.status.ok() && ro.status.ok() && re.status.ok());
-  std::printf("  kept tangents, soft: central Q_mean %.4f, outgoing %.4f; exact central %.4f\n", rc.qMean, ro.qMean,
-              re.qMean);
+  std::printf("  kept tangents, soft: central Q_mean %.4f, outgoing %.4f; exact central %.4f (Q_max %.3f)\n", rc.qMean,
+              ro.qMean, re.qMean, re.qMax);
   EXPECT_LT(rc.qMean - 1.0, 0.8 * (ro.qMean - 1.0));
   EXPECT_LT(re.qMean, ro.qMean);
   const Eigen::MatrixX3d T = solver.boundaryTangents(BoundaryTangent::Central);

@@ -195,6 +195,12 @@ TEST(BoundaryEdit, TangentFileRoundTrip) {
   std::vector<Eigen::Vector3d> back;
   ASSERT_TRUE(readTangentFile(path, *cap, Eigen::MatrixX3d::Zero(cap->nVertices(), 3), back).ok());
   for (int v : cap->boundaryLoops[0]) EXPECT_LT((back[v] - target[v]).norm(), 1e-15);
+  // Huge and tiny components (a norm that overflows) still give a unit tangent (found by fuzz_tangent_file).
+  const int first = cap->boundaryLoops[0][0];
+  std::ofstream(dir + "/huge.txt") << cap->vertexToObj[first] + 1 << " 1e300 -1e-300 0\n";
+  ASSERT_TRUE(readTangentFile(dir + "/huge.txt", *cap, Eigen::MatrixX3d::Zero(cap->nVertices(), 3), back).ok());
+  EXPECT_LT((back[first] - Eigen::Vector3d::UnitX()).norm(), 1e-15);
+  std::filesystem::remove(dir + "/huge.txt");
   // A zero tangent is refused and the file already there is untouched.
   std::vector<Eigen::Vector3d> bad = target;
   bad[cap->boundaryLoops[0][5]] = Eigen::Vector3d::Zero();

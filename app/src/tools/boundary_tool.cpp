@@ -311,7 +311,7 @@ void BoundaryTool::restoreSession(const SessionData& d) {
           ++skipped;
           continue;
         }
-        (*base)[v] = t.normalized();
+        (*base)[v] = t.stableNormalized();
       }
       b.base = std::move(base);
       b.baseSource = sb.baseSource;
