@@ -53,6 +53,8 @@ add_library(spin_core STATIC
   core/src/obj_write.cpp
   core/src/tri_mesh.cpp
   core/src/geometry.cpp
+  core/src/mesh_problems.cpp
+  core/src/mesh_repair.cpp
   core/src/dirac.cpp
   core/src/spin_solver.cpp
   core/src/spin_solver_boundary.cpp

@@ -8,6 +8,7 @@ add_executable(spin_core_tests
   core/test_obj_io.cpp
   core/test_obj_write.cpp
   core/test_tri_mesh.cpp
+  core/test_mesh_repair.cpp
   core/test_geometry.cpp
   core/test_dirac.cpp
   core/test_spin_solver.cpp
@@ -27,6 +28,7 @@ target_link_libraries(spin_core_tests PRIVATE spin::core GTest::gtest ${STB_LIBR
 target_include_directories(spin_core_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_compile_definitions(spin_core_tests PRIVATE
   SPIN_SHARED_DIR="${SPIN_SHARED_DIR}"
+  SPIN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_include_directories(spin_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 spin_warnings(spin_core_tests)

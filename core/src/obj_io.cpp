@@ -344,30 +344,76 @@ void scanMaterialLibrary(const fs::path& mtlPath, std::unordered_map<std::string
   });
 }
 
+// What a file that is not a UTF-8 (or ASCII) text is: UTF-16 (a byte-order mark, or NUL bytes between ASCII
+// ones), or binary (a NUL or another control character that no text has). "" for a text. A UTF-8 byte-order
+// mark is blanked (three spaces keep every offset), as tinyobj would read it as part of the first statement.
+std::string checkText(std::string& text) {
+  const auto byte = [&](size_t i) { return static_cast<unsigned char>(text[i]); };
+  if (text.size() >= 2 && ((byte(0) == 0xFF && byte(1) == 0xFE) || (byte(0) == 0xFE && byte(1) == 0xFF)))
+    return "UTF-16 is not supported: save as UTF-8";
+  if (text.size() >= 4 && ((byte(1) == 0 && byte(3) == 0 && byte(0) >= 0x20 && byte(0) < 0x80) ||
+                           (byte(0) == 0 && byte(2) == 0 && byte(1) >= 0x20 && byte(1) < 0x80)))
+    return "UTF-16 is not supported: save as UTF-8";
+  if (text.size() >= 3 && byte(0) == 0xEF && byte(1) == 0xBB && byte(2) == 0xBF) text.replace(0, 3, "   ");
+  for (size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = byte(i);
+    if (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f' && c != '\v' && c != 0x1A)
+      return "not a text OBJ: binary data at byte " + std::to_string(i);
+  }
+  return "";
+}
+
+// tinyobj's material libraries, read through readWholeFile (a regular file of bounded size: never a FIFO or
+// a device) from the OBJ's folder; a library that cannot be read is left out (the pre-scan warns).
+class MaterialLibraryReader : public tinyobj::MaterialReader {
+public:
+  explicit MaterialLibraryReader(fs::path folder) : folder_(std::move(folder)) {}
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* matMap, std::string* warn, std::string* err) override {
+    std::string text, reason;
+    if (!readWholeFile((folder_ / name).string(), text, reason)) {
+      if (warn) *warn += "material library '" + name + "' cannot be read (" + reason + ")\n";
+      return false;
+    }
+    std::istringstream in(text);
+    std::string w, e;
+    tinyobj::LoadMtl(matMap, materials, &in, &w, &e);
+    if (warn) *warn += w;
+    if (err) *err += e;
+    return true;
+  }
+
+private:
+  fs::path folder_;
+};
+
 Status readObjImpl(const std::string& path, ObjModel& out) {
   std::string text, reason;
   if (!readWholeFile(path, text, reason)) return Status::invalid(path + ": cannot open file (" + reason + ")");
+  if (const std::string bad = checkText(text); !bad.empty()) return Status::invalid(path + ": " + bad);
 
   Scan scan;
   if (Status st = scanObj(path, text, scan); !st.ok()) return st;
 
   const fs::path objFolder = fs::absolute(fs::path(path)).parent_path();
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = false;
-  config.vertex_color = false;
-  config.mtl_search_path = objFolder.string();
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path, config)) {
-    std::string err = reader.Error();
-    while (!err.empty() && (err.back() == '\n' || err.back() == '.')) err.pop_back();
-    if (err.empty()) err = "cannot parse the file";
-    const size_t l = err.rfind("line ");
-    const int line = l == std::string::npos ? 0 : std::atoi(err.c_str() + l + 5);
-    return Status::invalid(line > 0 ? at(path, line) + err : path + ": " + err);
+  // tinyobj parses the text as read (so a file that changes meanwhile cannot disagree with the pre-scan).
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string tinyWarning, tinyError;
+  {
+    std::istringstream in(text);
+    MaterialLibraryReader libraries(objFolder);
+    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &tinyWarning, &tinyError, &in, &libraries,
+                          /*triangulate=*/false, /*default_vcols_fallback=*/false)) {
+      std::string err = tinyError;
+      while (!err.empty() && (err.back() == '\n' || err.back() == '.')) err.pop_back();
+      if (err.empty()) err = "cannot parse the file";
+      const size_t l = err.rfind("line ");
+      const int line = l == std::string::npos ? 0 : std::atoi(err.c_str() + l + 5);
+      return Status::invalid(line > 0 ? at(path, line) + err : path + ": " + err);
+    }
   }
-  const tinyobj::attrib_t& attrib = reader.GetAttrib();
-  const std::vector<tinyobj::shape_t>& shapes = reader.GetShapes();
-  const std::vector<tinyobj::material_t>& materials = reader.GetMaterials();
 
   auto mismatch = [&](const char* what) {
     return Status::fail(StatusCode::InternalError,
@@ -496,7 +542,7 @@ Status readObjImpl(const std::string& path, ObjModel& out) {
       m.warnings.push_back(library.string() + ": texture '" + tex + "' of material '" + materials[i].name +
                            "' not found (looked for " + resolved.string() + ")");
   }
-  if (!reader.Error().empty()) m.warnings.push_back(path + ": " + reader.Error());
+  if (!tinyError.empty()) m.warnings.push_back(path + ": " + tinyError);
 
   out = std::move(m);
   return Status::success();

@@ -19,10 +19,22 @@ inline std::string errnoText(int err) {
 }
 
 // Reads a whole file; false with a reason on failure.
+// Only regular files are read (a FIFO would block, a device never end), up to 4 GB.
+constexpr uintmax_t kMaxTextFileBytes = uintmax_t(4) << 30;
+
 inline bool readWholeFile(const std::string& path, std::string& text, std::string& reason) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) {
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::is_directory(st)) {
     reason = "it is a folder";
+    return false;
+  }
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st)) {
+    reason = "not a regular file";
+    return false;
+  }
+  if (fs::is_regular_file(st) && fs::file_size(path, ec) > kMaxTextFileBytes && !ec) {
+    reason = "larger than 4 GB";
     return false;
   }
   FilePtr f(std::fopen(path.c_str(), "rb"), &std::fclose);

@@ -130,6 +130,7 @@ Status writeObjImpl(const std::string& path, const ObjModel& model, const std::v
   std::fprintf(o, "# Written by SpinPaint%s%s\n", model.sourcePath.empty() ? "" : " from ",
                model.sourcePath.empty() ? "" : fs::path(model.sourcePath).filename().string().c_str());
   std::fprintf(o, "# %zu vertices, %d faces\n", positions.size(), model.nPolygons());
+  for (const std::string& line : model.headerComments) std::fprintf(o, "# %s\n", line.c_str());
   for (const std::string& name : mtllibs) std::fprintf(o, "mtllib %s\n", escapeMtllib(name).c_str());
   for (const Eigen::Vector3d& v : positions) std::fprintf(o, "v %.17g %.17g %.17g\n", v.x(), v.y(), v.z());
   for (const Eigen::Vector2d& t : model.texcoords) std::fprintf(o, "vt %.17g %.17g\n", t.x(), t.y());

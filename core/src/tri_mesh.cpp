@@ -91,7 +91,28 @@ struct HalfEdgeKey {
   bool operator<(const HalfEdgeKey& o) const { return key != o.key ? key < o.key : he < o.he; }
 };
 
-Status build(const ObjModel& model, const Namer& name, TriMesh& out) {
+// Records a problem that blocks the solve: in the strict build (report == nullptr) it is the error; else it
+// goes into the report (its text without the file's path) and the build goes on.
+struct Problems {
+  MeshReport* report = nullptr;
+  Status first;
+  bool strict() const { return report == nullptr; }
+  // `prefix` / `localPrefix`: the place with and without the file's path.
+  bool add(ProblemKind kind, const std::string& prefix, const std::string& localPrefix, const std::string& what,
+           int line, std::vector<int> objVertices, std::vector<int> triangles) {
+    if (strict()) {
+      first = Status::invalid(prefix + what);
+      return false;
+    }
+    report->add(kind, {localPrefix + what, line, std::move(objVertices), std::move(triangles)});
+    return true;
+  }
+};
+
+Status build(const ObjModel& model, const Namer& name, TriMesh& out, MeshReport* report) {
+  Namer local = name;
+  local.path.clear();
+  Problems problems{report, Status::success()};
   const int nPoly = model.nPolygons();
   const int nPos = static_cast<int>(model.positions.size());
   if (nPoly <= 0)
@@ -143,24 +164,37 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out) {
   m.hasUV = uv;
   if (uv) m.cornerUV.resize(nF, 6);
   std::vector<int> sorted;
+  std::vector<char> inTopology(nF, 1); // faces that repeat a vertex have no edges of their own
   int t = 0;
   for (int p = 0; p < nPoly; ++p) {
     const int s = model.polyStart[p], n = model.polyStart[p + 1] - s;
     sorted.assign(model.cornerV.begin() + s, model.cornerV.begin() + s + n);
     std::sort(sorted.begin(), sorted.end());
     const auto rep = std::adjacent_find(sorted.begin(), sorted.end());
-    if (rep != sorted.end())
-      return Status::invalid(name.face(p) + "face repeats vertex " + std::to_string(*rep + 1) + " (degenerate face)");
+    const bool repeats = rep != sorted.end();
+    if (repeats) {
+      std::vector<int> tris;
+      for (int k = 1; k + 1 < n; ++k) tris.push_back(t + k - 1);
+      if (!problems.add(ProblemKind::RepeatedVertex, name.face(p), local.face(p),
+                        "face repeats vertex " + std::to_string(*rep + 1) + " (degenerate face)",
+                        Namer::lineOf(name.polyLine, p), {*rep + 1}, tris))
+        return problems.first;
+    }
     for (int k = 1; k + 1 < n; ++k, ++t) {
       const int c[3] = {s, s + k, s + k + 1};
       for (int j = 0; j < 3; ++j) m.F(t, j) = m.objToVertex[model.cornerV[c[j]]];
+      inTopology[t] = !repeats;
       const Eigen::Vector3d a = m.V.row(m.F(t, 0)), b = m.V.row(m.F(t, 1)), d = m.V.row(m.F(t, 2));
       const double area = 0.5 * (b - a).cross(d - a).norm();
       const double longest2 = std::max({(b - a).squaredNorm(), (d - a).squaredNorm(), (d - b).squaredNorm()});
-      if (!(area > 1e-12 * longest2))
-        return Status::invalid(
-            name.face(p) + "zero-area (degenerate) face: vertices " + std::to_string(model.cornerV[c[0]] + 1) + ", " +
-            std::to_string(model.cornerV[c[1]] + 1) + ", " + std::to_string(model.cornerV[c[2]] + 1) + " span no area");
+      if (!repeats && !(area > 1e-12 * longest2)) {
+        const int o[3] = {model.cornerV[c[0]] + 1, model.cornerV[c[1]] + 1, model.cornerV[c[2]] + 1};
+        if (!problems.add(ProblemKind::ZeroArea, name.face(p), local.face(p),
+                          "zero-area (degenerate) face: vertices " + std::to_string(o[0]) + ", " +
+                              std::to_string(o[1]) + ", " + std::to_string(o[2]) + " span no area",
+                          Namer::lineOf(name.polyLine, p), {o[0], o[1], o[2]}, {t}))
+          return problems.first;
+      }
       m.faceToPolygon[t] = p;
       if (uv)
         for (int j = 0; j < 3; ++j) {
@@ -172,12 +206,14 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out) {
   }
 
   // Half-edges sorted by undirected edge.
-  std::vector<HalfEdgeKey> keys(3 * static_cast<size_t>(nF));
+  std::vector<HalfEdgeKey> keys;
+  keys.reserve(3 * static_cast<size_t>(nF));
   for (int f = 0; f < nF; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = m.F(f, k), b = m.F(f, (k + 1) % 3);
-      keys[3 * f + k] = {(static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b), 3 * f + k};
-    }
+    if (inTopology[f])
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = m.F(f, k), b = m.F(f, (k + 1) % 3);
+        keys.push_back({(static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b), 3 * f + k});
+      }
   std::sort(keys.begin(), keys.end());
   const size_t nKeys = keys.size();
   auto heFrom = [&](int he) { return m.F(he / 3, he % 3); };
@@ -192,12 +228,17 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out) {
   for (size_t i = 0; i < nKeys;) {
     const size_t j = groupEnd(i);
     if (j - i > 2) {
-      std::vector<int> polys;
+      std::vector<int> polys, tris;
       for (size_t g = i; g < j && polys.size() < 8; ++g) polys.push_back(m.faceToPolygon[keys[g].he / 3]);
+      for (size_t g = i; g < j; ++g) tris.push_back(keys[g].he / 3);
       const int a = heFrom(keys[i].he), b = heTo(keys[i].he);
-      return Status::invalid(name.file() + "non-manifold edge between vertices " + objOf(std::min(a, b)) + " and " +
-                             objOf(std::max(a, b)) + ": it is shared by " + std::to_string(j - i) + " faces (" +
-                             name.facesRef(polys) + "); an edge may belong to at most 2 faces");
+      if (!problems.add(ProblemKind::NonManifoldEdge, name.file(), "",
+                        "non-manifold edge between vertices " + objOf(std::min(a, b)) + " and " +
+                            objOf(std::max(a, b)) + ": it is shared by " + std::to_string(j - i) + " faces (" +
+                            name.facesRef(polys) + "); an edge may belong to at most 2 faces",
+                        Namer::lineOf(name.polyLine, polys[0]),
+                        {m.vertexToObj[std::min(a, b)] + 1, m.vertexToObj[std::max(a, b)] + 1}, tris))
+        return problems.first;
     }
     i = j;
   }
@@ -208,10 +249,15 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out) {
     ++nE;
     if (j - i == 2 && heFrom(keys[i].he) == heFrom(keys[i + 1].he)) {
       const int p0 = m.faceToPolygon[keys[i].he / 3], p1 = m.faceToPolygon[keys[i + 1].he / 3];
-      return Status::invalid(name.file() + "inconsistent orientation: " + name.faceRef(p0) + " and " +
-                             name.faceRef(p1) + " both traverse the edge from vertex " + objOf(heFrom(keys[i].he)) +
-                             " to vertex " + objOf(heTo(keys[i].he)) +
-                             " in the same direction (flip one of them so that neighbouring faces agree)");
+      if (!problems.add(ProblemKind::InconsistentOrientation, name.file(), "",
+                        "inconsistent orientation: " + name.faceRef(p0) + " and " + name.faceRef(p1) +
+                            " both traverse the edge from vertex " + objOf(heFrom(keys[i].he)) + " to vertex " +
+                            objOf(heTo(keys[i].he)) +
+                            " in the same direction (flip one of them so that neighbouring faces agree)",
+                        Namer::lineOf(name.polyLine, p0),
+                        {m.vertexToObj[heFrom(keys[i].he)] + 1, m.vertexToObj[heTo(keys[i].he)] + 1},
+                        {keys[i].he / 3, keys[i + 1].he / 3}))
+        return problems.first;
     }
     i = j;
   }
@@ -220,38 +266,74 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out) {
   DisjointSets corners(3 * nF), tris(nF);
   for (size_t i = 0; i < nKeys;) {
     const size_t j = groupEnd(i);
-    if (j - i == 2) {
+    if (j - i == 2 && heFrom(keys[i].he) != heFrom(keys[i + 1].he)) {
       const int h1 = keys[i].he, h2 = keys[i + 1].he; // h1: a->b, h2: b->a
       const int t1 = h1 / 3, k1 = h1 % 3, t2 = h2 / 3, k2 = h2 % 3;
       corners.unite(3 * t1 + k1, 3 * t2 + (k2 + 1) % 3); // at a
       corners.unite(3 * t1 + (k1 + 1) % 3, 3 * t2 + k2); // at b
-      tris.unite(t1, t2);
+    } else if (j - i == 2) { // inconsistently oriented: the fan still goes on across the edge
+      const int h1 = keys[i].he, h2 = keys[i + 1].he; // both a->b
+      const int t1 = h1 / 3, k1 = h1 % 3, t2 = h2 / 3, k2 = h2 % 3;
+      corners.unite(3 * t1 + k1, 3 * t2 + k2);
+      corners.unite(3 * t1 + (k1 + 1) % 3, 3 * t2 + (k2 + 1) % 3);
     }
+    for (size_t g = i + 1; g < j; ++g) tris.unite(keys[i].he / 3, keys[g].he / 3);
     i = j;
   }
+  // (Only when every edge is manifold: the corners of a non-manifold edge's faces are not joined across it.)
+  const bool manifoldEdges = problems.strict() || report->count(ProblemKind::NonManifoldEdge) == 0;
   std::vector<int> fans(nV, 0);
   for (int c = 0; c < 3 * nF; ++c)
-    if (corners.find(c) == c) ++fans[m.F(c / 3, c % 3)];
-  for (int v = 0; v < nV; ++v) {
+    if (inTopology[c / 3] && corners.find(c) == c) ++fans[m.F(c / 3, c % 3)];
+  std::vector<std::vector<int>> cornersAt;
+  if (manifoldEdges) {
+    int nonManifold = 0;
+    for (int v = 0; v < nV; ++v) nonManifold += fans[v] > 1;
+    if (nonManifold > 0) {
+      cornersAt.resize(nV);
+      for (int c = 0; c < 3 * nF; ++c)
+        if (inTopology[c / 3] && fans[m.F(c / 3, c % 3)] > 1) cornersAt[m.F(c / 3, c % 3)].push_back(c);
+    }
+  }
+  for (int v = 0; v < nV && !cornersAt.empty(); ++v) {
     if (fans[v] <= 1) continue;
-    std::vector<int> roots, polys;
-    for (int c = 0; c < 3 * nF && polys.size() < 2; ++c) {
-      if (m.F(c / 3, c % 3) != v) continue;
+    std::vector<int> roots, polys, tris;
+    for (int c : cornersAt[v]) {
+      tris.push_back(c / 3);
       const int r = corners.find(c);
       if (std::find(roots.begin(), roots.end(), r) != roots.end()) continue;
       roots.push_back(r);
       polys.push_back(m.faceToPolygon[c / 3]);
     }
-    return Status::invalid(name.vertex(m.vertexToObj[v]) + "non-manifold vertex " + objOf(v) + ": its faces form " +
-                           std::to_string(fans[v]) + " separate fans that touch only at this vertex (e.g. " +
-                           name.faceRef(polys[0]) + " and " + name.faceRef(polys[1]) + ")");
+    if (!problems.add(ProblemKind::NonManifoldVertex, name.vertex(m.vertexToObj[v]), local.vertex(m.vertexToObj[v]),
+                      "non-manifold vertex " + objOf(v) + ": its faces form " + std::to_string(fans[v]) +
+                          " separate fans that touch only at this vertex (e.g. " + name.faceRef(polys[0]) + " and " +
+                          name.faceRef(polys[1]) + ")",
+                      Namer::lineOf(name.positionLine, m.vertexToObj[v]), {m.vertexToObj[v] + 1}, tris))
+      return problems.first;
   }
 
-  // Connected components (through edges; vertex-only contacts were refused above).
+  // Connected components (through edges; vertex-only contacts were refused above). A face that repeats a
+  // vertex joins the part of a face it shares a vertex with, or is a part of its own.
+  for (int f = 0; f < nF; ++f)
+    if (!inTopology[f])
+      for (int g : {f - 1, f + 1})
+        if (g >= 0 && g < nF && m.faceToPolygon[g] == m.faceToPolygon[f]) tris.unite(f, g);
   std::vector<int> sizes;
   for (int f = 0; f < nF; ++f)
     if (tris.find(f) == f) sizes.push_back(tris.size[f]);
-  if (sizes.size() > 1) {
+  m.faceComponent.assign(nF, -1);
+  {
+    std::vector<int> rootToPart(nF, -1); // parts numbered by their first face
+    int parts = 0;
+    for (int f = 0; f < nF; ++f) {
+      int& part = rootToPart[tris.find(f)];
+      if (part < 0) part = parts++;
+      m.faceComponent[f] = part;
+    }
+  }
+  m.nComponents = static_cast<int>(sizes.size());
+  if (sizes.size() > 1 && problems.strict()) {
     std::sort(sizes.begin(), sizes.end(), std::greater<int>());
     std::string list;
     for (size_t i = 0; i < sizes.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(sizes[i]);
@@ -261,7 +343,8 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out) {
                            " faces); SpinPaint solves one connected surface: split the file or remove the extra parts");
   }
 
-  // Topology.
+  // Topology. Boundary loops need manifold edges and vertices and a consistent orientation.
+  const bool walkable = problems.strict() || report->empty();
   m.edges.resize(nE, 2);
   m.isBoundaryVertex.assign(nV, 0);
   std::vector<int> nextOnBoundary(nV, -1);
@@ -270,7 +353,7 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out) {
     const size_t j = groupEnd(i);
     m.edges(e, 0) = static_cast<int>(keys[i].key >> 32);
     m.edges(e, 1) = static_cast<int>(keys[i].key & 0xffffffffu);
-    if (j - i == 1) {
+    if (j - i == 1 && walkable) {
       const int a = heFrom(keys[i].he), b = heTo(keys[i].he);
       SPIN_ASSERT(nextOnBoundary[a] < 0, "a manifold vertex has one outgoing boundary half-edge");
       nextOnBoundary[a] = b;
@@ -289,9 +372,9 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out) {
     }
     m.boundaryLoops.push_back(std::move(loop));
   }
-  m.nComponents = 1;
   m.eulerCharacteristic = nV - nE + nF;
-  m.genus = (2 - m.nBoundaryLoops() - m.eulerCharacteristic) / 2;
+  m.genus = m.nComponents == 1 ? (2 - m.nBoundaryLoops() - m.eulerCharacteristic) / 2 : 0;
+  if (report) m.problems = *report;
 
   out = std::move(m);
   return Status::success();
@@ -306,7 +389,7 @@ Status buildTriMesh(const ObjModel& model, TriMesh& out) {
     name.polyLine = &model.polyLine;
     name.positionLine = &model.positionLine;
     if (model.polyStart.empty()) return Status::invalid(name.file() + "inconsistent model: polyStart is empty");
-    return build(model, name, out);
+    return build(model, name, out, nullptr);
   } catch (const std::exception& e) {
     return Status::fail(StatusCode::InternalError, model.sourcePath + ": " + e.what());
   }
@@ -325,9 +408,23 @@ Status buildTriMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, TriMes
       model.polyStart[f + 1] = static_cast<int>(3 * (f + 1));
       for (int k = 0; k < 3; ++k) model.cornerV[3 * f + k] = F(f, k);
     }
-    return build(model, Namer(), out);
+    return build(model, Namer(), out, nullptr);
   } catch (const std::exception& e) {
     return Status::fail(StatusCode::InternalError, e.what());
+  }
+}
+
+Status buildTriMeshReporting(const ObjModel& model, TriMesh& out) {
+  try {
+    Namer name;
+    name.path = model.sourcePath;
+    name.polyLine = &model.polyLine;
+    name.positionLine = &model.positionLine;
+    if (model.polyStart.empty()) return Status::invalid(name.file() + "inconsistent model: polyStart is empty");
+    MeshReport report;
+    return build(model, name, out, &report);
+  } catch (const std::exception& e) {
+    return Status::fail(StatusCode::InternalError, model.sourcePath + ": " + e.what());
   }
 }
 

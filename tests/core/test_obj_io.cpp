@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -368,6 +370,48 @@ TEST(ObjRead, NoFacesIsReadButNotAMesh) {
   const Status st = loadMesh(path, m, mesh);
   EXPECT_EQ(st.code, StatusCode::InvalidInput);
   EXPECT_EQ(st.message, path + ": the file has no faces");
+}
+
+// Files that are not UTF-8 text say what they are; a UTF-8 byte-order mark is skipped (it once cost the first
+// vertex and the file was refused with an index error). FIFOs and devices are not read (they would block or
+// never end).
+TEST(ObjRead, EncodingsAndFileKinds) {
+  const fs::path dir = testDir();
+  ObjModel m;
+  const std::string bom = writeFile(dir / "bom.obj", "\xEF\xBB\xBF" + std::string(kTri3) + "f 1 2 3\n");
+  ASSERT_TRUE(readObj(bom, m).ok());
+  EXPECT_EQ(m.positions.size(), 3u);
+  EXPECT_EQ(m.nPolygons(), 1);
+
+  std::string utf16 = "\xFF\xFE";
+  for (char c : std::string("v 0 0 0\n")) utf16 += std::string(1, c) + std::string(1, '\0');
+  Status st = readObj(writeFile(dir / "utf16.obj", utf16), m);
+  EXPECT_NE(st.message.find("UTF-16 is not supported: save as UTF-8"), std::string::npos) << st.message;
+  utf16 = utf16.substr(2); // without its byte-order mark
+  st = readObj(writeFile(dir / "utf16_nobom.obj", utf16), m);
+  EXPECT_NE(st.message.find("UTF-16 is not supported"), std::string::npos) << st.message;
+
+  std::string binary = std::string(kTri3) + "f 1 2 3\n";
+  binary[20] = '\x01';
+  st = readObj(writeFile(dir / "binary.obj", binary), m);
+  EXPECT_NE(st.message.find("not a text OBJ: binary data at byte 20"), std::string::npos) << st.message;
+
+  const std::string fifo = (dir / "fifo.obj").string();
+  fs::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  st = readObj(fifo, m);
+  EXPECT_NE(st.message.find("not a regular file"), std::string::npos) << st.message;
+  st = readObj("/dev/zero", m);
+  EXPECT_NE(st.message.find("not a regular file"), std::string::npos) << st.message;
+
+  // A material library that is a FIFO is left out with a warning instead of blocking.
+  const std::string fifoMtl = (dir / "fifo.mtl").string();
+  fs::remove(fifoMtl);
+  ASSERT_EQ(mkfifo(fifoMtl.c_str(), 0600), 0);
+  const std::string withMtl =
+      writeFile(dir / "fifo_mtl.obj", "mtllib fifo.mtl\n" + std::string(kTri3) + "usemtl a\nf 1 2 3\n");
+  ASSERT_TRUE(readObj(withMtl, m).ok());
+  EXPECT_EQ(m.nPolygons(), 1);
 }
 
 } // namespace

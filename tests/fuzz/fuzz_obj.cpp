@@ -1,7 +1,8 @@
-// libFuzzer: readObj and buildTriMesh on any bytes (a mesh file, with an .mtl beside it named "fuzz.mtl" that
-// the input may reference): a Status, never a crash; an accepted mesh's faces index its vertices
-// (scripts/fuzz.sh).
+// libFuzzer: readObj, buildTriMesh, buildTriMeshReporting and repairModel on any bytes (a mesh file, with an .mtl
+// beside it named "fuzz.mtl" that the input may reference): a Status, never a crash; an accepted mesh's faces
+// index its vertices; whatever the repair leaves has no problem left (scripts/fuzz.sh).
 
+#include "spin/mesh_repair.h"
 #include "spin/obj_io.h"
 #include "spin/tri_mesh.h"
 
@@ -31,7 +32,23 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (v < 0 || v >= static_cast<int>(model.positions.size())) std::abort();
   spin::TriMesh mesh;
   s = spin::buildTriMesh(model, mesh);
+  if (!s.ok() && s.message.empty()) std::abort();
+  if (s.ok() && mesh.F.size() && (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= mesh.nVertices())) std::abort();
+  // What draws: every problem reported, and the repair's result has none left (several parts are allowed).
+  spin::TriMesh drawn;
+  s = spin::buildTriMeshReporting(model, drawn);
   if (!s.ok()) return s.message.empty() ? (std::abort(), 0) : 0;
-  if (mesh.F.size() && (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= mesh.nVertices())) std::abort();
+  if (static_cast<int>(drawn.faceComponent.size()) != drawn.nFaces()) std::abort();
+  spin::RepairOptions options;
+  options.weld = size % 2 == 1; // both ways
+  spin::ObjModel fixed;
+  spin::RepairReport report;
+  if (!spin::repairModel(model, options, fixed, report).ok()) return 0; // nothing left
+  spin::TriMesh repaired;
+  s = spin::buildTriMeshReporting(fixed, repaired);
+  if (!s.ok() || !repaired.problems.empty()) {
+    std::fprintf(stderr, "the repair left: %s%s\n", s.message.c_str(), repaired.problems.summary().c_str());
+    std::abort();
+  }
   return 0;
 }

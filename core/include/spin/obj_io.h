@@ -31,6 +31,7 @@ struct ObjModel {
   std::vector<std::string> materialNames;   // as used by `usemtl`
   std::vector<std::string> diffuseTextures; // per material: `map_Kd` resolved to a path, "" when none
   std::vector<std::string> warnings;        // things worth telling the user that did not stop the load
+  std::vector<std::string> headerComments;  // lines writeObj puts in its comment header (what a repair did)
 
   int nPolygons() const { return static_cast<int>(polyStart.size()) - 1; }
   bool hasTexcoords() const; // true when every corner of every polygon has a `vt`

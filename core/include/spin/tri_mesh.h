@@ -2,6 +2,7 @@
 // The triangle mesh the numerics work on: validated, compact (unused OBJ vertices dropped), immutable once
 // built. Polygons of the file are split into triangle fans; the maps back to the file are kept.
 
+#include "spin/mesh_problems.h"
 #include "spin/obj_io.h"
 #include "spin/status.h"
 
@@ -29,14 +30,21 @@ struct TriMesh {
   std::vector<std::vector<int>> boundaryLoops; // each loop's vertices in order (surface on the left, see .cpp)
   std::vector<char> isBoundaryVertex;          // #V
   int nComponents = 0;
-  int eulerCharacteristic = 0; // V - E + F
-  int genus = 0;               // (2 - b - chi) / 2 for a connected surface with b boundary loops
+  std::vector<int> faceComponent; // #F: the connected part (through edges) of each face, numbered from 0
+  int eulerCharacteristic = 0;    // V - E + F
+  int genus = 0;                  // (2 - b - chi) / 2 for a connected surface with b boundary loops (else 0)
+
+  // === What blocks the solve (only from buildTriMeshReporting; empty otherwise). Boundary loops are left
+  // empty while there are problems (they need a manifold, consistently oriented surface).
+  MeshReport problems;
 
   int nVertices() const { return static_cast<int>(V.rows()); }
   int nFaces() const { return static_cast<int>(F.rows()); }
   int nEdges() const { return static_cast<int>(edges.rows()); }
   int nBoundaryLoops() const { return static_cast<int>(boundaryLoops.size()); }
   bool closed() const { return boundaryLoops.empty(); }
+  /// Nothing stops a solve: no problems and one connected part.
+  bool solvable() const { return problems.empty() && nComponents == 1; }
 };
 
 /// Builds and validates the mesh of an OBJ model. Checks, each with a message naming the file, line and
@@ -45,6 +53,12 @@ struct TriMesh {
 /// traverse an edge in the same direction (inconsistent orientation); several connected components
 /// (refused: SpinPaint solves one connected surface). Unused `v` are ignored (their index is kept in the maps).
 Status buildTriMesh(const ObjModel& model, TriMesh& out);
+
+/// The same, for drawing what can be drawn: the problems that block the solve (degenerate faces, non-manifold
+/// edges and vertices, inconsistent orientation) are collected in out.problems, every one with its count and
+/// first places, and several parts are allowed (out.nComponents, out.faceComponent). Fails only for what
+/// stops drawing: no faces, indices out of range, non-finite coordinates.
+Status buildTriMeshReporting(const ObjModel& model, TriMesh& out);
 
 /// Builds a mesh straight from arrays (generated meshes, tests): same checks as buildTriMesh.
 Status buildTriMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, TriMesh& out);

@@ -1,0 +1,443 @@
+// Mesh repair on the OBJ model's polygons (see mesh_repair.h for the steps). Connectivity is rebuilt per step
+// from one sorted array of polygon half-edges, as in tri_mesh.cpp.
+
+#include "spin/mesh_repair.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace spin {
+
+bool RepairOptions::operator==(const RepairOptions& o) const {
+  return dropDegenerate == o.dropDegenerate && areaThreshold == o.areaThreshold &&
+         fixNonManifoldEdges == o.fixNonManifoldEdges && orient == o.orient &&
+         splitNonManifoldVertices == o.splitNonManifoldVertices && weld == o.weld &&
+         weldTolerance == o.weldTolerance && keepLargestPart == o.keepLargestPart && minPartFaces == o.minPartFaces;
+}
+
+bool RepairReport::changedAnything() const {
+  return weldedVertices || droppedRepeatedFaces || droppedZeroAreaTriangles || droppedNonManifoldFaces ||
+         flippedFaces || droppedNonOrientableFaces || splitVertices || droppedPartFaces;
+}
+
+std::vector<std::string> RepairReport::lines() const {
+  std::vector<std::string> l;
+  auto add = [&](int n, const std::string& what) {
+    if (n > 0) l.push_back(what);
+  };
+  add(weldedVertices, "welded " + std::to_string(weldedVertices) + " coincident vertices");
+  add(droppedRepeatedFaces, "dropped " + std::to_string(droppedRepeatedFaces) + " faces that repeat a vertex");
+  add(droppedZeroAreaTriangles, "dropped " + std::to_string(droppedZeroAreaTriangles) + " zero-area triangles");
+  add(droppedNonManifoldFaces, "dropped " + std::to_string(droppedNonManifoldFaces) +
+                                   " faces on edges shared by more than two faces");
+  add(flippedFaces, "flipped " + std::to_string(flippedFaces) + " faces to orient their parts consistently");
+  add(nonOrientableParts, "left out " + std::to_string(nonOrientableParts) + " non-orientable parts (" +
+                              std::to_string(droppedNonOrientableFaces) + " faces)");
+  add(splitVertices,
+      "split non-manifold vertices: " + std::to_string(splitVertices) + " vertices added, one per extra fan");
+  add(droppedParts, "dropped " + std::to_string(droppedParts) + " parts (" + std::to_string(droppedPartFaces) +
+                        " faces)");
+  return l;
+}
+
+namespace {
+
+struct Poly {
+  std::vector<int> v, vt, vn;
+  int material = -1, line = 0;
+  int triangles() const { return static_cast<int>(v.size()) - 2; }
+};
+
+struct Sets {
+  std::vector<int> parent;
+  explicit Sets(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+// Polygon half-edges sorted by undirected edge: groups of equal key are the edges.
+struct HalfEdge {
+  uint64_t key;
+  int poly, corner; // from corner `corner` to the next
+  bool operator<(const HalfEdge& o) const {
+    return key != o.key ? key < o.key : (poly != o.poly ? poly < o.poly : corner < o.corner);
+  }
+};
+
+std::vector<HalfEdge> halfEdges(const std::vector<Poly>& polys) {
+  std::vector<HalfEdge> h;
+  for (int p = 0; p < static_cast<int>(polys.size()); ++p) {
+    const auto& v = polys[p].v;
+    for (int k = 0; k < static_cast<int>(v.size()); ++k) {
+      const uint32_t a = v[k], b = v[(k + 1) % v.size()];
+      h.push_back({(static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b), p, k});
+    }
+  }
+  std::sort(h.begin(), h.end());
+  return h;
+}
+
+template <class Fn>
+void forEachEdge(const std::vector<HalfEdge>& h, Fn&& fn) {
+  for (size_t i = 0; i < h.size();) {
+    size_t j = i + 1;
+    while (j < h.size() && h[j].key == h[i].key) ++j;
+    fn(i, j);
+    i = j;
+  }
+}
+
+int from(const std::vector<Poly>& polys, const HalfEdge& e) {
+  return polys[e.poly].v[e.corner];
+}
+
+std::vector<Poly> keep(const std::vector<Poly>& polys, const std::vector<char>& alive) {
+  std::vector<Poly> out;
+  out.reserve(polys.size());
+  for (size_t p = 0; p < polys.size(); ++p)
+    if (alive[p]) out.push_back(polys[p]);
+  return out;
+}
+
+// Parts through shared edges: part index per polygon.
+std::vector<int> parts(const std::vector<Poly>& polys, int& count) {
+  Sets s(polys.size());
+  const auto h = halfEdges(polys);
+  forEachEdge(h, [&](size_t i, size_t j) {
+    for (size_t g = i + 1; g < j; ++g) s.unite(h[i].poly, h[g].poly);
+  });
+  std::vector<int> part(polys.size()), index(polys.size(), -1);
+  count = 0;
+  for (size_t p = 0; p < polys.size(); ++p) {
+    int& k = index[s.find(static_cast<int>(p))];
+    if (k < 0) k = count++;
+    part[p] = k;
+  }
+  return part;
+}
+
+bool degenerate(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double minArea) {
+  const double area = 0.5 * (b - a).cross(c - a).norm();
+  const double longest2 = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (c - b).squaredNorm()});
+  return !(area > 1e-12 * longest2) || area < minArea;
+}
+
+void weld(std::vector<Eigen::Vector3d>& positions, std::vector<Poly>& polys, double tolerance, RepairReport& r) {
+  std::vector<char> used(positions.size(), 0);
+  for (const Poly& p : polys)
+    for (int v : p.v) used[v] = 1;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (size_t v = 0; v < positions.size(); ++v)
+    if (used[v]) lo = lo.cwiseMin(positions[v]), hi = hi.cwiseMax(positions[v]);
+  const double h = tolerance * (hi - lo).norm();
+  if (!(h > 0)) return;
+  // A grid of cells of size h: a vertex's twin lies in one of the 27 cells around it.
+  auto cell = [&](const Eigen::Vector3d& x) {
+    return Eigen::Vector3i(static_cast<int>(std::floor((x.x() - lo.x()) / h)),
+                           static_cast<int>(std::floor((x.y() - lo.y()) / h)),
+                           static_cast<int>(std::floor((x.z() - lo.z()) / h)));
+  };
+  auto hash = [](const Eigen::Vector3i& c) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(c.x())) * 73856093u) ^
+           (static_cast<uint64_t>(static_cast<uint32_t>(c.y())) * 19349663u) ^
+           (static_cast<uint64_t>(static_cast<uint32_t>(c.z())) * 83492791u);
+  };
+  std::unordered_multimap<uint64_t, int> grid;
+  std::vector<int> to(positions.size());
+  std::iota(to.begin(), to.end(), 0);
+  for (size_t v = 0; v < positions.size(); ++v) {
+    if (!used[v]) continue;
+    const Eigen::Vector3i c = cell(positions[v]);
+    int twin = -1;
+    for (int dx = -1; dx <= 1 && twin < 0; ++dx)
+      for (int dy = -1; dy <= 1 && twin < 0; ++dy)
+        for (int dz = -1; dz <= 1 && twin < 0; ++dz) {
+          const auto range = grid.equal_range(hash(c + Eigen::Vector3i(dx, dy, dz)));
+          for (auto it = range.first; it != range.second; ++it)
+            if ((positions[it->second] - positions[v]).norm() <= h) {
+              twin = it->second;
+              break;
+            }
+        }
+    if (twin >= 0) {
+      to[v] = twin;
+      ++r.weldedVertices;
+    } else {
+      grid.emplace(hash(c), static_cast<int>(v));
+    }
+  }
+  for (Poly& p : polys)
+    for (int& v : p.v) v = to[v];
+}
+
+void dropDegenerate(const std::vector<Eigen::Vector3d>& x, std::vector<Poly>& polys, double threshold,
+                    RepairReport& r) {
+  double total = 0;
+  int triangles = 0;
+  for (const Poly& p : polys)
+    for (int k = 1; k + 1 < static_cast<int>(p.v.size()); ++k, ++triangles)
+      total += 0.5 * (x[p.v[k]] - x[p.v[0]]).cross(x[p.v[k + 1]] - x[p.v[0]]).norm();
+  const double minArea = triangles > 0 ? threshold * total / triangles : 0;
+  std::vector<Poly> out;
+  out.reserve(polys.size());
+  for (Poly& p : polys) {
+    // Consecutive repeats (cyclically) go; any other repeat drops the face.
+    Poly q;
+    q.material = p.material, q.line = p.line;
+    const int n = static_cast<int>(p.v.size());
+    for (int k = 0; k < n; ++k) {
+      if (p.v[k] == p.v[(k + n - 1) % n] && n > 1) continue;
+      q.v.push_back(p.v[k]), q.vt.push_back(p.vt[k]), q.vn.push_back(p.vn[k]);
+    }
+    std::vector<int> sorted = q.v;
+    std::sort(sorted.begin(), sorted.end());
+    if (q.v.size() < 3 || std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+      ++r.droppedRepeatedFaces;
+      continue;
+    }
+    // Fan triangles with no area: a triangle goes; a polygon is replaced by its other fan triangles.
+    std::vector<int> bad;
+    for (int k = 1; k + 1 < static_cast<int>(q.v.size()); ++k)
+      if (degenerate(x[q.v[0]], x[q.v[k]], x[q.v[k + 1]], minArea)) bad.push_back(k);
+    if (bad.empty()) {
+      out.push_back(std::move(q));
+      continue;
+    }
+    r.droppedZeroAreaTriangles += static_cast<int>(bad.size());
+    for (int k = 1; k + 1 < static_cast<int>(q.v.size()); ++k) {
+      if (std::find(bad.begin(), bad.end(), k) != bad.end()) continue;
+      Poly t;
+      t.material = q.material, t.line = q.line;
+      for (int c : {0, k, k + 1}) t.v.push_back(q.v[c]), t.vt.push_back(q.vt[c]), t.vn.push_back(q.vn[c]);
+      out.push_back(std::move(t));
+    }
+  }
+  polys = std::move(out);
+}
+
+void dropNonManifoldEdgeFaces(std::vector<Poly>& polys, RepairReport& r) {
+  for (;;) { // dropping faces cannot create a new edge of more than two faces, but one face may be on several
+    const auto h = halfEdges(polys);
+    std::vector<char> alive(polys.size(), 1);
+    bool any = false;
+    forEachEdge(h, [&](size_t i, size_t j) {
+      int kept = 0;
+      for (size_t g = i; g < j; ++g) {
+        if (!alive[h[g].poly]) continue;
+        if (kept < 2) {
+          ++kept;
+        } else {
+          alive[h[g].poly] = 0;
+          ++r.droppedNonManifoldFaces;
+          any = true;
+        }
+      }
+    });
+    if (!any) return;
+    polys = keep(polys, alive);
+  }
+}
+
+void reverse(Poly& p) {
+  std::reverse(p.v.begin(), p.v.end());
+  std::reverse(p.vt.begin(), p.vt.end());
+  std::reverse(p.vn.begin(), p.vn.end());
+}
+
+void orient(const std::vector<Eigen::Vector3d>& x, std::vector<Poly>& polys, RepairReport& r) {
+  const auto h = halfEdges(polys);
+  // Neighbours across shared edges and whether the two traverse it the same way.
+  std::vector<std::vector<std::pair<int, bool>>> next(polys.size());
+  std::vector<char> open(polys.size(), 0);
+  forEachEdge(h, [&](size_t i, size_t j) {
+    if (j - i == 1) open[h[i].poly] = 1;
+    if (j - i != 2) return;
+    const bool same = from(polys, h[i]) == from(polys, h[i + 1]);
+    next[h[i].poly].push_back({h[i + 1].poly, same});
+    next[h[i + 1].poly].push_back({h[i].poly, same});
+  });
+  std::vector<int> flip(polys.size(), -1);
+  std::vector<char> alive(polys.size(), 1);
+  std::vector<int> queue, part;
+  for (size_t seed = 0; seed < polys.size(); ++seed) {
+    if (flip[seed] >= 0) continue;
+    part.clear();
+    queue.assign(1, static_cast<int>(seed));
+    flip[seed] = 0;
+    bool orientable = true, closed = true;
+    while (!queue.empty()) {
+      const int p = queue.back();
+      queue.pop_back();
+      part.push_back(p);
+      closed = closed && !open[p];
+      for (const auto& [q, same] : next[p]) {
+        const int want = flip[p] ^ (same ? 1 : 0);
+        if (flip[q] < 0) {
+          flip[q] = want;
+          queue.push_back(q);
+        } else if (flip[q] != want) {
+          orientable = false;
+        }
+      }
+    }
+    if (!orientable) {
+      ++r.nonOrientableParts;
+      r.droppedNonOrientableFaces += static_cast<int>(part.size());
+      for (int p : part) alive[p] = 0;
+      continue;
+    }
+    // Which of the two orientations: a closed part encloses positive volume; an open one changes fewest faces.
+    int flipped = 0;
+    for (int p : part) flipped += flip[p];
+    bool invert = 2 * flipped > static_cast<int>(part.size());
+    if (closed) {
+      double volume = 0;
+      for (int p : part) {
+        const auto& v = polys[p].v;
+        double sv = 0;
+        for (size_t k = 1; k + 1 < v.size(); ++k) sv += x[v[0]].dot(x[v[k]].cross(x[v[k + 1]]));
+        volume += flip[p] ? -sv : sv;
+      }
+      invert = volume < 0;
+    }
+    for (int p : part)
+      if ((flip[p] == 1) != invert) {
+        reverse(polys[p]);
+        ++r.flippedFaces;
+      }
+  }
+  polys = keep(polys, alive);
+}
+
+void splitVertices(std::vector<Eigen::Vector3d>& positions, std::vector<int>& positionLine, std::vector<Poly>& polys,
+                   RepairReport& r) {
+  std::vector<int> cornerStart(polys.size() + 1, 0);
+  for (size_t p = 0; p < polys.size(); ++p) cornerStart[p + 1] = cornerStart[p] + static_cast<int>(polys[p].v.size());
+  Sets fans(static_cast<size_t>(cornerStart.back()));
+  const auto h = halfEdges(polys);
+  forEachEdge(h, [&](size_t i, size_t j) {
+    if (j - i != 2) return;
+    const HalfEdge &a = h[i], &b = h[i + 1];
+    const int na = static_cast<int>(polys[a.poly].v.size()), nb = static_cast<int>(polys[b.poly].v.size());
+    const int a0 = cornerStart[a.poly] + a.corner, a1 = cornerStart[a.poly] + (a.corner + 1) % na;
+    const int b0 = cornerStart[b.poly] + b.corner, b1 = cornerStart[b.poly] + (b.corner + 1) % nb;
+    if (from(polys, a) != from(polys, b)) {
+      fans.unite(a0, b1), fans.unite(a1, b0);
+    } else { // not oriented (orientation left out of the repair)
+      fans.unite(a0, b0), fans.unite(a1, b1);
+    }
+  });
+  std::unordered_map<int, int> fanVertex; // fan root -> vertex it gets
+  std::vector<char> taken(positions.size(), 0);
+  for (size_t p = 0; p < polys.size(); ++p)
+    for (size_t k = 0; k < polys[p].v.size(); ++k) {
+      int& v = polys[p].v[k];
+      const int root = fans.find(cornerStart[p] + static_cast<int>(k));
+      const auto it = fanVertex.find(root);
+      if (it != fanVertex.end()) {
+        v = it->second;
+      } else if (!taken[v]) {
+        taken[v] = 1;
+        fanVertex.emplace(root, v);
+      } else { // another fan of a vertex already taken: a copy
+        const int copy = static_cast<int>(positions.size());
+        positions.push_back(positions[v]);
+        positionLine.push_back(0);
+        taken.push_back(1);
+        fanVertex.emplace(root, copy);
+        v = copy;
+        ++r.splitVertices;
+      }
+    }
+}
+
+void filterParts(std::vector<Poly>& polys, const RepairOptions& o, RepairReport& r) {
+  int count = 0;
+  const std::vector<int> part = parts(polys, count);
+  std::vector<int> size(count, 0);
+  for (size_t p = 0; p < polys.size(); ++p) size[part[p]] += polys[p].triangles();
+  const int largest = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  std::vector<char> keepPart(count, 1), alive(polys.size(), 1);
+  for (int k = 0; k < count; ++k) {
+    keepPart[k] = (!o.keepLargestPart || k == largest) && size[k] >= o.minPartFaces;
+    r.droppedParts += !keepPart[k];
+  }
+  for (size_t p = 0; p < polys.size(); ++p)
+    if (!keepPart[part[p]]) alive[p] = 0, ++r.droppedPartFaces;
+  polys = keep(polys, alive);
+}
+
+} // namespace
+
+Status repairModel(const ObjModel& in, const RepairOptions& o, ObjModel& out, RepairReport& report) {
+  RepairReport r;
+  std::vector<Poly> polys(in.nPolygons());
+  const bool hasVT = in.cornerVT.size() == in.cornerV.size(), hasVN = in.cornerVN.size() == in.cornerV.size();
+  for (int p = 0; p < in.nPolygons(); ++p) {
+    Poly& q = polys[p];
+    for (int c = in.polyStart[p]; c < in.polyStart[p + 1]; ++c) {
+      q.v.push_back(in.cornerV[c]);
+      q.vt.push_back(hasVT ? in.cornerVT[c] : -1);
+      q.vn.push_back(hasVN ? in.cornerVN[c] : -1);
+    }
+    q.material = p < static_cast<int>(in.polyMaterial.size()) ? in.polyMaterial[p] : -1;
+    q.line = p < static_cast<int>(in.polyLine.size()) ? in.polyLine[p] : 0;
+  }
+  for (const Poly& p : polys)
+    for (int v : p.v)
+      if (v < 0 || v >= static_cast<int>(in.positions.size()) || !in.positions[v].allFinite())
+        return Status::invalid(in.sourcePath + ": cannot repair: a face refers to a missing or non-finite vertex");
+  r.facesBefore = in.nPolygons();
+  parts(polys, r.partsBefore);
+
+  std::vector<Eigen::Vector3d> positions = in.positions;
+  std::vector<int> positionLine = in.positionLine;
+  positionLine.resize(positions.size(), 0);
+  if (o.weld) weld(positions, polys, o.weldTolerance, r);
+  if (o.dropDegenerate) dropDegenerate(positions, polys, o.areaThreshold, r);
+  if (o.fixNonManifoldEdges) dropNonManifoldEdgeFaces(polys, r);
+  if (o.orient) orient(positions, polys, r);
+  if (o.splitNonManifoldVertices) splitVertices(positions, positionLine, polys, r);
+  if (o.keepLargestPart || o.minPartFaces > 0) filterParts(polys, o, r);
+  report = r;
+  if (polys.empty()) return Status::invalid(in.sourcePath + ": nothing is left after the repair");
+
+  ObjModel m = in;
+  m.positions = std::move(positions);
+  m.positionLine = std::move(positionLine);
+  m.polyStart.assign(1, 0);
+  m.cornerV.clear(), m.cornerVT.clear(), m.cornerVN.clear(), m.polyMaterial.clear(), m.polyLine.clear();
+  for (const Poly& p : polys) {
+    m.cornerV.insert(m.cornerV.end(), p.v.begin(), p.v.end());
+    m.cornerVT.insert(m.cornerVT.end(), p.vt.begin(), p.vt.end());
+    m.cornerVN.insert(m.cornerVN.end(), p.vn.begin(), p.vn.end());
+    m.polyStart.push_back(static_cast<int>(m.cornerV.size()));
+    m.polyMaterial.push_back(p.material);
+    m.polyLine.push_back(p.line);
+  }
+  if (!hasVT) m.cornerVT.assign(m.cornerV.size(), -1);
+  if (!hasVN) m.cornerVN.assign(m.cornerV.size(), -1);
+  r.facesAfter = m.nPolygons();
+  parts(polys, r.partsAfter);
+  m.headerComments.push_back("Repaired by SpinPaint:");
+  for (const std::string& line : r.lines()) m.headerComments.push_back("  " + line);
+  if (!r.changedAnything()) m.headerComments.back() += " nothing to repair";
+  out = std::move(m);
+  report = r;
+  return Status::success();
+}
+
+} // namespace spin
