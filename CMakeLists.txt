@@ -58,6 +58,7 @@ add_library(spin_core STATIC
   core/src/dirac.cpp
   core/src/spin_solver.cpp
   core/src/spin_solver_boundary.cpp
+  core/src/spin_solver_parts.cpp
   core/src/rho_source.cpp
   core/src/primitives.cpp
   core/src/solver_worker.cpp
@@ -136,6 +137,7 @@ add_executable(spinpaint-cli
   app/cli/cmd_flow.cpp
   app/cli/cmd_generate.cpp
   app/cli/cmd_info.cpp
+  app/cli/cmd_repair.cpp
   app/cli/cmd_project.cpp
   app/cli/cmd_spectrum.cpp
   app/cli/cmd_stats.cpp

@@ -9,6 +9,7 @@ add_executable(spin_core_tests
   core/test_obj_write.cpp
   core/test_tri_mesh.cpp
   core/test_mesh_repair.cpp
+  core/test_parts.cpp
   core/test_geometry.cpp
   core/test_dirac.cpp
   core/test_spin_solver.cpp
@@ -49,6 +50,7 @@ add_executable(spin_cli_tests cli/test_cli.cpp)
 target_link_libraries(spin_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(spin_cli_tests PRIVATE
   SPIN_CLI="$<TARGET_FILE:spinpaint-cli>"
+  SPIN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(spin_cli_tests spinpaint-cli)
 if(SPIN_BUILD_GUI)

@@ -159,15 +159,29 @@ Status loadBoundaryTangents(const Args& a, const TriMesh& mesh, SpinSolver& solv
   return readTangentFile(b.substr(5), mesh, T, options.targetTangents);
 }
 
-Status loadInput(const std::string& input, Loaded& l) {
+Status loadInput(const std::string& input, Loaded& l, const RepairOptions* repair) {
   double t0 = now();
   Status s = readObj(input, l.model);
   l.tRead = now() - t0;
   if (!s.ok()) return s;
   printWarnings(l.model);
   t0 = now();
-  s = buildTriMesh(l.model, *l.mesh);
+  if (repair) {
+    ObjModel fixed;
+    s = repairModel(l.model, *repair, fixed, l.repair);
+    if (!s.ok()) return s;
+    l.model = std::move(fixed);
+    l.repaired = true;
+    for (const std::string& line : l.repair.lines()) std::cerr << "spinpaint-cli: repair: " << line << "\n";
+  }
+  // Several parts are solved part by part; what blocks the solve is named, every kind of it.
+  s = buildTriMeshReporting(l.model, *l.mesh);
   l.tBuild = now() - t0;
+  if (s.ok() && !l.mesh->problems.empty()) {
+    const MeshReport& r = l.mesh->problems;
+    return Status::invalid(input + ": " + r.problems.front().examples.front().text + " (in all: " + r.summary() +
+                           "; --repair or spinpaint-cli repair fixes these)");
+  }
   return s;
 }
 
@@ -192,6 +206,66 @@ std::vector<Eigen::Vector3d> positionsInFileOrder(const ObjModel& model, const T
   std::vector<Eigen::Vector3d> out = model.positions;
   for (int v = 0; v < mesh.nVertices(); ++v) out[mesh.vertexToObj[v]] = positions.row(v).transpose();
   return out;
+}
+
+} // namespace spin::cli
+
+namespace spin::cli {
+
+const std::set<std::string> kRepairValueOptions = {"--weld-tolerance", "--min-part-faces", "--area-threshold"};
+const std::set<std::string> kRepairFlags = {"--weld", "--largest-part"};
+
+std::string parseRepairOptions(const Args& a, RepairOptions& o) {
+  o.weld = a.flags.count("--weld") > 0;
+  o.keepLargestPart = a.flags.count("--largest-part") > 0;
+  double x = 0;
+  if (a.has("--weld-tolerance")) {
+    if (!parseNumber(a.get("--weld-tolerance"), x) || x <= 0 || x >= 1)
+      return "--weld-tolerance is a fraction of the bounding box's diagonal in (0, 1)";
+    o.weldTolerance = x;
+    o.weld = true;
+  }
+  if (a.has("--min-part-faces")) {
+    if (!parseNumber(a.get("--min-part-faces"), x) || x < 0 || x > 1e9 || x != static_cast<int>(x))
+      return "--min-part-faces is a whole number of triangles";
+    o.minPartFaces = static_cast<int>(x);
+  }
+  if (a.has("--area-threshold")) {
+    if (!parseNumber(a.get("--area-threshold"), x) || x < 0 || x >= 1)
+      return "--area-threshold is a fraction of the mean triangle area in [0, 1)";
+    o.areaThreshold = x;
+  }
+  return "";
+}
+
+json problemsJson(const MeshReport& report) {
+  json list = json::array();
+  for (const MeshProblem& p : report.problems) {
+    json examples = json::array();
+    for (const ProblemExample& e : p.examples)
+      examples.push_back({{"text", e.text}, {"line", e.line}, {"vertices", e.objVertices}});
+    list.push_back(
+        {{"kind", problemKey(p.kind)}, {"title", problemTitle(p.kind)}, {"count", p.count}, {"examples", examples}});
+  }
+  return list;
+}
+
+json repairJson(const RepairReport& r) {
+  return {{"welded_vertices", r.weldedVertices},
+          {"dropped_repeated_vertex_faces", r.droppedRepeatedFaces},
+          {"dropped_zero_area_triangles", r.droppedZeroAreaTriangles},
+          {"dropped_non_manifold_edge_faces", r.droppedNonManifoldFaces},
+          {"flipped_faces", r.flippedFaces},
+          {"non_orientable_parts", r.nonOrientableParts},
+          {"dropped_non_orientable_faces", r.droppedNonOrientableFaces},
+          {"split_vertices", r.splitVertices},
+          {"dropped_parts", r.droppedParts},
+          {"dropped_part_faces", r.droppedPartFaces},
+          {"parts_before", r.partsBefore},
+          {"parts_after", r.partsAfter},
+          {"faces_before", r.facesBefore},
+          {"faces_after", r.facesAfter},
+          {"steps", r.lines()}};
 }
 
 } // namespace spin::cli

@@ -3,6 +3,7 @@
 // loading of a mesh and its rho. One file per command (cmd_*.cpp); main.cpp holds the command table.
 // Exit codes: 0 ok, 2 usage, 3 bad input, 4 solve failed, 5 output could not be written.
 
+#include "spin/mesh_repair.h"
 #include "spin/obj_io.h"
 #include "spin/spin_solver.h"
 #include "spin/status.h"
@@ -64,12 +65,25 @@ std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale
 Status loadBoundaryTangents(const Args& a, const TriMesh& mesh, SpinSolver& solver, SpinOptions& options);
 
 struct Loaded {
-  ObjModel model;
+  ObjModel model; // as repaired when a repair was asked for
+  bool repaired = false;
+  RepairReport repair;
   std::shared_ptr<TriMesh> mesh = std::make_shared<TriMesh>();
   Eigen::VectorXd rho;
   double tRead = 0, tBuild = 0, tRho = 0;
 };
-Status loadInput(const std::string& input, Loaded& l);
+/// Reads and checks the mesh; with `repair`, repairs the model first (the report's lines go to stderr).
+Status loadInput(const std::string& input, Loaded& l, const RepairOptions* repair = nullptr);
+
+// === Repair options (`repair`, and `apply --repair` / `--largest-part`): flags --weld, --largest-part; values
+// --weld-tolerance T, --min-part-faces N, --area-threshold T.
+extern const std::set<std::string> kRepairValueOptions, kRepairFlags;
+/// @return "" or what is wrong with the options
+std::string parseRepairOptions(const Args& a, RepairOptions& o);
+/// `problems` of info --json: [{kind, title, count, examples: [{text, line, vertices}]}]
+json problemsJson(const MeshReport& report);
+/// The repair's counts, as `repair --report` and apply's "repair" key write them.
+json repairJson(const RepairReport& r);
 /// rho from --rho-image (with the scale), --rho-file or the constant.
 Status loadRho(const Args& a, double scale, double rhoConst, Loaded& l);
 /// The positions of `model` with those of the mesh's vertices replaced (unused `v` keep theirs).
@@ -89,6 +103,7 @@ int cmdFlow(int argc, char** argv);
 int cmdValidate(int argc, char** argv);
 int cmdStats(int argc, char** argv);
 int cmdInfo(int argc, char** argv);
+int cmdRepair(int argc, char** argv);
 int cmdGenerate(int argc, char** argv);
 
 } // namespace spin::cli

@@ -12,9 +12,11 @@ namespace spin::cli {
 
 // === apply
 int cmdApply(int argc, char** argv) {
-  std::set<std::string> valueOptions = kSolveOptions;
+  std::set<std::string> valueOptions = kSolveOptions, flags = kRepairFlags;
   valueOptions.insert("-o");
-  const Args a = parseArgs(argc, argv, 2, valueOptions, {"--json"});
+  valueOptions.insert(kRepairValueOptions.begin(), kRepairValueOptions.end());
+  flags.insert({"--json", "--repair"});
+  const Args a = parseArgs(argc, argv, 2, valueOptions, flags);
   if (!a.error.empty()) return usageError(a.error);
   if (a.positional.size() != 1) return usageError("apply takes exactly one input mesh");
   if (!a.has("-o")) return usageError("apply needs -o OUT.obj");
@@ -27,8 +29,18 @@ int cmdApply(int argc, char** argv) {
   const bool asJson = a.flags.count("--json") > 0;
   const std::string input = a.positional[0], output = a.get("-o");
 
+  // --repair: every repair step; --largest-part alone: only that.
+  RepairOptions repair;
+  if (const std::string bad = parseRepairOptions(a, repair); !bad.empty()) return usageError(bad);
+  const bool repairing = a.flags.count("--repair") > 0;
+  if (!repairing) {
+    repair.dropDegenerate = repair.fixNonManifoldEdges = repair.orient = repair.splitNonManifoldVertices = false;
+    if (a.flags.count("--weld") || a.has("--weld-tolerance") || a.has("--min-part-faces") || a.has("--area-threshold"))
+      return usageError("the repair options need --repair");
+  }
+
   Loaded l;
-  Status s = loadInput(input, l);
+  Status s = loadInput(input, l, repairing || repair.keepLargestPart ? &repair : nullptr);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
   s = loadRho(a, scale, rhoConst, l);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
@@ -78,6 +90,7 @@ int cmdApply(int argc, char** argv) {
             {"residual_floor", r.residualFloor},
             {"iterations", r.iterations},
             {"converged", r.converged},
+            {"repair", l.repaired ? repairJson(l.repair) : json()},
             {"shift", r.shift},
             {"poisson_residual", r.poissonResidual},
             {"integrability_residual", r.integrabilityResidual},

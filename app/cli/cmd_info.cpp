@@ -16,7 +16,9 @@ int cmdInfo(int argc, char** argv) {
   if (a.positional.size() != 1) return usageError("info takes one mesh");
   ObjModel model;
   TriMesh mesh;
-  const Status s = loadMesh(a.positional[0], model, mesh);
+  // What draws is described, problems and all (only what stops drawing is an error).
+  Status s = readObj(a.positional[0], model);
+  if (s.ok()) s = buildTriMeshReporting(model, mesh);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
   printWarnings(model);
   json j = meshJson(mesh);
@@ -26,6 +28,8 @@ int cmdInfo(int argc, char** argv) {
   j["unused_vertices"] = static_cast<int>(model.positions.size()) - mesh.nVertices();
   j["polygons"] = model.nPolygons();
   j["materials"] = model.materialNames;
+  j["problems"] = problemsJson(mesh.problems);
+  j["solvable"] = mesh.solvable();
   if (a.flags.count("--json")) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -34,6 +38,12 @@ int cmdInfo(int argc, char** argv) {
     std::printf("  %d boundary loops, genus %d, Euler characteristic %d, %s texture coordinates, area %.6g\n",
                 mesh.nBoundaryLoops(), mesh.genus, mesh.eulerCharacteristic, mesh.hasUV ? "with" : "without",
                 j["area"].get<double>());
+    if (mesh.nComponents > 1) std::printf("  %d parts\n", mesh.nComponents);
+    for (const MeshProblem& p : mesh.problems.problems) {
+      std::printf("  %d %s, e.g.\n", p.count, problemTitle(p.kind));
+      for (const ProblemExample& e : p.examples) std::printf("    %s\n", e.text.c_str());
+    }
+    if (!mesh.problems.empty()) std::printf("  (spinpaint-cli repair fixes these)\n");
   }
   return kExitOk;
 }

@@ -23,7 +23,8 @@ const Command kCommands[] = {
      "  spinpaint-cli apply IN.obj -o OUT.obj (--rho-image IMG [--scale S] | --rho-file F | --rho-const C)\n"
      "                [--variant standard|generalized|spinxform] [--place original|unit] [--tolerance T]\n"
      "                [--max-iterations N] [--boundary free|keep|rotate:DEGREES|flatten|file:PATH|mesh:PATH]\n"
-     "                [--boundary-edges soft|exact|weighted:K] [--boundary-tangent central|outgoing] [--json]\n"},
+     "                [--boundary-edges soft|exact|weighted:K] [--boundary-tangent central|outgoing]\n"
+     "                [--repair [the repair options]] [--largest-part] [--json]\n"},
 #ifdef SPIN_HAVE_RENDER
     {"render", cmdRender,
      "  spinpaint-cli render IN.obj -o OUT.png [--deformed-with] [the apply options: --rho-image IMG | --rho-file F |\n"
@@ -47,6 +48,9 @@ const Command kCommands[] = {
      "                gnuplot; Figures 7, 15, 16 bottom, 17: meshes, targets, results and editor scripts)\n"},
     {"stats", cmdStats, "  spinpaint-cli stats ORIGINAL.obj DEFORMED.obj [--json]\n"},
     {"info", cmdInfo, "  spinpaint-cli info IN.obj [--json]\n"},
+    {"repair", cmdRepair,
+     "  spinpaint-cli repair IN.obj -o OUT.obj [--report REPORT.json] [--weld] [--weld-tolerance T] [--largest-part]\n"
+     "                [--min-part-faces N] [--area-threshold T] [--json]\n"},
     {"generate", cmdGenerate,
      "  spinpaint-cli generate uv-sphere|icosphere|cube-sphere [--resolution N] -o OUT.obj\n"
      "  spinpaint-cli generate bumps-image [--resolution PIXELS] -o OUT.png\n"

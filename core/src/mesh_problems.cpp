@@ -6,22 +6,32 @@ namespace spin {
 
 const char* problemKey(ProblemKind kind) {
   switch (kind) {
-  case ProblemKind::RepeatedVertex: return "repeated_vertex";
-  case ProblemKind::ZeroArea: return "zero_area";
-  case ProblemKind::NonManifoldEdge: return "non_manifold_edge";
-  case ProblemKind::InconsistentOrientation: return "inconsistent_orientation";
-  case ProblemKind::NonManifoldVertex: return "non_manifold_vertex";
+  case ProblemKind::RepeatedVertex:
+    return "repeated_vertex";
+  case ProblemKind::ZeroArea:
+    return "zero_area";
+  case ProblemKind::NonManifoldEdge:
+    return "non_manifold_edge";
+  case ProblemKind::InconsistentOrientation:
+    return "inconsistent_orientation";
+  case ProblemKind::NonManifoldVertex:
+    return "non_manifold_vertex";
   }
   return "unknown";
 }
 
 const char* problemTitle(ProblemKind kind) {
   switch (kind) {
-  case ProblemKind::RepeatedVertex: return "faces that repeat a vertex";
-  case ProblemKind::ZeroArea: return "zero-area faces";
-  case ProblemKind::NonManifoldEdge: return "edges shared by more than two faces";
-  case ProblemKind::InconsistentOrientation: return "edges with inconsistent orientation";
-  case ProblemKind::NonManifoldVertex: return "non-manifold vertices";
+  case ProblemKind::RepeatedVertex:
+    return "faces that repeat a vertex";
+  case ProblemKind::ZeroArea:
+    return "zero-area faces";
+  case ProblemKind::NonManifoldEdge:
+    return "edges shared by more than two faces";
+  case ProblemKind::InconsistentOrientation:
+    return "edges with inconsistent orientation";
+  case ProblemKind::NonManifoldVertex:
+    return "non-manifold vertices";
   }
   return "problems";
 }
@@ -34,7 +44,8 @@ int MeshReport::count(ProblemKind kind) const {
 
 std::string MeshReport::summary() const {
   std::string s;
-  for (const MeshProblem& p : problems) s += (s.empty() ? "" : ", ") + std::to_string(p.count) + " " + problemTitle(p.kind);
+  for (const MeshProblem& p : problems)
+    s += (s.empty() ? "" : ", ") + std::to_string(p.count) + " " + problemTitle(p.kind);
   return s;
 }
 

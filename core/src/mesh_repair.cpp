@@ -18,8 +18,8 @@ namespace spin {
 bool RepairOptions::operator==(const RepairOptions& o) const {
   return dropDegenerate == o.dropDegenerate && areaThreshold == o.areaThreshold &&
          fixNonManifoldEdges == o.fixNonManifoldEdges && orient == o.orient &&
-         splitNonManifoldVertices == o.splitNonManifoldVertices && weld == o.weld &&
-         weldTolerance == o.weldTolerance && keepLargestPart == o.keepLargestPart && minPartFaces == o.minPartFaces;
+         splitNonManifoldVertices == o.splitNonManifoldVertices && weld == o.weld && weldTolerance == o.weldTolerance &&
+         keepLargestPart == o.keepLargestPart && minPartFaces == o.minPartFaces;
 }
 
 bool RepairReport::changedAnything() const {
@@ -35,15 +35,15 @@ std::vector<std::string> RepairReport::lines() const {
   add(weldedVertices, "welded " + std::to_string(weldedVertices) + " coincident vertices");
   add(droppedRepeatedFaces, "dropped " + std::to_string(droppedRepeatedFaces) + " faces that repeat a vertex");
   add(droppedZeroAreaTriangles, "dropped " + std::to_string(droppedZeroAreaTriangles) + " zero-area triangles");
-  add(droppedNonManifoldFaces, "dropped " + std::to_string(droppedNonManifoldFaces) +
-                                   " faces on edges shared by more than two faces");
+  add(droppedNonManifoldFaces,
+      "dropped " + std::to_string(droppedNonManifoldFaces) + " faces on edges shared by more than two faces");
   add(flippedFaces, "flipped " + std::to_string(flippedFaces) + " faces to orient their parts consistently");
   add(nonOrientableParts, "left out " + std::to_string(nonOrientableParts) + " non-orientable parts (" +
                               std::to_string(droppedNonOrientableFaces) + " faces)");
   add(splitVertices,
       "split non-manifold vertices: " + std::to_string(splitVertices) + " vertices added, one per extra fan");
-  add(droppedParts, "dropped " + std::to_string(droppedParts) + " parts (" + std::to_string(droppedPartFaces) +
-                        " faces)");
+  add(droppedParts,
+      "dropped " + std::to_string(droppedParts) + " parts (" + std::to_string(droppedPartFaces) + " faces)");
   return l;
 }
 
@@ -68,10 +68,13 @@ struct Sets {
   }
 };
 
-// Polygon half-edges sorted by undirected edge: groups of equal key are the edges.
+// Polygon half-edges sorted by undirected edge: groups of equal key are the edges. The diagonals of a
+// polygon's fan (corner 0 to corner k) are edges of the triangle mesh too, so they are in the list, once in
+// each direction with corner -1: another face on a diagonal makes it an edge of three faces.
 struct HalfEdge {
   uint64_t key;
-  int poly, corner; // from corner `corner` to the next
+  int poly, corner; // from corner `corner` to the next; -1: a fan diagonal
+  int from;         // the vertex it leaves
   bool operator<(const HalfEdge& o) const {
     return key != o.key ? key < o.key : (poly != o.poly ? poly < o.poly : corner < o.corner);
   }
@@ -79,15 +82,22 @@ struct HalfEdge {
 
 std::vector<HalfEdge> halfEdges(const std::vector<Poly>& polys) {
   std::vector<HalfEdge> h;
+  auto add = [&](int p, int corner, uint32_t a, uint32_t b) {
+    h.push_back({(static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b), p, corner, static_cast<int>(a)});
+  };
   for (int p = 0; p < static_cast<int>(polys.size()); ++p) {
     const auto& v = polys[p].v;
-    for (int k = 0; k < static_cast<int>(v.size()); ++k) {
-      const uint32_t a = v[k], b = v[(k + 1) % v.size()];
-      h.push_back({(static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b), p, k});
-    }
+    const int n = static_cast<int>(v.size());
+    for (int k = 0; k < n; ++k) add(p, k, v[k], v[(k + 1) % n]);
+    for (int k = 2; k + 1 < n; ++k) add(p, -1, v[0], v[k]), add(p, -1, v[k], v[0]);
   }
   std::sort(h.begin(), h.end());
   return h;
+}
+
+// Two half-edges of one polygon: a fan diagonal, inside the polygon.
+bool inside(const std::vector<HalfEdge>& h, size_t i, size_t j) {
+  return j - i == 2 && h[i].poly == h[i + 1].poly;
 }
 
 template <class Fn>
@@ -98,10 +108,6 @@ void forEachEdge(const std::vector<HalfEdge>& h, Fn&& fn) {
     fn(i, j);
     i = j;
   }
-}
-
-int from(const std::vector<Poly>& polys, const HalfEdge& e) {
-  return polys[e.poly].v[e.corner];
 }
 
 std::vector<Poly> keep(const std::vector<Poly>& polys, const std::vector<char>& alive) {
@@ -251,10 +257,12 @@ void dropNonManifoldEdgeFaces(std::vector<Poly>& polys, RepairReport& r) {
   }
 }
 
+// Reverses the corner order but keeps the first corner, so the fan triangulation keeps its triangles (a
+// polygon's degenerate-free fan from corner 0 stays degenerate-free).
 void reverse(Poly& p) {
-  std::reverse(p.v.begin(), p.v.end());
-  std::reverse(p.vt.begin(), p.vt.end());
-  std::reverse(p.vn.begin(), p.vn.end());
+  std::reverse(p.v.begin() + 1, p.v.end());
+  std::reverse(p.vt.begin() + 1, p.vt.end());
+  std::reverse(p.vn.begin() + 1, p.vn.end());
 }
 
 void orient(const std::vector<Eigen::Vector3d>& x, std::vector<Poly>& polys, RepairReport& r) {
@@ -264,8 +272,8 @@ void orient(const std::vector<Eigen::Vector3d>& x, std::vector<Poly>& polys, Rep
   std::vector<char> open(polys.size(), 0);
   forEachEdge(h, [&](size_t i, size_t j) {
     if (j - i == 1) open[h[i].poly] = 1;
-    if (j - i != 2) return;
-    const bool same = from(polys, h[i]) == from(polys, h[i + 1]);
+    if (j - i != 2 || inside(h, i, j)) return;
+    const bool same = h[i].from == h[i + 1].from;
     next[h[i].poly].push_back({h[i + 1].poly, same});
     next[h[i + 1].poly].push_back({h[i].poly, same});
   });
@@ -329,12 +337,12 @@ void splitVertices(std::vector<Eigen::Vector3d>& positions, std::vector<int>& po
   Sets fans(static_cast<size_t>(cornerStart.back()));
   const auto h = halfEdges(polys);
   forEachEdge(h, [&](size_t i, size_t j) {
-    if (j - i != 2) return;
+    if (j - i != 2 || inside(h, i, j) || h[i].corner < 0 || h[i + 1].corner < 0) return;
     const HalfEdge &a = h[i], &b = h[i + 1];
     const int na = static_cast<int>(polys[a.poly].v.size()), nb = static_cast<int>(polys[b.poly].v.size());
     const int a0 = cornerStart[a.poly] + a.corner, a1 = cornerStart[a.poly] + (a.corner + 1) % na;
     const int b0 = cornerStart[b.poly] + b.corner, b1 = cornerStart[b.poly] + (b.corner + 1) % nb;
-    if (from(polys, a) != from(polys, b)) {
+    if (a.from != b.from) {
       fans.unite(a0, b1), fans.unite(a1, b0);
     } else { // not oriented (orientation left out of the repair)
       fans.unite(a0, b0), fans.unite(a1, b1);

@@ -174,6 +174,14 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh) : d_(std::make_uniqu
     d.setup = Status::invalid("the mesh has no faces");
     return;
   }
+  if (!m.problems.empty()) {
+    d.setup = Status::invalid("the mesh needs a repair before it can be solved: " + m.problems.summary());
+    return;
+  }
+  if (m.nComponents > 1) {
+    setUpParts();
+    return;
+  }
   Stopwatch sw;
   d.faceArea = faceAreas(m.V, m.F);
   d.vertexArea = vertexAreas(m.V, m.F);
@@ -215,16 +223,30 @@ const TriMesh& SpinSolver::mesh() const {
   return *d_->mesh;
 }
 Eigen::MatrixX3d SpinSolver::boundaryTangents(BoundaryTangent kind) const {
-  return d_->tangents(kind);
+  if (!parts_) return d_->tangents(kind);
+  Eigen::MatrixX3d T = Eigen::MatrixX3d::Zero(d_->mesh->nVertices(), 3);
+  for (const Parts::Part& p : parts_->parts) {
+    if (!p.solver) continue;
+    const Eigen::MatrixX3d t = p.solver->boundaryTangents(kind);
+    for (size_t i = 0; i < p.vertices.size(); ++i) T.row(p.vertices[i]) = t.row(i);
+  }
+  return T;
 }
 void SpinSolver::resetWarmStart() {
   d_->haveLambda = false;
+  if (parts_)
+    for (Parts::Part& p : parts_->parts)
+      if (p.solver) p.solver->resetWarmStart();
 }
 void SpinSolver::setBoundarySchurLimit(int boundaryVertices) {
   d_->schurLimit = boundaryVertices;
+  if (parts_)
+    for (Parts::Part& p : parts_->parts)
+      if (p.solver) p.solver->setBoundarySchurLimit(boundaryVertices);
 }
 
 SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel) {
+  if (parts_) return solveParts(rho, options, cancel, PartCall::Solve);
   Internals& d = *d_;
   SpinResult result;
   if (!d.setup.ok()) return result.status = d.setup, result;
@@ -346,6 +368,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
 }
 
 SpinResult SpinSolver::reconstruct(const Eigen::MatrixX4d& lambda, const SpinOptions& options) {
+  if (parts_) return reconstructParts(lambda, options);
   Internals& d = *d_;
   SpinResult result;
   if (!d.setup.ok()) return result.status = d.setup, result;
@@ -361,6 +384,7 @@ SpinResult SpinSolver::reconstruct(const Eigen::MatrixX4d& lambda, const SpinOpt
 }
 
 SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel) {
+  if (parts_) return solveParts(rho, options, cancel, PartCall::Preview);
   Internals& d = *d_;
   // Under a boundary condition (Sec. 5.7) the preview steps with the last boundary solve's factor (the free
   // factor and the plain reconstruction would show the free boundary's surface); without one yet, it solves.

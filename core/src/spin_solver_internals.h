@@ -284,4 +284,15 @@ struct SpinSolver::Internals {
   void finish(const Eigen::VectorXcd& lambdaComplex, const SpinOptions& options, SpinResult& result, Stopwatch& sw);
 };
 
+// A mesh of several parts (spin_solver_parts.cpp).
+struct SpinSolver::Parts {
+  struct Part {
+    std::shared_ptr<TriMesh> mesh;
+    std::vector<int> vertices, faces;   // the part's vertex / face i is the whole mesh's vertices[i] / faces[i]
+    std::unique_ptr<SpinSolver> solver; // null for a rigid part
+    double area = 0;
+  };
+  std::vector<Part> parts;
+};
+
 } // namespace spin

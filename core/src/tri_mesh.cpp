@@ -271,7 +271,7 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out, MeshReport*
       const int t1 = h1 / 3, k1 = h1 % 3, t2 = h2 / 3, k2 = h2 % 3;
       corners.unite(3 * t1 + k1, 3 * t2 + (k2 + 1) % 3); // at a
       corners.unite(3 * t1 + (k1 + 1) % 3, 3 * t2 + k2); // at b
-    } else if (j - i == 2) { // inconsistently oriented: the fan still goes on across the edge
+    } else if (j - i == 2) {                          // inconsistently oriented: the fan still goes on across the edge
       const int h1 = keys[i].he, h2 = keys[i + 1].he; // both a->b
       const int t1 = h1 / 3, k1 = h1 % 3, t2 = h2 / 3, k2 = h2 % 3;
       corners.unite(3 * t1 + k1, 3 * t2 + k2);

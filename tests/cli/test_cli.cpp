@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <sys/wait.h>
 
@@ -295,7 +296,6 @@ TEST_F(Cli, BadInputExitsThreeAndWritesNothing) {
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\n", "repeats vertex"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n", "non-manifold edge"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 3 4\n", "inconsistent orientation"},
-      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 0 0\nv 6 0 0\nv 5 1 0\nf 1 2 3\nf 4 5 6\n", "connected components"},
       {"v 0 0 0\nv 1 0 0\nf 1 2\n", "fewer than 3"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n", "texture coordinate"},
   };
@@ -331,6 +331,56 @@ TEST_F(Cli, BadInputExitsThreeAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out("never.obj")));
   // stats needs the same mesh twice.
   EXPECT_EQ(cli("stats " + out("uv.obj") + " " + out("ico.obj")).code, 3);
+}
+
+// Meshes with problems: info lists every kind with counts (and exits 0: the mesh draws), apply refuses with the
+// first and the totals, repair writes a mesh that solves and a report of its steps, apply --repair does both in
+// one go; a mesh of two parts is solved part by part.
+TEST_F(Cli, InfoReportsProblemsAndRepairFixesThem) {
+  const std::string data = SPIN_TEST_DATA_DIR;
+  CliRun r = cli("info " + data + "/zero_area.obj --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["solvable"].get<bool>());
+  std::map<std::string, int> counts;
+  for (const auto& p : j["problems"]) {
+    counts[p["kind"].get<std::string>()] = p["count"].get<int>();
+    EXPECT_FALSE(p["examples"].empty());
+    EXPECT_GT(p["examples"][0]["line"].get<int>(), 0);
+  }
+  EXPECT_EQ(counts["zero_area"], 2);
+  EXPECT_EQ(counts["repeated_vertex"], 1);
+
+  r = cli("apply " + data + "/zero_area.obj --rho-const 0 -o " + out("never.obj"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("in all: 1 faces that repeat a vertex, 2 zero-area faces"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out("never.obj")));
+
+  r = cli("repair " + data + "/flipped_part.obj -o " + out("fixed.obj") + " --report " + out("report.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(std::ifstream(out("report.json")));
+  EXPECT_EQ(j["flipped_faces"].get<int>(), 32);
+  EXPECT_FALSE(j["problems_before"].empty());
+  EXPECT_TRUE(j["problems_after"].empty());
+  r = cli("info " + out("fixed.obj") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["solvable"].get<bool>());
+
+  r = cli("apply " + data + "/zero_area.obj --rho-const 0 --repair --json -o " + out("za.obj"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["repair"]["dropped_zero_area_triangles"].get<int>(), 2);
+  EXPECT_EQ(j["faces"].get<int>(), 200);
+  EXPECT_NE(r.err.find("repair: dropped 2 zero-area triangles"), std::string::npos) << r.err;
+
+  r = cli("apply " + data + "/two_parts.obj --rho-const 0.3 --json -o " + out("two.obj"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["components"].get<int>(), 2);
+  r = cli("apply " + data + "/two_parts.obj --rho-const 0.3 --largest-part --json -o " + out("one.obj"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["components"].get<int>(), 1);
+  EXPECT_EQ(cli("apply " + data + "/two_parts.obj --rho-const 0 --weld -o " + out("x.obj")).code, 2); // needs --repair
 }
 
 TEST_F(Cli, UnwritableOutputExitsFiveAndLeavesNothing) {

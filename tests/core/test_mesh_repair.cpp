@@ -67,10 +67,10 @@ TEST(MeshProblems, EachIrregularMeshReportsItsKind) {
     ProblemKind kind;
     int atLeast;
   };
-  for (const Case& c : {Case{"flipped_part.obj", ProblemKind::InconsistentOrientation, 16},
-                        Case{"bowtie.obj", ProblemKind::NonManifoldVertex, 1},
-                        Case{"fin.obj", ProblemKind::NonManifoldEdge, 1},
-                        Case{"mobius.obj", ProblemKind::InconsistentOrientation, 1}}) {
+  for (const Case& c :
+       {Case{"flipped_part.obj", ProblemKind::InconsistentOrientation, 16},
+        Case{"bowtie.obj", ProblemKind::NonManifoldVertex, 1}, Case{"fin.obj", ProblemKind::NonManifoldEdge, 1},
+        Case{"mobius.obj", ProblemKind::InconsistentOrientation, 1}}) {
     const TriMesh t = reporting(read(c.file));
     EXPECT_GE(t.problems.count(c.kind), c.atLeast) << c.file << ": " << t.problems.summary();
     EXPECT_FALSE(t.solvable()) << c.file;

@@ -121,6 +121,16 @@ struct UpdateTimes {
   double total() const { return assembly + factorization + iterations + poisson + quality; }
 };
 
+/// One connected part of a mesh of several (SpinResult::parts).
+struct PartStats {
+  int faces = 0;
+  bool rigid = false; // fewer than kMinPartFaces triangles: left as it is
+  double qMean = 1, qMax = 1;
+  double eigenvalue = 0, eigenResidual = 0;
+  bool converged = true;
+  int iterations = 0;
+};
+
 struct SpinResult {
   Status status;
   Eigen::MatrixX3d positions;       // #V by 3 (TriMesh order), placed as asked
@@ -136,13 +146,19 @@ struct SpinResult {
   double boundaryEdgeWeight = 0;    // the weight the boundary edges' directions got (infinite: exact; 0: none)
   bool preview = false;             // from preview(): previous factor, fixed number of steps
   Eigen::VectorXd qcPerFace;        // #F quasi-conformal error (Sec. 6.1)
-  double qMean = 1, qMax = 1;
+  double qMean = 1, qMax = 1;       // area-weighted mean over every part, and the largest
   UpdateTimes times;
+  std::vector<PartStats> parts; // a mesh of several parts: each part's own (empty for one part)
 };
+
+/// A mesh of several connected parts is solved part by part: each part its own eigenproblem and factor, placed
+/// by its own best similarity in the original frame (Placement::Original; Unit normalises the assembled result),
+/// so the model stays assembled. Parts below this many triangles stay rigid.
+constexpr int kMinPartFaces = 4;
 
 class SpinSolver {
 public:
-  /// Does the per-mesh set-up; check setupStatus() before solving.
+  /// Does the per-mesh set-up (per part for a mesh of several); check setupStatus() before solving.
   explicit SpinSolver(std::shared_ptr<const TriMesh> mesh);
   ~SpinSolver();
   SpinSolver(const SpinSolver&) = delete;
@@ -182,7 +198,14 @@ public:
 
 private:
   struct Internals;
+  struct Parts; // spin_solver_parts.cpp
   std::unique_ptr<Internals> d_;
+  std::unique_ptr<Parts> parts_;
+  void setUpParts();
+  enum class PartCall { Solve, Preview };
+  SpinResult solveParts(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel,
+                        PartCall call);
+  SpinResult reconstructParts(const Eigen::MatrixX4d& lambda, const SpinOptions& options);
 };
 
 } // namespace spin

@@ -43,8 +43,8 @@ struct TriMesh {
   int nEdges() const { return static_cast<int>(edges.rows()); }
   int nBoundaryLoops() const { return static_cast<int>(boundaryLoops.size()); }
   bool closed() const { return boundaryLoops.empty(); }
-  /// Nothing stops a solve: no problems and one connected part.
-  bool solvable() const { return problems.empty() && nComponents == 1; }
+  /// Nothing stops a solve (several parts are solved part by part).
+  bool solvable() const { return problems.empty(); }
 };
 
 /// Builds and validates the mesh of an OBJ model. Checks, each with a message naming the file, line and

@@ -1,0 +1,199 @@
+// A mesh of several connected parts: one SpinSolver per part (each its own eigenproblem, factor and
+// placement), results assembled in the whole mesh's numbering. Parts below kMinPartFaces triangles are rigid.
+
+#include "spin/geometry.h"
+#include "spin/spin_solver.h"
+
+#include "spin_solver_internals.h"
+
+#include <algorithm>
+#include <string>
+
+namespace spin {
+
+void SpinSolver::setUpParts() {
+  const TriMesh& m = *d_->mesh;
+  parts_ = std::make_unique<Parts>();
+  Stopwatch sw;
+  std::vector<std::vector<int>> faces(m.nComponents);
+  for (int f = 0; f < m.nFaces(); ++f) faces[m.faceComponent[f]].push_back(f);
+  std::vector<int> local(m.nVertices(), -1);
+  const Eigen::VectorXd area = faceAreas(m.V, m.F);
+  for (int k = 0; k < m.nComponents; ++k) {
+    Parts::Part part;
+    part.faces = faces[k];
+    for (int f : part.faces) part.area += area[f];
+    for (int f : part.faces)
+      for (int j = 0; j < 3; ++j)
+        if (local[m.F(f, j)] < 0)
+          local[m.F(f, j)] = static_cast<int>(part.vertices.size()), part.vertices.push_back(m.F(f, j));
+    Eigen::MatrixX3d V(part.vertices.size(), 3);
+    Eigen::MatrixX3i F(part.faces.size(), 3);
+    for (size_t i = 0; i < part.vertices.size(); ++i) V.row(i) = m.V.row(part.vertices[i]);
+    for (size_t i = 0; i < part.faces.size(); ++i)
+      for (int j = 0; j < 3; ++j) F(i, j) = local[m.F(part.faces[i], j)];
+    for (int v : part.vertices) local[v] = -1;
+    if (static_cast<int>(part.faces.size()) >= kMinPartFaces) {
+      part.mesh = std::make_shared<TriMesh>();
+      const Status s = buildTriMesh(V, F, *part.mesh);
+      if (!s.ok()) {
+        d_->setup = Status::invalid("part " + std::to_string(k + 1) + " of " + std::to_string(m.nComponents) + ": " +
+                                    s.message);
+        return;
+      }
+      part.solver = std::make_unique<SpinSolver>(part.mesh);
+      if (!part.solver->setupStatus().ok()) {
+        d_->setup = Status::fail(part.solver->setupStatus().code,
+                                 "part " + std::to_string(k + 1) + ": " + part.solver->setupStatus().message);
+        return;
+      }
+      const SetupTimes& t = part.solver->setupTimes();
+      d_->setupTimes.pattern += t.pattern, d_->setupTimes.analysis += t.analysis,
+          d_->setupTimes.laplacian += t.laplacian;
+    }
+    parts_->parts.push_back(std::move(part));
+  }
+  (void)sw;
+}
+
+namespace {
+
+// The whole mesh's result from the parts' (positions, lambda and quality scattered; statistics combined).
+struct Assembly {
+  SpinResult result;
+  double areaSum = 0, qSum = 0;
+  explicit Assembly(const TriMesh& m) {
+    result.positions = m.V;
+    result.lambda = Eigen::MatrixX4d::Zero(m.nVertices(), 4);
+    result.lambda.col(0).setOnes(); // rigid parts: lambda = 1
+    result.qcPerFace = Eigen::VectorXd::Ones(m.nFaces());
+    result.converged = true;
+    result.qMax = 1;
+  }
+  void add(const std::vector<int>& vertices, const std::vector<int>& faces, double area, const SpinResult* r) {
+    PartStats p;
+    p.faces = static_cast<int>(faces.size());
+    p.rigid = r == nullptr;
+    if (r) {
+      for (size_t i = 0; i < vertices.size(); ++i) {
+        result.positions.row(vertices[i]) = r->positions.row(i);
+        result.lambda.row(vertices[i]) = r->lambda.row(i);
+      }
+      for (size_t i = 0; i < faces.size() && r->qcPerFace.size(); ++i) result.qcPerFace[faces[i]] = r->qcPerFace[i];
+      p.qMean = r->qMean, p.qMax = r->qMax, p.eigenvalue = r->eigenvalue, p.eigenResidual = r->eigenResidual;
+      p.converged = r->converged, p.iterations = r->iterations;
+      const bool first =
+          std::none_of(result.parts.begin(), result.parts.end(), [](const PartStats& s) { return !s.rigid; });
+      if (first) result.eigenvalue = r->eigenvalue, result.residualFloor = r->residualFloor, result.shift = r->shift;
+      result.eigenResidual = std::max(result.eigenResidual, r->eigenResidual);
+      result.poissonResidual = std::max(result.poissonResidual, r->poissonResidual);
+      result.integrabilityResidual = std::max(result.integrabilityResidual, r->integrabilityResidual);
+      result.iterations += r->iterations;
+      result.converged = result.converged && r->converged;
+      result.boundaryEdgeWeight = std::max(result.boundaryEdgeWeight, r->boundaryEdgeWeight);
+      result.preview = result.preview || r->preview;
+      const UpdateTimes& t = r->times;
+      result.times.assembly += t.assembly, result.times.factorization += t.factorization;
+      result.times.iterations += t.iterations, result.times.poisson += t.poisson, result.times.quality += t.quality;
+      result.qMax = std::max(result.qMax, r->qMax);
+    }
+    qSum += p.qMean * area;
+    areaSum += area;
+    result.parts.push_back(p);
+  }
+  SpinResult finish(const SpinOptions& options) {
+    result.qMean = areaSum > 0 ? qSum / areaSum : 1;
+    if (options.placement == Placement::Unit) { // the assembled model, as Unit places one surface
+      const Eigen::RowVector3d c = result.positions.colwise().mean();
+      result.positions.rowwise() -= c;
+      result.positions /= result.positions.rowwise().norm().maxCoeff();
+    }
+    return std::move(result);
+  }
+};
+
+std::string partPrefix(size_t k, size_t n) {
+  return "part " + std::to_string(k + 1) + " of " + std::to_string(n) + ": ";
+}
+
+} // namespace
+
+SpinResult SpinSolver::solveParts(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel,
+                                  PartCall call) {
+  const TriMesh& m = *d_->mesh;
+  SpinResult failed;
+  if (!d_->setup.ok()) return failed.status = d_->setup, failed;
+  if (rho.size() != m.nFaces())
+    return failed.status = Status::invalid("rho has " + std::to_string(rho.size()) + " values but the mesh has " +
+                                           std::to_string(m.nFaces()) + " faces"),
+           failed;
+  const bool given = options.boundary == BoundaryCondition::Given;
+  if (given && options.targetTangents.size() != static_cast<size_t>(m.nVertices()))
+    return failed.status = Status::invalid("the target tangents need one entry per vertex"), failed;
+  SpinOptions partOptions = options;
+  if (partOptions.placement == Placement::Unit) partOptions.placement = Placement::Original;
+  Assembly all(m);
+  Status worst = Status::success();
+  const size_t n = parts_->parts.size();
+  for (size_t k = 0; k < n; ++k) {
+    Parts::Part& part = parts_->parts[k];
+    if (!part.solver) {
+      all.add(part.vertices, part.faces, part.area, nullptr);
+      continue;
+    }
+    Eigen::VectorXd r(part.faces.size());
+    for (size_t i = 0; i < part.faces.size(); ++i) r[i] = rho[part.faces[i]];
+    if (given) {
+      partOptions.targetTangents.resize(part.vertices.size());
+      for (size_t i = 0; i < part.vertices.size(); ++i)
+        partOptions.targetTangents[i] = options.targetTangents[part.vertices[i]];
+    }
+    // A closed part ignores a boundary condition, an open one follows it.
+    const SpinResult res = call == PartCall::Preview ? part.solver->preview(r, partOptions, cancel)
+                                                     : part.solver->solve(r, partOptions, cancel);
+    if (res.status.code == StatusCode::NotConverged) {
+      worst = Status::fail(res.status.code, partPrefix(k, n) + res.status.message);
+    } else if (!res.status.ok()) {
+      SpinResult out;
+      out.status = Status::fail(res.status.code, res.status.code == StatusCode::Cancelled
+                                                     ? res.status.message
+                                                     : partPrefix(k, n) + res.status.message);
+      return out;
+    }
+    all.add(part.vertices, part.faces, part.area, &res);
+  }
+  SpinResult out = all.finish(options);
+  out.status = worst;
+  return out;
+}
+
+SpinResult SpinSolver::reconstructParts(const Eigen::MatrixX4d& lambda, const SpinOptions& options) {
+  const TriMesh& m = *d_->mesh;
+  SpinResult failed;
+  if (!d_->setup.ok()) return failed.status = d_->setup, failed;
+  if (lambda.rows() != m.nVertices() || !lambda.allFinite())
+    return failed.status = Status::invalid("lambda needs one finite quaternion per vertex"), failed;
+  SpinOptions partOptions = options;
+  if (partOptions.placement == Placement::Unit) partOptions.placement = Placement::Original;
+  Assembly all(m);
+  const size_t n = parts_->parts.size();
+  for (size_t k = 0; k < n; ++k) {
+    Parts::Part& part = parts_->parts[k];
+    if (!part.solver) {
+      all.add(part.vertices, part.faces, part.area, nullptr);
+      continue;
+    }
+    Eigen::MatrixX4d l(part.vertices.size(), 4);
+    for (size_t i = 0; i < part.vertices.size(); ++i) l.row(i) = lambda.row(part.vertices[i]);
+    const SpinResult res = part.solver->reconstruct(l, partOptions);
+    if (!res.status.ok()) {
+      SpinResult out;
+      out.status = Status::fail(res.status.code, partPrefix(k, n) + res.status.message);
+      return out;
+    }
+    all.add(part.vertices, part.faces, part.area, &res);
+  }
+  return all.finish(options);
+}
+
+} // namespace spin
