@@ -11,6 +11,8 @@ flat in float vMask;
 uniform int uMode; // 0 texture, 1 checker, 2 grid, 3 rho, 4 quasi-conformal, 5 smooth, 6 flat
 uniform sampler2D uTexture;
 uniform bool uHasTexture;
+uniform bool uHasColor; // a material's Kd, in the texture view where it has no texture
+uniform vec3 uColor;
 uniform float uUVScale;
 uniform float uRhoRange;
 uniform bool uWireframe;
@@ -48,6 +50,8 @@ void main() {
   vec3 base;
   if (uMode == 0 && uHasTexture) {
     base = texture(uTexture, vUV).rgb;
+  } else if (uMode == 0 && uHasColor) {
+    base = uColor;
   } else if (uMode == 0 || uMode == 1) {
     base = mix(vec3(0.93, 0.91, 0.86), vec3(0.85, 0.33, 0.10), checker(vUV));
   } else if (uMode == 2) {

@@ -70,6 +70,7 @@ if(SPIN_BUILD_GUI)
   target_include_directories(spin_render_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
   target_compile_definitions(spin_render_tests PRIVATE
     SPIN_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/golden"
+    SPIN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   spin_warnings(spin_render_tests)
   gtest_discover_tests(spin_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS headless)

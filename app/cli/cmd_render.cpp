@@ -57,11 +57,8 @@ int cmdRender(int argc, char** argv) {
   Status s = loadInput(a.positional[0], l);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
   req.mesh = l.mesh.get();
-  for (const std::string& t : l.model.diffuseTextures)
-    if (!t.empty()) {
-      req.texturePath = t;
-      break;
-    }
+  req.materials = render::materialsOf(l.model);
+  req.faceMaterial = render::faceMaterialsOf(l.model, *l.mesh);
   SpinResult result;
   if (nSources) {
     s = loadRho(a, scale, rhoConst, l);

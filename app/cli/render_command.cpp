@@ -14,9 +14,10 @@ Status renderToPng(const RenderRequest& r, const std::string& path, std::string*
   auto renderer = render::Renderer::create(&error);
   if (!renderer) return Status::fail(StatusCode::InternalError, error);
   renderer->setMesh(*r.mesh);
-  if (!r.texturePath.empty()) {
-    const Status t = renderer->setTexture(r.texturePath);
-    if (!t.ok() && warning) *warning = t.message;
+  if (!r.faceMaterial.empty()) {
+    const std::vector<std::string> w = renderer->setMaterials(r.materials, r.faceMaterial);
+    for (const std::string& line : w)
+      if (warning) *warning += (warning->empty() ? "" : "\n") + line;
   }
   if (r.deformed) renderer->updatePositions(render::Surface::Deformed, *r.deformed);
   if (r.rho.size() == r.mesh->nFaces()) renderer->setRho(r.rho);

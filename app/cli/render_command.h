@@ -12,10 +12,11 @@ namespace spin::cli {
 
 struct RenderRequest {
   const TriMesh* mesh = nullptr;
-  std::string texturePath;                    // "" for none
-  const Eigen::MatrixX3d* deformed = nullptr; // nullptr: only the original surface exists
-  Eigen::VectorXd rho;                        // per face, may be empty
-  Eigen::VectorXd quality;                    // per face, may be empty
+  std::vector<render::MaterialDraw> materials; // the texture view's materials (render::materialsOf)
+  std::vector<int> faceMaterial;               // per triangle, -1 for none
+  const Eigen::MatrixX3d* deformed = nullptr;  // nullptr: only the original surface exists
+  Eigen::VectorXd rho;                         // per face, may be empty
+  Eigen::VectorXd quality;                     // per face, may be empty
   render::DrawOptions options;
   bool sideBySide = false; // original left, deformed right, same camera
   int width = 800, height = 600;

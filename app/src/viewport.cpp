@@ -225,13 +225,11 @@ void Viewport::upload() {
   const bool fresh = uploadedMesh_ != doc_.meshVersion;
   if (fresh) {
     renderer_->setMesh(*doc_.mesh);
-    MeshInfo& info = doc_.info;
-    if (!info.texturePath.empty() && !info.textureMissing) {
-      const Status t = renderer_->setTexture(info.texturePath);
-      if (!t.ok()) {
-        info.textureMissing = true;
-        messages_.warning(t.message);
-      }
+    // Every material its own texture or Kd colour; one that cannot be read shows the checker.
+    for (const std::string& w :
+         renderer_->setMaterials(render::materialsOf(doc_.model), render::faceMaterialsOf(doc_.model, *doc_.mesh))) {
+      doc_.info.textureMissing = true;
+      messages_.warning(w);
     }
     uploadedMesh_ = doc_.meshVersion;
     uploadedRho_ = uploadedMask_ = uploadedDeformed_ = uploadedTarget_ = ~std::uint64_t(0);

@@ -523,6 +523,11 @@ Status readObjImpl(const std::string& path, ObjModel& out) {
 
   // map_Kd relative to the folder of the .mtl that defines the material; "" when missing (with a warning).
   m.diffuseTextures.assign(m.materialNames.size(), std::string());
+  m.diffuseColors.assign(m.materialNames.size(), Eigen::Vector3d::Zero());
+  for (size_t i = 0; i < materials.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      m.diffuseColors[i][k] =
+          std::isfinite(materials[i].diffuse[k]) ? std::clamp<double>(materials[i].diffuse[k], 0, 1) : 0;
   for (size_t i = 0; i < materials.size(); ++i) {
     const std::string& tex = materials[i].diffuse_texname;
     if (tex.empty()) continue;

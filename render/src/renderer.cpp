@@ -106,6 +106,22 @@ struct Renderer::Internals {
   int nLineCorners = 0;
   GLuint texture = 0;
   int nCorners = 0;
+  // Materials (setMaterials): the corners grouped by material in an index buffer, one range per material.
+  struct Range {
+    int first = 0, count = 0; // in corners of the index buffer
+    GLuint texture = 0;       // 0: none
+    bool hasColor = false;
+    float color[3] = {1, 1, 1};
+  };
+  std::vector<Range> ranges;
+  std::vector<GLuint> materialTextures;
+  GLuint indexBuffer = 0;
+  void clearMaterials() {
+    if (!materialTextures.empty())
+      glDeleteTextures(static_cast<GLsizei>(materialTextures.size()), materialTextures.data());
+    materialTextures.clear();
+    ranges.clear();
+  }
   Eigen::MatrixX3i F;
   float rhoMaxAbs = 0;
   bool hasTexture = false;
@@ -212,6 +228,8 @@ Renderer::~Renderer() {
   glDeleteVertexArrays(1, &d_->overlayVao);
   glDeleteBuffers(1, &d_->overlayBuffer);
   if (d_->texture) glDeleteTextures(1, &d_->texture);
+  d_->clearMaterials();
+  glDeleteBuffers(1, &d_->indexBuffer);
 }
 
 std::unique_ptr<Renderer> Renderer::create(std::string* error) {
@@ -237,6 +255,7 @@ std::unique_ptr<Renderer> Renderer::create(std::string* error) {
   glGenBuffers(1, &d.rhoBuffer);
   glGenBuffers(1, &d.qualityBuffer);
   glGenBuffers(1, &d.maskBuffer);
+  glGenBuffers(1, &d.indexBuffer);
   glGenVertexArrays(1, &d.overlayVao);
   glGenBuffers(1, &d.overlayBuffer);
   glBindVertexArray(d.overlayVao);
@@ -313,7 +332,102 @@ void Renderer::setMesh(const TriMesh& mesh) {
   clearTexture();
 }
 
+namespace {
+// Reads an image into a new mipmapped texture; 0 and a reason when it cannot be read.
+GLuint loadTexture(const std::string& path, std::string& reason) {
+  int w = 0, h = 0, channels = 0;
+  stbi_set_flip_vertically_on_load(1); // OpenGL's v = 0 is the image's bottom row
+  stbi_uc* pixels = stbi_load(path.c_str(), &w, &h, &channels, 4);
+  stbi_set_flip_vertically_on_load(0);
+  if (!pixels) {
+    reason = stbi_failure_reason() ? stbi_failure_reason() : "unreadable";
+    return 0;
+  }
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  stbi_image_free(pixels);
+  return t;
+}
+} // namespace
+
+std::vector<MaterialDraw> materialsOf(const ObjModel& model) {
+  std::vector<MaterialDraw> out(model.materialNames.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (i < model.diffuseTextures.size()) out[i].texturePath = model.diffuseTextures[i];
+    if (i < model.diffuseColors.size() && model.diffuseColors[i].maxCoeff() > 0) {
+      out[i].hasColor = true;
+      for (int k = 0; k < 3; ++k) out[i].color[k] = static_cast<float>(model.diffuseColors[i][k]);
+    }
+  }
+  return out;
+}
+
+std::vector<int> faceMaterialsOf(const ObjModel& model, const TriMesh& mesh) {
+  std::vector<int> out(mesh.nFaces(), -1);
+  for (int f = 0; f < mesh.nFaces(); ++f) {
+    const int p = f < static_cast<int>(mesh.faceToPolygon.size()) ? mesh.faceToPolygon[f] : -1;
+    if (p >= 0 && p < static_cast<int>(model.polyMaterial.size())) out[f] = model.polyMaterial[p];
+  }
+  return out;
+}
+
+std::vector<std::string> Renderer::setMaterials(const std::vector<MaterialDraw>& materials,
+                                                const std::vector<int>& faceMaterial) {
+  Internals& d = *d_;
+  std::vector<std::string> warnings;
+  d.clearMaterials();
+  d.hasTexture = false;
+  const int nF = d.nCorners / 3;
+  if (static_cast<int>(faceMaterial.size()) != nF) return {"the material list does not match the mesh"};
+  const int nM = static_cast<int>(materials.size());
+  // Corners grouped by material: range 0 is "no material" (-1), then each material in order.
+  std::vector<int> count(nM + 1, 0);
+  for (int m : faceMaterial) ++count[(m >= 0 && m < nM) ? m + 1 : 0];
+  std::vector<int> start(nM + 2, 0);
+  for (int k = 0; k <= nM; ++k) start[k + 1] = start[k] + count[k];
+  std::vector<GLuint> index(static_cast<size_t>(d.nCorners));
+  std::vector<int> at(start.begin(), start.end() - 1);
+  for (int f = 0; f < nF; ++f) {
+    const int k = (faceMaterial[f] >= 0 && faceMaterial[f] < nM) ? faceMaterial[f] + 1 : 0;
+    for (int c = 0; c < 3; ++c) index[3 * static_cast<size_t>(at[k]) + c] = static_cast<GLuint>(3 * f + c);
+    ++at[k];
+  }
+  for (int s = 0; s < 3; ++s) {
+    glBindVertexArray(d.vao[s]);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.indexBuffer);
+  }
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, index.size() * sizeof(GLuint), index.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  for (int k = 0; k <= nM; ++k) {
+    if (count[k] == 0) continue;
+    Internals::Range r;
+    r.first = 3 * start[k], r.count = 3 * count[k];
+    if (k > 0) {
+      const MaterialDraw& m = materials[k - 1];
+      if (!m.texturePath.empty()) {
+        std::string reason;
+        r.texture = loadTexture(m.texturePath, reason);
+        if (r.texture)
+          d.materialTextures.push_back(r.texture);
+        else
+          warnings.push_back(m.texturePath + ": cannot read texture (" + reason + "): its faces show the checker");
+      }
+      r.hasColor = m.hasColor;
+      std::copy(m.color, m.color + 3, r.color);
+    }
+    d.ranges.push_back(r);
+  }
+  return warnings;
+}
+
 Status Renderer::setTexture(const std::string& path) {
+  d_->clearMaterials();
   int w = 0, h = 0, channels = 0;
   stbi_set_flip_vertically_on_load(1); // OpenGL's v = 0 is the image's bottom row
   stbi_uc* pixels = stbi_load(path.c_str(), &w, &h, &channels, 4);
@@ -333,9 +447,10 @@ Status Renderer::setTexture(const std::string& path) {
 
 void Renderer::clearTexture() {
   d_->hasTexture = false;
+  d_->clearMaterials();
 }
 bool Renderer::hasTexture() const {
-  return d_->hasTexture;
+  return d_->hasTexture || !d_->materialTextures.empty();
 }
 
 void Renderer::updatePositions(Surface surface, const Eigen::MatrixX3d& positions) {
@@ -402,8 +517,26 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
   }
   glUniform1i(glGetUniformLocation(d.meshProgram, "uTexture"), 0);
+  glUniform1i(glGetUniformLocation(d.meshProgram, "uHasColor"), 0);
   glBindVertexArray(d.vao[static_cast<int>(o.surface)]);
-  glDrawArrays(GL_TRIANGLES, 0, d.nCorners);
+  if (o.view == View::Texture && !d.ranges.empty()) {
+    for (const Internals::Range& r : d.ranges) { // each material its own texture or colour
+      glUniform1i(glGetUniformLocation(d.meshProgram, "uHasTexture"), r.texture ? 1 : 0);
+      glUniform1i(glGetUniformLocation(d.meshProgram, "uHasColor"), r.hasColor ? 1 : 0);
+      glUniform3fv(glGetUniformLocation(d.meshProgram, "uColor"), 1, r.color);
+      glBindTexture(GL_TEXTURE_2D, r.texture);
+      if (r.texture) {
+        const GLint wrap = o.textureRepeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
+      }
+      glDrawElements(GL_TRIANGLES, r.count, GL_UNSIGNED_INT,
+                     reinterpret_cast<void*>(static_cast<std::uintptr_t>(r.first) * sizeof(GLuint)));
+    }
+    glUniform1i(glGetUniformLocation(d.meshProgram, "uHasColor"), 0);
+  } else {
+    glDrawArrays(GL_TRIANGLES, 0, d.nCorners);
+  }
   glBindVertexArray(0);
   if (o.ghost && d.hasTarget && o.surface != Surface::Target) {
     // The target over the surface, translucent and flat-coloured: depth-tested, not written, blended.

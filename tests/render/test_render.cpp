@@ -304,6 +304,53 @@ TEST_F(RenderTest, TheGhostShowsTheTargetOverTheSurface) {
   EXPECT_EQ(draw(o).rgba, plain.rgba);
 }
 
+// Every material drawn with its own map: tests/data/two_parts.obj is a checker-textured sphere (red and yellow
+// squares, a PPM) and a sphere whose material has only Kd (blue). The left half of the picture has red and
+// yellow and no blue, the right half blue and neither; without the texture file the textured sphere falls back to
+// the checker (a warning), the blue one stays blue.
+TEST_F(RenderTest, EachMaterialIsDrawnWithItsOwnTextureOrColour) {
+  ObjModel model;
+  ASSERT_TRUE(readObj(std::string(SPIN_TEST_DATA_DIR) + "/two_parts.obj", model).ok());
+  TriMesh parts;
+  ASSERT_TRUE(buildTriMeshReporting(model, parts).ok());
+  renderer_->setMesh(parts);
+  EXPECT_TRUE(renderer_->setMaterials(materialsOf(model), faceMaterialsOf(model, parts)).empty());
+  camera_.azimuth = 0;
+  camera_.elevation = 0;
+  camera_.frame({0, 0, 0}, 2.2f);
+  DrawOptions o;
+  o.surface = Surface::Original;
+  o.view = View::Texture;
+  const Image img = draw(o);
+  auto count = [&](int x0, int x1, auto&& is) {
+    int n = 0;
+    for (int y = 0; y < kSize; ++y)
+      for (int x = x0; x < x1; ++x) n += is(img.at(x, y));
+    return n;
+  };
+  const auto red = [](const std::uint8_t* p) { return p[0] > 120 && p[1] < 60 && p[2] < 60; };
+  const auto yellow = [](const std::uint8_t* p) { return p[0] > 120 && p[1] > 100 && p[2] < 60; };
+  const auto blue = [](const std::uint8_t* p) { return p[2] > 120 && p[0] < 80 && p[2] > p[1] + 40; };
+  EXPECT_GT(count(0, kSize / 2, red), 100);
+  EXPECT_GT(count(0, kSize / 2, yellow), 100);
+  EXPECT_EQ(count(0, kSize / 2, blue), 0);
+  EXPECT_GT(count(kSize / 2, kSize, blue), 500);
+  EXPECT_EQ(count(kSize / 2, kSize, red) + count(kSize / 2, kSize, yellow), 0);
+  compareWithGolden("two_materials", img);
+
+  // A texture that cannot be read: a warning, and the checker on its faces (no red, no yellow).
+  std::vector<MaterialDraw> missing = materialsOf(model);
+  missing[0].texturePath = kOut + "/nothing_here.png";
+  EXPECT_EQ(renderer_->setMaterials(missing, faceMaterialsOf(model, parts)).size(), 1u);
+  const Image fallback = draw(o);
+  int redLeft = 0, blueRight = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize / 2; ++x)
+      redLeft += red(fallback.at(x, y)), blueRight += blue(fallback.at(x + kSize / 2, y));
+  EXPECT_EQ(redLeft, 0);
+  EXPECT_GT(blueRight, 500);
+}
+
 // Lines over a surface: a red ring around the sphere's equator, seen from above the equator, is full red where
 // it passes in front of the sphere and faint where the sphere hides it; no lines, no change.
 TEST_F(RenderTest, LinesAreDepthTestedAndFaintWhereHidden) {

@@ -27,11 +27,12 @@ struct ObjModel {
   std::vector<int> polyMaterial;                // per polygon, index into materialNames, -1 for none
   std::vector<int> polyLine;                    // per polygon, 1-based line of its `f` (0 when generated)
 
-  std::vector<std::string> mtllibs;         // `mtllib` names as written in the file (relative to its folder)
-  std::vector<std::string> materialNames;   // as used by `usemtl`
-  std::vector<std::string> diffuseTextures; // per material: `map_Kd` resolved to a path, "" when none
-  std::vector<std::string> warnings;        // things worth telling the user that did not stop the load
-  std::vector<std::string> headerComments;  // lines writeObj puts in its comment header (what a repair did)
+  std::vector<std::string> mtllibs;           // `mtllib` names as written in the file (relative to its folder)
+  std::vector<std::string> materialNames;     // as used by `usemtl`
+  std::vector<std::string> diffuseTextures;   // per material: `map_Kd` resolved to a path, "" when none
+  std::vector<Eigen::Vector3d> diffuseColors; // per material: `Kd` (zero when the material sets none)
+  std::vector<std::string> warnings;          // things worth telling the user that did not stop the load
+  std::vector<std::string> headerComments;    // lines writeObj puts in its comment header (what a repair did)
 
   int nPolygons() const { return static_cast<int>(polyStart.size()) - 1; }
   bool hasTexcoords() const; // true when every corner of every polygon has a `vt`

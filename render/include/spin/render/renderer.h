@@ -77,6 +77,16 @@ struct DrawOptions {
   std::shared_ptr<const LineSet> lines;
 };
 
+/// How the Texture view draws one material: its texture, else its colour, else the checker.
+struct MaterialDraw {
+  std::string texturePath; // "" for none
+  bool hasColor = false;
+  float color[3] = {1, 1, 1};
+};
+/// The materials of a model (map_Kd, else a non-black Kd) and each triangle's index among them (-1: none).
+std::vector<MaterialDraw> materialsOf(const ObjModel& model);
+std::vector<int> faceMaterialsOf(const ObjModel& model, const TriMesh& mesh);
+
 /// Pixel rectangle to draw into, in the current framebuffer (origin bottom-left, as glViewport).
 struct Viewport {
   int x = 0, y = 0, width = 0, height = 0;
@@ -95,6 +105,11 @@ public:
   /// and returns InvalidInput when the file cannot be read.
   Status setTexture(const std::string& path);
   void clearTexture();
+  /// Every material drawn with its own texture or colour in the Texture view (replaces setTexture's one
+  /// texture): faceMaterial has one entry per triangle (-1: the checker). A texture that cannot be read is a
+  /// warning (returned) and its faces get the checker.
+  std::vector<std::string> setMaterials(const std::vector<MaterialDraw>& materials,
+                                        const std::vector<int>& faceMaterial);
   bool hasTexture() const;
 
   /// New positions of one surface (#V by 3, TriMesh order): re-uploads positions and normals only.
