@@ -190,6 +190,7 @@ if(SPIN_BUILD_GUI)
     app/src/tools/solver_panel.cpp
     app/src/tools/spectrum_tool.cpp
     app/src/tools/boundary_tool.cpp
+    app/src/tools/mesh_problems_tool.cpp
     app/src/tools/boundary_tool_view.cpp
     app/src/tools/boundary_tool_script.cpp)
   target_include_directories(spin_editor PUBLIC app/src)

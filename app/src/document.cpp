@@ -68,7 +68,8 @@ MeshInfo describe(const ObjModel& model, const TriMesh& m, std::vector<std::stri
 
 } // namespace
 
-Status prepareMesh(const std::string& path, PreparedMesh& out, const std::function<bool(const char*)>& progress) {
+Status prepareMesh(const std::string& path, PreparedMesh& out, const std::function<bool(const char*)>& progress,
+                   const std::optional<RepairOptions>& repair) {
   const auto goOn = [&](const char* stage) { return !progress || progress(stage); };
   const auto cancelled = [] { return Status::fail(StatusCode::Cancelled, "opening the mesh was cancelled"); };
   PreparedMesh p;
@@ -76,15 +77,23 @@ Status prepareMesh(const std::string& path, PreparedMesh& out, const std::functi
   if (!goOn("reading")) return cancelled();
   Status s = readObj(path, p.model);
   if (!s.ok()) return s;
+  if (repair) {
+    if (!goOn("repairing")) return cancelled();
+    ObjModel fixed;
+    s = repairModel(p.model, *repair, fixed, p.repairReport);
+    if (!s.ok()) return s;
+    p.model = std::move(fixed);
+    p.repair = repair;
+  }
   if (!goOn("checking")) return cancelled();
   auto mesh = std::make_shared<TriMesh>();
-  s = buildTriMesh(p.model, *mesh);
+  s = buildTriMeshReporting(p.model, *mesh);
   if (!s.ok()) return s;
   if (!goOn("building picking structures")) return cancelled();
   p.warnings = p.model.warnings;
   p.info = describe(p.model, *mesh, p.warnings);
   p.bvh = TriangleBvh(mesh->V, mesh->F);
-  p.painter = std::make_unique<BrushPainter>(*mesh); // refers to *mesh, which the shared_ptr keeps in place
+  p.painter = std::make_shared<BrushPainter>(*mesh); // refers to *mesh, which the shared_ptr keeps in place
   p.mesh = std::move(mesh);
   out = std::move(p);
   return Status::success();
@@ -203,7 +212,7 @@ void Document::cancelPreview() {
   dirty = previewWasDirty_;
 }
 
-void Document::adopt(PreparedMesh p) {
+void Document::adopt(PreparedMesh p, bool keepHistory) {
   previewBase_.reset();
   previewOwner_ = nullptr;
   path = std::move(p.path);
@@ -212,9 +221,15 @@ void Document::adopt(PreparedMesh p) {
   info = std::move(p.info);
   bvh = std::move(p.bvh);
   painter = std::move(p.painter);
+  repair = std::move(p.repair);
+  repairReport = p.repairReport;
   ++meshVersion;
-  dirty = false;
-  history.clear(); // rho of another mesh cannot come back
+  if (keepHistory) {
+    markEdited();
+  } else {
+    dirty = false;
+    history.clear(); // rho of another mesh cannot come back
+  }
   mask.resize(0);
   boundary = BoundarySpec{};
   boundaryChanged();
@@ -228,6 +243,22 @@ void Document::adopt(PreparedMesh p) {
   rhoChanged();
   maskChanged();
   deformedChanged();
+}
+
+PreparedMesh Document::takeMesh() {
+  PreparedMesh p;
+  p.path = path;
+  p.model = std::move(model);
+  p.mesh = std::move(mesh);
+  p.info = info;
+  p.bvh = std::move(bvh);
+  p.painter = std::move(painter);
+  p.repair = repair;
+  p.repairReport = repairReport;
+  model = ObjModel();
+  mesh.reset();
+  painter.reset();
+  return p;
 }
 
 const Eigen::MatrixX3d& Document::boundaryTangents(BoundaryTangent kind) const {

@@ -10,6 +10,7 @@
 #include "spin/boundary_edit.h"
 #include "spin/brush.h"
 #include "spin/bvh.h"
+#include "spin/mesh_repair.h"
 #include "spin/obj_io.h"
 #include "spin/rho_source.h"
 #include "spin/spin_solver.h"
@@ -48,14 +49,19 @@ struct PreparedMesh {
   std::shared_ptr<const TriMesh> mesh;
   MeshInfo info;
   TriangleBvh bvh;                       // ray casts on the original surface
-  std::unique_ptr<BrushPainter> painter; // adjacency, centroids and areas for the brush
+  std::shared_ptr<BrushPainter> painter; // adjacency, centroids and areas for the brush
   std::vector<std::string> warnings;     // of the reader, and a missing texture
+  std::optional<RepairOptions> repair;   // the repair made on the file as read (sessions repeat it)
+  RepairReport repairReport;             // what it did
 };
 
-/// Reads, validates and prepares a mesh. `progress` (optional) hears the stage ("reading", "checking", "picking
-/// structures") and may return false to stop between stages (then Cancelled). Thread-safe: touches nothing else.
+/// Reads, checks and prepares a mesh; with `repair`, repairs the model as read first. A mesh with problems that
+/// block the solve (mesh->problems) is prepared all the same: it draws, and waits for a repair. `progress`
+/// (optional) hears the stage ("reading", "repairing", "checking", "picking structures") and may return false
+/// to stop between stages (then Cancelled). Thread-safe: touches nothing else.
 Status prepareMesh(const std::string& path, PreparedMesh& out,
-                   const std::function<bool(const char* stage)>& progress = nullptr);
+                   const std::function<bool(const char* stage)>& progress = nullptr,
+                   const std::optional<RepairOptions>& repair = std::nullopt);
 
 /// The grayscale image rho was read from (SpinXForm's mapping through the UVs) and its scale.
 struct RhoImageSource {
@@ -73,10 +79,13 @@ struct DocumentState {
   double scale = 5.0;
   Eigen::VectorXd mask; // empty: no mask
   BoundarySpec boundary;
+  // A repair's step: the whole mesh before it (or after it, on the redo side); null for other edits.
+  std::shared_ptr<PreparedMesh> mesh;
   std::size_t bytes() const {
     return static_cast<std::size_t>(rho.size() + mask.size()) * sizeof(double) +
            boundary.handles.size() * sizeof(BoundaryHandle) +
-           (boundary.base ? boundary.base->size() * sizeof(Eigen::Vector3d) : 0);
+           (boundary.base ? boundary.base->size() * sizeof(Eigen::Vector3d) : 0) +
+           (mesh && mesh->mesh ? static_cast<std::size_t>(mesh->mesh->nFaces()) * 400 : 0); // model, BVH, brush
   }
 };
 
@@ -90,6 +99,9 @@ public:
   std::optional<DocumentState> undo(DocumentState current);
   std::optional<DocumentState> redo(DocumentState current);
   void clear() { undo_.clear(), redo_.clear(); }
+  /// What undo / redo would restore (nullptr when nothing).
+  const DocumentState* nextUndo() const { return undo_.empty() ? nullptr : &undo_.back(); }
+  const DocumentState* nextRedo() const { return redo_.empty() ? nullptr : &redo_.back(); }
   std::size_t undoDepth() const { return undo_.size(); }
   std::size_t redoDepth() const { return redo_.size(); }
 
@@ -106,7 +118,9 @@ public:
   std::uint64_t meshVersion = 0; // bumped by every successful load
   MeshInfo info;
   TriangleBvh bvh;                       // of the original surface
-  std::unique_ptr<BrushPainter> painter; // per mesh
+  std::shared_ptr<BrushPainter> painter; // per mesh
+  std::optional<RepairOptions> repair;   // the repair made on the file (none: the file as it is)
+  RepairReport repairReport;
   bool loaded() const { return mesh != nullptr; }
   /// The mesh file's folder ("." without a mesh) and name without its extension ("spinpaint" without one), and
   /// a file beside it named stem + suffix: where the dialogs propose to save.
@@ -157,7 +171,7 @@ public:
   /// Before an undoable edit: saves the state in the history and marks the document edited.
   void beginEdit();
   void markEdited() { dirty = true, ++editCount; }
-  DocumentState state() const { return {rho, gain, image.scale, mask, boundary}; }
+  DocumentState state() const { return {rho, gain, image.scale, mask, boundary, nullptr}; }
   /// Puts a state back (rho, gain, scale, mask, boundary) and marks the document edited.
   void restore(DocumentState state);
   bool undo();
@@ -176,8 +190,11 @@ public:
   void applyPreview();
   void cancelPreview();
 
-  /// Takes a prepared mesh: a new meshVersion, rho = 0 (or the rho image's rho), no solution, no history.
-  void adopt(PreparedMesh prepared);
+  /// Takes a prepared mesh: a new meshVersion, rho = 0 (or the rho image's rho), no solution, no history
+  /// (`keepHistory`: a repair or its undo, which hold the other mesh in the history).
+  void adopt(PreparedMesh prepared, bool keepHistory = false);
+  /// Moves the mesh out (for the history of a repair); adopt() puts one back.
+  PreparedMesh takeMesh();
   /// rho from the loaded image at the current scale (zeros without one). @return the image's failure, if any
   Status recomputeRhoFromImage();
 

@@ -8,6 +8,7 @@
 #include "tools/filters_tool.h"
 #include "tools/flow_tool.h"
 #include "tools/mask_tool.h"
+#include "tools/mesh_problems_tool.h"
 #include "tools/projection_tool.h"
 #include "tools/rho_source_tool.h"
 #include "tools/solver_panel.h"
@@ -35,6 +36,7 @@ Editor::Editor(EditorSettings settings)
   auto brush = std::make_unique<BrushTool>(parts);
   rhoSource_ = rhoSource.get();
   brush_ = brush.get();
+  tools_.push_back(std::make_unique<MeshProblemsTool>(parts, [this](const RepairOptions& o) { return repairMesh(o); }));
   tools_.push_back(std::move(rhoSource));
   tools_.push_back(std::move(brush));
   tools_.push_back(std::make_unique<MaskTool>(parts, *brush_));
@@ -240,19 +242,31 @@ Status Editor::openMesh(const std::string& path) {
   return Status::success();
 }
 
-void Editor::adopt(PreparedMesh prepared) {
+void Editor::adopt(PreparedMesh prepared, bool keepHistory) {
   solve_.meshChanged(); // a solve of the old mesh must not land on the new one
   const std::vector<std::string> warnings = std::move(prepared.warnings);
-  doc_.adopt(std::move(prepared));
+  doc_.adopt(std::move(prepared), keepHistory);
   for (const std::unique_ptr<Tool>& t : tools_) t->meshChanged();
   for (const std::string& w : warnings) messages_.warning(w);
   const Status r = doc_.recomputeRhoFromImage();
   if (!r.ok()) messages_.warning(r.message);
+  if (keepHistory) { // a repair or its undo: the same model, the camera stays; the caller says what happened
+    const render::OrbitCamera camera = viewport_.camera;
+    viewport_.meshChanged();
+    viewport_.camera = camera;
+    viewport_.keepCamera();
+    return;
+  }
   viewport_.meshChanged();
   const Status recent = recent_.add(doc_.path);
   if (!recent.ok()) messages_.warning(recent.message);
   messages_.info("opened " + fileName(doc_.path) + ": " + std::to_string(doc_.info.nVertices) + " vertices, " +
-                 std::to_string(doc_.info.nFaces) + " faces");
+                 std::to_string(doc_.info.nFaces) + " faces" +
+                 (doc_.info.nComponents > 1 ? " in " + std::to_string(doc_.info.nComponents) + " parts" : ""));
+  if (!doc_.mesh->solvable()) panelOpening_["Mesh problems"] = true;
+  if (!doc_.mesh->solvable())
+    messages_.warning(fileName(doc_.path) + " opens, but painting and solving wait for a repair: " +
+                      doc_.mesh->problems.summary() + " (Mesh problems panel)");
   solve_.edited(false);
 }
 
@@ -417,6 +431,8 @@ std::optional<Eigen::Vector3d> Editor::snapToSurface(const Eigen::Vector3d& p) c
 bool Editor::undo() {
   if (!doc_.loaded() || (doc_.history.undoDepth() == 0 && !doc_.anyPreviewOpen())) return false;
   if (brush_->stroking()) brush_->endStroke();
+  const DocumentState* next = doc_.history.nextUndo();
+  if (!doc_.anyPreviewOpen() && next && next->mesh) return swapMesh(true);
   if (!doc_.undo()) return false;
   solve_.requestSolve();
   return true;
@@ -425,9 +441,51 @@ bool Editor::undo() {
 bool Editor::redo() {
   if (!doc_.loaded() || doc_.history.redoDepth() == 0) return false;
   if (brush_->stroking()) brush_->endStroke();
+  const DocumentState* next = doc_.history.nextRedo();
+  if (!doc_.anyPreviewOpen() && next && next->mesh) return swapMesh(false);
   if (!doc_.redo()) return false;
   solve_.requestSolve();
   return true;
+}
+
+// A repair's undo or redo: the mesh of the other side of it comes back from the history whole (no re-reading),
+// with the rest of its state.
+bool Editor::swapMesh(bool undo) {
+  DocumentState current = doc_.state();
+  current.mesh = std::make_shared<PreparedMesh>(doc_.takeMesh());
+  std::optional<DocumentState> s = undo ? doc_.history.undo(std::move(current)) : doc_.history.redo(std::move(current));
+  SPIN_ASSERT(s && s->mesh, "a repair's step holds its mesh");
+  PreparedMesh mesh = std::move(*s->mesh);
+  s->mesh.reset();
+  adopt(std::move(mesh), true);
+  doc_.restore(std::move(*s));
+  solve_.requestSolve();
+  return true;
+}
+
+Status Editor::repairMesh(const RepairOptions& options) {
+  if (!doc_.loaded()) return Status::invalid("no mesh to repair");
+  // The repair is made on the file as read (so a session can make it again), not on an earlier repair.
+  PreparedMesh repaired;
+  const Status s = prepareMesh(doc_.path, repaired, nullptr, options);
+  if (!s.ok()) {
+    messages_.error("repair: " + s.message);
+    return s;
+  }
+  if (brush_->stroking()) brush_->endStroke();
+  if (doc_.anyPreviewOpen()) doc_.applyPreview();
+  DocumentState before = doc_.state();
+  before.mesh = std::make_shared<PreparedMesh>(doc_.takeMesh());
+  doc_.history.push(std::move(before));
+  const RepairReport report = repaired.repairReport;
+  const std::string left = repaired.mesh->problems.summary();
+  adopt(std::move(repaired), true);
+  std::string done;
+  for (const std::string& line : report.lines()) done += (done.empty() ? "" : "; ") + line;
+  messages_.info("repaired " + fileName(doc_.path) + ": " + (done.empty() ? "nothing to repair" : done));
+  if (!left.empty()) messages_.warning("still to repair: " + left);
+  solve_.requestSolve();
+  return Status::success();
 }
 
 // === Sessions
@@ -442,6 +500,7 @@ SessionData Editor::sessionData() const {
   if (doc_.mask.size() == d.nFaces) d.mask = doc_.mask;
   d.rhoImagePath = doc_.image.loaded ? doc_.image.path : std::string();
   d.rhoScale = doc_.image.scale;
+  d.repair = doc_.repair;
   for (const std::unique_ptr<Tool>& t : tools_) t->saveSession(d);
   return d;
 }

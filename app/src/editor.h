@@ -161,6 +161,8 @@ public:
   // History
   bool undo();
   bool redo();
+  /// Repairs the open mesh (the file as read, with these options): one undoable step, kept in sessions.
+  Status repairMesh(const RepairOptions& options);
   std::size_t undoDepth() const { return doc_.history.undoDepth(); }
   std::size_t redoDepth() const { return doc_.history.redoDepth(); }
   static constexpr std::size_t kHistoryBytes = History::kBytes;
@@ -215,7 +217,8 @@ private:
   void applySession(SessionData session, PreparedMesh mesh) override;
   void askSessionPath(std::function<void(const std::string&)> then) override;
 
-  void adopt(PreparedMesh mesh);
+  void adopt(PreparedMesh mesh, bool keepHistory = false);
+  bool swapMesh(bool undo);
   void defineActions();
   void addScriptCommands();
   void drawMenuBar();

@@ -153,6 +153,18 @@ Status writeSession(const std::string& path, const SessionData& s) {
   if (!s.rhoImagePath.empty()) j["rho_image"] = s.rhoImagePath;
   j["rho_scale"] = s.rhoScale;
   j["brush"] = toJson(s.brush, s.brushEnabled);
+  if (s.repair) {
+    const RepairOptions& o = *s.repair;
+    j["repair"] = {{"drop_degenerate", o.dropDegenerate},
+                   {"area_threshold", o.areaThreshold},
+                   {"fix_non_manifold_edges", o.fixNonManifoldEdges},
+                   {"orient", o.orient},
+                   {"split_non_manifold_vertices", o.splitNonManifoldVertices},
+                   {"weld", o.weld},
+                   {"weld_tolerance", o.weldTolerance},
+                   {"largest_part", o.keepLargestPart},
+                   {"min_part_faces", o.minPartFaces}};
+  }
   // solver.boundary for older readers; the "boundary" object is what this version reads back.
   int boundary = s.solver.boundary == BoundaryCondition::Keep     ? 1
                  : s.solver.boundary == BoundaryCondition::Rotate ? 2
@@ -265,6 +277,21 @@ Status readSessionFields(const std::string& path, SessionData& out) {
   }
   if (!r.ok()) return Status::invalid(r.error());
 
+  if (const json* rp = r.find("repair", false)) {
+    Reader rr(path, *rp, "repair");
+    RepairOptions o;
+    rr.boolean("drop_degenerate", o.dropDegenerate);
+    rr.number("area_threshold", o.areaThreshold, 0, 1);
+    rr.boolean("fix_non_manifold_edges", o.fixNonManifoldEdges);
+    rr.boolean("orient", o.orient);
+    rr.boolean("split_non_manifold_vertices", o.splitNonManifoldVertices);
+    rr.boolean("weld", o.weld);
+    rr.number("weld_tolerance", o.weldTolerance, 1e-15, 1);
+    rr.boolean("largest_part", o.keepLargestPart);
+    rr.integer("min_part_faces", o.minPartFaces, 0, 1 << 30);
+    if (!rr.ok()) return Status::invalid(rr.error());
+    s.repair = o;
+  }
   if (const json* b = r.find("brush", false)) {
     Reader br(path, *b, "brush");
     br.boolean("enabled", s.brushEnabled);

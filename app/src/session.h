@@ -13,12 +13,14 @@
 // malformed or hostile file gets a message naming the file and the field, never a partial session.
 
 #include "spin/brush.h"
+#include "spin/mesh_repair.h"
 #include "spin/render/camera.h"
 #include "spin/render/renderer.h"
 #include "spin/spin_solver.h"
 #include "spin/status.h"
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -52,6 +54,7 @@ struct SessionData {
   bool brushEnabled = false;
   SpinOptions solver; // variant, placement, tolerance, maxIterations, the boundary's tangent and edge mode
   SessionBoundary boundary;
+  std::optional<RepairOptions> repair; // repeated on the mesh file when the session opens (none: as it is)
   bool autoSolve = true;
   render::OrbitCamera camera;
   render::DrawOptions draw; // view, wireframe, uvScale, rhoRange, textureRepeat, colorBar, background

@@ -53,7 +53,7 @@ Status SessionController::prepare(const std::string& path, SessionData& d, Prepa
                                   const std::function<bool(const char*)>& progress) {
   Status s = readSession(path, d);
   if (s.ok()) {
-    s = prepareMesh(d.meshPath, prepared, progress);
+    s = prepareMesh(d.meshPath, prepared, progress, d.repair); // the session's repair, made again on the file
     if (!s.ok() && s.code != StatusCode::Cancelled)
       s.message = fileName(path) + ": its mesh cannot be opened: " + s.message;
   }

@@ -57,20 +57,25 @@ std::uint64_t SolveController::requestSolve() {
     messages_.warning("nothing to solve: open a mesh first");
     return 0;
   }
+  if (!doc_.mesh->solvable()) {
+    messages_.warning("the mesh needs a repair before it can be solved (" + doc_.mesh->problems.summary() +
+                      "): Mesh problems > Repair...");
+    return 0;
+  }
   liveInFlight_ = false;
   wanted_.reset();
   return submit(job(false), SolveSummary::Kind::Solve);
 }
 
 void SolveController::requestPreview() {
-  if (!doc_.loaded()) return;
+  if (!doc_.loaded() || !doc_.mesh->solvable()) return;
   submitThrottled(job(true), SolveSummary::Kind::Preview);
 }
 
 std::uint64_t SolveController::requestReconstruction(std::shared_ptr<const Eigen::MatrixX4d> lambda,
                                                      std::shared_ptr<const Eigen::MatrixX3d> placeOnto,
                                                      const void* owner) {
-  if (!doc_.loaded() || !lambda) return 0;
+  if (!doc_.loaded() || !lambda || !doc_.mesh->solvable()) return 0;
   SolveJob j = job(false, false);
   j.tag = reinterpret_cast<std::uintptr_t>(owner);
   j.lambda = std::move(lambda);
@@ -81,7 +86,7 @@ std::uint64_t SolveController::requestReconstruction(std::shared_ptr<const Eigen
 
 std::uint64_t SolveController::requestProjection(std::shared_ptr<const Eigen::MatrixX3d> target, double blend,
                                                  const void* owner) {
-  if (!doc_.loaded() || !target) return 0;
+  if (!doc_.loaded() || !target || !doc_.mesh->solvable()) return 0;
   SolveJob j = job(false, false);
   j.tag = reinterpret_cast<std::uintptr_t>(owner);
   j.projectOnto = target;
@@ -93,7 +98,7 @@ std::uint64_t SolveController::requestProjection(std::shared_ptr<const Eigen::Ma
 }
 
 void SolveController::edited(bool live) {
-  if (!autoSolve_ || !doc_.loaded()) return;
+  if (!autoSolve_ || !doc_.loaded() || !doc_.mesh->solvable()) return;
   if (live)
     requestPreview();
   else

@@ -24,7 +24,9 @@ void drawSceneLabels(const Document& doc, const SolveController& solve, const Vi
     draw->AddText(ImVec2(scene.x + scene.w / 2 + pad, scene.y + pad), textColor,
                   doc.hasDeformed ? "deformed" : "deformed (not solved yet)");
   } else if (viewport.surfaceMode == SurfaceMode::Deformed && !doc.hasDeformed) {
-    draw->AddText(ImVec2(scene.x + pad, scene.y + pad), dimColor, "not solved yet: press Space");
+    draw->AddText(ImVec2(scene.x + pad, scene.y + pad), dimColor,
+                  doc.mesh->solvable() ? "not solved yet: press Space"
+                                       : "the mesh needs a repair before it can be solved: Mesh problems > Repair...");
   }
   if (solve.solving()) {
     const std::string text = progressText(solve.progress());

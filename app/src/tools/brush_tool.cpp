@@ -80,6 +80,12 @@ bool BrushTool::paintAtSurface(const Eigen::Vector3d& point) {
 
 bool BrushTool::strokeTo(const Eigen::Vector3d& point, int seedFace) {
   Document& doc = parts_.document;
+  if (!doc.mesh->solvable()) { // painting waits for a repair (said once per mesh)
+    if (warnedVersion_ != doc.meshVersion)
+      parts_.messages.warning("painting waits for a repair of the mesh: Mesh problems > Repair...");
+    warnedVersion_ = doc.meshVersion;
+    return false;
+  }
   if (doc.rho.size() != doc.mesh->nFaces()) doc.rho = Eigen::VectorXd::Zero(doc.mesh->nFaces());
   if (!stroking_) {
     stroke_ = strokeBrush(); // the modifiers at the start of a stroke hold for all of it

@@ -59,6 +59,7 @@ private:
   bool adjustingRadius_ = false;          // F: radius follows the mouse
   float adjustStartX_ = 0;
   double adjustStartRadius_ = 0;
+  std::uint64_t warnedVersion_ = 0; // the mesh the "waits for a repair" warning was given for
 };
 
 } // namespace spin::app
