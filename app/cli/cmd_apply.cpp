@@ -10,6 +10,21 @@
 
 namespace spin::cli {
 
+namespace {
+// Per part of a mesh of several (empty for one): faces, rigid, q_mean, q_max, eigenvalue, converged.
+json partsJson(const std::vector<PartStats>& parts) {
+  json list = json::array();
+  for (const PartStats& p : parts)
+    list.push_back({{"faces", p.faces},
+                    {"rigid", p.rigid},
+                    {"q_mean", p.qMean},
+                    {"q_max", p.qMax},
+                    {"eigenvalue", p.eigenvalue},
+                    {"converged", p.converged}});
+  return list;
+}
+} // namespace
+
 // === apply
 int cmdApply(int argc, char** argv) {
   std::set<std::string> valueOptions = kSolveOptions, flags = kRepairFlags;
@@ -96,6 +111,7 @@ int cmdApply(int argc, char** argv) {
             {"integrability_residual", r.integrabilityResidual},
             {"q_mean", r.qMean},
             {"q_max", r.qMax},
+            {"parts", partsJson(r.parts)},
             {"rho_min", rho.minCoeff()},
             {"rho_max", rho.maxCoeff()}};
   j["boundary_edge_weight"] = std::isinf(r.boundaryEdgeWeight) ? json(nullptr) : json(r.boundaryEdgeWeight);

@@ -36,7 +36,8 @@ Editor::Editor(EditorSettings settings)
   auto brush = std::make_unique<BrushTool>(parts);
   rhoSource_ = rhoSource.get();
   brush_ = brush.get();
-  tools_.push_back(std::make_unique<MeshProblemsTool>(parts, [this](const RepairOptions& o) { return repairMesh(o); }));
+  tools_.push_back(std::make_unique<MeshProblemsTool>(
+      parts, [this](const RepairOptions& o, bool inBackground) { return repairMesh(o, inBackground); }));
   tools_.push_back(std::move(rhoSource));
   tools_.push_back(std::move(brush));
   tools_.push_back(std::make_unique<MaskTool>(parts, *brush_));
@@ -161,6 +162,7 @@ void Editor::requestOpen(const std::string& path) {
 /// What a background open hands to the UI thread.
 struct Editor::Loaded {
   bool session = false;
+  bool repair = false; // a repair of the open mesh (repairMesh in the background)
   Status status;
   SessionData data;
   PreparedMesh mesh;
@@ -196,8 +198,8 @@ void Editor::cancelLoading() {
 std::string Editor::loadingText() const {
   if (!loading()) return "";
   const char* stage = loader_.progress().stage();
-  return "opening " + fileName(loadingPath_) + ": " + (stage ? stage : "waiting") + "... " +
-         format("%.1f s", loader_.elapsedSeconds()) + " (Esc cancels)";
+  return (loading_ && loading_->repair ? "repairing " : "opening ") + fileName(loadingPath_) + ": " +
+         (stage ? stage : "waiting") + "... " + format("%.1f s", loader_.elapsedSeconds()) + " (Esc cancels)";
 }
 
 void Editor::pollLoading() {
@@ -217,7 +219,9 @@ void Editor::pollLoading() {
     if (!fs::exists(loadingPath_, ec)) recent_.remove(loadingPath_);
     return;
   }
-  if (result->session) {
+  if (result->repair) {
+    finishRepair(std::move(result->mesh));
+  } else if (result->session) {
     session_.finishOpen(loadingPath_, std::move(result->data), std::move(result->mesh));
   } else {
     session_.forgetPath();
@@ -463,15 +467,38 @@ bool Editor::swapMesh(bool undo) {
   return true;
 }
 
-Status Editor::repairMesh(const RepairOptions& options) {
+Status Editor::repairMesh(const RepairOptions& options, bool inBackground) {
   if (!doc_.loaded()) return Status::invalid("no mesh to repair");
   // The repair is made on the file as read (so a session can make it again), not on an earlier repair.
+  if (inBackground) { // read, repaired and prepared on the loading thread; the window keeps drawing (Esc cancels)
+    auto result = std::make_shared<Loaded>();
+    result->repair = true;
+    loadingPath_ = doc_.path;
+    afterLoad_ = nullptr;
+    loading_ = result;
+    loadRequest_ =
+        loader_.submit([path = doc_.path, options, result](const CancelToken& cancel, TaskProgress& progress) {
+          const auto stage = [&](const char* name) {
+            progress.set(0.0, name);
+            return !cancel.cancelled();
+          };
+          result->status = prepareMesh(path, result->mesh, stage, options);
+          return std::string();
+        });
+    messages_.info("repairing " + fileName(doc_.path) + "...");
+    return Status::success();
+  }
   PreparedMesh repaired;
   const Status s = prepareMesh(doc_.path, repaired, nullptr, options);
   if (!s.ok()) {
     messages_.error("repair: " + s.message);
     return s;
   }
+  finishRepair(std::move(repaired));
+  return Status::success();
+}
+
+void Editor::finishRepair(PreparedMesh repaired) {
   if (brush_->stroking()) brush_->endStroke();
   if (doc_.anyPreviewOpen()) doc_.applyPreview();
   DocumentState before = doc_.state();
@@ -485,7 +512,6 @@ Status Editor::repairMesh(const RepairOptions& options) {
   messages_.info("repaired " + fileName(doc_.path) + ": " + (done.empty() ? "nothing to repair" : done));
   if (!left.empty()) messages_.warning("still to repair: " + left);
   solve_.requestSolve();
-  return Status::success();
 }
 
 // === Sessions

@@ -162,7 +162,8 @@ public:
   bool undo();
   bool redo();
   /// Repairs the open mesh (the file as read, with these options): one undoable step, kept in sessions.
-  Status repairMesh(const RepairOptions& options);
+  /// `inBackground`: on the loading thread, as an open (the window draws, Esc cancels); else at once.
+  Status repairMesh(const RepairOptions& options, bool inBackground = false);
   std::size_t undoDepth() const { return doc_.history.undoDepth(); }
   std::size_t redoDepth() const { return doc_.history.redoDepth(); }
   static constexpr std::size_t kHistoryBytes = History::kBytes;
@@ -219,6 +220,7 @@ private:
 
   void adopt(PreparedMesh mesh, bool keepHistory = false);
   bool swapMesh(bool undo);
+  void finishRepair(PreparedMesh repaired);
   void defineActions();
   void addScriptCommands();
   void drawMenuBar();

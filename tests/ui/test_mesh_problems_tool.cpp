@@ -6,7 +6,9 @@
 #include "tools/mesh_problems_tool.h"
 #include "ui_test_util.h"
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 namespace spin::app {
 namespace {
@@ -79,6 +81,23 @@ TEST_F(ProblemsFixture, AMeshWithProblemsOpensDrawsAndWaitsForARepair) {
   EXPECT_TRUE(other->document().mesh->solvable());
   ASSERT_TRUE(other->document().repair.has_value());
   EXPECT_EQ(other->document().rho, painted);
+}
+
+// The dialog's repair runs on the loading thread like an open: the document stays until it is ready.
+TEST_F(ProblemsFixture, TheDialogsRepairRunsInTheBackground) {
+  ASSERT_TRUE(editor->openMesh(kData + "/bowtie.obj").ok());
+  ASSERT_TRUE(editor->repairMesh(RepairOptions(), true).ok());
+  EXPECT_TRUE(editor->loading());
+  EXPECT_FALSE(doc().mesh->solvable()); // not yet
+  for (int i = 0; i < 20000 && editor->loading(); ++i) {
+    editor->tick();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_FALSE(editor->loading());
+  EXPECT_TRUE(doc().mesh->solvable());
+  EXPECT_EQ(doc().repairReport.splitVertices, 1);
+  EXPECT_EQ(doc().mesh->nComponents, 2);
+  EXPECT_EQ(doc().history.undoDepth(), 1u);
 }
 
 TEST_F(ProblemsFixture, TheRepairScriptAndItsQuantities) {

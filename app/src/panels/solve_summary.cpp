@@ -26,8 +26,19 @@ void drawSolveSummary(const SolveSummary& summary, bool detailed) {
                                                                                                  : " (not converged)"));
   if (detailed) row("residual floor", format("%.3g", r.residualFloor));
   row("solves", r.iterations);
-  row("Q_mean", format("%.6f", r.qMean));
+  row("Q_mean", format("%.6f", r.qMean) + (r.parts.empty() ? "" : " (area-weighted over the parts)"));
   row("Q_max", format("%.6f", r.qMax));
+  if (!r.parts.empty()) { // a mesh of several parts: each part's own numbers (the first 8)
+    row("parts", std::to_string(r.parts.size()) + " solved one by one");
+    for (std::size_t k = 0; k < r.parts.size() && k < 8; ++k) {
+      const PartStats& p = r.parts[k];
+      const std::string label = "  part " + std::to_string(k + 1);
+      const std::string faces = std::to_string(p.faces) + " faces";
+      row(label.c_str(), p.rigid ? faces + ", rigid"
+                                 : faces + ", Q_mean " + format("%.4f", p.qMean) + ", Q_max " + format("%.3f", p.qMax) +
+                                       (p.converged ? "" : ", not converged"));
+    }
+  }
   if (detailed) {
     row("variant", variantName(summary.options.variant));
     row("Poisson residual", format("%.3g", r.poissonResidual));

@@ -160,7 +160,7 @@ void MeshProblemsTool::drawRepairDialog() {
   ImGui::TextDisabled("the mesh has %d part%s", doc.mesh->nComponents, doc.mesh->nComponents == 1 ? "" : "s");
   ImGui::Separator();
   if (ImGui::Button("Repair")) {
-    repair_(options);
+    repair_(options, true);
     ImGui::CloseCurrentPopup();
   }
   ImGui::SameLine();
@@ -209,7 +209,7 @@ void MeshProblemsTool::addScriptCommands(ScriptTable& table) {
                          RepairOptions o;
                          parse(a, o);
                          options = o;
-                         return ctx.check(repair_(o));
+                         return ctx.check(repair_(o, false));
                        }});
   table.addQuantity("problems", [this](std::string& why) -> std::optional<double> {
     if (!parts_.document.loaded()) return why = "no mesh", std::nullopt;

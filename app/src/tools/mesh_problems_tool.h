@@ -21,7 +21,7 @@ namespace spin::app {
 
 class MeshProblemsTool : public Tool {
 public:
-  using Repair = std::function<Status(const RepairOptions&)>;
+  using Repair = std::function<Status(const RepairOptions&, bool inBackground)>;
   MeshProblemsTool(EditorParts parts, Repair repair);
 
   const char* title() const override { return "Mesh problems"; }
