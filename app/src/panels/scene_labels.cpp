@@ -26,7 +26,7 @@ void drawSceneLabels(const Document& doc, const SolveController& solve, const Vi
   } else if (viewport.surfaceMode == SurfaceMode::Deformed && !doc.hasDeformed) {
     draw->AddText(ImVec2(scene.x + pad, scene.y + pad), dimColor,
                   doc.mesh->solvable() ? "not solved yet: press Space"
-                                       : "the mesh needs a repair before it can be solved: Mesh problems > Repair...");
+                                       : "needs a repair: Mesh problems > Repair...");
   }
   if (solve.solving()) {
     const std::string text = progressText(solve.progress());
