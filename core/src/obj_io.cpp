@@ -116,11 +116,17 @@ int parseNumbers(const char* p, const char* e, int want, double* out, std::strin
   return got;
 }
 
+// An index: digits with an optional sign, and (checked in 64 bits before tinyobj narrows it to int) within
+// int's range, so 4294967297 is refused instead of wrapping around to 1.
 bool isIndexField(const char* b, const char* e) {
   if (b < e && (*b == '-' || *b == '+')) ++b;
   if (b == e) return false;
-  for (const char* p = b; p < e; ++p)
+  unsigned long long value = 0;
+  for (const char* p = b; p < e; ++p) {
     if (*p < '0' || *p > '9') return false;
+    value = value * 10 + static_cast<unsigned>(*p - '0');
+    if (value > 2147483647ull) return false;
+  }
   return true;
 }
 
@@ -230,6 +236,12 @@ Status scanObj(const std::string& path, const std::string& text, Scan& s) {
         st = Status::invalid(at(path, line) + "a vertex needs 3 coordinates, this one has " + std::to_string(got));
         return false;
       }
+      if (!std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2])) {
+        // Decided here, used or not: an unused one would otherwise fail the export at the very end.
+        st = Status::invalid(at(path, line) + "vertex " + std::to_string(s.positions.size() + 1) +
+                             " has a non-finite coordinate");
+        return false;
+      }
       s.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
       s.positionLine.push_back(line);
     } else if (c0 == 'v' && c1 == 'n' && isBlank(charAt(p, e, 2))) {
@@ -246,6 +258,11 @@ Status scanObj(const std::string& path, const std::string& text, Scan& s) {
         st = Status::invalid(at(path, line) + "a texture coordinate needs at least 1 value");
         return false;
       }
+      if (!std::isfinite(uv[0]) || !std::isfinite(uv[1])) {
+        st = Status::invalid(at(path, line) + "texture coordinate " + std::to_string(s.texcoords.size() + 1) +
+                             " is not finite");
+        return false;
+      }
       s.texcoords.emplace_back(uv[0], uv[1]);
     } else if (c0 == 'f' && isBlank(c1)) {
       ScanFace f;
@@ -260,7 +277,7 @@ Status scanObj(const std::string& path, const std::string& text, Scan& s) {
         bool zero;
         if (!classifyCorner(q, t, flags, zero)) {
           st = Status::invalid(at(path, line) + "malformed face corner '" + std::string(q, t) +
-                               "' (expected v, v/vt, v//vn or v/vt/vn)");
+                               "' (expected v, v/vt, v//vn or v/vt/vn with indices up to 2147483647)");
           return false;
         }
         if (zero) {

@@ -27,26 +27,74 @@ double GrayImage::sampleBilinear(double x, double y) const {
          tx * ty * at(x1, y1);
 }
 
+namespace {
+Status checkImageSize(const std::string& path, std::FILE* file, long long maxPixels) {
+  int w = 0, h = 0, n = 0;
+  const long at = std::ftell(file);
+  const int ok = stbi_info_from_file(file, &w, &h, &n);
+  std::fseek(file, at, SEEK_SET);
+  if (!ok) return Status::invalid(path + ": not a readable image (" + std::string(stbi_failure_reason()) + ")");
+  if (w > kMaxImageSide || h > kMaxImageSide || static_cast<long long>(w) * h > maxPixels)
+    return Status::invalid(path + ": the image is " + std::to_string(w) + " x " + std::to_string(h) +
+                           " pixels, more than the " + std::to_string(maxPixels / 1000000) + " million pixels (and " +
+                           std::to_string(kMaxImageSide) + " a side) read here");
+  return Status::success();
+}
+} // namespace
+
+Status checkImageFile(const std::string& path, long long maxPixels) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    return Status::invalid(path + ": " + (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file"));
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) return Status::invalid(path + ": cannot open image (" + std::strerror(errno) + ")");
+  const Status s = checkImageSize(path, file, maxPixels);
+  std::fclose(file);
+  return s;
+}
+
 Status loadGrayImage(const std::string& path, GrayImage& out) {
+  {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec) && std::filesystem::exists(path, ec))
+      return Status::invalid(path + ": not a regular file"); // a FIFO would block, a device never end
+  }
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (!file) return Status::invalid(path + ": cannot open image (" + std::strerror(errno) + ")");
   int w = 0, h = 0, channels = 0;
+  // The header first: a small file can claim a huge image (a decompression bomb).
+  if (const Status s = checkImageSize(path, file, kMaxRhoImagePixels); !s.ok()) {
+    std::fclose(file);
+    return s;
+  }
   const bool sixteen = stbi_is_16_bit_from_file(file);
   char magic[2] = {0, 0};
   const bool pnm = std::fread(magic, 1, 2, file) == 2 && magic[0] == 'P' && (magic[1] == '5' || magic[1] == '6');
   std::fseek(file, 0, SEEK_SET);
   GrayImage img;
   if (sixteen) {
-    stbi_us* data = stbi_load_from_file_16(file, &w, &h, &channels, 1);
+    // stb_image 2.27 (Debian 12) converts 16-bit PNM channels with its 8-bit routine (a buffer half the size:
+    // found by fuzzing as a heap overflow), so a PNM comes in its own channels and is made gray here.
+    stbi_us* data = stbi_load_from_file_16(file, &w, &h, &channels, pnm ? 0 : 1);
     std::fclose(file);
     if (!data) return Status::invalid(path + ": not a readable image (" + stbi_failure_reason() + ")");
-    // stb_image 2.27 (Debian 12) returns 16-bit PNM samples in file byte order, but PNM is big-endian.
+    const int n = pnm ? channels : 1;
+    if (n != 1 && n != 3) {
+      stbi_image_free(data);
+      return Status::invalid(path + ": a 16-bit PNM needs 1 or 3 channels");
+    }
+    const size_t samples = static_cast<size_t>(w) * h * n;
+    // stb_image 2.27 returns 16-bit PNM samples in file byte order, but PNM is big-endian.
     if (pnm)
-      for (size_t i = 0; i < static_cast<size_t>(w) * h; ++i)
-        data[i] = static_cast<stbi_us>((data[i] >> 8) | (data[i] << 8));
+      for (size_t i = 0; i < samples; ++i) data[i] = static_cast<stbi_us>((data[i] >> 8) | (data[i] << 8));
     img.values.resize(static_cast<size_t>(w) * h);
     for (int y = 0; y < h; ++y) // stb's first row is the top one
-      for (int x = 0; x < w; ++x) img.values[static_cast<size_t>(h - 1 - y) * w + x] = data[y * w + x] / 65535.0;
+      for (int x = 0; x < w; ++x) {
+        const stbi_us* p = data + (static_cast<size_t>(y) * w + x) * n;
+        // Luminance as stb weighs it for 8 bits (77, 150, 29 / 256).
+        const double v = n == 1 ? p[0] : (77.0 * p[0] + 150.0 * p[1] + 29.0 * p[2]) / 256.0;
+        img.values[static_cast<size_t>(h - 1 - y) * w + x] = v / 65535.0;
+      }
     stbi_image_free(data);
   } else {
     stbi_uc* data = stbi_load_from_file(file, &w, &h, &channels, 1);
@@ -211,7 +259,8 @@ Status rhoFromFile(const std::string& path, int nFaces, Eigen::VectorXd& rhoPerF
     errno = 0;
     const double v = std::strtod(begin, &end);
     const bool rest = std::string(end).find_first_not_of(" \t\r") != std::string::npos;
-    if (end == begin || rest || errno == ERANGE || !std::isfinite(v))
+    // (ERANGE with a finite value is an underflow: a subnormal, as writeRhoFile writes them, reads back exactly.)
+    if (end == begin || rest || !std::isfinite(v))
       return Status::invalid(path + ":" + std::to_string(lineNo) + ": not a finite number: '" + line + "'");
     values.push_back(v);
   }

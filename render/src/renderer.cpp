@@ -1,5 +1,7 @@
 #include "spin/render/renderer.h"
 
+#include "spin/rho_source.h"
+
 #include "embedded_shaders.h"
 #include "spin/atomic_write.h"
 #include "spin/geometry.h"
@@ -335,6 +337,10 @@ void Renderer::setMesh(const TriMesh& mesh) {
 namespace {
 // Reads an image into a new mipmapped texture; 0 and a reason when it cannot be read.
 GLuint loadTexture(const std::string& path, std::string& reason) {
+  if (const Status s = checkImageFile(path, kMaxTexturePixels); !s.ok()) { // before decoding anything
+    reason = s.message;
+    return 0;
+  }
   int w = 0, h = 0, channels = 0;
   stbi_set_flip_vertically_on_load(1); // OpenGL's v = 0 is the image's bottom row
   stbi_uc* pixels = stbi_load(path.c_str(), &w, &h, &channels, 4);
@@ -428,6 +434,7 @@ std::vector<std::string> Renderer::setMaterials(const std::vector<MaterialDraw>&
 
 Status Renderer::setTexture(const std::string& path) {
   d_->clearMaterials();
+  if (const Status s = checkImageFile(path, kMaxTexturePixels); !s.ok()) return s;
   int w = 0, h = 0, channels = 0;
   stbi_set_flip_vertically_on_load(1); // OpenGL's v = 0 is the image's bottom row
   stbi_uc* pixels = stbi_load(path.c_str(), &w, &h, &channels, 4);

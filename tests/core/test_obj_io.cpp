@@ -346,18 +346,24 @@ TEST(ObjReadError, MissingCoordinate) {
   expectReadError("v 0 0 0\nv 1 0\n", {":2:", "3 coordinates"});
 }
 
-TEST(ObjRead, NanIsReadAndRefusedByTheMesh) {
+// Non-finite coordinates are refused when read, used or not (an unused one once failed the export at the end),
+// and so are non-finite texture coordinates (a NaN became a pixel index in the rho image's sampling).
+TEST(ObjRead, NonFiniteCoordinatesAreRefusedAtLoad) {
   const fs::path dir = testDir();
-  const std::string path = writeFile(dir / "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 inf\nf 1 2 3\n");
   ObjModel m;
-  ASSERT_TRUE(readObj(path, m).ok());
-  EXPECT_TRUE(std::isnan(m.positions[1].y()));
-  EXPECT_TRUE(std::isinf(m.positions[2].z()));
-  TriMesh mesh;
-  const Status st = buildTriMesh(m, mesh);
+  Status st = readObj(writeFile(dir / "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 inf\nf 1 2 3\n"), m);
   EXPECT_EQ(st.code, StatusCode::InvalidInput);
-  EXPECT_NE(st.message.find("nan.obj:2:"), std::string::npos) << st.message;
-  EXPECT_NE(st.message.find("non-finite"), std::string::npos) << st.message;
+  EXPECT_NE(st.message.find("nan.obj:2: vertex 2 has a non-finite coordinate"), std::string::npos) << st.message;
+  st = readObj(writeFile(dir / "unused_nan.obj", std::string(kTri3) + "v 1 1 nan\nf 1 2 3\n"), m);
+  EXPECT_NE(st.message.find("unused_nan.obj:4:"), std::string::npos) << st.message;
+  st = readObj(writeFile(dir / "vt_nan.obj", std::string(kTri3) + "vt 0 0\nvt nan 0\nvt 1 1\nf 1/1 2/2 3/3\n"), m);
+  EXPECT_NE(st.message.find("vt_nan.obj:5: texture coordinate 2 is not finite"), std::string::npos) << st.message;
+}
+
+// Face indices are checked in 64 bits before anything narrows them: 2^32 + 1 is not 1.
+TEST(ObjReadError, IndicesBeyondIntAreRefusedNotWrapped) {
+  expectReadError(std::string(kTri3) + "f 4294967297 4294967299 4294967298\n", {":4:", "malformed face corner"});
+  expectReadError(std::string(kTri3) + "f 1 2 99999999999999999999999\n", {":4:", "up to 2147483647"});
 }
 
 TEST(ObjRead, NoFacesIsReadButNotAMesh) {

@@ -4,7 +4,9 @@
 #include "spin/rho_source.h"
 #include "test_util.h"
 
+#include <cstring>
 #include <fstream>
+#include <limits>
 #include <stb_image_write.h>
 #include <zlib.h>
 
@@ -189,8 +191,72 @@ TEST(RhoSource, FileRoundTripIsExact) {
   Eigen::VectorXd back;
   ASSERT_TRUE(rhoFromFile(dir + "/rho.txt", 4, back).ok());
   EXPECT_EQ(back, rho);
+  // Subnormal doubles too (they were written and then refused as out of range), bit for bit.
+  Eigen::VectorXd tiny(3);
+  tiny << std::numeric_limits<double>::denorm_min(), -4.5e-310, std::numeric_limits<double>::min() / 3;
+  ASSERT_TRUE(writeRhoFile(dir + "/tiny.txt", tiny).ok());
+  const Status st = rhoFromFile(dir + "/tiny.txt", 3, back);
+  ASSERT_TRUE(st.ok()) << st.message;
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(std::memcmp(&back[i], &tiny[i], sizeof(double)), 0) << i;
+  std::filesystem::remove(dir + "/tiny.txt");
   for (const auto& entry : std::filesystem::directory_iterator(dir)) // no temporary file left behind
     EXPECT_EQ(entry.path().filename(), "rho.txt");
+}
+
+// Images that claim more pixels than the limit are refused from their header, before anything is decoded (a
+// 57-byte PNG header of 30000 x 30000, a 54-byte BMP of 100000 x 100000); a 16-bit colour PNM comes in gray
+// (stb_image 2.27 converted its channels with the 8-bit routine: a heap overflow, found by fuzzing).
+TEST(RhoSource, HugeImagesAreRefusedFromTheirHeaderAndColourPnmIsRead) {
+  const std::string dir = test::tmpDir("rho_bombs");
+  auto be32 = [](std::string& s, uint32_t v) {
+    for (int k = 3; k >= 0; --k) s += static_cast<char>((v >> (8 * k)) & 0xff);
+  };
+  std::string png = "\x89PNG\r\n\x1a\n";
+  be32(png, 13);
+  std::string ihdr = "IHDR";
+  be32(ihdr, 30000), be32(ihdr, 30000);
+  ihdr += std::string("\x08\x00\x00\x00\x00", 5); // 8-bit gray
+  png += ihdr;
+  be32(png,
+       static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(ihdr.data()), static_cast<uInt>(ihdr.size()))));
+  std::ofstream(dir + "/bomb.png", std::ios::binary) << png;
+  GrayImage img;
+  Status st = loadGrayImage(dir + "/bomb.png", img);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message.find("30000 x 30000"), std::string::npos) << st.message;
+  EXPECT_FALSE(checkImageFile(dir + "/bomb.png", kMaxTexturePixels).ok());
+
+  std::string bmp = "BM";
+  auto le32 = [](std::string& s, uint32_t v) {
+    for (int k = 0; k < 4; ++k) s += static_cast<char>((v >> (8 * k)) & 0xff);
+  };
+  le32(bmp, 54), le32(bmp, 0), le32(bmp, 54), le32(bmp, 40), le32(bmp, 100000), le32(bmp, 100000);
+  bmp += std::string("\x01\x00\x18\x00", 4); // 1 plane, 24 bits
+  for (int k = 0; k < 6; ++k) le32(bmp, 0);
+  std::ofstream(dir + "/bomb.bmp", std::ios::binary) << bmp;
+  st = loadGrayImage(dir + "/bomb.bmp", img);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message.find("100000 x 100000"), std::string::npos) << st.message;
+
+  { // 16-bit P6: red, green, blue, white
+    std::ofstream out(dir + "/c16.ppm", std::ios::binary);
+    out << "P6\n4 1\n65535\n";
+    const unsigned char px[24] = {0xff, 0xff, 0, 0, 0,    0,    0,    0,    0xff, 0xff, 0,    0,
+                                  0,    0,    0, 0, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff};
+    out.write(reinterpret_cast<const char*>(px), 24);
+  }
+  st = loadGrayImage(dir + "/c16.ppm", img);
+  ASSERT_TRUE(st.ok()) << st.message;
+  ASSERT_EQ(img.values.size(), 4u);
+  EXPECT_NEAR(img.at(0, 0), 77.0 / 256, 1e-9);
+  EXPECT_NEAR(img.at(1, 0), 150.0 / 256, 1e-9);
+  EXPECT_NEAR(img.at(2, 0), 29.0 / 256, 1e-9);
+  EXPECT_NEAR(img.at(3, 0), 1.0, 1e-9);
+  // A truncated one reads as stb_image pads it (zeros), never past its end (the ASan run checks this).
+  std::ofstream(dir + "/short16.ppm", std::ios::binary) << "P6\n4 4\n65535\n\x01\x02";
+  if (loadGrayImage(dir + "/short16.ppm", img).ok()) {
+    EXPECT_EQ(img.values.size(), 16u);
+  }
 }
 
 } // namespace

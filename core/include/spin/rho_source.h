@@ -19,9 +19,17 @@ struct GrayImage {
   double sampleBilinear(double x, double y) const;
 };
 
+/// Image size limits, checked on the header before anything is decoded (a 1 KB file can claim 30000 x 30000
+/// pixels): rho and displacement images up to 8192 x 8192 pixels' worth (held as doubles: 512 MB), textures up to
+/// 16384 x 16384 (RGBA8: 1 GB), and no side above 32768.
+constexpr long long kMaxRhoImagePixels = 8192LL * 8192, kMaxTexturePixels = 16384LL * 16384;
+constexpr int kMaxImageSide = 32768;
+/// A regular file whose image header stb_image reads, within the limits. @return InvalidInput naming the size
+Status checkImageFile(const std::string& path, long long maxPixels);
+
 /// Loads any image stb_image reads (PNG, TGA, JPEG, BMP, PSD, GIF, HDR, PIC, PNM), 8 or 16 bit; colour images
 /// are converted to luminance. 8-bit values are divided by 255, 16-bit ones by 65535.
-Status loadGrayImage(const std::string& path, GrayImage& out);
+Status loadGrayImage(const std::string& path, GrayImage& out); // within kMaxRhoImagePixels
 
 /// Writes a grayscale PNG of 8 or 16 bits per pixel (values clamped to [0, 1]; row 0 of the image is the bottom
 /// row), atomically. 16 bits go through libpng (stb_image_write has 8 only).
