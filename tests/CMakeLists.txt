@@ -10,6 +10,7 @@ add_executable(spin_core_tests
   core/test_tri_mesh.cpp
   core/test_mesh_repair.cpp
   core/test_parts.cpp
+  core/test_atomic_write.cpp
   core/test_geometry.cpp
   core/test_dirac.cpp
   core/test_spin_solver.cpp

@@ -1,5 +1,7 @@
 #include "cli.h"
 
+#include <filesystem>
+
 #include "spin/boundary_edit.h"
 #include "spin/dirac_spectrum.h"
 #include "spin/rho_source.h"
@@ -266,6 +268,26 @@ json repairJson(const RepairReport& r) {
           {"faces_before", r.facesBefore},
           {"faces_after", r.facesAfter},
           {"steps", r.lines()}};
+}
+
+} // namespace spin::cli
+
+namespace spin::cli {
+
+std::string overwritesInput(const Args& a, const std::string& output, const std::vector<std::string>& inputs) {
+  if (a.flags.count("--overwrite-input")) return "";
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path out = fs::weakly_canonical(output, ec);
+  for (const std::string& in : inputs) {
+    if (in.empty()) continue;
+    std::error_code e1, e2;
+    const bool same = fs::exists(output, e1) ? fs::equivalent(output, in, e2) : fs::weakly_canonical(in, e2) == out;
+    if (same && !e2)
+      return "the output " + output + " is the input " + in +
+             ": writing it would replace the input (give another -o, or --overwrite-input)";
+  }
+  return "";
 }
 
 } // namespace spin::cli

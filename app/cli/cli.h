@@ -80,6 +80,10 @@ Status loadInput(const std::string& input, Loaded& l, const RepairOptions* repai
 extern const std::set<std::string> kRepairValueOptions, kRepairFlags;
 /// @return "" or what is wrong with the options
 std::string parseRepairOptions(const Args& a, RepairOptions& o);
+
+/// "" unless `output` is one of `inputs` (the same file, by any path) and --overwrite-input was not given: then
+/// what to say (a usage error: exit 2), so a result never silently replaces its own input.
+std::string overwritesInput(const Args& a, const std::string& output, const std::vector<std::string>& inputs);
 /// `problems` of info --json: [{kind, title, count, examples: [{text, line, vertices}]}]
 json problemsJson(const MeshReport& report);
 /// The repair's counts, as `repair --report` and apply's "repair" key write them.

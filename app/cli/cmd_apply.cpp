@@ -30,7 +30,7 @@ int cmdApply(int argc, char** argv) {
   std::set<std::string> valueOptions = kSolveOptions, flags = kRepairFlags;
   valueOptions.insert("-o");
   valueOptions.insert(kRepairValueOptions.begin(), kRepairValueOptions.end());
-  flags.insert({"--json", "--repair"});
+  flags.insert({"--json", "--repair", "--overwrite-input"});
   const Args a = parseArgs(argc, argv, 2, valueOptions, flags);
   if (!a.error.empty()) return usageError(a.error);
   if (a.positional.size() != 1) return usageError("apply takes exactly one input mesh");
@@ -43,6 +43,9 @@ int cmdApply(int argc, char** argv) {
   if (!usage.empty()) return usageError(usage);
   const bool asJson = a.flags.count("--json") > 0;
   const std::string input = a.positional[0], output = a.get("-o");
+  if (const std::string same = overwritesInput(a, output, {input, a.get("--rho-file"), a.get("--rho-image")});
+      !same.empty())
+    return usageError(same);
 
   // --repair: every repair step; --largest-part alone: only that.
   RepairOptions repair;

@@ -16,10 +16,14 @@ int cmdFilter(int argc, char** argv) {
   const Args a = parseArgs(argc, argv, 2,
                            {"-o", "--rho-image", "--scale", "--rho-file", "--lowpass", "--highpass", "--unsharp",
                             "--clamp", "--gain", "--displacement-image", "--amplitude"},
-                           {"--invert", "--json"});
+                           {"--invert", "--json", "--overwrite-input"});
   if (!a.error.empty()) return usageError(a.error);
   if (a.positional.size() != 1) return usageError("filter takes exactly one input mesh");
   if (!a.has("-o")) return usageError("filter needs -o RHO.txt");
+  if (const std::string same = overwritesInput(
+          a, a.get("-o"), {a.positional[0], a.get("--rho-file"), a.get("--rho-image"), a.get("--displacement-image")});
+      !same.empty())
+    return usageError(same);
   if (a.has("--rho-image") + a.has("--rho-file") + a.has("--displacement-image") != 1)
     return usageError("give exactly one of --rho-image, --rho-file, --displacement-image");
   if (a.has("--lowpass") + a.has("--highpass") + a.has("--unsharp") > 1)

@@ -12,11 +12,12 @@ namespace spin::cli {
 
 // === project: the nearest spin transformation to an arbitrary deformation (Sec. 7.2)
 int cmdProject(int argc, char** argv) {
-  const Args a =
-      parseArgs(argc, argv, 2, {"-o", "--blend", "--variant", "--tolerance", "--max-iterations"}, {"--json"});
+  const Args a = parseArgs(argc, argv, 2, {"-o", "--blend", "--variant", "--tolerance", "--max-iterations"},
+                           {"--json", "--overwrite-input"});
   if (!a.error.empty()) return usageError(a.error);
   if (a.positional.size() != 2) return usageError("project takes ORIGINAL.obj DEFORMED.obj");
   if (!a.has("-o")) return usageError("project needs -o OUT.obj");
+  if (const std::string same = overwritesInput(a, a.get("-o"), a.positional); !same.empty()) return usageError(same);
   SpinOptions options; // standard: the paper preferred Eq. 6 here, but its pencil iteration can stall (README)
   double blend = 0;
   if (a.has("--blend") && (!parseNumber(a.get("--blend"), blend) || blend < 0 || blend > 1))

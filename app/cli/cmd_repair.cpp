@@ -14,7 +14,7 @@ int cmdRepair(int argc, char** argv) {
   std::set<std::string> values = kRepairValueOptions;
   values.insert({"-o", "--report"});
   std::set<std::string> flags = kRepairFlags;
-  flags.insert("--json");
+  flags.insert({"--json", "--overwrite-input"});
   const Args a = parseArgs(argc, argv, 2, values, flags);
   if (!a.error.empty()) return usageError(a.error);
   if (a.positional.size() != 1) return usageError("repair takes one mesh");
@@ -22,6 +22,8 @@ int cmdRepair(int argc, char** argv) {
   RepairOptions options;
   if (const std::string bad = parseRepairOptions(a, options); !bad.empty()) return usageError(bad);
   const std::string input = a.positional[0], output = a.get("-o");
+  if (const std::string same = overwritesInput(a, output, {input}); !same.empty()) return usageError(same);
+  if (const std::string same = overwritesInput(a, a.get("--report"), {input}); !same.empty()) return usageError(same);
 
   ObjModel model;
   Status s = readObj(input, model);

@@ -1,41 +1,99 @@
 #include "spin/atomic_write.h"
 
 #include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
-#include <fstream>
+#include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace spin {
 
+namespace fs = std::filesystem;
+
 namespace {
 std::atomic<unsigned> counter{0};
+const char* const kTmpTag = ".tmp-spinpaint-";
+
+// fsync of a file or folder by path; false with errno set when it cannot be done.
+bool syncPath(const std::string& path, bool folder) {
+  const int fd = ::open(path.c_str(), folder ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
+  if (fd < 0) return false;
+  const bool ok = ::fsync(fd) == 0 || errno == EINVAL; // some file systems cannot sync a folder
+  ::close(fd);
+  return ok;
 }
 
-Status writeAtomically(const std::string& path, const std::function<bool(const std::string&)>& write) {
-  // A name of its own per writer (process and call), so two writers of one file (a background autosave and a
-  // save) never share a temporary file.
-  const std::string tmp = path + ".tmp-spinpaint-" + std::to_string(::getpid()) + "-" + std::to_string(++counter);
+// Temporary files of earlier writers of `path` whose process is gone (killed mid-write): PATH.tmp-spinpaint-PID-N.
+void removeStaleTemporaries(const fs::path& path) {
   std::error_code ec;
-  if (!write(tmp)) {
-    std::filesystem::remove(tmp, ec);
-    return Status::fail(StatusCode::IoError, path + ": cannot write");
+  const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  const std::string prefix = path.filename().string() + kTmpTag;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid <= 0 || pid == ::getpid()) continue; // not one of ours, or this process's (another call in flight)
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      fs::remove(it->path(), ignored);
+    }
   }
-  std::filesystem::rename(tmp, path, ec);
+}
+} // namespace
+
+Status writeAtomically(const std::string& path, const std::function<bool(const std::string&)>& write) {
+  removeStaleTemporaries(path);
+  // A name of its own per writer (process and call), so two writers of one file (a background autosave and a
+  // save) never share a temporary file; the process id lets a later run recognise a killed run's leftovers.
+  const std::string tmp = path + kTmpTag + std::to_string(::getpid()) + "-" + std::to_string(++counter);
+  std::error_code ec;
+  errno = 0;
+  if (!write(tmp) || !syncPath(tmp, false)) {
+    const int err = errno;
+    fs::remove(tmp, ec);
+    return Status::fail(StatusCode::IoError, path + ": cannot write" +
+                                                 (err ? std::string(" (") + std::strerror(err) + ")" : std::string()) +
+                                                 "; the file as it was is kept");
+  }
+  fs::rename(tmp, path, ec);
   if (ec) {
     std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
+    fs::remove(tmp, ignored);
     return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
   }
+  const fs::path folder = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+  syncPath(folder.string(), true); // the rename itself survives a power cut
   return Status::success();
 }
 
-Status writeTextAtomically(const std::string& path, const std::string& text) {
+Status writeBytesAtomically(const std::string& path, const std::string& bytes) {
   return writeAtomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    return static_cast<bool>(out);
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) return false;
+    const char* p = bytes.data();
+    std::size_t left = bytes.size();
+    while (left > 0) { // every write checked: a full disk is an error, not a short file
+      const ssize_t n = ::write(fd, p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const int err = n == 0 ? ENOSPC : errno;
+        ::close(fd);
+        errno = err;
+        return false;
+      }
+      p += n, left -= static_cast<std::size_t>(n);
+    }
+    return ::close(fd) == 0;
   });
+}
+
+Status writeTextAtomically(const std::string& path, const std::string& text) {
+  return writeBytesAtomically(path, text);
 }
 
 } // namespace spin

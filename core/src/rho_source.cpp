@@ -115,9 +115,19 @@ Status loadGrayImage(const std::string& path, GrayImage& out) {
 Status writeRgbPng(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb) {
   if (width <= 0 || height <= 0 || rgb.size() != static_cast<size_t>(width) * height * 3)
     return Status::invalid(path + ": the image to write is empty or inconsistent");
-  return writeAtomically(path, [&](const std::string& tmp) {
-    return stbi_write_png(tmp.c_str(), width, height, 3, rgb.data(), width * 3) != 0;
-  });
+  return writePngPixels(path, width, height, 3, rgb.data());
+}
+
+Status writePngPixels(const std::string& path, int width, int height, int channels, const unsigned char* pixels) {
+  // Encoded in memory, then written with every write checked (stbi_write_png ignores write errors: on a full disk
+  // it left a truncated PNG that was renamed into place).
+  std::string bytes;
+  const auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
+  };
+  if (!stbi_write_png_to_func(append, &bytes, width, height, channels, pixels, width * channels))
+    return Status::fail(StatusCode::IoError, path + ": the PNG could not be encoded");
+  return writeBytesAtomically(path, bytes);
 }
 
 namespace {
@@ -154,9 +164,7 @@ Status writeGrayPng(const std::string& path, const GrayImage& image, int bits) {
       const double v = std::min(1.0, std::max(0.0, image.at(x, image.height - 1 - y)));
       bytes[static_cast<size_t>(y) * image.width + x] = static_cast<unsigned char>(std::lround(v * 255.0));
     }
-  return writeAtomically(path, [&](const std::string& tmp) {
-    return stbi_write_png(tmp.c_str(), image.width, image.height, 1, bytes.data(), image.width) != 0;
-  });
+  return writePngPixels(path, image.width, image.height, 1, bytes.data());
 }
 
 Status rhoFromImage(const TriMesh& mesh, const GrayImage& image, double scale, Eigen::VectorXd& rhoPerFace) {

@@ -639,9 +639,7 @@ Status Renderer::renderOffscreen(int w, int h, const std::function<void(const Vi
 Status writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgba) {
   if (width <= 0 || height <= 0 || rgba.size() != static_cast<size_t>(width) * height * 4)
     return Status::invalid(path + ": no pixels to write");
-  return writeAtomically(path, [&](const std::string& tmp) {
-    return stbi_write_png(tmp.c_str(), width, height, 4, rgba.data(), width * 4) != 0;
-  });
+  return writePngPixels(path, width, height, 4, rgba.data());
 }
 
 } // namespace spin::render

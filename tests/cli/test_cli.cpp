@@ -383,6 +383,25 @@ TEST_F(Cli, InfoReportsProblemsAndRepairFixesThem) {
   EXPECT_EQ(cli("apply " + data + "/two_parts.obj --rho-const 0 --weld -o " + out("x.obj")).code, 2); // needs --repair
 }
 
+// A result never silently replaces its input: -o naming the input (by any path) is a usage error, unless asked.
+TEST_F(Cli, AnOutputThatIsTheInputIsRefused) {
+  const std::string before = [&] {
+    std::ifstream in(out("ico.obj"));
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  CliRun r = cli("apply " + out("ico.obj") + " --rho-const 0.1 -o " + gDir + "/./ico.obj");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("would replace the input"), std::string::npos) << r.err;
+  EXPECT_EQ(cli("repair " + out("ico.obj") + " -o " + out("ico.obj")).code, 2);
+  EXPECT_EQ(cli("project " + out("ico.obj") + " " + out("uv.obj") + " -o " + out("uv.obj")).code, 2);
+  {
+    std::ifstream in(out("ico.obj"));
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), before);
+  }
+  r = cli("apply " + out("ico.obj") + " --rho-const 0.1 --overwrite-input -o " + out("ico.obj"));
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
 TEST_F(Cli, UnwritableOutputExitsFiveAndLeavesNothing) {
   const CliRun r = cli("apply " + out("ico.obj") + " --rho-const 0 -o " + out("no/such/dir/out.obj"));
   EXPECT_EQ(r.code, 5) << r.err;

@@ -35,6 +35,9 @@ Status loadGrayImage(const std::string& path, GrayImage& out); // within kMaxRho
 /// row), atomically. 16 bits go through libpng (stb_image_write has 8 only).
 Status writeGrayPng(const std::string& path, const GrayImage& image, int bits = 8);
 
+/// Writes an 8-bit PNG of 1 to 4 channels (top row first), atomically, every write checked.
+Status writePngPixels(const std::string& path, int width, int height, int channels, const unsigned char* pixels);
+
 /// Writes an 8-bit RGB PNG (rgb: width * height * 3 bytes, top row first), atomically.
 Status writeRgbPng(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb);
 

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Builds the whole project with clang's AddressSanitizer and UndefinedBehaviorSanitizer in its own build folder and
+# runs the whole test suite there; fails on any report (UBSan halts on the first). Leaks inside Mesa are
+# suppressed by library (tests/lsan.supp). Called by scripts/test.sh (so by CI) after the normal run; installs
+# clang when it is missing. Usage: scripts/asan.sh [build-dir]   (default: build-asan)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=${1:-build-asan}
+source scripts/lib/install_missing.sh
+install_missing clang
+CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DSPIN_SANITIZE="address,undefined" -DSPIN_BUILD_BENCHMARKS=OFF > "$BUILD_DIR.configure.log" 2>&1 ||
+  { cat "$BUILD_DIR.configure.log"; exit 1; }
+cmake --build "$BUILD_DIR" -j "$(nproc)"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=0"
+export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
+# The slowest checks (the Dirac spectrum, validate's figures) run on smaller meshes here.
+export SPIN_SANITIZER_RUN=1
+(cd "$BUILD_DIR" && ctest -j "$(nproc)" --output-on-failure --timeout 600)
+echo "AddressSanitizer + UndefinedBehaviorSanitizer: the test suite ran without a report"

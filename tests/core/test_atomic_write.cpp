@@ -1,0 +1,80 @@
+// Atomic writes: a write that fails part-way (here a file size limit, as a full disk would) gives a message with
+// its cause, leaves the file as it was and no temporary file; a killed writer's temporary file is removed by the
+// next write of the same file; a PNG is written with every write checked (stbi_write_png ignored them).
+
+#include "spin/atomic_write.h"
+#include "spin/rho_source.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace spin {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `write` with files limited to `bytes` (writes past it fail with EFBIG, SIGXFSZ ignored).
+Status withFileSizeLimit(rlim_t bytes, const std::function<Status()>& write) {
+  rlimit old{};
+  getrlimit(RLIMIT_FSIZE, &old);
+  rlimit small = old;
+  small.rlim_cur = bytes;
+  void (*previous)(int) = std::signal(SIGXFSZ, SIG_IGN);
+  setrlimit(RLIMIT_FSIZE, &small);
+  const Status s = write();
+  setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, previous);
+  return s;
+}
+
+TEST(AtomicWrite, AFailedWriteKeepsTheOldFileAndSaysWhy) {
+  const std::string dir = test::tmpDir("atomic_full");
+  const std::string path = dir + "/out.png";
+  ASSERT_TRUE(writeTextAtomically(path, "the old contents").ok());
+  std::vector<unsigned char> noise(512 * 512 * 3);
+  for (std::size_t i = 0; i < noise.size(); ++i) noise[i] = static_cast<unsigned char>((i * 2654435761u) >> 13);
+  const Status s = withFileSizeLimit(4096, [&] { return writePngPixels(path, 512, 512, 3, noise.data()); });
+  EXPECT_FALSE(s.ok());
+  EXPECT_EQ(s.code, StatusCode::IoError);
+  EXPECT_NE(s.message.find("File too large"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("kept"), std::string::npos) << s.message;
+  EXPECT_EQ(readAll(path), "the old contents");
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "out.png"); // no temporary
+  // Without the limit it is written whole.
+  ASSERT_TRUE(writePngPixels(path, 512, 512, 3, noise.data()).ok());
+  EXPECT_GT(fs::file_size(path), 4096u);
+}
+
+TEST(AtomicWrite, AKilledWritersTemporaryFileIsRemovedByTheNextWrite) {
+  const std::string dir = test::tmpDir("atomic_stale");
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0); // a process id that no longer runs
+  const std::string stale = dir + "/out.txt.tmp-spinpaint-" + std::to_string(child) + "-1";
+  const std::string mine = dir + "/out.txt.tmp-spinpaint-" + std::to_string(getpid()) + "-999";
+  const std::string other = dir + "/other.txt.tmp-spinpaint-" + std::to_string(child) + "-1";
+  for (const std::string& p : {stale, mine, other}) std::ofstream(p) << "half written";
+  ASSERT_TRUE(writeTextAtomically(dir + "/out.txt", "new").ok());
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(mine));  // this process's own: another write may be using it
+  EXPECT_TRUE(fs::exists(other)); // another file's: left to that file's next write
+  EXPECT_EQ(readAll(dir + "/out.txt"), "new");
+}
+
+} // namespace
+} // namespace spin
