@@ -178,6 +178,9 @@ public:
   bool autosaving() const { return session_.autosaving(); }
   bool recoveryOffered() const { return session_.recoveryOffered(); }
   void checkForRecovery() { session_.checkForRecovery(); }
+  const std::string& offeredRecovery() const { return session_.offeredRecovery(); }
+  std::string offeredDescription() const { return session_.offeredDescription(); }
+  const std::string& recoveryPath() const { return session_.recoveryPath(); }
   Status recover() { return session_.recover(); }
   void discardRecovery() { session_.discardRecovery(); }
   void postponeRecovery() { session_.postponeRecovery(); }

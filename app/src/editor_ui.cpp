@@ -118,7 +118,7 @@ void Editor::drawMenuBar() {
     ImGui::Separator();
     actions_.menuItem(Action::SaveSession);
     actions_.menuItem(Action::SaveSessionAs);
-    if (session_.recoveryHeld()) {
+    if (!session_.offeredRecovery().empty() && !session_.recoveryOffered()) { // "Later" was chosen
       if (ImGui::MenuItem("Recover autosaved work")) session_.confirmThen([this] { session_.recover(); });
       if (ImGui::MenuItem("Discard autosaved work")) session_.discardRecovery();
     }

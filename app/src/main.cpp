@@ -24,6 +24,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 namespace spin::app {
@@ -398,7 +399,8 @@ int main(int argc, char** argv) {
   EditorSettings settings;
   if (!cl.noRecent && !configDirectory().empty()) settings.recentFilesPath = configDirectory() + "/recent.txt";
   if (!cl.noAutosave && !configDirectory().empty())
-    settings.recoveryPath = configDirectory() + "/recovery" + kSessionExtension;
+    // One recovery file per running editor: two windows never remove each other's autosaved work.
+    settings.recoveryPath = configDirectory() + "/recovery-" + std::to_string(::getpid()) + kSessionExtension;
   settings.autosaveSeconds = cl.autosaveSeconds;
   Editor editor(settings); // its solver thread is joined when main returns
   std::vector<ScriptCommand> commands;

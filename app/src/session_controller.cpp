@@ -1,7 +1,15 @@
 #include "session_controller.h"
 
+#include "file_dialog.h"
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <thread>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -35,7 +43,7 @@ Status SessionController::save(const std::string& path) {
   }
   path_ = absoluteOrSame(path);
   markSaved();
-  discardRecovery(); // everything is in the session now
+  removeOwnRecovery(); // everything is in the session now
   const Status r = recent_.add(path_);
   if (!r.ok()) messages_.warning(r.message);
   messages_.info("session saved to " + path);
@@ -91,12 +99,6 @@ void SessionController::finishOpen(const std::string& path, SessionData d, Prepa
 
 Status SessionController::autosaveNow() {
   if (recoveryPath_.empty() || !doc_.loaded() || !doc_.dirty) return Status::success();
-  if (recoveryHeld_) { // an earlier run's work waits in the file ("Later"): never overwrite it
-    autosavePending_ = false;
-    savedEdits_ = doc_.editCount;
-    return Status::fail(StatusCode::IoError, "autosave is off while the earlier run's recovery file waits (" +
-                                                 recoveryPath_ + "): recover or discard it first");
-  }
   waitForAutosave(); // one writer of the recovery file at a time
   std::error_code ec;
   fs::create_directories(fs::path(recoveryPath_).parent_path(), ec);
@@ -147,7 +149,7 @@ void SessionController::tick(bool busy) {
   }
   // The edit is at most autosaveSeconds old when it reaches the disk; a failed write retries later.
   if (autosavePending_ && !busy && !recoveryPath_.empty() && !autosaver_->busy() && doc_.loaded() && doc_.dirty &&
-      !recoveryHeld_ && seconds(editedAt_) >= autosaveSeconds_ && seconds(autosavedAt_) >= autosaveSeconds_ / 2) {
+      seconds(editedAt_) >= autosaveSeconds_ && seconds(autosavedAt_) >= autosaveSeconds_ / 2) {
     auto snapshot = std::make_shared<SessionData>(host_.sessionData()); // rho and mask copied: edits go on
     const std::string path = recoveryPath_;
     autosaveEdits_ = doc_.editCount;
@@ -160,42 +162,97 @@ void SessionController::tick(bool busy) {
       const Status s = writeSession(path, *snapshot);
       return s.ok() ? std::string() : s.message;
     });
-  } else if (autosavePending_ && recoveryHeld_ && !busy) {
-    autosaveNow(); // says why it does not write, once
   }
 }
 
 // === Recovery
 
 void SessionController::checkForRecovery() {
+  offered_.clear();
+  orphans_ = 0;
+  if (recoveryPath_.empty()) return;
   std::error_code ec;
-  if (recoveryPath_.empty() || !fs::is_regular_file(recoveryPath_, ec)) return;
+  const fs::path own(recoveryPath_);
+  fs::file_time_type newest{};
+  for (fs::directory_iterator it(own.parent_path(), ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (it->path() != own && (name.rfind("recovery", 0) != 0 || it->path().extension() != kSessionExtension)) continue;
+    std::error_code e;
+    if (!fs::is_regular_file(it->path(), e)) continue;
+    bool orphan = it->path() == own; // this run has not written it: an earlier run with the same path did
+    if (!orphan) {
+      const std::size_t dash = name.find('-');
+      const long pid = dash == std::string::npos ? 0 : std::strtol(name.c_str() + dash + 1, nullptr, 10);
+      orphan = pid <= 0 || (pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH);
+    }
+    if (!orphan) continue; // another editor that runs now: its file is its own
+    ++orphans_;
+    const fs::file_time_type t = fs::last_write_time(it->path(), e);
+    if (offered_.empty() || t > newest) offered_ = it->path().string(), newest = t;
+  }
+  if (offered_.empty()) return;
+  if (fs::exists(own, ec)) {
+    // This run's path holds an earlier run's work (an old unnumbered file): this run autosaves beside it.
+    recoveryPath_ =
+        (own.parent_path() / (own.stem().string() + "-" + std::to_string(::getpid()) + own.extension().string()))
+            .string();
+  }
   recoveryOffered_ = true;
   openRecoveryPopup_ = true;
 }
 
+std::string SessionController::offeredDescription() const {
+  if (offered_.empty()) return "";
+  SessionData d;
+  const std::string mesh = readSession(offered_, d).ok() ? fileName(d.meshPath) : std::string("an unreadable session");
+  std::error_code ec;
+  const auto t = fs::last_write_time(offered_, ec);
+  std::string when = "at an unknown time";
+  if (!ec) {
+    const auto sys = std::chrono::system_clock::now() + (t - fs::file_time_type::clock::now());
+    const std::time_t tt = std::chrono::system_clock::to_time_t(sys);
+    char buf[64];
+    if (std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M", std::localtime(&tt))) when = std::string("at ") + buf;
+  }
+  return mesh + ", autosaved " + when;
+}
+
 Status SessionController::recover() {
   recoveryOffered_ = false;
-  const Status s = open(recoveryPath_);
+  if (offered_.empty()) return Status::invalid("there is no recovery file to recover");
+  const Status s = open(offered_);
   if (!s.ok()) return s;
-  recent_.remove(recoveryPath_);
-  recoveryHeld_ = false;
+  recent_.remove(offered_);
+  // The recovered work is this run's now: its file becomes this run's recovery file (a clean exit removes it).
+  std::error_code ec;
+  if (offered_ != recoveryPath_) {
+    fs::rename(offered_, recoveryPath_, ec);
+    if (ec) fs::remove(offered_, ec);
+  }
+  wroteRecovery_ = true;
+  offered_.clear();
   path_.clear(); // the recovered work belongs to no file yet
   doc_.markEdited();
-  messages_.info("recovered the unsaved work of the last run");
+  messages_.info("recovered the unsaved work of an earlier run");
   return s;
 }
 
 void SessionController::postponeRecovery() {
-  recoveryOffered_ = false; // the file stays for the next start, and autosave leaves it alone
-  recoveryHeld_ = true;
-  messages_.warning("the earlier run's recovery file is kept; autosave is off until it is recovered or discarded "
-                    "(File > Recover / Discard autosaved work)");
+  recoveryOffered_ = false; // the file stays for the next start; this run autosaves to its own file
+  messages_.info("the earlier run's recovery file is kept for the next start (" + offered_ + ")");
 }
 
 void SessionController::discardRecovery() {
   recoveryOffered_ = false;
-  recoveryHeld_ = false;
+  if (offered_.empty()) return;
+  std::error_code ec;
+  if (offered_ == recoveryPath_) waitForAutosave();
+  fs::remove(offered_, ec);
+  if (offered_ == recoveryPath_) wroteRecovery_ = false;
+  offered_.clear();
+}
+
+void SessionController::removeOwnRecovery() {
   if (recoveryPath_.empty()) return;
   waitForAutosave();
   std::error_code ec;
@@ -227,7 +284,7 @@ void SessionController::answerPrompt(int answer) {
       });
     }
   } else if (answer == 1) {
-    discardRecovery();
+    removeOwnRecovery();
     markSaved(); // nothing to save any more
     then();
   }

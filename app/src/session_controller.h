@@ -67,19 +67,25 @@ public:
   bool autosaving() const { return autosaver_->busy(); }
 
   // === Recovery
+  /// This run's own recovery file (one per running editor: recovery-PID.spinpaint).
   const std::string& recoveryPath() const { return recoveryPath_; }
-  /// Looks for a recovery file (call once at start); offers it in a modal when there is one.
+  /// Looks for orphaned recovery files (call once at start): in the recovery file's folder, every
+  /// recovery*.spinpaint of an editor that no longer runs (its process id is gone; an old unnumbered one; this
+  /// run's own path when it is there already). Offers the newest in a modal when there is one.
   void checkForRecovery();
+  /// The orphan on offer ("" when none), how many there are, and "MESH, autosaved at TIME" for the modal.
+  const std::string& offeredRecovery() const { return offered_; }
+  int orphanedRecoveries() const { return orphans_; }
+  std::string offeredDescription() const;
   bool recoveryOffered() const { return recoveryOffered_; }
   /// True once after checkForRecovery() found a file: the modal's OpenPopup is due.
   bool takeRecoveryOpening() { return std::exchange(openRecoveryPopup_, false); }
-  /// Opens the recovery file as unsaved work.
+  /// Opens the offered recovery file as unsaved work (it becomes this run's own recovery file).
   Status recover();
-  /// Deletes the recovery file.
+  /// Deletes the offered recovery file (the modal's Discard; the next orphan is offered next start).
   void discardRecovery();
-  /// "Later": keeps the recovery file for the next start (or File > Recover); autosave never overwrites it.
+  /// "Later": keeps the offered file for the next start; this run autosaves to its own file as usual.
   void postponeRecovery();
-  bool recoveryHeld() const { return recoveryHeld_; }
 
   // === The unsaved-changes prompt
   /// Runs `then` now when there are no unsaved changes, else after the prompt (Save, Don't save, Cancel).
@@ -102,7 +108,9 @@ private:
   std::chrono::steady_clock::time_point editedAt_{}, autosavedAt_{};
   bool wroteRecovery_ = false; // this run wrote the recovery file (a clean exit removes it)
   bool recoveryOffered_ = false, openRecoveryPopup_ = false;
-  bool recoveryHeld_ = false; // "Later": the earlier run's recovery file is kept and autosave stays off
+  std::string offered_; // an orphaned recovery file on offer
+  int orphans_ = 0;
+  void removeOwnRecovery();                       // everything is saved (or deliberately not): this run's file goes
   std::unique_ptr<std::function<void()>> prompt_; // the action waiting on the prompt
   bool openPrompt_ = false;
 

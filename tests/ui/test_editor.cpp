@@ -5,6 +5,9 @@
 #include "script.h"
 #include "ui_test_util.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "spin/obj_io.h"
 #include "spin/primitives.h"
 #include "spin/rho_source.h"
@@ -423,7 +426,7 @@ TEST(Editor, AutosaveWritesARecoveryFileThatALaterRunRecovers) {
   }
   EXPECT_FALSE(fs::exists(recovery)); // the clean exit removed it
   {
-    // "Later": the file stays, and this run's edits never overwrite it.
+    // "Later": the file stays, and this run autosaves to a file of its own, never over it.
     const std::string before = [&] {
       std::ifstream in(kept);
       return std::string(std::istreambuf_iterator<char>(in), {});
@@ -438,11 +441,13 @@ TEST(Editor, AutosaveWritesARecoveryFileThatALaterRunRecovers) {
     ASSERT_TRUE(later.paintAtSurface(Eigen::Vector3d(1, 0, 0)));
     later.endStroke();
     later.tick();
-    EXPECT_FALSE(later.autosaveNow().ok());
+    EXPECT_TRUE(later.autosaveNow().ok());
+    EXPECT_NE(later.recoveryPath(), kept);
+    EXPECT_TRUE(fs::exists(later.recoveryPath()));
     std::ifstream in(kept);
     EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), before);
   }
-  EXPECT_TRUE(fs::exists(kept)); // and its clean exit leaves it
+  EXPECT_TRUE(fs::exists(kept)); // and its clean exit leaves it (removing only its own)
   Editor editor(testSettings("", false, kept));
   editor.checkForRecovery();
   ASSERT_TRUE(editor.recoveryOffered());
@@ -450,8 +455,51 @@ TEST(Editor, AutosaveWritesARecoveryFileThatALaterRunRecovers) {
   EXPECT_EQ(editor.document().rho, rho);
   EXPECT_TRUE(editor.unsavedChanges()); // recovered work belongs to no file yet
   EXPECT_TRUE(editor.sessionPath().empty());
-  editor.discardRecovery();
-  EXPECT_FALSE(fs::exists(kept));
+  EXPECT_FALSE(fs::exists(kept)); // it is this run's recovery file now
+  EXPECT_TRUE(fs::exists(editor.recoveryPath()));
+}
+
+// Two editors at once: each autosaves to its own file, the clean exit of one leaves the other's; a file whose
+// editor is gone (its process id no longer runs) is offered to the next one, naming its mesh.
+TEST(Editor, TwoEditorsNeverLoseEachOthersAutosave) {
+  const std::string dir = tmpDir("two_editors");
+  writeAssets(dir);
+  const std::string pid = std::to_string(::getpid());
+  const std::string a = dir + "/recovery-" + pid + "-a" + kSessionExtension;
+  const std::string b = dir + "/recovery-" + pid + "-b" + kSessionExtension;
+  EditorSettings sa = testSettings("", false, a), sb = testSettings("", false, b);
+  sa.autosaveSeconds = sb.autosaveSeconds = 0;
+  auto first = std::make_unique<Editor>(sa);
+  ASSERT_TRUE(first->openMesh(dir + "/sphere.obj").ok());
+  ASSERT_TRUE(first->paintAtSurface(Eigen::Vector3d(0, 1, 0)));
+  first->endStroke();
+  ASSERT_TRUE(first->autosaveNow().ok());
+  ASSERT_TRUE(fs::exists(a));
+  {
+    Editor second(sb);
+    second.checkForRecovery();
+    EXPECT_FALSE(second.recoveryOffered()); // the first editor runs: its file is its own
+    ASSERT_TRUE(second.openMesh(dir + "/sphere.obj").ok());
+    ASSERT_TRUE(second.paintAtSurface(Eigen::Vector3d(1, 0, 0)));
+    second.endStroke();
+    ASSERT_TRUE(second.autosaveNow().ok());
+    EXPECT_TRUE(fs::exists(b));
+  }
+  EXPECT_FALSE(fs::exists(b)); // the second's clean exit removed its own file
+  EXPECT_TRUE(fs::exists(a));  // and not the first's
+  // The first crashes: what it leaves is a file of a process that is gone.
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  const std::string orphan = dir + "/recovery-" + std::to_string(child) + kSessionExtension;
+  fs::copy_file(a, orphan);
+  Editor third(testSettings("", false, dir + "/recovery-" + pid + "-c" + kSessionExtension));
+  third.checkForRecovery();
+  ASSERT_TRUE(third.recoveryOffered());
+  EXPECT_EQ(third.offeredRecovery(), orphan);
+  EXPECT_NE(third.offeredDescription().find("sphere.obj, autosaved at "), std::string::npos)
+      << third.offeredDescription();
+  first.reset();
 }
 
 // The rho image is watched: a new version on disk is reloaded (an undoable edit).

@@ -226,7 +226,8 @@ TEST(EditorWindow, AutosaveRecoveryAfterAKilledProcess) {
   const std::string dir = kDir + "/recovery";
   fs::remove_all(dir);
   fs::create_directories(dir + "/config");
-  const std::string config = dir + "/config", recovery = config + "/spinpaint/recovery.spinpaint";
+  const std::string config = dir + "/config";
+  std::string recovery; // recovery-PID.spinpaint: one per running editor
   std::ofstream(dir + "/paint.txt") << "open \"" + kDemo +
                                            "/demo.obj\"\n"
                                            "brush radius 0.3 strength 0.5\n"
@@ -241,12 +242,15 @@ TEST(EditorWindow, AutosaveRecoveryAfterAKilledProcess) {
                           "/paint.txt & echo $! > " + pidFile + "; wait' > " + dir + "/log.txt 2>&1 &)";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const auto t0 = std::chrono::steady_clock::now();
+  while (std::atoi(readText(pidFile).c_str()) <= 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const int pid = std::atoi(readText(pidFile).c_str());
+  ASSERT_GT(pid, 0);
+  recovery = config + "/spinpaint/recovery-" + std::to_string(pid) + ".spinpaint";
   while (!(fs::exists(recovery) && fs::exists(dir + "/painted.txt")) &&
          std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const int pid = std::atoi(readText(pidFile).c_str());
-  ASSERT_GT(pid, 0);
   ASSERT_TRUE(fs::exists(recovery)) << readText(dir + "/log.txt");
   ASSERT_EQ(::kill(pid, SIGKILL), 0);
   while (::kill(pid, 0) == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(150))
@@ -255,6 +259,10 @@ TEST(EditorWindow, AutosaveRecoveryAfterAKilledProcess) {
   ASSERT_EQ(runEditor("--recover --script " + dir + "/check.txt", "XDG_CONFIG_HOME=" + config), 0)
       << readText(kDir + "/log.txt");
   EXPECT_EQ(readText(dir + "/recovered.txt"), readText(dir + "/painted.txt"));
+  // The recovered work became the new run's, whose clean exit removed it: nothing is offered again.
+  EXPECT_FALSE(fs::exists(recovery));
+  for (const auto& e : fs::directory_iterator(config + "/spinpaint"))
+    EXPECT_NE(e.path().extension(), ".spinpaint") << e.path();
   EXPECT_NE(readText(dir + "/painted.txt").find_first_not_of("0\n"), std::string::npos); // something was painted
 }
 

@@ -58,8 +58,12 @@ void recoveryModal(SessionController& session) {
   if (session.takeRecoveryOpening()) ImGui::OpenPopup(title);
   centreNextWindow();
   if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
-  ImGui::TextUnformatted("The last run of SpinPaint ended with unsaved changes; they were autosaved.");
-  ImGui::TextDisabled("%s", session.recoveryPath().c_str());
+  ImGui::TextUnformatted("An earlier run of SpinPaint ended with unsaved changes; they were autosaved:");
+  ImGui::TextUnformatted(session.offeredDescription().c_str());
+  ImGui::TextDisabled("%s", session.offeredRecovery().c_str());
+  if (session.orphanedRecoveries() > 1)
+    ImGui::TextDisabled("(%d such files: the others are offered at the next starts)", session.orphanedRecoveries());
+  ImGui::TextDisabled("Later keeps the file; this run autosaves to its own.");
   if (ImGui::Button("Recover", ImVec2(120, 0))) {
     ImGui::CloseCurrentPopup();
     session.recover();
