@@ -16,7 +16,9 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stac
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-# The slowest checks (the Dirac spectrum, validate's figures) run on smaller meshes here.
-export SPIN_SANITIZER_RUN=1
+# Mesa's software driver stays loaded (preloaded), so that LeakSanitizer can name it in the stacks of the few
+# bytes it never frees once the editor's window closes (else they come from an "unknown module", the unloaded
+# driver) and tests/lsan.supp suppresses them by library.
+for dri in /usr/lib/*/dri/swrast_dri.so; do [ -e "$dri" ] && export LD_PRELOAD="$dri" && break; done
 (cd "$BUILD_DIR" && ctest -j "$(nproc)" --output-on-failure --timeout 600)
 echo "AddressSanitizer + UndefinedBehaviorSanitizer: the test suite ran without a report"
