@@ -148,8 +148,12 @@ void weld(std::vector<Eigen::Vector3d>& positions, std::vector<Poly>& polys, dou
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
   for (size_t v = 0; v < positions.size(); ++v)
     if (used[v]) lo = lo.cwiseMin(positions[v]), hi = hi.cwiseMax(positions[v]);
-  const double h = tolerance * (hi - lo).norm();
-  if (!(h > 0)) return;
+  // The box's diagonal without overflow (coordinates near 1e308 span more than a double), and cells no finer than
+  // 2^30 per side, so the cell indices below are ints (the OBJ fuzzer found the float-to-int overflow).
+  const Eigen::Vector3d span = hi - lo;
+  const double diagonal = (0.5 * hi - 0.5 * lo).norm() * 2;
+  const double h = tolerance * diagonal;
+  if (!(h > 0) || !std::isfinite(h) || !span.allFinite() || span.maxCoeff() / h > 1073741824.0) return;
   // A grid of cells of size h: a vertex's twin lies in one of the 27 cells around it.
   auto cell = [&](const Eigen::Vector3d& x) {
     return Eigen::Vector3i(static_cast<int>(std::floor((x.x() - lo.x()) / h)),

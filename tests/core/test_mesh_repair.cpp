@@ -187,6 +187,27 @@ TEST(MeshRepair, PartsCanBeFilteredAndTheHeaderSaysWhatWasDone) {
   EXPECT_TRUE(loadMesh(out, back, bt).ok());
 }
 
+// Coordinates near the double range: the box's diagonal overflows, so welding is left out (the fuzzer found
+// the cell index's float-to-int overflow there) and the rest of the repair goes on.
+TEST(MeshRepair, WeldingHugeCoordinatesIsLeftOut) {
+  ObjModel m;
+  m.positions = {{1e308, 0, 0}, {-1e308, 1, 0}, {0, 1e308, 0}, {1e308, 0, 0}};
+  m.cornerV = {0, 1, 2, 3, 1, 2};
+  m.cornerVT.assign(6, -1), m.cornerVN.assign(6, -1);
+  m.polyStart = {0, 3, 6};
+  m.polyMaterial = {-1, -1}, m.polyLine = {1, 2};
+  RepairOptions o;
+  o.weld = true;
+  ObjModel fixed;
+  RepairReport r;
+  // (Their areas overflow too, so the triangles count as degenerate and nothing may be left: said, not a crash.)
+  const Status s = repairModel(m, o, fixed, r);
+  if (!s.ok()) {
+    EXPECT_NE(s.message.find("nothing is left"), std::string::npos) << s.message;
+  }
+  EXPECT_EQ(r.weldedVertices, 0);
+}
+
 TEST(MeshRepair, ACleanMeshComesBackUnchanged) {
   const ObjModel m = read("torus.obj");
   RepairReport r;
