@@ -34,6 +34,7 @@ int cmdFlow(int argc, char** argv) {
   const Eigen::VectorXd H = meanCurvaturePerFace(*l.mesh, l.mesh->V);
   json j = {{"command", "flow"}, {"steps", steps}, {"dt", dt}, {"willmore", {willmoreEnergy(*l.mesh, l.mesh->V)}}};
   json files = json::array(), qMean = json::array();
+  OutputSet written; // a step that fails removes the steps written before it
   for (int k = 1; k <= steps; ++k) {
     const SpinResult r = solver.solve(-(k * dt) * H, options); // the disk's closed form, warm-started
     if (!r.status.ok()) return fail(exitCodeFor(r.status), "step " + std::to_string(k) + ": " + r.status.message);
@@ -42,7 +43,8 @@ int cmdFlow(int argc, char** argv) {
     std::snprintf(name, sizeof name, "_%03d.obj", k);
     const std::string file = a.get("-o") + name;
     s = writeObj(file, l.model, positions);
-    if (!s.ok()) return fail(exitCodeFor(s), s.message);
+    if (!s.ok()) return fail(exitCodeFor(s), s.message + " (the steps written before it are removed)");
+    written.add(file);
     const double w = willmoreEnergy(*l.mesh, r.positions);
     j["willmore"].push_back(w);
     files.push_back(file);
@@ -54,6 +56,7 @@ int cmdFlow(int argc, char** argv) {
   j["q_mean"] = qMean;
   j.update(meshJson(*l.mesh));
   if (a.flags.count("--json")) std::cout << j.dump(2) << "\n";
+  written.commit();
   return kExitOk;
 }
 

@@ -31,6 +31,7 @@ int cmdSpectrum(int argc, char** argv) {
     SpinOptions o;
     o.placement = Placement::Unit;
     std::vector<std::string> files;
+    OutputSet written; // a sphere that fails removes those written before it
     for (size_t k = 1; k < spec.vectors.size(); ++k) {
       Eigen::MatrixX4d lambda = spec.vectors[k];
       lambda.rowwise() -= lambda.colwise().mean();
@@ -41,8 +42,10 @@ int cmdSpectrum(int argc, char** argv) {
       std::snprintf(name, sizeof name, "_%03zu.obj", k);
       files.push_back(a.get("--spheres") + name);
       s = writeObj(files.back(), l.model, positions);
-      if (!s.ok()) return fail(exitCodeFor(s), s.message);
+      if (!s.ok()) return fail(exitCodeFor(s), s.message + " (the spheres written before it are removed)");
+      written.add(files.back());
     }
+    written.commit();
     j["spheres"] = files;
   }
   if (a.flags.count("--json")) {

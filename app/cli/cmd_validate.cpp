@@ -2,6 +2,11 @@
 // figures (validate_boundary.cpp)
 
 #include "cli.h"
+#include <cerrno>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
 
 #include "spin/atomic_write.h"
 #include "spin/dirac_spectrum.h"
@@ -15,6 +20,29 @@
 #include <iostream>
 
 namespace spin::cli {
+
+namespace {
+// Runs a program found on PATH with these arguments in `folder`, its output discarded, no shell involved.
+// @return its exit status (127 when it cannot be started)
+int runQuietly(const std::vector<std::string>& argv, const std::string& folder) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return 127;
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 1), ::dup2(null, 2);
+    if (::chdir(folder.c_str()) != 0) ::_exit(127);
+    ::execvp(args[0], args.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 127;
+}
+} // namespace
 
 // === validate: the paper's Figure 8 (Dirac spectrum of the sphere) and Figure 12 (convergence) as CSV
 int cmdValidate(int argc, char** argv) {
@@ -92,27 +120,17 @@ int cmdValidate(int argc, char** argv) {
   s = writeTextAtomically(dir + "/figure12_convergence.csv", fig12);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
 
-  // Plots, where gnuplot is installed.
-  bool plotted = false;
-  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
-    const std::string script = "set terminal png size 900,600\nset datafile separator ','\n"
-                               "set output '" +
-                               dir +
-                               "/figure8_spectrum.png'\nset xlabel 'index'\nset ylabel 'eigenvalue'\n"
-                               "plot '" +
-                               dir +
-                               "/figure8_spectrum.csv' every ::1 using 1:2 with points pt 7 title 'discrete', "
-                               "'' every ::1 using 1:3 with points pt 6 title 'smooth (integers)'\n"
-                               "set output '" +
-                               dir +
-                               "/figure12_convergence.png'\nset logscale xy\nset xlabel 'mean edge length'\n"
-                               "set ylabel 'Q_mean - 1'\nplot '" +
-                               dir +
-                               "/figure12_convergence.csv' every ::1 using 3:4 with linespoints "
-                               "pt 7 title 'bump on the sphere'\n";
-    s = writeTextAtomically(dir + "/plots.gnuplot", script);
-    plotted = s.ok() && std::system(("gnuplot '" + dir + "/plots.gnuplot' > /dev/null 2>&1").c_str()) == 0;
-  }
+  // Plots, where gnuplot is installed. The script names the files relative to the folder and gnuplot runs there
+  // from an argument vector, without a shell: a folder name with quotes or ';' is only a name.
+  const std::string script = "set terminal png size 900,600\nset datafile separator ','\n"
+                             "set output 'figure8_spectrum.png'\nset xlabel 'index'\nset ylabel 'eigenvalue'\n"
+                             "plot 'figure8_spectrum.csv' every ::1 using 1:2 with points pt 7 title 'discrete', "
+                             "'' every ::1 using 1:3 with points pt 6 title 'smooth (integers)'\n"
+                             "set output 'figure12_convergence.png'\nset logscale xy\nset xlabel 'mean edge length'\n"
+                             "set ylabel 'Q_mean - 1'\nplot 'figure12_convergence.csv' every ::1 using 3:4 with "
+                             "linespoints pt 7 title 'bump on the sphere'\n";
+  s = writeTextAtomically(dir + "/plots.gnuplot", script);
+  const bool plotted = s.ok() && runQuietly({"gnuplot", "plots.gnuplot"}, dir) == 0;
   j.update({{"figure8", dir + "/figure8_spectrum.csv"},
             {"figure12", dir + "/figure12_convergence.csv"},
             {"figure12_slope", slope},

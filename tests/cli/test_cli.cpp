@@ -402,6 +402,19 @@ TEST_F(Cli, AnOutputThatIsTheInputIsRefused) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// A multi-file command that fails part-way leaves no file: flow's third step cannot be written (a folder has its
+// name), so the two written before it go too.
+TEST_F(Cli, AFlowThatFailsPartWayLeavesNoStep) {
+  ASSERT_EQ(cli("generate icosphere --resolution 4 -o " + out("s.obj")).code, 0);
+  fs::create_directories(out("step_003.obj"));
+  const CliRun r = cli("flow " + out("s.obj") + " --steps 4 --dt 0.1 -o " + out("step"));
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("removed"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out("step_001.obj")));
+  EXPECT_FALSE(fs::exists(out("step_002.obj")));
+  EXPECT_FALSE(fs::exists(out("step_004.obj")));
+}
+
 TEST_F(Cli, UnwritableOutputExitsFiveAndLeavesNothing) {
   const CliRun r = cli("apply " + out("ico.obj") + " --rho-const 0 -o " + out("no/such/dir/out.obj"));
   EXPECT_EQ(r.code, 5) << r.err;
