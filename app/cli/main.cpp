@@ -80,6 +80,9 @@ int main(int argc, char** argv) {
   if (name == "--help" || name == "-h" || name == "help") return std::cout << usageText(), kExitOk;
   for (const Command& c : kCommands) {
     if (name != c.name) continue;
+    for (int i = 2; i < argc; ++i) // every command answers --help with its usage
+      if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h")
+        return std::cout << "usage:\n" << c.usage, kExitOk;
     try {
       return c.run(argc, argv);
     } catch (const std::bad_alloc&) {

@@ -268,6 +268,16 @@ TEST_F(Cli, ValidateReproducesFigures8And12AsCsv) {
   EXPECT_LT(worst, 0.01);
 }
 
+// Every command answers --help with its own usage and exit 0.
+TEST_F(Cli, EveryCommandAnswersHelp) {
+  for (const char* c :
+       {"apply", "filter", "spectrum", "project", "flow", "validate", "stats", "info", "repair", "generate"}) {
+    const CliRun r = cli(std::string(c) + " --help");
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_NE(r.out.find(std::string("spinpaint-cli ") + c), std::string::npos) << c << ": " << r.out;
+  }
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(cli("").code, 2);
   EXPECT_EQ(cli("frobnicate").code, 2);
