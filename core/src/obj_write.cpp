@@ -127,8 +127,9 @@ Status writeObjImpl(const std::string& path, const ObjModel& model, const std::v
   std::setvbuf(f.get(), buffer.data(), _IOFBF, buffer.size());
 
   std::FILE* o = f.get();
-  std::fprintf(o, "# Written by SpinPaint%s%s\n", model.sourcePath.empty() ? "" : " from ",
-               model.sourcePath.empty() ? "" : fs::path(model.sourcePath).filename().string().c_str());
+  const std::string& origin = model.originPath.empty() ? model.sourcePath : model.originPath;
+  std::fprintf(o, "# Written by SpinPaint%s%s\n", origin.empty() ? "" : " from ",
+               origin.empty() ? "" : fs::path(origin).filename().string().c_str());
   std::fprintf(o, "# %zu vertices, %d faces\n", positions.size(), model.nPolygons());
   for (const std::string& line : model.headerComments) std::fprintf(o, "# %s\n", line.c_str());
   for (const std::string& name : mtllibs) std::fprintf(o, "mtllib %s\n", escapeMtllib(name).c_str());
@@ -251,7 +252,8 @@ Status copyMaterials(const ObjModel& model, const std::string& objPath, ObjModel
     names.push_back(name);
   }
   out.mtllibs = names;
-  out.sourcePath = (target / (stem + ".obj")).string(); // writeObj writes the names relative to this folder
+  if (out.originPath.empty()) out.originPath = model.sourcePath; // the header still names the mesh it came from
+  out.sourcePath = (target / (stem + ".obj")).string();          // writeObj writes the names relative to this folder
   return Status::success();
 }
 

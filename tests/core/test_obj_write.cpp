@@ -182,6 +182,8 @@ TEST(ObjWrite, CopyMaterialsMakesTheExportSelfContained) {
   std::ifstream copy(dir / "export" / "red.png");
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(copy)), {}), "red pixels");
   EXPECT_TRUE(fs::exists(dir / "export" / "b.png"));
+  // The header names the mesh it came from, not the output.
+  EXPECT_EQ(readText(out).rfind("# Written by SpinPaint from mesh.obj\n", 0), 0u) << readText(out).substr(0, 80);
   ObjModel c;
   ASSERT_TRUE(readObj(out, c).ok());
   EXPECT_EQ(c.mtllibs, (std::vector<std::string>{"deformed.mtl"}));

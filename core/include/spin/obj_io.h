@@ -15,6 +15,7 @@ namespace spin {
 /// Everything SpinPaint keeps of an OBJ file. Indices are 0-based; -1 means "absent".
 struct ObjModel {
   std::string sourcePath; // the file it was read from; empty for generated models
+  std::string originPath; // what writeObj's header names as the source when set (copyMaterials keeps the mesh's)
 
   std::vector<Eigen::Vector3d> positions; // every `v`, in file order (unused ones included)
   std::vector<Eigen::Vector2d> texcoords; // every `vt`
