@@ -24,7 +24,9 @@ export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 for target in "${TARGETS[@]}"; do
+  # A fresh corpus from the seeds and a fixed random seed: a run here repeats what CI runs (FUZZ_SEED=0: random).
   corpus="$BUILD_DIR/corpus_$target"
+  rm -rf "$corpus"
   mkdir -p "$corpus"
   cp tests/fuzz/seeds/$target/* "$corpus"/ 2>/dev/null || true
   dict=()
@@ -34,7 +36,8 @@ for target in "${TARGETS[@]}"; do
   image) cp tests/data/*.ppm "$corpus"/ 2>/dev/null || true ;;
   esac
   echo "== fuzz_$target for ${SECONDS_EACH} s"
-  "$BUILD_DIR/bin/fuzz_$target" -max_total_time="$SECONDS_EACH" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+  "$BUILD_DIR/bin/fuzz_$target" -seed="${FUZZ_SEED:-1}" -max_total_time="$SECONDS_EACH" -max_len=65536 -timeout=10 \
+    -rss_limit_mb=2048 \
     -artifact_prefix="$BUILD_DIR/" "${dict[@]}" "$corpus" > "$BUILD_DIR/fuzz_$target.log" 2>&1 ||
     { tail -60 "$BUILD_DIR/fuzz_$target.log"; echo "fuzz_$target failed (log: $BUILD_DIR/fuzz_$target.log)"; exit 1; }
   tail -1 "$BUILD_DIR/fuzz_$target.log"

@@ -8,5 +8,7 @@ bash scripts/setup.sh "$BUILD_DIR"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900
 # The solver thread's tests again, under ThreadSanitizer.
 bash scripts/tsan.sh
+# Every parser of untrusted input under libFuzzer (ASan + UBSan), 60 s each from the seeds, a fixed random seed.
+bash scripts/fuzz.sh 60
 # Not yet here (issue 12: one flaky OpenBLAS crash under ASan to settle first): scripts/asan.sh, the whole suite
-# under AddressSanitizer + UndefinedBehaviorSanitizer, and scripts/fuzz.sh, every parser under libFuzzer.
+# under AddressSanitizer + UndefinedBehaviorSanitizer.
