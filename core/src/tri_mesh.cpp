@@ -382,17 +382,24 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out, MeshReport*
 
 } // namespace
 
-Status buildTriMesh(const ObjModel& model, TriMesh& out) {
+namespace {
+// A model's build, named by its file's lines; `report` as in build().
+Status buildModel(const ObjModel& model, TriMesh& out, MeshReport* report) {
   try {
     Namer name;
     name.path = model.sourcePath;
     name.polyLine = &model.polyLine;
     name.positionLine = &model.positionLine;
     if (model.polyStart.empty()) return Status::invalid(name.file() + "inconsistent model: polyStart is empty");
-    return build(model, name, out, nullptr);
+    return build(model, name, out, report);
   } catch (const std::exception& e) {
     return Status::fail(StatusCode::InternalError, model.sourcePath + ": " + e.what());
   }
+}
+} // namespace
+
+Status buildTriMesh(const ObjModel& model, TriMesh& out) {
+  return buildModel(model, out, nullptr);
 }
 
 Status buildTriMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, TriMesh& out) {
@@ -415,17 +422,8 @@ Status buildTriMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, TriMes
 }
 
 Status buildTriMeshReporting(const ObjModel& model, TriMesh& out) {
-  try {
-    Namer name;
-    name.path = model.sourcePath;
-    name.polyLine = &model.polyLine;
-    name.positionLine = &model.positionLine;
-    if (model.polyStart.empty()) return Status::invalid(name.file() + "inconsistent model: polyStart is empty");
-    MeshReport report;
-    return build(model, name, out, &report);
-  } catch (const std::exception& e) {
-    return Status::fail(StatusCode::InternalError, model.sourcePath + ": " + e.what());
-  }
+  MeshReport report;
+  return buildModel(model, out, &report);
 }
 
 Status loadMesh(const std::string& path, ObjModel& model, TriMesh& mesh) {

@@ -433,21 +433,12 @@ std::vector<std::string> Renderer::setMaterials(const std::vector<MaterialDraw>&
 }
 
 Status Renderer::setTexture(const std::string& path) {
+  std::string reason;
+  const GLuint t = loadTexture(path, reason); // the same reading and upload as a material's texture
+  if (!t) return Status::invalid(path + ": cannot read texture (" + reason + ")"); // the previous one stays
   d_->clearMaterials();
-  if (const Status s = checkImageFile(path, kMaxTexturePixels); !s.ok()) return s;
-  int w = 0, h = 0, channels = 0;
-  stbi_set_flip_vertically_on_load(1); // OpenGL's v = 0 is the image's bottom row
-  stbi_uc* pixels = stbi_load(path.c_str(), &w, &h, &channels, 4);
-  stbi_set_flip_vertically_on_load(0);
-  if (!pixels) return Status::invalid(path + ": cannot read texture (" + stbi_failure_reason() + ")");
-  if (!d_->texture) glGenTextures(1, &d_->texture);
-  glBindTexture(GL_TEXTURE_2D, d_->texture);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
-  glGenerateMipmap(GL_TEXTURE_2D);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  stbi_image_free(pixels);
+  if (d_->texture) glDeleteTextures(1, &d_->texture);
+  d_->texture = t;
   d_->hasTexture = true;
   return Status::success();
 }
