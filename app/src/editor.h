@@ -179,7 +179,7 @@ public:
   bool recoveryOffered() const { return session_.recoveryOffered(); }
   void checkForRecovery() { session_.checkForRecovery(); }
   const std::string& offeredRecovery() const { return session_.offeredRecovery(); }
-  std::string offeredDescription() const { return session_.offeredDescription(); }
+  const std::string& offeredDescription() const { return session_.offeredDescription(); }
   const std::string& recoveryPath() const { return session_.recoveryPath(); }
   Status recover() { return session_.recover(); }
   void discardRecovery() { session_.discardRecovery(); }

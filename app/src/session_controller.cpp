@@ -197,11 +197,12 @@ void SessionController::checkForRecovery() {
         (own.parent_path() / (own.stem().string() + "-" + std::to_string(::getpid()) + own.extension().string()))
             .string();
   }
+  offeredDescription_ = describeOffered();
   recoveryOffered_ = true;
   openRecoveryPopup_ = true;
 }
 
-std::string SessionController::offeredDescription() const {
+std::string SessionController::describeOffered() const {
   if (offered_.empty()) return "";
   SessionData d;
   const std::string mesh = readSession(offered_, d).ok() ? fileName(d.meshPath) : std::string("an unreadable session");

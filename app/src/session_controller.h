@@ -76,7 +76,7 @@ public:
   /// The orphan on offer ("" when none), how many there are, and "MESH, autosaved at TIME" for the modal.
   const std::string& offeredRecovery() const { return offered_; }
   int orphanedRecoveries() const { return orphans_; }
-  std::string offeredDescription() const;
+  const std::string& offeredDescription() const { return offeredDescription_; }
   bool recoveryOffered() const { return recoveryOffered_; }
   /// True once after checkForRecovery() found a file: the modal's OpenPopup is due.
   bool takeRecoveryOpening() { return std::exchange(openRecoveryPopup_, false); }
@@ -108,7 +108,9 @@ private:
   std::chrono::steady_clock::time_point editedAt_{}, autosavedAt_{};
   bool wroteRecovery_ = false; // this run wrote the recovery file (a clean exit removes it)
   bool recoveryOffered_ = false, openRecoveryPopup_ = false;
-  std::string offered_; // an orphaned recovery file on offer
+  std::string offered_;            // an orphaned recovery file on offer
+  std::string offeredDescription_; // read once when it is found (the modal shows it every frame)
+  std::string describeOffered() const;
   int orphans_ = 0;
   void removeOwnRecovery();                       // everything is saved (or deliberately not): this run's file goes
   std::unique_ptr<std::function<void()>> prompt_; // the action waiting on the prompt
