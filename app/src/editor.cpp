@@ -152,7 +152,7 @@ void Editor::drawScene(int framebufferWidth, int framebufferHeight) {
 // === Document
 
 Status Editor::open(const std::string& path) {
-  return lowerExtension(path) == kSessionExtension ? session_.open(path) : openMesh(path);
+  return isSessionPath(path) ? session_.open(path) : openMesh(path);
 }
 
 void Editor::requestOpen(const std::string& path) {
@@ -170,7 +170,7 @@ struct Editor::Loaded {
 
 void Editor::openAsync(const std::string& path, std::function<void()> then) {
   auto result = std::make_shared<Loaded>();
-  result->session = lowerExtension(path) == kSessionExtension;
+  result->session = isSessionPath(path);
   loadingPath_ = absoluteOrSame(path);
   afterLoad_ = std::move(then);
   loading_ = result;
@@ -277,7 +277,7 @@ void Editor::adopt(PreparedMesh prepared, bool keepHistory) {
 void Editor::openDropped(const std::vector<std::string>& paths) {
   bool meshOpened = false;
   for (const std::string& p : paths) {
-    if (lowerExtension(p) == ".obj" || lowerExtension(p) == kSessionExtension) {
+    if (lowerExtension(p) == ".obj" || isSessionPath(p)) {
       if (meshOpened) {
         messages_.warning("one mesh at a time: ignored " + fileName(p));
         continue;

@@ -255,36 +255,43 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
     } else {
       editor.attachRenderer(std::move(renderer));
 
-      // The command line, as if the user had done it.
-      render::View view;
-      if (!cl.view.empty() && render::parseView(cl.view, view)) editor.drawOptions().view = view;
+      // The command line, as if the user had done it. The display options are applied again once the file is
+      // open, since a session brings its own; a rho image given with a mesh is part of opening it (no undo step,
+      // nothing unsaved), and with a session it is an edit of the session's rho.
+      const auto applyDisplay = [&editor, &cl] {
+        render::View view;
+        if (!cl.view.empty() && render::parseView(cl.view, view)) editor.drawOptions().view = view;
+        if (cl.wireframe) editor.drawOptions().wireframe = true;
+        if (cl.orthographic) editor.camera().orthographic = true;
+        if (cl.sideBySide) editor.setSurfaceMode(SurfaceMode::SideBySide);
+      };
+      applyDisplay();
       EigenVariant variant;
       if (!cl.variant.empty() && parseVariant(cl.variant, variant)) editor.solveOptions().variant = variant;
       if (cl.tolerance > 0) editor.solveOptions().tolerance = cl.tolerance;
       if (cl.maxIterations > 0) editor.solveOptions().maxIterations = cl.maxIterations;
-      editor.drawOptions().wireframe = cl.wireframe;
-      editor.camera().orthographic = cl.orthographic;
-      if (cl.sideBySide) editor.setSurfaceMode(SurfaceMode::SideBySide);
       if (cl.recover) {
         editor.checkForRecovery();
         if (editor.recoveryOffered() && !editor.recover().ok()) rc = kFailure;
       } else if (cl.script.empty() && cl.screenshot.empty()) {
         editor.checkForRecovery(); // offered in a modal (Recover replaces what the command line opened)
       }
+      const bool session = !cl.mesh.empty() && isSessionPath(cl.mesh);
+      if (!cl.rhoImage.empty() && !session) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
+      const auto afterOpen = [&editor, &cl, applyDisplay, session] {
+        if (session) {
+          applyDisplay();
+          if (!cl.rhoImage.empty()) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
+        }
+        if (cl.solve) editor.requestSolve();
+      };
       const bool batchRun = !cl.screenshot.empty() || !cl.script.empty();
       if (!cl.mesh.empty() && batchRun) { // a batch run opens at once, so what follows sees the mesh
-        editor.open(cl.mesh);
-        if (!cl.rhoImage.empty()) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
-        if (cl.solve) editor.requestSolve();
-      } else {
-        // Interactive: the window draws while the mesh opens in the background; the rho image applies to it.
-        if (!cl.rhoImage.empty()) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
-        if (!cl.mesh.empty())
-          editor.openAsync(cl.mesh, [&editor, solve = cl.solve] {
-            if (solve) editor.requestSolve();
-          });
-        else if (cl.solve)
-          editor.requestSolve();
+        if (editor.open(cl.mesh).ok()) afterOpen();
+      } else if (!cl.mesh.empty()) { // interactive: the window draws while the file opens in the background
+        editor.openAsync(cl.mesh, afterOpen);
+      } else if (cl.solve) {
+        editor.requestSolve();
       }
 
       std::unique_ptr<ScriptRunner> script;

@@ -1,4 +1,5 @@
 #include "session.h"
+#include "file_dialog.h"
 
 #include "spin/atomic_write.h"
 
@@ -445,6 +446,10 @@ Status readSession(const std::string& path, SessionData& out) {
   } catch (const std::exception& e) {
     return Status::invalid(path + ": not a valid session (" + e.what() + ")");
   }
+}
+
+bool isSessionPath(const std::string& path) {
+  return lowerExtension(path) == kSessionExtension;
 }
 
 } // namespace spin::app

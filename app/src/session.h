@@ -63,6 +63,8 @@ struct SessionData {
 
 /// File extension of sessions.
 inline const char* kSessionExtension = ".spinpaint";
+/// Whether `path` names a session (by its extension, in any case).
+bool isSessionPath(const std::string& path);
 
 Status writeSession(const std::string& path, const SessionData& session);
 /// On failure `out` is left as it was.

@@ -510,7 +510,15 @@ TEST(Editor, ARhoImageThatChangesOnDiskIsReloaded) {
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
   ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
   const Eigen::VectorXd before = editor.document().rho;
+  EXPECT_EQ(editor.undoDepth(), 1u); // loading the image is one edit
+  // Nothing changed on disk: the watcher's checks (twice a second) must not reload it.
+  for (int i = 0; i < 3; ++i) {
+    editor.tick();
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
   editor.tick();
+  EXPECT_EQ(editor.undoDepth(), 1u);
+  for (const auto& m : editor.messages()) EXPECT_EQ(m.text.find("changed on disk"), std::string::npos) << m.text;
   GrayImage flat;
   flat.width = 8;
   flat.height = 4;
@@ -521,6 +529,7 @@ TEST(Editor, ARhoImageThatChangesOnDiskIsReloaded) {
   editor.tick();
   EXPECT_NEAR(editor.document().rho.minCoeff(), 2.5, 0.02);
   EXPECT_NEAR(editor.document().rho.maxCoeff(), 2.5, 0.02);
+  EXPECT_EQ(editor.undoDepth(), 2u); // the reload is one more
   ASSERT_TRUE(editor.undo());
   EXPECT_EQ(editor.document().rho, before);
   ASSERT_TRUE(waitForSolve(editor));

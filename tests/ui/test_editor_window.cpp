@@ -198,6 +198,30 @@ TEST(EditorWindow, ScriptedStrokesOnTheDemo) {
   EXPECT_LT((reopened - painted).cwiseAbs().maxCoeff(), 1e-7);
 }
 
+// The command line applies to what it opens: a rho image given with a mesh is part of opening it (no undo step,
+// nothing unsaved), and --view and --side-by-side win over a session's own display.
+TEST(EditorWindow, TheCommandLineAppliesToWhatItOpens) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  const std::string dir = kDir + "/command_line";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir + "/first.txt") << "wait\nexpect undo-depth == 0\nexpect unsaved == 0\nexpect rho-nonzero > 1000\n"
+                                       "save-session work.spinpaint\n";
+  ASSERT_EQ(runEditor("--no-autosave --view texture --rho-image " + kDemo + "/demo_rho.png " + kDemo +
+                      "/demo.obj --script " + dir + "/first.txt"),
+            0)
+      << readText(kDir + "/log.txt");
+  ASSERT_NE(readText(dir + "/work.spinpaint").find("\"view\": \"texture\""), std::string::npos);
+  std::ofstream(dir + "/second.txt") << "wait\nexpect unsaved == 0\nsave-session again.spinpaint\n";
+  ASSERT_EQ(runEditor("--no-autosave --view checker --side-by-side " + dir + "/work.spinpaint --script " + dir +
+                      "/second.txt"),
+            0)
+      << readText(kDir + "/log.txt");
+  const std::string again = readText(dir + "/again.spinpaint");
+  EXPECT_NE(again.find("\"view\": \"checker\""), std::string::npos) << again.substr(0, 2000);
+  EXPECT_NE(again.find("\"surface\": 2"), std::string::npos);
+}
+
 // A bad script fails before the window opens (exit 2, FILE:LINE); a failing command or expectation exits 1 with
 // its line.
 TEST(EditorWindow, ScriptErrorsNameTheirLine) {
