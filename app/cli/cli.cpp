@@ -292,14 +292,4 @@ std::string overwritesInput(const Args& a, const std::string& output, const std:
 
 } // namespace spin::cli
 
-namespace spin::cli {
-
-OutputSet::~OutputSet() {
-  if (kept_) return;
-  for (const std::string& f : files_) {
-    std::error_code ec;
-    std::filesystem::remove(f, ec);
-  }
-}
-
-} // namespace spin::cli
+namespace spin::cli {} // namespace spin::cli

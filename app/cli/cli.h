@@ -81,22 +81,6 @@ extern const std::set<std::string> kRepairValueOptions, kRepairFlags;
 /// @return "" or what is wrong with the options
 std::string parseRepairOptions(const Args& a, RepairOptions& o);
 
-/// The files a command writes one after another (flow's steps, spectrum's spheres): unless commit() is called,
-/// the destructor removes those written so far, so a command that fails part-way leaves no file.
-class OutputSet {
-public:
-  OutputSet() = default;
-  OutputSet(const OutputSet&) = delete;
-  OutputSet& operator=(const OutputSet&) = delete;
-  ~OutputSet();
-  void add(const std::string& path) { files_.push_back(path); }
-  void commit() { kept_ = true; }
-
-private:
-  std::vector<std::string> files_;
-  bool kept_ = false;
-};
-
 /// "" unless `output` is one of `inputs` (the same file, by any path) and --overwrite-input was not given: then
 /// what to say (a usage error: exit 2), so a result never silently replaces its own input.
 std::string overwritesInput(const Args& a, const std::string& output, const std::vector<std::string>& inputs);

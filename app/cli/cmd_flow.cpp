@@ -1,6 +1,7 @@
 // spinpaint-cli flow: the conformal Willmore flow rho(t) = -t H (Sec. 7.3), one OBJ per step
 
 #include "cli.h"
+#include "spin/atomic_write.h"
 
 #include "spin/spin_solver.h"
 #include "spin/willmore.h"
@@ -34,7 +35,7 @@ int cmdFlow(int argc, char** argv) {
   const Eigen::VectorXd H = meanCurvaturePerFace(*l.mesh, l.mesh->V);
   json j = {{"command", "flow"}, {"steps", steps}, {"dt", dt}, {"willmore", {willmoreEnergy(*l.mesh, l.mesh->V)}}};
   json files = json::array(), qMean = json::array();
-  OutputSet written; // a step that fails removes the steps written before it
+  OutputGroup written; // every step or none: a step that fails leaves the files as they were
   for (int k = 1; k <= steps; ++k) {
     const SpinResult r = solver.solve(-(k * dt) * H, options); // the disk's closed form, warm-started
     if (!r.status.ok()) return fail(exitCodeFor(r.status), "step " + std::to_string(k) + ": " + r.status.message);
@@ -43,8 +44,7 @@ int cmdFlow(int argc, char** argv) {
     std::snprintf(name, sizeof name, "_%03d.obj", k);
     const std::string file = a.get("-o") + name;
     s = writeObj(file, l.model, positions);
-    if (!s.ok()) return fail(exitCodeFor(s), s.message + " (the steps written before it are removed)");
-    written.add(file);
+    if (!s.ok()) return fail(exitCodeFor(s), s.message + " (no step is written)");
     const double w = willmoreEnergy(*l.mesh, r.positions);
     j["willmore"].push_back(w);
     files.push_back(file);
@@ -52,11 +52,12 @@ int cmdFlow(int argc, char** argv) {
     if (!a.flags.count("--json"))
       std::printf("%s: t = %.4g, Willmore energy %.6g, Q_mean %.5f\n", file.c_str(), k * dt, w, r.qMean);
   }
+  s = written.commit();
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
   j["files"] = files;
   j["q_mean"] = qMean;
   j.update(meshJson(*l.mesh));
   if (a.flags.count("--json")) std::cout << j.dump(2) << "\n";
-  written.commit();
   return kExitOk;
 }
 

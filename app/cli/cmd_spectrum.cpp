@@ -2,6 +2,7 @@
 // 9)
 
 #include "cli.h"
+#include "spin/atomic_write.h"
 
 #include "spin/dirac_spectrum.h"
 #include "spin/spin_solver.h"
@@ -31,7 +32,7 @@ int cmdSpectrum(int argc, char** argv) {
     SpinOptions o;
     o.placement = Placement::Unit;
     std::vector<std::string> files;
-    OutputSet written; // a sphere that fails removes those written before it
+    OutputGroup written; // every sphere or none: one that fails leaves the files as they were
     for (size_t k = 1; k < spec.vectors.size(); ++k) {
       Eigen::MatrixX4d lambda = spec.vectors[k];
       lambda.rowwise() -= lambda.colwise().mean();
@@ -42,10 +43,10 @@ int cmdSpectrum(int argc, char** argv) {
       std::snprintf(name, sizeof name, "_%03zu.obj", k);
       files.push_back(a.get("--spheres") + name);
       s = writeObj(files.back(), l.model, positions);
-      if (!s.ok()) return fail(exitCodeFor(s), s.message + " (the spheres written before it are removed)");
-      written.add(files.back());
+      if (!s.ok()) return fail(exitCodeFor(s), s.message + " (no sphere is written)");
     }
-    written.commit();
+    s = written.commit();
+    if (!s.ok()) return fail(exitCodeFor(s), s.message);
     j["spheres"] = files;
   }
   if (a.flags.count("--json")) {

@@ -42,6 +42,20 @@ int runQuietly(const std::vector<std::string>& argv, const std::string& folder) 
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : 127;
 }
+// The output folder, when this run made it: removed again unless the run got to the end (keep()).
+class CreatedFolder {
+public:
+  explicit CreatedFolder(std::string dir) : dir_(std::move(dir)) {}
+  ~CreatedFolder() {
+    std::error_code ec;
+    if (!kept_) std::filesystem::remove(dir_, ec); // only when empty: the run wrote nothing into it
+  }
+  void keep() { kept_ = true; }
+
+private:
+  std::string dir_;
+  bool kept_ = false;
+};
 } // namespace
 
 // === validate: the paper's Figure 8 (Dirac spectrum of the sphere) and Figure 12 (convergence) as CSV
@@ -51,8 +65,12 @@ int cmdValidate(int argc, char** argv) {
   if (!a.positional.empty() || !a.has("-o")) return usageError("validate takes -o FOLDER");
   const std::string dir = a.get("-o");
   std::error_code ec;
+  const bool existed = std::filesystem::exists(dir, ec);
   std::filesystem::create_directories(dir, ec);
   if (ec) return fail(kExitWriteFailed, dir + ": cannot create folder (" + ec.message() + ")");
+  CreatedFolder created(existed ? std::string() : dir);
+  // Every table, mesh and script or none: a figure that fails leaves the folder as it was.
+  OutputGroup files;
 
   // The boundary figures (7, 15, 16 bottom, 17): their files, and editor scripts that check the same numbers.
   json j = {{"command", "validate"}};
@@ -60,6 +78,9 @@ int cmdValidate(int argc, char** argv) {
   Status b = validateBoundaryFigures(dir, j, boundarySummary);
   if (!b.ok()) return fail(exitCodeFor(b), b.message);
   if (a.flags.count("--boundary-only")) {
+    b = files.commit();
+    if (!b.ok()) return fail(exitCodeFor(b), b.message);
+    created.keep();
     if (a.flags.count("--json"))
       std::cout << j.dump(2) << "\n";
     else
@@ -130,7 +151,10 @@ int cmdValidate(int argc, char** argv) {
                              "set ylabel 'Q_mean - 1'\nplot 'figure12_convergence.csv' every ::1 using 3:4 with "
                              "linespoints pt 7 title 'bump on the sphere'\n";
   s = writeTextAtomically(dir + "/plots.gnuplot", script);
-  const bool plotted = s.ok() && runQuietly({"gnuplot", "plots.gnuplot"}, dir) == 0;
+  if (s.ok()) s = files.commit();
+  if (!s.ok()) return fail(exitCodeFor(s), s.message);
+  created.keep();
+  const bool plotted = runQuietly({"gnuplot", "plots.gnuplot"}, dir) == 0; // after the tables are in place
   j.update({{"figure8", dir + "/figure8_spectrum.csv"},
             {"figure12", dir + "/figure12_convergence.csv"},
             {"figure12_slope", slope},

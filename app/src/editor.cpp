@@ -15,6 +15,8 @@
 #include "tools/spectrum_tool.h"
 #include "ui_widgets.h"
 
+#include "spin/atomic_write.h"
+
 #include <imgui.h>
 
 #include <algorithm>
@@ -318,11 +320,14 @@ Status Editor::exportDeformed(const std::string& path, ExportFrame frame) {
   if (s.ok()) {
     const std::vector<Eigen::Vector3d> positions = exportPositions(frame);
     // The MTL and its textures beside the OBJ (unless it goes to the mesh's own folder), then the OBJ.
+    // All of them or none: a failure part-way leaves every file as it was.
     ObjModel model;
     std::vector<std::string> warnings;
+    OutputGroup files;
     s = copyMaterials(doc_.model, path, model, warnings);
     for (const std::string& w : warnings) messages_.warning(w);
     if (s.ok()) s = writeObj(path, model, positions);
+    if (s.ok()) s = files.commit();
   }
   if (s.ok())
     messages_.info("exported " + path);
@@ -358,9 +363,11 @@ void Editor::exportDeformedAsync(const std::string& path, ExportFrame frame) {
   exportRequest_ = exporter_.submit([path, model, positions, warnings](const CancelToken&, TaskProgress& progress) {
     progress.set(0.0, "materials");
     ObjModel out;
+    OutputGroup files; // all of them or none
     Status s = copyMaterials(*model, path, out, *warnings);
     progress.set(0.1, "writing");
     if (s.ok()) s = writeObj(path, out, *positions);
+    if (s.ok()) s = files.commit();
     return s.ok() ? std::string() : s.message;
   });
 }

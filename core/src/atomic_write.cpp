@@ -44,9 +44,28 @@ void removeStaleTemporaries(const fs::path& path) {
     }
   }
 }
+Status renameIntoPlace(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
+  }
+  const fs::path folder = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+  syncPath(folder.string(), true); // the rename itself survives a power cut
+  return Status::success();
+}
 } // namespace
 
 Status writeAtomically(const std::string& path, const std::function<bool(const std::string&)>& write) {
+  const fs::path folder = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+  std::error_code exists;
+  if (!fs::is_directory(folder, exists))
+    return Status::fail(StatusCode::IoError, path + ": cannot write: the folder " + folder.string() +
+                                                 (fs::exists(folder, exists) ? " is not a folder" : " does not exist"));
+  if (fs::is_directory(path, exists)) // checked now, not at the rename (which may wait for a group's commit)
+    return Status::fail(StatusCode::IoError, path + ": cannot write: a folder has that name");
   removeStaleTemporaries(path);
   // A name of its own per writer (process and call), so two writers of one file (a background autosave and a
   // save) never share a temporary file; the process id lets a later run recognise a killed run's leftovers.
@@ -60,15 +79,55 @@ Status writeAtomically(const std::string& path, const std::function<bool(const s
                                                  (err ? std::string(" (") + std::strerror(err) + ")" : std::string()) +
                                                  "; the file as it was is kept");
   }
-  fs::rename(tmp, path, ec);
-  if (ec) {
+  if (OutputGroup::collecting()) {
+    OutputGroup::stage(tmp, path);
+    return Status::success();
+  }
+  return renameIntoPlace(tmp, path);
+}
+
+// === OutputGroup
+
+namespace {
+thread_local OutputGroup* currentGroup = nullptr;
+}
+
+OutputGroup::OutputGroup() : outer_(currentGroup) {
+  if (!outer_) currentGroup = this;
+}
+
+OutputGroup::~OutputGroup() {
+  if (outer_) return;
+  currentGroup = nullptr;
+  if (done_) return;
+  for (const auto& [tmp, path] : staged_) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
-    return Status::fail(StatusCode::IoError, path + ": cannot rename into place (" + ec.message() + ")");
   }
-  const fs::path folder = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
-  syncPath(folder.string(), true); // the rename itself survives a power cut
-  return Status::success();
+}
+
+bool OutputGroup::collecting() {
+  return currentGroup != nullptr;
+}
+
+void OutputGroup::stage(std::string temporaryPath, std::string path) {
+  currentGroup->staged_.emplace_back(std::move(temporaryPath), std::move(path));
+}
+
+Status OutputGroup::commit() {
+  if (outer_ || done_) return Status::success();
+  done_ = true;
+  currentGroup = nullptr;
+  Status result;
+  for (const auto& [tmp, path] : staged_) {
+    if (!result.ok()) { // a rename failed: the rest are not renamed, and go
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      continue;
+    }
+    result = renameIntoPlace(tmp, path);
+  }
+  return result;
 }
 
 Status writeBytesAtomically(const std::string& path, const std::string& bytes) {

@@ -13,10 +13,8 @@
 #include <exception>
 #include <filesystem>
 #include <map>
-#include <random>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 namespace spin {
 
@@ -57,23 +55,9 @@ std::string escapeMtllib(const std::string& name) {
   return s;
 }
 
-// Opens a new temporary file next to `path` (exclusive create, so nothing existing is touched).
-FilePtr createTemp(const std::string& path, std::string& tmp, int& err) {
-  std::random_device rd;
-  std::mt19937_64 rng((static_cast<uint64_t>(rd()) << 32) ^ static_cast<uint64_t>(::getpid()));
-  static const char hex[] = "0123456789abcdef";
-  for (int attempt = 0; attempt < 16; ++attempt) {
-    tmp = path + ".tmp-";
-    uint64_t r = rng();
-    for (int i = 0; i < 6; ++i, r >>= 4) tmp += hex[r & 15];
-    FilePtr f(std::fopen(tmp.c_str(), "wbx"), &std::fclose);
-    if (f) return f;
-    err = errno;
-    if (err != EEXIST) break;
-  }
-  tmp.clear();
-  return FilePtr(nullptr, &std::fclose);
-}
+// The file's lines: header, v, vt, vn, then the faces grouped by material.
+void writeBody(std::FILE* o, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions,
+               const std::vector<Eigen::Vector3d>& normals, const std::vector<std::string>& mtllibs);
 
 Status writeObjImpl(const std::string& path, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions) {
   if (positions.size() != model.positions.size())
@@ -111,22 +95,23 @@ Status writeObjImpl(const std::string& path, const ObjModel& model, const std::v
     mtllibs.push_back((ec || rel.empty() ? original : rel).generic_string());
   }
 
-  // Declared in this order so that the file is closed before the temp is removed and the buffer freed.
-  std::vector<char> buffer(1 << 20);
-  struct TempGuard {
-    std::string name;
-    ~TempGuard() {
-      if (!name.empty()) std::remove(name.c_str());
-    }
-  } guard;
-  std::string tmp;
-  int err = 0;
-  FilePtr f = createTemp(path, tmp, err);
-  if (!f) return Status::fail(StatusCode::IoError, path + ": cannot create the file (" + errnoText(err) + ")");
-  guard.name = tmp;
-  std::setvbuf(f.get(), buffer.data(), _IOFBF, buffer.size());
+  // Written under a temporary name and renamed (or staged in an OutputGroup) by writeAtomically, which syncs it.
+  return writeAtomically(path, [&](const std::string& tmp) {
+    std::vector<char> buffer(1 << 20); // outlives the stream: fclose below flushes into it
+    std::FILE* o = std::fopen(tmp.c_str(), "wb");
+    if (!o) return false;
+    std::setvbuf(o, buffer.data(), _IOFBF, buffer.size());
+    writeBody(o, model, positions, normals, mtllibs);
+    const bool written = std::fflush(o) == 0 && !std::ferror(o);
+    const int err = errno;
+    const bool closed = std::fclose(o) == 0;
+    if (!written) errno = err ? err : EIO;
+    return written && closed;
+  });
+}
 
-  std::FILE* o = f.get();
+void writeBody(std::FILE* o, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions,
+               const std::vector<Eigen::Vector3d>& normals, const std::vector<std::string>& mtllibs) {
   const std::string& origin = model.originPath.empty() ? model.sourcePath : model.originPath;
   std::fprintf(o, "# Written by SpinPaint%s%s\n", origin.empty() ? "" : " from ",
                origin.empty() ? "" : fs::path(origin).filename().string().c_str());
@@ -163,16 +148,6 @@ Status writeObjImpl(const std::string& path, const ObjModel& model, const std::v
     }
     std::fputc('\n', o);
   }
-
-  if (std::fflush(o) != 0 || std::ferror(o) || ::fsync(fileno(o)) != 0)
-    return Status::fail(StatusCode::IoError, path + ": cannot write the file (" + errnoText(errno) + ")");
-  if (std::fclose(f.release()) != 0)
-    return Status::fail(StatusCode::IoError, path + ": cannot write the file (" + errnoText(errno) + ")");
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) return Status::fail(StatusCode::IoError, path + ": cannot replace the file (" + ec.message() + ")");
-  guard.name.clear();
-  return Status::success();
 }
 
 } // namespace
@@ -193,6 +168,9 @@ Status copyMaterials(const ObjModel& model, const std::string& objPath, ObjModel
   const fs::path source = fs::absolute(fs::path(model.sourcePath), ec).parent_path();
   const fs::path target = fs::absolute(fs::path(objPath), ec).parent_path();
   if (ec) return Status::fail(StatusCode::IoError, objPath + ": cannot resolve the export's folder");
+  if (!fs::is_directory(target, ec)) // said of the OBJ, not of the first texture copied into it
+    return Status::fail(StatusCode::IoError, objPath + ": cannot write: the folder " + target.string() +
+                                                 (fs::exists(target, ec) ? " is not a folder" : " does not exist"));
   if (fs::equivalent(source, target, ec)) return Status::success(); // the references already resolve
   const std::string stem = fs::path(objPath).stem().string();
   std::vector<std::string> names;

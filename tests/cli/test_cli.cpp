@@ -412,17 +412,38 @@ TEST_F(Cli, AnOutputThatIsTheInputIsRefused) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
-// A multi-file command that fails part-way leaves no file: flow's third step cannot be written (a folder has its
-// name), so the two written before it go too.
+// A multi-file command that fails part-way leaves every file as it was: flow's third step cannot be written (a
+// folder has its name), so no step is written, and a step file from an earlier run keeps its contents.
 TEST_F(Cli, AFlowThatFailsPartWayLeavesNoStep) {
   ASSERT_EQ(cli("generate icosphere --resolution 4 -o " + out("s.obj")).code, 0);
   fs::create_directories(out("step_003.obj"));
+  std::ofstream(out("step_001.obj")) << "# an earlier run\n";
   const CliRun r = cli("flow " + out("s.obj") + " --steps 4 --dt 0.1 -o " + out("step"));
   EXPECT_EQ(r.code, 5) << r.err;
-  EXPECT_NE(r.err.find("removed"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out("step_001.obj")));
+  EXPECT_NE(r.err.find("a folder has that name"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no step is written"), std::string::npos) << r.err;
+  std::ifstream earlier(out("step_001.obj"));
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(earlier), {}), "# an earlier run\n");
   EXPECT_FALSE(fs::exists(out("step_002.obj")));
   EXPECT_FALSE(fs::exists(out("step_004.obj")));
+  for (const auto& e : fs::directory_iterator(gDir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-spinpaint-"), std::string::npos) << e.path();
+}
+
+// validate writes its tables, meshes and scripts as one set: a file that cannot be written (a folder has the name
+// of the last figure's table) leaves none of the others, and a folder the run made is removed again.
+TEST_F(Cli, AValidateThatFailsPartWayLeavesNoFile) {
+  fs::create_directories(out("vb/figures_boundary.csv"));
+  CliRun r = cli("validate --boundary-only -o " + out("vb"));
+  EXPECT_EQ(r.code, 5) << r.err;
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(out("vb"))) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"figures_boundary.csv"});
+  fs::remove(out("vb/figures_boundary.csv"));
+  r = cli("validate --boundary-only -o " + out("vb"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out("vb/figure17_t100.obj")));
+  EXPECT_TRUE(fs::exists(out("vb/figures_boundary.csv")));
 }
 
 TEST_F(Cli, UnwritableOutputExitsFiveAndLeavesNothing) {

@@ -60,6 +60,62 @@ TEST(AtomicWrite, AFailedWriteKeepsTheOldFileAndSaysWhy) {
   EXPECT_GT(fs::file_size(path), 4096u);
 }
 
+// Files written as a group: none is in place before commit(); a group left without commit() (a failure part-way)
+// leaves every target as it was, with no temporary file; an inner group joins the outer one.
+TEST(AtomicWrite, AGroupRenamesAllItsFilesOrNone) {
+  const std::string dir = test::tmpDir("atomic_group");
+  ASSERT_TRUE(writeTextAtomically(dir + "/a.txt", "old a").ok());
+  const auto onlyTargets = [&] {
+    for (const auto& e : fs::directory_iterator(dir))
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  };
+  {
+    OutputGroup group;
+    ASSERT_TRUE(writeTextAtomically(dir + "/a.txt", "new a").ok());
+    ASSERT_TRUE(writeTextAtomically(dir + "/b.txt", "new b").ok());
+    EXPECT_EQ(readAll(dir + "/a.txt"), "old a"); // not yet
+    EXPECT_FALSE(fs::exists(dir + "/b.txt"));
+    // The third file fails: the group is given up.
+    const Status s = withFileSizeLimit(4, [&] { return writeTextAtomically(dir + "/c.txt", "too long for it"); });
+    EXPECT_FALSE(s.ok());
+  }
+  EXPECT_EQ(readAll(dir + "/a.txt"), "old a");
+  EXPECT_FALSE(fs::exists(dir + "/b.txt"));
+  EXPECT_FALSE(fs::exists(dir + "/c.txt"));
+  onlyTargets();
+  {
+    OutputGroup group;
+    ASSERT_TRUE(writeTextAtomically(dir + "/a.txt", "new a").ok());
+    {
+      OutputGroup inner; // joins: its commit does not rename
+      ASSERT_TRUE(writeTextAtomically(dir + "/b.txt", "new b").ok());
+      ASSERT_TRUE(inner.commit().ok());
+    }
+    EXPECT_FALSE(fs::exists(dir + "/b.txt"));
+    ASSERT_TRUE(group.commit().ok());
+  }
+  EXPECT_EQ(readAll(dir + "/a.txt"), "new a");
+  EXPECT_EQ(readAll(dir + "/b.txt"), "new b");
+  onlyTargets();
+  // Outside a group each write is in place at once.
+  ASSERT_TRUE(writeTextAtomically(dir + "/a.txt", "newer a").ok());
+  EXPECT_EQ(readAll(dir + "/a.txt"), "newer a");
+}
+
+// A missing folder or a folder with the file's name is said as such (not as a failed write of some file).
+TEST(AtomicWrite, AMissingFolderIsNamed) {
+  const std::string dir = test::tmpDir("atomic_folder");
+  Status s = writeTextAtomically(dir + "/no/such/out.txt", "x");
+  EXPECT_EQ(s.code, StatusCode::IoError);
+  EXPECT_NE(s.message.find("the folder " + dir + "/no/such does not exist"), std::string::npos) << s.message;
+  fs::create_directories(dir + "/taken.txt");
+  s = writeTextAtomically(dir + "/taken.txt", "x");
+  EXPECT_NE(s.message.find("a folder has that name"), std::string::npos) << s.message;
+  std::ofstream(dir + "/file") << "x";
+  s = writeTextAtomically(dir + "/file/out.txt", "x");
+  EXPECT_NE(s.message.find("is not a folder"), std::string::npos) << s.message;
+}
+
 TEST(AtomicWrite, AKilledWritersTemporaryFileIsRemovedByTheNextWrite) {
   const std::string dir = test::tmpDir("atomic_stale");
   const pid_t child = fork();

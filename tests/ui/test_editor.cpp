@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "spin/demo_assets.h"
 #include "spin/obj_io.h"
 #include "spin/primitives.h"
 #include "spin/rho_source.h"
@@ -117,6 +118,38 @@ TEST(Editor, TheBackgroundExportWritesTheSameFile) {
   ASSERT_TRUE(fs::exists(dir + "/background.obj"));
   EXPECT_EQ(read(dir + "/background.obj"), read(dir + "/direct.obj"));
   EXPECT_EQ(editor.messages().back().text, "exported " + dir + "/background.obj");
+}
+
+// An export is its OBJ, MTL and textures, all or none: into a folder that does not exist it says so (not that a
+// texture cannot be written), and when the OBJ cannot be written no MTL or texture copy is left beside it.
+TEST(Editor, AnExportThatFailsLeavesNoFile) {
+  const std::string dir = tmpDir("export-set");
+  ASSERT_TRUE(writeDemoAssets(dir + "/in", 8).ok());
+  Editor editor(testSettings());
+  ASSERT_TRUE(editor.openMesh(dir + "/in/demo.obj").ok());
+  ASSERT_TRUE(editor.loadRhoImage(dir + "/in/demo_rho.png", 2.0).ok());
+  ASSERT_TRUE(waitForSolve(editor));
+  ASSERT_TRUE(editor.document().hasDeformed);
+
+  Status s = editor.exportDeformed(dir + "/missing/out.obj");
+  EXPECT_NE(s.message.find("the folder " + dir + "/missing does not exist"), std::string::npos) << s.message;
+  EXPECT_EQ(s.message.find("texture"), std::string::npos) << s.message;
+  fs::create_directories(dir + "/out/taken.obj"); // the OBJ's name is a folder: the textures come first, then this
+  s = editor.exportDeformed(dir + "/out/taken.obj");
+  EXPECT_FALSE(s.ok());
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir + "/out")) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"taken.obj"});
+  editor.exportDeformedAsync(dir + "/out/taken.obj", ExportFrame::Original); // the same in the background
+  ASSERT_TRUE(waitUntilIdle(editor));
+  editor.tick();
+  left.clear();
+  for (const auto& e : fs::directory_iterator(dir + "/out")) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"taken.obj"});
+  // And when it can be written, all of it is there.
+  ASSERT_TRUE(editor.exportDeformed(dir + "/out/good.obj").ok());
+  EXPECT_TRUE(fs::exists(dir + "/out/good.mtl"));
+  EXPECT_TRUE(fs::exists(dir + "/out/demo_texture.png"));
 }
 
 TEST(Editor, DroppedFilesOpenTheMeshAndTheRhoImage) {
