@@ -91,6 +91,10 @@ void Editor::defineActions() {
                                    if (loading()) return cancelLoading();
                                    for (const std::unique_ptr<Tool>& t : tools_)
                                      if (t->cancelInteraction()) return; // Esc ends the innermost interaction
+                                   if (showHelp_ && !solve_.solving()) {
+                                     showHelp_ = false; // then the Help window
+                                     return;
+                                   }
                                    solve_.cancel();
                                  }});
   a.define(Action::OpenMeshDialog, {"Open...", nullptr, [this] { openMeshDialog(); }});

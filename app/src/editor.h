@@ -204,6 +204,7 @@ public:
   bool quitRequested() const { return quit_; }
   std::string windowTitle() const;
   const RecentFiles& recentFiles() const { return recent_; }
+  bool helpShown() const { return showHelp_; }
   bool loadErrorShown() const { return messages_.alertShown(); }
   /// The commands and quantities scripts may use (the editor's and every tool's).
   const ScriptTable& scriptTable() const { return script_; }

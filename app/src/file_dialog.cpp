@@ -236,7 +236,7 @@ bool FileDialog::choose(const std::string& fullPath) {
     if (fs::exists(p, ec) && !confirmOverwrite_) {
       confirmOverwrite_ = true; // the next accept() replaces it
       name_ = fs::path(p).filename().string();
-      error_ = fileName(p) + " exists: press Save again to replace it";
+      error_ = fileName(p) + " exists: press Replace to write over it";
       return false;
     }
   }
@@ -304,7 +304,13 @@ bool FileDialog::draw() {
   if (ImGui::InputText("##path", &pathField_, ImGuiInputTextFlags_EnterReturnsTrue)) chosen = submitPath(pathField_);
 
   // Listing.
-  const float footer = ImGui::GetFrameHeightWithSpacing() * 3.2f + (extra_ ? ImGui::GetFrameHeightWithSpacing() : 0);
+  // Below the listing: the file name, the filter row, the options, the message (when there is one) and the
+  // buttons, so that a message never pushes the buttons out of the window.
+  const float footer =
+      ImGui::GetFrameHeightWithSpacing() * 3.2f + (extra_ ? ImGui::GetFrameHeightWithSpacing() : 0) +
+      (error_.empty() ? 0.0f
+                      : ImGui::CalcTextSize(error_.c_str(), nullptr, false, ImGui::GetContentRegionAvail().x).y +
+                            ImGui::GetStyle().ItemSpacing.y);
   ImGui::BeginChild("##entries", ImVec2(0, -footer), true);
   std::string enter; // a folder double-clicked or a file double-clicked, handled after the loop
   bool enterIsFile = false;
@@ -357,7 +363,11 @@ bool FileDialog::draw() {
   if (extra_) extra_();
 
   // Error line and buttons.
-  if (!error_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", error_.c_str());
+  if (!error_.empty()) { // wrapped: a long path stays inside the dialog
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+    ImGui::TextWrapped("%s", error_.c_str());
+    ImGui::PopStyleColor();
+  }
   const char* okLabel = mode_ == FileDialogMode::Open ? "Open" : (confirmOverwrite_ ? "Replace" : "Save");
   if (ImGui::Button(okLabel, ImVec2(100, 0))) chosen = chosen || accept();
   ImGui::SameLine();

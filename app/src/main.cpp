@@ -47,8 +47,9 @@ struct CommandLine {
   bool orthographic = false;
   std::string screenshot; // window framebuffer, after `frames` frames (and the solve, with --solve)
   int frames = 30;
-  double timeout = 300.0; // seconds to wait for the solve in --screenshot mode
-  int width = 1400, height = 900;
+  double timeout = 300.0;         // seconds to wait for the solve in --screenshot mode
+  int width = 1400, height = 900; // at most; without --size, within the monitor's work area
+  bool sizeGiven = false;
   bool noRecent = false;
   std::string script;   // --script FILE: run editor actions, exit 0 when all worked
   bool recover = false; // --recover: reopen the autosaved work of a run that did not end cleanly, unasked
@@ -168,6 +169,7 @@ int parseCommandLine(int argc, char** argv, CommandLine& cl) {
         return usageError("--size is WIDTHxHEIGHT (at least 320x240)");
       cl.width = w;
       cl.height = h;
+      cl.sizeGiven = true;
     } else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "spinpaint: unknown option %s\n", a.c_str());
       printUsage(stderr);
@@ -430,7 +432,22 @@ int main(int argc, char** argv) {
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
   glfwWindowHint(GLFW_DEPTH_BITS, 24);
   const std::string title = cl.mesh.empty() ? "SpinPaint" : "SpinPaint - " + fileName(cl.mesh);
-  GLFWwindow* window = glfwCreateWindow(cl.width, cl.height, title.c_str(), nullptr, nullptr);
+  // The default size fits the monitor's work area (the screen less panels and docks) with room for the title
+  // bar, centred in it; --size is taken as given.
+  int width = cl.width, height = cl.height, x = -1, y = -1;
+  if (GLFWmonitor* monitor = glfwGetPrimaryMonitor(); monitor && !cl.sizeGiven) {
+    int ax = 0, ay = 0, aw = 0, ah = 0;
+    glfwGetMonitorWorkarea(monitor, &ax, &ay, &aw, &ah);
+    if (aw >= 320 && ah >= 240) {
+      width = std::min(width, aw - 16);
+      height = std::min(height, ah - 48);
+      x = ax + (aw - width) / 2, y = ay + (ah - height) / 2;
+    }
+  }
+  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE); // placed before it is shown
+  GLFWwindow* window = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+  if (window && x >= 0) glfwSetWindowPos(window, x, y);
+  if (window) glfwShowWindow(window);
   if (!window) {
     std::fprintf(stderr, "spinpaint: cannot open a window with an OpenGL 3.3 core context\n");
     glfwTerminate();

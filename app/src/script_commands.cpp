@@ -133,9 +133,9 @@ void Editor::addScriptCommands() {
 
   // Actions that scripts share with menus and keys: the same run, and an action that is not available fails
   // with what a key press would say ("nothing to undo").
-  const std::pair<const char*, Action> shared[] = {{"solve", Action::Solve},    {"cancel", Action::CancelSolve},
-                                                   {"undo", Action::Undo},      {"redo", Action::Redo},
-                                                   {"reset", Action::ResetRho}, {"frame", Action::FrameAll}};
+  const std::pair<const char*, Action> shared[] = {
+      {"solve", Action::Solve},    {"cancel", Action::CancelSolve}, {"undo", Action::Undo},      {"redo", Action::Redo},
+      {"reset", Action::ResetRho}, {"frame", Action::FrameAll},     {"help", Action::ToggleHelp}};
   for (const auto& [name, action] : shared)
     t.add(name, {0, 0, nullptr, [this, action = action](const ScriptArgs&, ScriptContext& ctx) {
                    if (actions_.run(action)) return true;

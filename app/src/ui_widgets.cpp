@@ -33,7 +33,7 @@ void row(const char* label, const std::string& value) {
   ImGui::TableSetColumnIndex(0);
   ImGui::TextDisabled("%s", label);
   ImGui::TableSetColumnIndex(1);
-  ImGui::TextUnformatted(value.c_str());
+  ImGui::TextWrapped("%s", value.c_str()); // a long value wraps in its column instead of being clipped
 }
 
 void row(const char* label, int value) {

@@ -35,7 +35,9 @@ void Viewport::setFramebufferScale(float x, float y) {
 
 void Viewport::setSceneRect(const Rect& rect) {
   sceneRect_ = rect;
-  if (needsFrame_ && sceneRect_.w > 0 && sceneRect_.h > 0) frameAll();
+  const bool split = surfaceMode == SurfaceMode::SideBySide;
+  // Into or out of side by side: each view is half or twice as wide, so the surfaces are framed again for it.
+  if ((needsFrame_ || split != framedSplit_) && sceneRect_.w > 0 && sceneRect_.h > 0) frameAll();
 }
 
 // === Framing
@@ -66,6 +68,7 @@ void Viewport::frameAll() {
   if (aspect < 1.0f) r /= aspect;
   // Before the first layout the aspect is a guess: frame again once the panels have laid out the view.
   needsFrame_ = !(sceneRect_.w > 0 && sceneRect_.h > 0);
+  framedSplit_ = surfaceMode == SurfaceMode::SideBySide;
   camera.frame(glm::vec3(static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())),
                static_cast<float>(r));
 }

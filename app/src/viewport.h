@@ -73,7 +73,10 @@ public:
   /// After a new solution: frames once after a load (until the user moves the camera).
   void solutionShown();
   /// A session's camera: no automatic framing.
-  void keepCamera() { frameOnFirstSolution_ = false, needsFrame_ = false; }
+  void keepCamera() {
+    frameOnFirstSolution_ = false, needsFrame_ = false;
+    framedSplit_ = surfaceMode == SurfaceMode::SideBySide;
+  }
   /// Bounding sphere (box centre, largest distance) of the original or the deformed surface.
   void boundsOf(bool deformed, Eigen::Vector3d& center, double& radius) const;
 
@@ -114,6 +117,7 @@ private:
   int framebufferHeight_ = 0;
   bool needsFrame_ = false;           // frame all once the view's size is known (after a load)
   bool frameOnFirstSolution_ = false; // after a load, until the user moves the camera
+  bool framedSplit_ = false;          // whether the camera was framed for side by side (half-width views)
   int dragButton_ = -1;               // mouse button of a drag that started in the scene, -1 = none
   bool dragPans_ = false;
   std::optional<std::pair<float, float>> pendingPick_; // window coordinates of a double-click

@@ -326,7 +326,18 @@ TEST(Editor, PanelsDrawWithABareImGuiContext) {
     ASSERT_TRUE(waitForSolve(editor));
     for (int i = 0; i < 3; ++i) frame();
     // Side by side, help, the file dialog and the load-error modal all draw.
+    const float single = editor.camera().distance;
     editor.perform(Action::CycleSurface);
+    frame(); // side by side is framed for its half-width views, as Frame all would
+    const float split = editor.camera().distance;
+    editor.perform(Action::FrameAll);
+    frame();
+    EXPECT_FLOAT_EQ(editor.camera().distance, split);
+    EXPECT_GT(split, 1.2f * single) << single;
+    editor.perform(Action::ToggleHelp);
+    EXPECT_TRUE(editor.helpShown());
+    editor.perform(Action::CancelSolve); // Esc with nothing running closes Help
+    EXPECT_FALSE(editor.helpShown());
     editor.perform(Action::ToggleHelp);
     editor.perform(Action::OpenMeshDialog);
     for (int i = 0; i < 3; ++i) frame();

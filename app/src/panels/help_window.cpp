@@ -3,15 +3,27 @@
 #include "../keymap.h"
 #include "../ui_widgets.h"
 
+#include <algorithm>
 #include <map>
 
 namespace spin::app {
 
 void drawHelpWindow(bool& open) {
-  ImGui::SetNextWindowSize(ImVec2(ImGui::GetFontSize() * 36.0f, 0), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(ImGui::GetFontSize() * 42.0f, 0), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_FirstUseEver, ImVec2(0.5f, 0.5f));
+  // Never taller than the window: the table scrolls instead of running off the screen.
+  const ImGuiViewport* viewport = ImGui::GetMainViewport();
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(viewport->WorkSize.x * 0.95f, viewport->WorkSize.y * 0.85f));
   if (ImGui::Begin("Keys and mouse", &open, ImGuiWindowFlags_NoSavedSettings)) {
-    if (beginTable("##keys", ImGui::GetFontSize() * 13.0f)) {
+    if (ImGui::IsWindowFocused(ImGuiFocusedFlags_RootAndChildWindows) &&
+        ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))
+      open = false; // Esc closes it, like the other windows
+    // The key column as wide as its longest entry, so that no key is cut off.
+    float keysWidth = 0;
+    for (const HelpRow& r : mouseHelp()) keysWidth = std::max(keysWidth, ImGui::CalcTextSize(r.keys).x);
+    for (const KeyBinding& b : keymap())
+      keysWidth = std::max(keysWidth, ImGui::CalcTextSize(shortcutOf(b.action).c_str()).x);
+    if (beginTable("##keys", keysWidth + ImGui::GetFontSize())) {
       for (const HelpRow& r : mouseHelp()) row(r.keys, r.what);
       // The keymap, one row per action (its keys joined), in the table's order.
       std::map<Action, bool> shown;

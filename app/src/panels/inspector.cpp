@@ -39,7 +39,7 @@ void drawInspector(const Document& doc, const SolveController& solve, float x, f
         if (solve.last().valid)
           drawSolveSummary(solve.last(), true);
         else
-          ImGui::TextDisabled("not solved yet");
+          ImGui::TextDisabled(solve.solving() ? "solving..." : "not solved yet");
         if (!solve.lastError().empty()) ImGui::TextColored(kErrorColor, "last solve failed");
       }
     }

@@ -22,11 +22,14 @@ void drawSceneLabels(const Document& doc, const SolveController& solve, const Vi
     draw->AddText(ImVec2(scene.x + pad, scene.y + pad), textColor,
                   viewport.targetBeside && doc.target ? "target" : "original");
     draw->AddText(ImVec2(scene.x + scene.w / 2 + pad, scene.y + pad), textColor,
-                  doc.hasDeformed ? "deformed" : "deformed (not solved yet)");
+                  doc.hasDeformed   ? "deformed"
+                  : solve.solving() ? "deformed (solving...)"
+                                    : "deformed (not solved yet)");
   } else if (viewport.surfaceMode == SurfaceMode::Deformed && !doc.hasDeformed) {
     draw->AddText(ImVec2(scene.x + pad, scene.y + pad), dimColor,
-                  doc.mesh->solvable() ? "not solved yet: press Space"
-                                       : "needs a repair: Mesh problems > Repair...");
+                  !doc.mesh->solvable() ? "needs a repair: Mesh problems > Repair..."
+                  : solve.solving()     ? "solving..." // the progress line is at the bottom
+                                        : "not solved yet: press Space");
   }
   if (solve.solving()) {
     const std::string text = progressText(solve.progress());
