@@ -204,12 +204,25 @@ TEST(Brush, TheRegionFollowsTheSurface) {
   }
   EXPECT_GT(top, 5);
   EXPECT_EQ(bottom, 0);
-  // Hitting the deformed surface paints the same faces: the dab goes through the barycentric coordinates.
-  SurfaceHit moved = h;
-  moved.point += Eigen::Vector3d(10, 10, 10);
-  Eigen::VectorXd again = Eigen::VectorXd::Zero(flat.nFaces());
-  painter.dab(moved, brush, again);
-  EXPECT_EQ(again, rho);
+  // A hit on the deformed surface (a ray cast on deformed positions: the disk doubled in size and lifted into a
+  // bowl) paints around the original point with the hit's barycentric coordinates, not around the deformed point.
+  Eigen::MatrixX3d D = 2.0 * flat.V;
+  D.col(2) += 0.5 * (D.col(0).array().square() + D.col(1).array().square()).matrix();
+  const SurfaceHit onDeformed = raycast(D, flat.F, Ray{{0.3, 0.2, 5}, {0, 0, -1}});
+  ASSERT_TRUE(onDeformed.hit);
+  ASSERT_GT(onDeformed.point.z(), 0.05); // on the bowl, not the flat disk
+  Eigen::Vector3d original = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k)
+    original += onDeformed.barycentric[k] * flat.V.row(flat.F(onDeformed.face, k)).transpose();
+  EXPECT_NEAR(original.x(), 0.15, 1e-6); // half the deformed x, y
+  EXPECT_NEAR(original.y(), 0.10, 1e-6);
+  Eigen::VectorXd viaHit = Eigen::VectorXd::Zero(flat.nFaces()), viaPoint = viaHit, atDeformedPoint = viaHit;
+  painter.dab(onDeformed, brush, viaHit);
+  painter.dabAt(original, onDeformed.face, brush, viaPoint);
+  painter.dabAt(onDeformed.point, -1, brush, atDeformedPoint);
+  EXPECT_GT((viaHit.array() != 0).count(), 5);
+  EXPECT_LT((viaHit - viaPoint).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((viaHit - atDeformedPoint).cwiseAbs().maxCoeff(), 0.1); // the deformed point is elsewhere on the original
 }
 
 // Symmetry: a dab with the x mirror paints the mirror image too, with the same values on mirrored faces.

@@ -76,8 +76,18 @@ TEST(Dirac, ComplexAssemblyEqualsRealFourByFourForm) {
     const Eigen::VectorXd rhs = Ereal * realOf(x);
     EXPECT_LT((lhs - rhs).norm() / rhs.norm(), 1e-13);
   }
-  // Hermitian in the real form means symmetric.
-  EXPECT_LT((Ereal - Eigen::SparseMatrix<double>(Ereal.transpose())).norm() / Ereal.norm(), 1e-14);
+  // Only the upper triangle is stored (hermitianProduct mirrors it), with a real diagonal: a Hermitian matrix's
+  // diagonal is real, and an imaginary part there would be a sign error in the quaternion blocks.
+  double lowerStored = 0, diagonalImag = 0, diagonalMax = 0;
+  for (int c = 0; c < E.outerSize(); ++c)
+    for (ComplexMatrix::InnerIterator it(E, c); it; ++it) {
+      if (it.row() > it.col()) lowerStored = std::max(lowerStored, std::abs(it.value()));
+      if (it.row() == it.col())
+        diagonalImag = std::max(diagonalImag, std::abs(it.value().imag())),
+        diagonalMax = std::max(diagonalMax, std::abs(it.value()));
+    }
+  EXPECT_EQ(lowerStored, 0.0);
+  EXPECT_LT(diagonalImag, 1e-14 * diagonalMax);
 
   // B^H M_F A is Hermitian on a closed mesh, and the assembler's symmetrised right side equals it.
   const Eigen::SparseMatrix<double> BhA =
@@ -99,7 +109,6 @@ TEST(Dirac, PositiveSemiDefiniteWithConstantKernelAtZeroRho) {
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(nV);
   assembler.assemble(Eigen::VectorXd::Constant(mesh->nFaces(), 0.7), ones, DiracProduct::AhMA, E);
   Eigen::MatrixXcd dense = Eigen::MatrixXcd(ComplexMatrix(E.selfadjointView<Eigen::Upper>()));
-  EXPECT_LT((dense - dense.adjoint()).norm(), 1e-14 * dense.norm());
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> eig(dense);
   EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-12 * eig.eigenvalues().maxCoeff());
 

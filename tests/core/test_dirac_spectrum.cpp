@@ -1,6 +1,7 @@
 // The Dirac spectrum on the unit sphere (Sec. 6.2, Figure 8): integers n with quaternionic multiplicity n + 1,
 // no -1, signs flipped by reversing the orientation.
 
+#include "spin/dirac.h"
 #include "spin/dirac_spectrum.h"
 #include "test_util.h"
 
@@ -34,7 +35,18 @@ TEST(DiracSpectrum, SphereEigenvaluesAreIntegersWithTheRightMultiplicity) {
     ++counted[n];
   }
   EXPECT_EQ(counted, expectedMultiplicities(10));
-  EXPECT_EQ(s.eigenvalues[0], 0.0); // the constants
+  // The first is the constants, in D's kernel (D 1 = 0: each triangle's edges close), and deflated: no other
+  // eigenvalue comes near 0, so the iteration did not find the constants again.
+  const Eigen::SparseMatrix<double> D = diracReal(*sphere);
+  const auto realOf = [](const Eigen::MatrixX4d& q) {
+    Eigen::VectorXd r(4 * q.rows());
+    for (int v = 0; v < q.rows(); ++v) r.segment<4>(4 * v) = q.row(v).transpose();
+    return r;
+  };
+  const Eigen::VectorXd constants = realOf(s.vectors[0]), first = realOf(s.vectors[1]);
+  EXPECT_GT(constants.norm(), 0.0);
+  EXPECT_LT((D * constants).norm() / constants.norm(), 1e-12 * (D * first).norm() / first.norm());
+  for (size_t i = 1; i < s.eigenvalues.size(); ++i) EXPECT_GT(std::abs(s.eigenvalues[i]), 0.9) << i;
 }
 
 TEST(DiracSpectrum, ReversedOrientationFlipsEverySign) {

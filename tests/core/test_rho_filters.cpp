@@ -104,7 +104,19 @@ TEST(RhoFilters, ConformalBumpsBeatTheNormalOffset) {
   std::printf("  normal offset Q_mean %.4f; spin Q_mean %.4f, rise %.4f for g = %.2f\n", qOffset.mean, r.qMean, rise,
               g[centre]);
   EXPECT_LT(r.qMean - 1.0, 0.25 * (qOffset.mean - 1.0));
-  EXPECT_NEAR(rise, g[centre], 0.3 * g[centre]); // a bump of the same height, on the same side
+  EXPECT_NEAR(rise, g[centre], 0.15 * g[centre]); // a bump of the same height, on the same side (measured +9 %)
+  // rho = (1/2) L g / M is the first-order mean curvature change of the offset: as the amplitude goes to 0 the
+  // rise tends to g itself, the error shrinking with the amplitude (a factor 0.1 here).
+  const SpinResult small = solver.solve(rhoFromDisplacement(*square, 0.1 * g), o);
+  ASSERT_TRUE(small.status.ok()) << small.status.message;
+  rim = 0;
+  for (int v = 0; v < square->nVertices(); ++v)
+    if (square->isBoundaryVertex[v]) rim += small.positions(v, 2);
+  const double smallRise = small.positions(centre, 2) - rim / nRim;
+  const double error = std::abs(rise / g[centre] - 1), smallError = std::abs(smallRise / (0.1 * g[centre]) - 1);
+  std::printf("  rise / g - 1: %.4f at g = %.2f, %.4f at g = %.3f\n", error, g[centre], smallError, 0.1 * g[centre]);
+  EXPECT_LT(smallError, 0.02);
+  EXPECT_LT(smallError, 0.5 * error);
 }
 
 } // namespace

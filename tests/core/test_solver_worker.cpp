@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <thread>
 #include <vector>
 
@@ -279,22 +280,40 @@ TEST(SolverWorker, ProgressShowsTheRunningJob) {
   EXPECT_EQ(worker.progress().elapsedSeconds, 0.0);
 }
 
+// Shutdown cancels the running solve between its iterations: it takes a small part of what the solve takes when
+// it is let finish (measured first, on the same job). A new job submitted just before would supersede the running
+// one and could start its factorisation, which is not interrupted yet (issue 13).
 TEST(SolverWorker, DestructorWithARunningJobReturnsPromptly) {
   auto big = cubeSphereMesh(64);
+  SolveJob slow = makeJob(big, 1);
+  slow.options.tolerance = 1e-300; // never reached: all the iterations run
+  slow.options.maxIterations = 60;
+  const auto untilSolving = [](SolverWorker& worker) {
+    const Clock::time_point t0 = Clock::now();
+    // Into the eigen iterations (the factorisation before them is not interrupted; see issue 13).
+    while (!(worker.progress().stage == SolveStage::Solving && worker.progress().solves >= 2) &&
+           secondsSince(t0) < 60.0)
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+  };
+  double full = 0;
+  {
+    SolverWorker worker;
+    worker.submit(slow);
+    untilSolving(worker);
+    const Clock::time_point t0 = Clock::now();
+    ASSERT_TRUE(waitForOutcome(worker, 120.0));
+    full = secondsSince(t0);
+  }
   auto worker = std::make_unique<SolverWorker>();
-  const std::uint64_t g = worker->submit(makeJob(big, 1));
-  ASSERT_TRUE(waitUntilRunning(*worker, g));
-  // Wait for the solve proper (past the uninterruptible set-up), then also leave a job pending.
-  const Clock::time_point wait0 = Clock::now();
-  while (worker->progress().stage == SolveStage::Setup && secondsSince(wait0) < 30.0)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  worker->submit(slow);
+  untilSolving(*worker);
   EXPECT_TRUE(worker->busy());
-  worker->submit(makeJob(big, 1, 1.0));
   const Clock::time_point t0 = Clock::now();
   worker.reset();
-  // Shutdown must not hang. The bound is loose so a loaded CI machine does not make it flaky; at this mesh size
-  // it cannot tell a cancelled shutdown from one that let both solves finish (about 1 s each): a known gap.
-  EXPECT_LT(secondsSince(t0), 10.0);
+  const double shutdown = secondsSince(t0);
+  std::printf("  the solve alone %.2f s, shutdown during it %.3f s\n", full, shutdown);
+  EXPECT_GT(full, 0.2); // else the comparison below tells nothing
+  EXPECT_LT(shutdown, 0.25 * full);
 }
 
 TEST(SolverWorker, DestructorOfAnIdleWorker) {
@@ -341,11 +360,13 @@ TEST(SolverWorker, OnOutcomeRunsWhenAnOutcomeIsReady) {
   const Clock::time_point t0 = Clock::now();
   while (calls.load() < 1 && secondsSince(t0) < 10) std::this_thread::yield();
   EXPECT_EQ(calls.load(), 1);
-  worker.submit(makeJob(mesh, 1, 3.0));
-  worker.cancelAll(); // at once: nothing is delivered (a job that beat the cancel was dropped with it)
+  // A job on a new mesh (its set-up alone takes tens of milliseconds) cancelled at once cannot have finished:
+  // no outcome and no call for it.
+  worker.submit(makeJob(cubeSphereMesh(48), 2, 3.0));
+  worker.cancelAll();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_FALSE(worker.takeOutcome());
-  EXPECT_LE(calls.load(), 2);
+  EXPECT_EQ(calls.load(), 1);
 }
 
 } // namespace

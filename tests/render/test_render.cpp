@@ -14,6 +14,7 @@
 #include <stb_image_write.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +58,20 @@ protected:
   void compareWithGolden(const std::string& name, const Image& img) {
     const std::string golden = kGolden + "/" + name + ".png";
     if (std::getenv("SPIN_UPDATE_GOLDENS")) {
+      // A new golden is checked on its own before it is kept: a blank or nearly uniform picture (a lost context, a
+      // shader that draws nothing) must not become the reference every later run agrees with.
+      std::set<std::uint32_t> colours;
+      int differ = 0;
+      const std::uint8_t* corner = img.rgba.data();
+      for (size_t p = 0; p < img.rgba.size() / 4; ++p) {
+        const std::uint8_t* q = &img.rgba[4 * p];
+        colours.insert(q[0] | q[1] << 8 | q[2] << 16);
+        differ += std::abs(q[0] - corner[0]) + std::abs(q[1] - corner[1]) + std::abs(q[2] - corner[2]) > 24;
+      }
+      ASSERT_GE(colours.size(), 16u) << name << ": nearly uniform, not kept as a golden";
+      ASSERT_GT(differ, img.w * img.h / 50) << name << ": under 2 % of the pixels differ from the background";
+      std::printf("  %s: golden rewritten (%zu colours, %d pixels off the background)\n", name.c_str(), colours.size(),
+                  differ);
       ASSERT_TRUE(writePng(golden, img.w, img.h, img.rgba).ok());
       std::ofstream(kGolden + "/MESA_VERSION.txt") << reinterpret_cast<const char*>(glGetString(GL_VERSION)) << "\n";
       return;
