@@ -285,9 +285,11 @@ TEST(SolverWorker, ProgressShowsTheRunningJob) {
 // one and could start its factorisation, which is not interrupted yet (issue 13).
 TEST(SolverWorker, DestructorWithARunningJobReturnsPromptly) {
   auto big = cubeSphereMesh(64);
-  SolveJob slow = makeJob(big, 1);
-  slow.options.tolerance = 1e-300; // never reached: all the iterations run
-  slow.options.maxIterations = 60;
+  // A faint bump: gamma is then near 0, where the stopping test has no rounding floor, so an unreachable tolerance
+  // makes every one of the iterations run (a long solve by construction, not by the machine's speed).
+  SolveJob slow = makeJob(big, 1, 1e-9);
+  slow.options.tolerance = 1e-300;
+  slow.options.maxIterations = 40;
   const auto untilSolving = [](SolverWorker& worker) {
     const Clock::time_point t0 = Clock::now();
     // Into the eigen iterations (the factorisation before them is not interrupted; see issue 13).
