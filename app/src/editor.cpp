@@ -100,8 +100,9 @@ void Editor::defineActions() {
   a.define(Action::OpenMeshDialog, {"Open...", nullptr, [this] { openMeshDialog(); }});
   a.define(Action::OpenSessionDialog, {"Open session...", nullptr, [this] { openMeshDialog(); }});
   a.define(Action::SaveSession, {"Save session", loaded, [this] { session_.saveOrAsk(); }});
-  a.define(Action::SaveSessionAs, {"Save session as...", loaded,
-                                   [this] { askSessionPath([this](const std::string& p) { session_.save(p); }); }});
+  a.define(Action::SaveSessionAs, {"Save session as...", loaded, [this] {
+                                     askSessionPath([this](const std::string& p) { shownToUser(session_.save(p)); });
+                                   }});
   a.define(Action::ExportDialog, {"Export deformed OBJ...", [this] { return doc_.hasDeformed; },
                                   [this] { openExportDialog(); }, "nothing to export yet: solve first"});
   a.define(Action::ScreenshotDialog, {"Screenshot...", [this] { return viewport_.hasRenderer(); },
@@ -222,7 +223,7 @@ void Editor::pollLoading() {
     messages_.error(s.message);
     messages_.alert(s.message);
     std::error_code ec;
-    if (!fs::exists(loadingPath_, ec)) recent_.remove(loadingPath_);
+    if (!fs::exists(loadingPath_, ec)) warnOnFailure(messages_, recent_.remove(loadingPath_));
     return;
   }
   if (result->repair) {
@@ -244,7 +245,7 @@ Status Editor::openMesh(const std::string& path) {
     messages_.error(s.message);
     messages_.alert(s.message);
     std::error_code ec;
-    if (!fs::exists(path, ec)) recent_.remove(path);
+    if (!fs::exists(path, ec)) warnOnFailure(messages_, recent_.remove(path));
     return s;
   }
   session_.forgetPath();
@@ -295,7 +296,7 @@ void Editor::openDropped(const std::vector<std::string>& paths) {
         droppedImage_ = p; // the question: rho image or displacement?
         openDropPopup_ = true;
       } else {
-        rhoSource_->loadImage(p, doc_.image.scale);
+        shownToUser(rhoSource_->loadImage(p, doc_.image.scale));
       }
     } else {
       messages_.warning("cannot open " + fileName(p) + ": drop an .obj mesh or a ρ image");
@@ -311,8 +312,8 @@ void Editor::windowScreenshotDone(const Status& s) {
 void Editor::answerDropQuestion(int answer) {
   const std::string path = std::move(droppedImage_);
   droppedImage_.clear();
-  if (answer == 0) rhoSource_->loadImage(path, doc_.image.scale);
-  if (answer == 1) bump_->loadImage(path);
+  if (answer == 0) shownToUser(rhoSource_->loadImage(path, doc_.image.scale));
+  if (answer == 1) shownToUser(bump_->loadImage(path));
 }
 
 Status Editor::exportDeformed(const std::string& path, ExportFrame frame) {
@@ -356,7 +357,7 @@ std::vector<Eigen::Vector3d> Editor::exportPositions(ExportFrame frame) const {
 
 void Editor::exportDeformedAsync(const std::string& path, ExportFrame frame) {
   if (!doc_.loaded() || !doc_.hasDeformed) {
-    exportDeformed(path, frame); // says why not
+    shownToUser(exportDeformed(path, frame)); // says why not
     return;
   }
   auto model = std::make_shared<const ObjModel>(doc_.model);

@@ -110,7 +110,7 @@ void Editor::drawMenuBar() {
       for (const std::string& p : recent_.paths())
         if (ImGui::MenuItem(p.c_str())) chosen = p;
       ImGui::Separator();
-      if (ImGui::MenuItem("Clear list")) recent_.clear();
+      if (ImGui::MenuItem("Clear list")) warnOnFailure(messages_, recent_.clear());
       ImGui::EndMenu();
       if (!chosen.empty()) requestOpen(chosen);
     }
@@ -119,7 +119,7 @@ void Editor::drawMenuBar() {
     actions_.menuItem(Action::SaveSession);
     actions_.menuItem(Action::SaveSessionAs);
     if (!session_.offeredRecovery().empty() && !session_.recoveryOffered()) { // "Later" was chosen
-      if (ImGui::MenuItem("Recover autosaved work")) session_.confirmThen([this] { session_.recover(); });
+      if (ImGui::MenuItem("Recover autosaved work")) session_.confirmThen([this] { shownToUser(session_.recover()); });
       if (ImGui::MenuItem("Discard autosaved work")) session_.discardRecovery();
     }
     ImGui::Separator();
@@ -215,7 +215,7 @@ void Editor::openScreenshotDialog() {
   }
   dialogs_.open(
       "Screenshot", FileDialogMode::Save, {".png"}, doc_.besideMesh(".png"),
-      [this](const std::string& p) { screenshot(p, screenshotOptions_); },
+      [this](const std::string& p) { shownToUser(screenshot(p, screenshotOptions_)); },
       [this] {
         ImGui::Checkbox("Transparent background", &screenshotOptions_.transparentBackground);
         ImGui::SameLine();

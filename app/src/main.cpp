@@ -279,15 +279,19 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
         editor.checkForRecovery(); // offered in a modal (Recover replaces what the command line opened)
       }
       const bool session = !cl.mesh.empty() && isSessionPath(cl.mesh);
-      if (!cl.rhoImage.empty() && !session) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
-      const auto afterOpen = [&editor, &cl, applyDisplay, session] {
+      const bool batchRun = !cl.screenshot.empty() || !cl.script.empty();
+      // A rho image that cannot be read is in the message log; a batch run also exits 1 for it.
+      const auto loadRhoImage = [&editor, &cl, &rc, batchRun] {
+        if (!editor.loadRhoImage(cl.rhoImage, cl.rhoScale).ok() && batchRun) rc = kFailure;
+      };
+      if (!cl.rhoImage.empty() && !session) loadRhoImage();
+      const auto afterOpen = [&editor, &cl, applyDisplay, loadRhoImage, session] {
         if (session) {
           applyDisplay();
-          if (!cl.rhoImage.empty()) editor.loadRhoImage(cl.rhoImage, cl.rhoScale);
+          if (!cl.rhoImage.empty()) loadRhoImage();
         }
         if (cl.solve) editor.requestSolve();
       };
-      const bool batchRun = !cl.screenshot.empty() || !cl.script.empty();
       if (!cl.mesh.empty() && batchRun) { // a batch run opens at once, so what follows sees the mesh
         if (editor.open(cl.mesh).ok()) afterOpen();
       } else if (!cl.mesh.empty()) { // interactive: the window draws while the file opens in the background

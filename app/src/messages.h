@@ -3,6 +3,8 @@
 // A message repeated in a row is counted, not stored again. A failed open is also an alert: a modal that shows
 // its text until the user dismisses it.
 
+#include "spin/status.h"
+
 #include <string>
 #include <vector>
 
@@ -48,5 +50,14 @@ private:
   std::string alert_;
   bool openAlert_ = false;
 };
+
+/// A dropped Status, spelled out: the operation has put its failure in the message log itself, and returns it
+/// only for scripts (which stop on it). [[nodiscard]] Status makes every other drop a warning.
+inline void shownToUser(const Status&) {}
+
+/// A failure that nothing has shown yet, as a warning in the log.
+inline void warnOnFailure(Messages& messages, const Status& s) {
+  if (!s.ok()) messages.warning(s.message);
+}
 
 } // namespace spin::app

@@ -52,9 +52,9 @@ Status SessionController::save(const std::string& path) {
 
 void SessionController::saveOrAsk() {
   if (!path_.empty())
-    save(path_);
+    shownToUser(save(path_));
   else
-    host_.askSessionPath([this](const std::string& chosen) { save(chosen); });
+    host_.askSessionPath([this](const std::string& chosen) { shownToUser(save(chosen)); });
 }
 
 Status SessionController::prepare(const std::string& path, SessionData& d, PreparedMesh& prepared,
@@ -223,7 +223,7 @@ Status SessionController::recover() {
   if (offered_.empty()) return Status::invalid("there is no recovery file to recover");
   const Status s = open(offered_);
   if (!s.ok()) return s;
-  recent_.remove(offered_);
+  warnOnFailure(messages_, recent_.remove(offered_));
   // The recovered work is this run's now: its file becomes this run's recovery file (a clean exit removes it).
   std::error_code ec;
   if (offered_ != recoveryPath_) {

@@ -92,8 +92,8 @@ protected:
     stbi_image_free(g);
     const double fraction = static_cast<double>(bad) / (img.w * img.h);
     if (fraction > 0.005) {
-      writePng(kOut + "/" + name + "_actual.png", img.w, img.h, img.rgba);
-      writePng(kOut + "/" + name + "_diff.png", img.w, img.h, diff);
+      EXPECT_TRUE(writePng(kOut + "/" + name + "_actual.png", img.w, img.h, img.rgba).ok());
+      EXPECT_TRUE(writePng(kOut + "/" + name + "_diff.png", img.w, img.h, diff).ok());
     }
     EXPECT_LE(fraction, 0.005) << name << ": " << bad << " pixels differ; see " << kOut << "/" << name
                                << "_actual.png and _diff.png (Mesa " << glGetString(GL_VERSION) << ")";

@@ -341,7 +341,7 @@ TEST(Editor, PanelsDrawWithABareImGuiContext) {
     editor.perform(Action::ToggleHelp);
     editor.perform(Action::OpenMeshDialog);
     for (int i = 0; i < 3; ++i) frame();
-    editor.openMesh(dir + "/broken.obj");
+    EXPECT_FALSE(editor.openMesh(dir + "/broken.obj").ok());
     for (int i = 0; i < 3; ++i) frame();
     EXPECT_TRUE(editor.loadErrorShown());
     EXPECT_EQ(editor.surfaceMode(), SurfaceMode::SideBySide);

@@ -66,7 +66,7 @@ void recoveryModal(SessionController& session) {
   ImGui::TextDisabled("Later keeps the file; this run autosaves to its own.");
   if (ImGui::Button("Recover", ImVec2(120, 0))) {
     ImGui::CloseCurrentPopup();
-    session.recover();
+    shownToUser(session.recover());
   }
   ImGui::SameLine();
   if (ImGui::Button("Discard", ImVec2(120, 0))) {

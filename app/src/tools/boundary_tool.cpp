@@ -19,7 +19,7 @@ BoundaryTool::BoundaryTool(EditorParts parts) : Tool(parts) {
   a.define(Action::DeleteBoundaryHandle,
            {"Delete the boundary handle",
             [this] { return selected_ >= 0 && selected_ < static_cast<int>(handles().size()); },
-            [this] { deleteHandle(selected_); }, ""});
+            [this] { warnOnFailure(parts_.messages, deleteHandle(selected_)); }, ""});
 }
 
 bool BoundaryTool::hasBoundary() const {
@@ -192,7 +192,7 @@ int BoundaryTool::addHandle(int vertex, bool live) {
   Eigen::VectorXd twist, tilt;
   interpolateHandles(*doc.mesh, hs, twist, tilt);
   const BoundaryHandle h{vertex, twist[vertex], tilt[vertex]};
-  edit([&h](BoundarySpec& b) { b.handles.push_back(h); }, live);
+  shownToUser(edit([&h](BoundarySpec& b) { b.handles.push_back(h); }, live));
   return selected_ = static_cast<int>(handles().size()) - 1;
 }
 
@@ -342,17 +342,17 @@ void BoundaryTool::drawPanel() {
   for (const std::vector<int>& loop : doc.mesh->boundaryLoops) nBoundary += static_cast<int>(loop.size());
   ImGui::Text("%d loop%s, %d boundary vertices", doc.mesh->nBoundaryLoops(), doc.mesh->nBoundaryLoops() == 1 ? "" : "s",
               nBoundary);
-  if (ImGui::RadioButton("free", !b.active) && b.active) setFree();
+  if (ImGui::RadioButton("free", !b.active) && b.active) shownToUser(setFree());
   tooltip("the natural boundary: no condition (Sec. 4.3)");
   ImGui::SameLine();
   if (ImGui::RadioButton("prescribed tangents", b.active) && !b.active)
-    edit([](BoundarySpec&) {}); // back to what was prescribed before
+    shownToUser(edit([](BoundarySpec&) {})); // back to what was prescribed before
   tooltip("the new boundary's tangents follow the targets T~ (Sec. 5.7)");
 
-  if (ImGui::Button("Keep")) keep();
+  if (ImGui::Button("Keep")) shownToUser(keep());
   tooltip("T~ = T: the boundary keeps its directions (clears handles and turns)");
   ImGui::SameLine();
-  if (ImGui::Button("Flatten")) flatten();
+  if (ImGui::Button("Flatten")) shownToUser(flatten());
   tooltip("T~: the tangents projected onto each loop's best-fit plane (Figure 17)");
   ImGui::SameLine();
   if (ImGui::Button("From mesh...")) openFileDialog(false);
@@ -362,7 +362,7 @@ void BoundaryTool::drawPanel() {
   ImGui::SameLine();
   if (ImGui::Button("Export tangents...")) {
     parts_.dialogs.open("Export boundary tangents", FileDialogMode::Save, {".txt"}, doc.besideMesh("_tangents.txt"),
-                        [this](const std::string& p) { exportTangents(p); });
+                        [this](const std::string& p) { shownToUser(exportTangents(p)); });
   }
   ImGui::Text("base: %s", !b.base                     ? "T (the tangents)"
                           : b.baseSource == "flatten" ? "flattened loops"
@@ -373,7 +373,7 @@ void BoundaryTool::drawPanel() {
                                 const std::function<Status(double, bool)>& apply) {
     float x = static_cast<float>(value);
     if (ImGui::DragFloat(label, &x, 0.25f, lo, hi, "%.1f deg", ImGuiSliderFlags_AlwaysClamp))
-      apply(x, ImGui::IsItemActive());
+      warnOnFailure(parts_.messages, apply(x, ImGui::IsItemActive()));
     if (ImGui::IsItemDeactivatedAfterEdit()) finishInteraction();
   };
   liveField("twist all", b.twistAll, -180, 180,
@@ -425,13 +425,14 @@ void BoundaryTool::drawPanel() {
       const std::vector<int>& loop = doc.mesh->boundaryLoops[l];
       const int at = static_cast<int>(std::find(loop.begin(), loop.end(), hs[i].vertex) - loop.begin());
       const int n = static_cast<int>(loop.size());
-      if (ImGui::ArrowButton("##back", ImGuiDir_Left)) moveHandle(i, loop[(at + n - 1) % n]);
+      if (ImGui::ArrowButton("##back", ImGuiDir_Left))
+        warnOnFailure(parts_.messages, moveHandle(i, loop[(at + n - 1) % n]));
       ImGui::SameLine();
-      if (ImGui::ArrowButton("##on", ImGuiDir_Right)) moveHandle(i, loop[(at + 1) % n]);
+      if (ImGui::ArrowButton("##on", ImGuiDir_Right)) warnOnFailure(parts_.messages, moveHandle(i, loop[(at + 1) % n]));
       ImGui::SameLine();
       ImGui::Text("along loop %d (%d of %d)", l + 1, at + 1, n);
     }
-    if (ImGui::Button("Delete handle (Del)")) deleteHandle(i);
+    if (ImGui::Button("Delete handle (Del)")) warnOnFailure(parts_.messages, deleteHandle(i));
   }
 
   ImGui::Separator();
@@ -466,10 +467,10 @@ void BoundaryTool::openFileDialog(bool tangentFile) {
   const Document& doc = parts_.document;
   if (tangentFile)
     parts_.dialogs.open("Boundary tangent file", FileDialogMode::Open, {".txt"}, doc.folder(),
-                        [this](const std::string& p) { loadTangentFile(p); });
+                        [this](const std::string& p) { shownToUser(loadTangentFile(p)); });
   else
     parts_.dialogs.open("Boundary target mesh", FileDialogMode::Open, kMeshExtensions, doc.folder(),
-                        [this](const std::string& p) { targetFromMesh(p); });
+                        [this](const std::string& p) { shownToUser(targetFromMesh(p)); });
 }
 
 } // namespace spin::app

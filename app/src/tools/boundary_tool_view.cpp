@@ -208,7 +208,7 @@ void BoundaryTool::dragTo(float x, float y, bool twistOnly, bool tiltOnly) {
   const double dTwist = std::clamp(angle[0], -30.0, 30.0), dTilt = std::clamp(angle[1], -30.0, 30.0);
   double twist = h.twistDegrees + dTwist;
   twist = std::remainder(twist, 360.0); // in (-180, 180]
-  setHandle(d.handle, twist, h.tiltDegrees + dTilt, true);
+  warnOnFailure(parts_.messages, setHandle(d.handle, twist, h.tiltDegrees + dTilt, true));
 }
 
 void BoundaryTool::endDrag() {

@@ -88,7 +88,7 @@ void BumpTool::openImageDialog() {
   const Document& doc = parts_.document;
   parts_.dialogs.open("Open displacement image (conformal bump)", FileDialogMode::Open, kImageExtensions,
                       path_.empty() ? (doc.loaded() ? doc.folder() : "") : path_,
-                      [this](const std::string& p) { loadImage(p); });
+                      [this](const std::string& p) { shownToUser(loadImage(p)); });
 }
 
 void BumpTool::drawMenuItems(const char* menu) {
@@ -113,7 +113,7 @@ void BumpTool::drawPanel() {
   std::string field = path_;
   if (ImGui::InputTextWithHint("##bumpPath", "displacement image", &field, ImGuiInputTextFlags_EnterReturnsTrue) &&
       !field.empty())
-    loadImage(field);
+    shownToUser(loadImage(field));
   ImGui::SameLine();
   if (ImGui::Button("Browse##bump")) openImageDialog();
   if (!hasImage()) return;

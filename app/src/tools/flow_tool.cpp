@@ -168,7 +168,7 @@ void FlowTool::drawPanel() {
     parts_.dialogs.open("Export the flow's steps (PREFIX_001.obj, ...)", FileDialogMode::Save, {".obj"},
                         doc.besideMesh("-flow.obj"), [this](const std::string& p) {
                           const fs::path path(p);
-                          exportSequence((path.parent_path() / path.stem()).string());
+                          warnOnFailure(parts_.messages, exportSequence((path.parent_path() / path.stem()).string()));
                         });
   }
   ImGui::EndDisabled();

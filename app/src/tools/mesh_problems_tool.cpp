@@ -160,7 +160,7 @@ void MeshProblemsTool::drawRepairDialog() {
   ImGui::TextDisabled("the mesh has %d part%s", doc.mesh->nComponents, doc.mesh->nComponents == 1 ? "" : "s");
   ImGui::Separator();
   if (ImGui::Button("Repair")) {
-    repair_(options, true);
+    shownToUser(repair_(options, true));
     ImGui::CloseCurrentPopup();
   }
   ImGui::SameLine();

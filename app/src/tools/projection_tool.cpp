@@ -107,7 +107,7 @@ void ProjectionTool::openTargetDialog() {
   if (!doc.loaded()) return;
   parts_.dialogs.open("Open the target of a projection (same vertices and faces)", FileDialogMode::Open,
                       kMeshExtensions, path_.empty() ? doc.folder() : path_,
-                      [this](const std::string& p) { loadTarget(p); });
+                      [this](const std::string& p) { shownToUser(loadTarget(p)); });
 }
 
 void ProjectionTool::drawMenuItems(const char* menu) {
@@ -144,7 +144,7 @@ void ProjectionTool::drawPanel() {
     if (ghost_ == Ghost::Beside) parts_.viewport.surfaceMode = SurfaceMode::SideBySide;
   }
   ImGui::BeginDisabled(busy());
-  if (ImGui::Button("Project")) project(blend_);
+  if (ImGui::Button("Project")) warnOnFailure(parts_.messages, project(blend_));
   ImGui::EndDisabled();
   if (busy()) {
     ImGui::SameLine();
@@ -157,7 +157,7 @@ void ProjectionTool::drawPanel() {
   if (ImGui::SliderFloat("blend", &blend, 0.0f, 1.0f, "%.3f")) setBlend(blend, true);
   tooltip("0: the spin transformation (conformal); 1: the least-squares surface of the fitted similarities "
           "(closer to the target, not conformal)");
-  if (ImGui::Button("Apply ρ")) applyRho();
+  if (ImGui::Button("Apply ρ")) warnOnFailure(parts_.messages, applyRho());
   tooltip("rho := the projection's rho (undoable): the surface becomes its spin transformation, to paint on");
   ImGui::EndDisabled();
   if (beginTable("##projection")) {

@@ -84,7 +84,7 @@ void RhoSourceTool::reset() {
   doc.image.path.clear();
   doc.image.time = {};
   pathField_.clear();
-  doc.recomputeRhoFromImage();
+  warnOnFailure(parts_.messages, doc.recomputeRhoFromImage());
   parts_.solve.edited(false);
 }
 
@@ -200,21 +200,21 @@ void RhoSourceTool::openImageDialog() {
   const Document& doc = parts_.document;
   parts_.dialogs.open("Open ρ image", FileDialogMode::Open, kImageExtensions,
                       doc.image.path.empty() ? (doc.loaded() ? doc.folder() : std::string()) : doc.image.path,
-                      [this](const std::string& p) { loadImage(p, parts_.document.image.scale); });
+                      [this](const std::string& p) { shownToUser(loadImage(p, parts_.document.image.scale)); });
 }
 
 void RhoSourceTool::openImportDialog() {
   const Document& doc = parts_.document;
   if (!doc.loaded()) return;
   parts_.dialogs.open("Import ρ (one value per face)", FileDialogMode::Open, {".txt"}, doc.folder(),
-                      [this](const std::string& p) { importFile(p); });
+                      [this](const std::string& p) { shownToUser(importFile(p)); });
 }
 
 void RhoSourceTool::openExportFileDialog() {
   const Document& doc = parts_.document;
   if (!doc.loaded()) return;
   parts_.dialogs.open("Export ρ (one value per face)", FileDialogMode::Save, {".txt"}, doc.besideMesh("-rho.txt"),
-                      [this](const std::string& p) { exportFile(p); });
+                      [this](const std::string& p) { shownToUser(exportFile(p)); });
 }
 
 void RhoSourceTool::openExportImageDialog() {
@@ -222,7 +222,7 @@ void RhoSourceTool::openExportImageDialog() {
   if (!doc.loaded()) return;
   parts_.dialogs.open(
       "Export ρ image (through the UVs)", FileDialogMode::Save, {".png"}, doc.besideMesh("-rho.png"),
-      [this](const std::string& p) { exportImage(p, imageBits_); },
+      [this](const std::string& p) { shownToUser(exportImage(p, imageBits_)); },
       [this] {
         ImGui::RadioButton("16 bit", &imageBits_, 16);
         ImGui::SameLine();
@@ -240,14 +240,14 @@ void RhoSourceTool::drawPanel() {
   ImGui::SetNextItemWidth(-70);
   if (ImGui::InputTextWithHint("##rhoPath", "image path", &pathField_, ImGuiInputTextFlags_EnterReturnsTrue) &&
       !pathField_.empty())
-    loadImage(pathField_, doc.image.scale);
+    shownToUser(loadImage(pathField_, doc.image.scale));
   ImGui::SameLine();
   if (ImGui::Button("Browse")) openImageDialog();
   double scale = doc.image.scale;
   ImGui::SetNextItemWidth(120);
   if (ImGui::InputDouble("scale", &scale, 0.5, 1.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue) &&
       scale != doc.image.scale)
-    setScale(scale);
+    warnOnFailure(parts_.messages, setScale(scale));
   ImGui::SameLine();
   ImGui::BeginDisabled(!doc.image.loaded && !(doc.rho.size() > 0 && doc.rho.cwiseAbs().maxCoeff() > 0));
   if (ImGui::Button("Reset ρ")) reset();
@@ -265,7 +265,7 @@ void RhoSourceTool::drawPanel() {
   if (ImGui::IsItemDeactivatedAfterEdit()) {
     const double finalGain = doc.gain;
     doc.gain = gainDragStart_;
-    setGain(finalGain);
+    shownToUser(setGain(finalGain));
   }
   tooltip("the solver gets gain x the painted ρ; ρ is in 1 / (mesh length unit)");
   if (doc.loaded() && doc.rho.size() > 0) {

@@ -158,7 +158,7 @@ void SpectrumTool::drawPlot() {
     ImGui::SetTooltip("%d: γ = %.6f (nearest integer %d, residual %.1e)%s", hovered, values[hovered],
                       static_cast<int>(std::round(values[hovered])), spectrum_->residuals[hovered],
                       hovered == 0 ? "\nthe constants" : "\nclick: its Dirac sphere");
-    if (clicked && hovered > 0) select(hovered, blend_);
+    if (clicked && hovered > 0) warnOnFailure(parts_.messages, select(hovered, blend_));
   }
 }
 
@@ -201,12 +201,13 @@ void SpectrumTool::drawPanel() {
   if (selected_ > 0) {
     ImGui::Text("selected %d: γ = %.6f", selected_, spectrum_->eigenvalues[static_cast<std::size_t>(selected_)]);
     float blend = static_cast<float>(blend_);
-    if (ImGui::SliderFloat("blend", &blend, 0.0f, 1.0f, "%.2f")) select(selected_, blend);
+    if (ImGui::SliderFloat("blend", &blend, 0.0f, 1.0f, "%.2f"))
+      warnOnFailure(parts_.messages, select(selected_, blend));
     tooltip("0: the original surface (lambda = 1); 1: the Dirac sphere");
   }
   if (ImGui::Button("Export JSON...")) {
     parts_.dialogs.open("Export the spectrum (spinpaint-cli spectrum --json)", FileDialogMode::Save, {".json"},
-                        doc.besideMesh("-spectrum.json"), [this](const std::string& p) { exportJson(p); });
+                        doc.besideMesh("-spectrum.json"), [this](const std::string& p) { shownToUser(exportJson(p)); });
   }
   tooltip("the selected sphere exports as any surface: File > Export deformed OBJ");
 }

@@ -19,7 +19,7 @@ enum class StatusCode {
 
 const char* statusCodeName(StatusCode code);
 
-struct Status {
+struct [[nodiscard]] Status {
   StatusCode code = StatusCode::Ok;
   std::string message; // for people; empty when ok()
 
