@@ -2,13 +2,19 @@
 # Builds the whole project with clang's AddressSanitizer and UndefinedBehaviorSanitizer in its own build folder and
 # runs the whole test suite there; fails on any report (UBSan halts on the first). Leaks inside Mesa are
 # suppressed by library (tests/lsan.supp). Called by scripts/test.sh (so by CI) after the normal run; installs
-# clang when it is missing. Usage: scripts/asan.sh [build-dir]   (default: build-asan)
+# clang when it is missing. Usage: scripts/asan.sh [clang|gcc] [build-dir]   (default: clang, build-asan or
+# build-asan-gcc). CI runs both compilers: each instruments differently and finds different things.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BUILD_DIR=${1:-build-asan}
+COMPILER=${1:-clang}
+case "$COMPILER" in
+  clang) CC=clang CXX=clang++ BUILD_DIR=${2:-build-asan} ;;
+  gcc) CC=gcc CXX=g++ BUILD_DIR=${2:-build-asan-gcc} ;;
+  *) echo "usage: scripts/asan.sh [clang|gcc] [build-dir]" >&2; exit 2 ;;
+esac
 source scripts/lib/install_missing.sh
-install_missing clang
-CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+if [ "$COMPILER" = clang ]; then install_missing clang; fi
+CC=$CC CXX=$CXX cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSPIN_SANITIZE="address,undefined" -DSPIN_BUILD_BENCHMARKS=OFF > "$BUILD_DIR.configure.log" 2>&1 ||
   { cat "$BUILD_DIR.configure.log"; exit 1; }
 cmake --build "$BUILD_DIR" -j "$(nproc)"
@@ -21,4 +27,4 @@ export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 # driver) and tests/lsan.supp suppresses them by library.
 for dri in /usr/lib/*/dri/swrast_dri.so; do [ -e "$dri" ] && export LD_PRELOAD="$dri" && break; done
 (cd "$BUILD_DIR" && ctest -j "$(nproc)" --output-on-failure --timeout 600)
-echo "AddressSanitizer + UndefinedBehaviorSanitizer: the test suite ran without a report"
+echo "AddressSanitizer + UndefinedBehaviorSanitizer ($COMPILER): the test suite ran without a report"

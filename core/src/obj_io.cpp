@@ -242,6 +242,12 @@ Status scanObj(const std::string& path, const std::string& text, Scan& s) {
                              " has a non-finite coordinate");
         return false;
       }
+      if (std::max({std::abs(xyz[0]), std::abs(xyz[1]), std::abs(xyz[2])}) > kMaxObjCoordinate) {
+        // Squares of lengths must stay finite in the solver, and positions must fit a float to be drawn.
+        st = Status::invalid(at(path, line) + "vertex " + std::to_string(s.positions.size() + 1) +
+                             " has a coordinate beyond +-1e30 (scale the model down)");
+        return false;
+      }
       s.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
       s.positionLine.push_back(line);
     } else if (c0 == 'v' && c1 == 'n' && isBlank(charAt(p, e, 2))) {
@@ -258,9 +264,10 @@ Status scanObj(const std::string& path, const std::string& text, Scan& s) {
         st = Status::invalid(at(path, line) + "a texture coordinate needs at least 1 value");
         return false;
       }
-      if (!std::isfinite(uv[0]) || !std::isfinite(uv[1])) {
+      if (!std::isfinite(uv[0]) || !std::isfinite(uv[1]) || std::abs(uv[0]) > kMaxObjCoordinate ||
+          std::abs(uv[1]) > kMaxObjCoordinate) {
         st = Status::invalid(at(path, line) + "texture coordinate " + std::to_string(s.texcoords.size() + 1) +
-                             " is not finite");
+                             " is not finite or beyond +-1e30");
         return false;
       }
       s.texcoords.emplace_back(uv[0], uv[1]);
@@ -404,10 +411,27 @@ private:
   fs::path folder_;
 };
 
+// Whether any line is a face statement ("f" then a blank): a file without one is refused before it is parsed,
+// which for a huge file of vertices alone saves the parse and all its memory (measured: 10^8 `v` lines took 81 s
+// and 8.4 GB to say it had no faces; now one pass over the text).
+bool hasFaceStatement(const std::string& text) {
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  while (p < end) {
+    while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    if (p + 1 < end && *p == 'f' && (p[1] == ' ' || p[1] == '\t')) return true;
+    const void* newline = std::memchr(p, '\n', static_cast<size_t>(end - p));
+    if (!newline) break;
+    p = static_cast<const char*>(newline) + 1;
+  }
+  return false;
+}
+
 Status readObjImpl(const std::string& path, ObjModel& out) {
   std::string text, reason;
   if (!readWholeFile(path, text, reason)) return Status::invalid(path + ": cannot open file (" + reason + ")");
   if (const std::string bad = checkText(text); !bad.empty()) return Status::invalid(path + ": " + bad);
+  if (!hasFaceStatement(text)) return Status::invalid(path + ": the file has no faces");
 
   Scan scan;
   if (Status st = scanObj(path, text, scan); !st.ok()) return st;
@@ -439,6 +463,14 @@ Status readObjImpl(const std::string& path, ObjModel& out) {
   if (attrib.vertices.size() != 3 * scan.positions.size()) return mismatch("vertices");
   if (attrib.texcoords.size() != 2 * scan.texcoords.size()) return mismatch("texture coordinates");
   if (attrib.normals.size() != 3 * static_cast<size_t>(scan.nNormals)) return mismatch("normals");
+
+  // tinyobj's own copies of the coordinates are not used (the pre-scan has them in double precision): freed
+  // before the model is built, so the peak is the text, the scan and tinyobj's faces, not two copies of each vertex.
+  std::vector<tinyobj::real_t>().swap(attrib.vertices);
+  std::vector<tinyobj::real_t>().swap(attrib.vertex_weights);
+  std::vector<tinyobj::real_t>().swap(attrib.texcoords);
+  std::vector<tinyobj::real_t>().swap(attrib.texcoord_ws);
+  std::vector<tinyobj::real_t>().swap(attrib.colors);
 
   ObjModel m;
   m.sourcePath = path;

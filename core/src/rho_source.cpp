@@ -2,6 +2,7 @@
 
 #include "spin/atomic_write.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -28,7 +29,49 @@ double GrayImage::sampleBilinear(double x, double y) const {
 }
 
 namespace {
+// Inputs that would take stb_image 2.27 into undefined behaviour, refused before it reads them (found by the
+// image fuzzer under UBSan): a PNM header number too long for stb's int parser (signed overflow), and a PNG
+// whose first IDAT chunk is empty (stb then copies 0 bytes into a null buffer). The file position is kept.
+Status checkForStbHazards(const std::string& path, std::FILE* file) {
+  const long start = std::ftell(file);
+  unsigned char head[8] = {};
+  const size_t got = std::fread(head, 1, sizeof head, file);
+  Status s;
+  if (got >= 2 && head[0] == 'P' && (head[1] == '5' || head[1] == '6')) {
+    // P5/P6: width, height and maxval as decimal numbers among blanks and # comments.
+    std::fseek(file, start + 2, SEEK_SET);
+    int c = std::fgetc(file);
+    for (int number = 0; number < 3 && c != EOF && s.ok(); ++number) {
+      while (c != EOF && (std::isspace(c) || c == '#')) {
+        if (c == '#')
+          while (c != EOF && c != '\n' && c != '\r') c = std::fgetc(file);
+        else
+          c = std::fgetc(file);
+      }
+      int digits = 0;
+      for (; c != EOF && std::isdigit(c); c = std::fgetc(file)) ++digits;
+      if (digits > 9)
+        s = Status::invalid(path + ": a PNM header number of " + std::to_string(digits) + " digits (at most 9)");
+    }
+  } else if (got == 8 && std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0) {
+    // The chunks up to the first IDAT: each is a 4-byte big-endian length, a 4-byte type, data and a CRC.
+    for (int chunk = 0; chunk < 100000 && s.ok(); ++chunk) {
+      unsigned char h[8];
+      if (std::fread(h, 1, 8, file) != 8) break; // stb says what is wrong with a truncated file
+      const unsigned long length = (static_cast<unsigned long>(h[0]) << 24) | (h[1] << 16) | (h[2] << 8) | h[3];
+      if (std::memcmp(h + 4, "IDAT", 4) == 0) {
+        if (length == 0) s = Status::invalid(path + ": the PNG's first image data chunk (IDAT) is empty");
+        break;
+      }
+      if (length > 0x7fffffffUL || std::fseek(file, static_cast<long>(length) + 4, SEEK_CUR) != 0) break;
+    }
+  }
+  std::fseek(file, start, SEEK_SET);
+  return s;
+}
+
 Status checkImageSize(const std::string& path, std::FILE* file, long long maxPixels) {
+  if (const Status hazard = checkForStbHazards(path, file); !hazard.ok()) return hazard;
   int w = 0, h = 0, n = 0;
   const long at = std::ftell(file);
   const int ok = stbi_info_from_file(file, &w, &h, &n);

@@ -339,11 +339,11 @@ TEST(ObjReadError, MalformedCorner) {
 }
 
 TEST(ObjReadError, MalformedCoordinate) {
-  expectReadError("v 0 0 0\nv 1 abc 0\n", {":2:", "abc"});
+  expectReadError("v 0 0 0\nv 1 abc 0\nv 0 1 0\nf 1 2 3\n", {":2:", "abc"});
 }
 
 TEST(ObjReadError, MissingCoordinate) {
-  expectReadError("v 0 0 0\nv 1 0\n", {":2:", "3 coordinates"});
+  expectReadError("v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n", {":2:", "3 coordinates"});
 }
 
 // Non-finite coordinates are refused when read, used or not (an unused one once failed the export at the end),
@@ -358,6 +358,12 @@ TEST(ObjRead, NonFiniteCoordinatesAreRefusedAtLoad) {
   EXPECT_NE(st.message.find("unused_nan.obj:4:"), std::string::npos) << st.message;
   st = readObj(writeFile(dir / "vt_nan.obj", std::string(kTri3) + "vt 0 0\nvt nan 0\nvt 1 1\nf 1/1 2/2 3/3\n"), m);
   EXPECT_NE(st.message.find("vt_nan.obj:5: texture coordinate 2 is not finite"), std::string::npos) << st.message;
+  // Finite but beyond 1e30: squares of lengths would overflow in the solver and floats in the renderer.
+  st = readObj(writeFile(dir / "huge.obj", "v 1e308 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n"), m);
+  EXPECT_NE(st.message.find("huge.obj:1: vertex 1 has a coordinate beyond +-1e30"), std::string::npos) << st.message;
+  st = readObj(writeFile(dir / "vt_huge.obj", std::string(kTri3) + "vt 0 -1e31\nf 1/1 2/1 3/1\n"), m);
+  EXPECT_NE(st.message.find("vt_huge.obj:4:"), std::string::npos) << st.message;
+  ASSERT_TRUE(readObj(writeFile(dir / "big.obj", "v 1e29 0 0\nv 0 1e29 0\nv 0 0 1e29\nf 1 2 3\n"), m).ok());
 }
 
 // Face indices are checked in 64 bits before anything narrows them: 2^32 + 1 is not 1.
@@ -366,16 +372,23 @@ TEST(ObjReadError, IndicesBeyondIntAreRefusedNotWrapped) {
   expectReadError(std::string(kTri3) + "f 1 2 99999999999999999999999\n", {":4:", "up to 2147483647"});
 }
 
-TEST(ObjRead, NoFacesIsReadButNotAMesh) {
+// A file without a face statement is refused before it is parsed (a huge file of vertices alone costs one pass
+// over its text, not the parse); "f" in a comment or a longer keyword is not a face, an indented one is.
+TEST(ObjRead, NoFacesIsRefusedBeforeTheParse) {
   const fs::path dir = testDir();
-  const std::string path = writeFile(dir / "empty.obj", std::string(kTri3) + "l 1 2\n");
+  const std::string path = writeFile(dir / "empty.obj", std::string(kTri3) + "l 1 2\n# f 1 2 3\nfo 1 2 3\ng f\nvf 1\n");
   ObjModel m;
-  ASSERT_TRUE(readObj(path, m).ok());
-  EXPECT_EQ(m.nPolygons(), 0);
-  TriMesh mesh;
-  const Status st = loadMesh(path, m, mesh);
+  m.positions.resize(7); // left as it was
+  Status st = readObj(path, m);
   EXPECT_EQ(st.code, StatusCode::InvalidInput);
   EXPECT_EQ(st.message, path + ": the file has no faces");
+  EXPECT_EQ(m.positions.size(), 7u);
+  TriMesh mesh;
+  st = loadMesh(path, m, mesh);
+  EXPECT_EQ(st.message, path + ": the file has no faces");
+  writeFile(dir / "indented.obj", std::string(kTri3) + " \tf\t1 2 3\n");
+  ASSERT_TRUE(readObj((dir / "indented.obj").string(), m).ok());
+  EXPECT_EQ(m.nPolygons(), 1);
 }
 
 // Files that are not UTF-8 text say what they are; a UTF-8 byte-order mark is skipped (it once cost the first

@@ -206,6 +206,39 @@ TEST(RhoSource, FileRoundTripIsExact) {
 // Images that claim more pixels than the limit are refused from their header, before anything is decoded (a
 // 57-byte PNG header of 30000 x 30000, a 54-byte BMP of 100000 x 100000); a 16-bit colour PNM comes in gray
 // (stb_image 2.27 converted its channels with the 8-bit routine: a heap overflow, found by fuzzing).
+// Inputs that would take stb_image into undefined behaviour are refused before it reads them: a PNM header number
+// too long for its int parser, and a PNG whose first IDAT is empty (found by the fuzzer under UBSan). An empty
+// IDAT after the first one is harmless and the image reads.
+TEST(RhoSource, InputsThatWouldTakeStbIntoUndefinedBehaviourAreRefused) {
+  const std::string dir = test::tmpDir("rho_stb_hazards");
+  std::ofstream(dir + "/long.pgm", std::ios::binary) << "P5\n# a comment\n99999999999 1\n255\n" << std::string(4, 'x');
+  GrayImage img;
+  Status st = loadGrayImage(dir + "/long.pgm", img);
+  EXPECT_NE(st.message.find("a PNM header number of 11 digits"), std::string::npos) << st.message;
+  EXPECT_FALSE(checkImageFile(dir + "/long.pgm", kMaxTexturePixels).ok());
+
+  GrayImage small;
+  small.width = 4, small.height = 2, small.values = {0, 0.25, 0.5, 0.75, 1, 1, 0, 0};
+  ASSERT_TRUE(writeGrayPng(dir + "/ok.png", small).ok());
+  std::ifstream in(dir + "/ok.png", std::ios::binary);
+  const std::string png((std::istreambuf_iterator<char>(in)), {});
+  const size_t idat = png.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  const std::string empty = std::string("\0\0\0\0IDAT", 8) + "\x35\xaf\x06\x1e"; // length 0, its CRC
+  std::ofstream(dir + "/empty_first.png", std::ios::binary) << png.substr(0, idat - 4) + empty + png.substr(idat - 4);
+  st = loadGrayImage(dir + "/empty_first.png", img);
+  EXPECT_NE(st.message.find("first image data chunk (IDAT) is empty"), std::string::npos) << st.message;
+  const size_t afterIdat =
+      idat + 4 +
+      ((static_cast<unsigned char>(png[idat - 4]) << 24) | (static_cast<unsigned char>(png[idat - 3]) << 16) |
+       (static_cast<unsigned char>(png[idat - 2]) << 8) | static_cast<unsigned char>(png[idat - 1])) +
+      4;
+  std::ofstream(dir + "/empty_later.png", std::ios::binary) << png.substr(0, afterIdat) + empty + png.substr(afterIdat);
+  ASSERT_TRUE(loadGrayImage(dir + "/empty_later.png", img).ok());
+  EXPECT_EQ(img.width, 4);
+  EXPECT_NEAR(img.at(1, 0), 0.25, 1.0 / 255); // the image as written
+}
+
 TEST(RhoSource, HugeImagesAreRefusedFromTheirHeaderAndColourPnmIsRead) {
   const std::string dir = test::tmpDir("rho_bombs");
   auto be32 = [](std::string& s, uint32_t v) {
