@@ -16,7 +16,7 @@ option(SPIN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SPIN_BUILD_GUI "Build the renderer, the editor and the headless (OSMesa) render path" ON)
 set(SPIN_SANITIZE "" CACHE STRING "Build everything with sanitizers: thread (scripts/tsan.sh), address,undefined (scripts/asan.sh)")
 if(SPIN_SANITIZE)
-  add_compile_options(-fsanitize=${SPIN_SANITIZE} -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=${SPIN_SANITIZE} -fno-omit-frame-pointer -g1) # line tables: reports name file and line
   add_link_options(-fsanitize=${SPIN_SANITIZE})
 endif()
 option(SPIN_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)

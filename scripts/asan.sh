@@ -14,7 +14,9 @@ case "$COMPILER" in
 esac
 source scripts/lib/install_missing.sh
 if [ "$COMPILER" = clang ]; then install_missing clang; fi
+# -O1 and line tables only (CMakeLists adds -g1): a shorter build on 2 cores; reports still name file and line.
 CC=$CC CXX=$CXX cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1" \
   -DSPIN_SANITIZE="address,undefined" -DSPIN_BUILD_BENCHMARKS=OFF > "$BUILD_DIR.configure.log" 2>&1 ||
   { cat "$BUILD_DIR.configure.log"; exit 1; }
 cmake --build "$BUILD_DIR" -j "$(nproc)"

@@ -10,5 +10,7 @@ ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900
 bash scripts/tsan.sh
 # Every parser of untrusted input under libFuzzer (ASan + UBSan), 60 s each from the seeds, a fixed random seed.
 bash scripts/fuzz.sh 60
-# Not yet here (issue 12: one flaky OpenBLAS crash under ASan to settle first): scripts/asan.sh, the whole suite
-# under AddressSanitizer + UndefinedBehaviorSanitizer.
+# The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer, failing on any report: clang, then
+# GCC (each instruments differently).
+bash scripts/asan.sh clang
+bash scripts/asan.sh gcc
