@@ -116,6 +116,9 @@ BrushPainter::BrushPainter(const TriMesh& mesh) : mesh_(mesh) {
       adjacentWeight_[f].push_back(w);
       adjacentWeight_[g].push_back(w);
     }
+  buildGrid();
+  stamp_.assign(nF, 0);
+  local_.resize(nF);
 }
 
 void BrushPainter::regionLowPass(const Eigen::VectorXd& rho, double t, std::vector<double>& out) const {
@@ -169,6 +172,7 @@ std::vector<int> BrushPainter::dab(const SurfaceHit& hit, const Brush& brush, Ei
 std::vector<int> BrushPainter::dabAt(const Eigen::Vector3d& centre, int seedFace, const Brush& brush,
                                      Eigen::VectorXd& rho) const {
   std::vector<int> changed;
+  work_ = 0;
   if (!(brush.radius > 0) || rho.size() != mesh_.nFaces() || mesh_.nFaces() == 0 || !centre.allFinite()) return changed;
   if (seedFace < 0 || seedFace >= mesh_.nFaces()) seedFace = nearestFace(centre);
   // The centre and its mirror images (every combination of the chosen planes), each painted once.
@@ -189,6 +193,7 @@ std::vector<int> BrushPainter::dabAt(const Eigen::Vector3d& centre, int seedFace
   for (size_t i = 0; i < centres.size(); ++i) {
     if (i > 0 && (centres[i] - centre).norm() < 1e-12 * (1 + centre.norm())) continue; // on the plane itself
     const int seed = i == 0 ? seedFace : nearestFace(centres[i]);
+    if (seed < 0) continue;
     const size_t first = updates.size();
     grow(seed, centres[i], brush, rho, updates);
     if (additive)
@@ -213,7 +218,7 @@ void BrushPainter::grow(int seedFace, const Eigen::Vector3d& centre, const Brush
   stamp_[seedFace] = currentStamp_;
   for (size_t k = 0; k < region_.size(); ++k)
     for (int g : adjacent_[region_[k]])
-      if (stamp_[g] != currentStamp_ && (centroid_.row(g).transpose() - centre).norm() <= brush.radius) {
+      if (++work_, stamp_[g] != currentStamp_ && (centroid_.row(g).transpose() - centre).norm() <= brush.radius) {
         stamp_[g] = currentStamp_;
         region_.push_back(g);
       }
@@ -256,7 +261,16 @@ void BrushPainter::grow(int seedFace, const Eigen::Vector3d& centre, const Brush
   }
 }
 
-void BrushPainter::buildGrid() const {
+std::size_t BrushPainter::memoryBytes() const {
+  std::size_t bytes = sizeof(*this) + centroid_.size() * sizeof(double) + area_.size() * sizeof(double);
+  for (const auto& a : adjacent_) bytes += sizeof(a) + a.capacity() * sizeof(int);
+  for (const auto& w : adjacentWeight_) bytes += sizeof(w) + w.capacity() * sizeof(double);
+  bytes += cellKey_.capacity() * sizeof(std::uint64_t) + cellFace_.capacity() * sizeof(int);
+  bytes += stamp_.capacity() * sizeof(unsigned) + local_.capacity() * sizeof(int) + region_.capacity() * sizeof(int);
+  return bytes;
+}
+
+void BrushPainter::buildGrid() {
   const Eigen::Vector3d lo = centroid_.colwise().minCoeff().transpose(),
                         hi = centroid_.colwise().maxCoeff().transpose();
   const double extent = std::max((hi - lo).maxCoeff(), 1e-12);
@@ -264,15 +278,23 @@ void BrushPainter::buildGrid() const {
   cell_ = std::max(extent / std::max(1.0, std::sqrt(static_cast<double>(mesh_.nFaces()) / 2.0)), 1e-12);
   origin_ = lo;
   for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, static_cast<int>(std::ceil((hi[k] - lo[k]) / cell_)) + 1);
-  grid_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2], {});
+  // A dense grid of these dimensions would be ~F^1.5 cells (632^3 vectors at 800k faces: 6 GB); the occupied
+  // cells alone are at most F.
+  std::vector<std::pair<std::uint64_t, int>> keyed(mesh_.nFaces());
   for (int f = 0; f < mesh_.nFaces(); ++f) {
-    const Eigen::Vector3i c = ((centroid_.row(f).transpose() - origin_) / cell_).cast<int>();
-    grid_[(static_cast<size_t>(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0]].push_back(f);
+    Eigen::Vector3i c;
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::min(dims_[k] - 1, std::max(0, static_cast<int>((centroid_(f, k) - origin_[k]) / cell_)));
+    keyed[f] = {(static_cast<std::uint64_t>(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0], f};
   }
+  std::sort(keyed.begin(), keyed.end());
+  cellKey_.resize(keyed.size());
+  cellFace_.resize(keyed.size());
+  for (size_t i = 0; i < keyed.size(); ++i) cellKey_[i] = keyed[i].first, cellFace_[i] = keyed[i].second;
 }
 
 int BrushPainter::nearestFace(const Eigen::Vector3d& p) const {
-  if (grid_.empty()) buildGrid();
+  if (cellKey_.empty() || !p.allFinite()) return -1;
   Eigen::Vector3i c;
   for (int k = 0; k < 3; ++k)
     c[k] = std::min(dims_[k] - 1, std::max(0, static_cast<int>(std::floor((p[k] - origin_[k]) / cell_))));
@@ -283,9 +305,14 @@ int BrushPainter::nearestFace(const Eigen::Vector3d& p) const {
     for (int z = c[2] - r; z <= c[2] + r; ++z)
       for (int y = c[1] - r; y <= c[1] + r; ++y)
         for (int x = c[0] - r; x <= c[0] + r; ++x) {
+          ++work_;
           if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) continue;
           if (std::max({std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2])}) != r) continue;
-          for (int f : grid_[(static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x]) {
+          const std::uint64_t key = (static_cast<std::uint64_t>(z) * dims_[1] + y) * dims_[0] + x;
+          const auto [first, last] = std::equal_range(cellKey_.begin(), cellKey_.end(), key);
+          for (auto it = first; it != last; ++it) {
+            const int f = cellFace_[static_cast<size_t>(it - cellKey_.begin())];
+            ++work_;
             const double d = (centroid_.row(f).transpose() - p).squaredNorm();
             if (d < bestD) bestD = d, best = f;
           }

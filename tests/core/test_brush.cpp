@@ -225,6 +225,48 @@ TEST(Brush, TheRegionFollowsTheSurface) {
   EXPECT_GT((viaHit - atDeformedPoint).cwiseAbs().maxCoeff(), 0.1); // the deformed point is elsewhere on the original
 }
 
+// A dab costs its region, not the mesh (issue 13: the first dab on 800k faces built a dense grid of 632^3 cells
+// and froze the window for 25-50 s): on cube spheres of 100k and 1M faces, with the radius scaled so that the
+// region holds the same number of faces, a dab examines about as much, with the mirror off and on, the first
+// dab included.
+TEST(Brush, ADabCostsItsRegionNotTheMesh) {
+  struct Cost {
+    std::size_t work = 0, changed = 0;
+    double bytesPerFace = 0;
+  };
+  const auto costs = [](int n, bool mirror) {
+    auto mesh = test::cubeSphereMesh(n);
+    BrushPainter painter(*mesh);
+    Brush brush;
+    brush.radius = 0.1 * 91.0 / n; // the same share of the surface on both meshes
+    brush.mirror[0] = mirror;
+    Eigen::VectorXd rho = Eigen::VectorXd::Zero(mesh->nFaces());
+    const SurfaceHit hit = raycast(mesh->V, mesh->F, Ray{{0.3, 0.4, 5}, {0, 0, -1}});
+    EXPECT_TRUE(hit.hit);
+    Cost c;
+    for (int k = 0; k < 3; ++k) { // the first dab and two more
+      c.changed = painter.dab(hit, brush, rho).size();
+      c.work = std::max(c.work, painter.lastDabWork());
+    }
+    // A stroke's dabs between cursor samples find their face by the grid (no hit face).
+    EXPECT_EQ(painter.dabAt(painter.originalPoint(hit), -1, brush, rho).size(), c.changed);
+    c.work = std::max(c.work, painter.lastDabWork());
+    c.bytesPerFace = static_cast<double>(painter.memoryBytes()) / mesh->nFaces();
+    return c;
+  };
+  for (bool mirror : {false, true}) {
+    const Cost small = costs(91, mirror), large = costs(289, mirror); // 99k and 1.0M faces
+    std::printf("  mirror %s: 99k faces: %zu faces changed, work %zu, %.0f bytes a face; 1.0M faces: %zu, work %zu, "
+                "%.0f bytes a face\n",
+                mirror ? "on" : "off", small.changed, small.work, small.bytesPerFace, large.changed, large.work,
+                large.bytesPerFace);
+    EXPECT_GT(small.changed, 50u);
+    EXPECT_LT(large.changed, 2 * small.changed);
+    EXPECT_LT(large.work, 2 * small.work);
+    EXPECT_LT(large.bytesPerFace, 1.25 * small.bytesPerFace); // a dense grid grows like sqrt(F) a face
+  }
+}
+
 // Symmetry: a dab with the x mirror paints the mirror image too, with the same values on mirrored faces.
 TEST(Brush, MirroredDabsPaintBothSides) {
   auto sphere = test::sphereMesh(16);

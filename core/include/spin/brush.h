@@ -5,6 +5,7 @@
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,11 @@ public:
 
   /// The face whose centroid is nearest to p (a uniform grid over the centroids).
   int nearestFace(const Eigen::Vector3d& p) const;
+  /// What the last dabAt examined: faces reached or compared and grid cells searched. A dab must cost its region,
+  /// not the mesh (tests compare it across mesh sizes; time is measured in the benchmarks).
+  std::size_t lastDabWork() const { return work_; }
+  /// The bytes the painter holds (adjacency, centroids, the grid, the scratch): grows like the mesh, not faster.
+  std::size_t memoryBytes() const;
   /// The point of the original surface closest to p among the face nearest by centroid and its neighbours
   /// (exact for points on or near the surface; scripted strokes are snapped with it). @param face set to its face
   Eigen::Vector3d snap(const Eigen::Vector3d& p, int* face = nullptr) const;
@@ -102,7 +108,7 @@ private:
   // One dab: the new values of the region's faces, computed from rho as it is (applied by the caller).
   void grow(int seedFace, const Eigen::Vector3d& centre, const Brush& brush, const Eigen::VectorXd& rho,
             std::vector<std::pair<int, double>>& updates) const;
-  void buildGrid() const;
+  void buildGrid();
   // The low-pass of rho on the region (heat diffusion for time t, the faces around it held at their values).
   void regionLowPass(const Eigen::VectorXd& rho, double t, std::vector<double>& out) const;
   const TriMesh& mesh_;
@@ -110,16 +116,19 @@ private:
   std::vector<std::vector<double>> adjacentWeight_; // their flux weights |e| / |c_i - c_j| (rho_filters.h)
   Eigen::MatrixX3d centroid_;
   Eigen::VectorXd area_;
-  // Uniform grid of face centroids for nearestFace (built lazily).
-  mutable double cell_ = 0;
-  mutable Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
-  mutable Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
-  mutable std::vector<std::vector<int>> grid_;
+  // A uniform grid of face centroids for nearestFace, stored sparsely: the faces sorted by their cell's key
+  // (12 bytes a face, whatever the grid's extent; built with the painter, so a dab never builds it).
+  double cell_ = 0;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
+  std::vector<std::uint64_t> cellKey_; // ascending
+  std::vector<int> cellFace_;          // the face of each key
   // Scratch of dabAt, kept so a dab costs its region, not the mesh: visit stamps per face.
   mutable std::vector<unsigned> stamp_;
   mutable unsigned currentStamp_ = 0;
   mutable std::vector<int> region_;
   mutable std::vector<int> local_; // face -> index in region_ (valid for the region's faces only)
+  mutable std::size_t work_ = 0;
 };
 
 } // namespace spin
