@@ -73,12 +73,19 @@ int cmdApply(int argc, char** argv) {
               << " boundary loop(s); with the free (natural) boundary the smallest eigenvalue is not isolated, so "
                  "the result may not be conformal near the boundary: try --boundary keep (README, \"Boundaries\")\n";
 
-  // Solve
-  SpinSolver solver(mesh);
-  if (!solver.setupStatus().ok()) return fail(exitCodeFor(solver.setupStatus()), solver.setupStatus().message);
-  s = loadBoundaryTangents(a, *mesh, solver, options);
-  if (!s.ok()) return fail(exitCodeFor(s), s.message);
-  const SpinResult r = solver.solve(rho, options);
+  // Solve (rho = 0 asks for nothing: the input comes back without a set-up or a factorisation)
+  const bool identity = isIdentityRequest(*mesh, rho, options);
+  std::unique_ptr<SpinSolver> solver;
+  SpinResult r;
+  if (identity) {
+    r = identityResult(*mesh, options);
+  } else {
+    solver = std::make_unique<SpinSolver>(mesh);
+    if (!solver->setupStatus().ok()) return fail(exitCodeFor(solver->setupStatus()), solver->setupStatus().message);
+    s = loadBoundaryTangents(a, *mesh, *solver, options);
+    if (!s.ok()) return fail(exitCodeFor(s), s.message);
+    r = solver->solve(rho, options);
+  }
   if (!r.status.ok()) return fail(exitCodeFor(r.status), "solve failed: " + r.status.message);
   if (options.exactBoundaryEdges && r.boundaryEdgeWeight > 0 && r.boundaryEdgeWeight < options.boundaryEdgeWeight)
     std::cerr << "spinpaint-cli: warning: the boundary's targets cannot all be met without folding the rim (no "
@@ -91,7 +98,7 @@ int cmdApply(int argc, char** argv) {
   const double tWrite = now() - t0;
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
 
-  const SetupTimes& st = solver.setupTimes();
+  const SetupTimes st = solver ? solver->setupTimes() : SetupTimes{};
   json j = {{"command", "apply"},
             {"input", input},
             {"output", output},

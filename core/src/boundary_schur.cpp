@@ -1,4 +1,5 @@
 #include "boundary_schur.h"
+#include "spin_solver_internals.h"
 
 #include <Eigen/CholmodSupport>
 #include <algorithm>
@@ -93,6 +94,7 @@ Status BoundarySchur::factorize(const Eigen::SparseMatrix<double>& upper, double
   if (!L_) return Status::fail(StatusCode::InternalError, "not analysed");
   cholmod_sparse e = Eigen::viewAsCholmod(upper.selfadjointView<Eigen::Upper>());
   double beta[2] = {shift, 0};
+  countFactorization();
   cholmod_factorize_p(&e, beta, nullptr, 0, L_, &common_);
   if (common_.status != CHOLMOD_OK || L_->minor < L_->n)
     return Status::fail(StatusCode::FactorizationFailed, "the boundary-constrained E is not definite");

@@ -178,6 +178,12 @@ SolveOutcome SolverWorker::execute(const Pending& pending) {
   try {
     if (!job.mesh) {
       outcome.result.status = Status::invalid("the solve request has no mesh");
+    } else if (!job.lambda && !job.projectOnto && isIdentityRequest(*job.mesh, job.rho, job.options)) {
+      // Nothing to do (rho = 0): the input as it is, without a set-up or a factorisation.
+      outcome.result = identityResult(*job.mesh, job.options);
+      outcome.result.preview = job.preview;
+      if (job.placeOnto && outcome.result.status.ok() && outcome.result.positions.rows() == job.placeOnto->rows())
+        outcome.result.positions = placeOnto(*job.mesh, outcome.result.positions, *job.placeOnto);
     } else {
       if (!solver_ || solverMeshVersion_ != job.meshVersion) {
         setStage(SolveStage::Setup);

@@ -52,6 +52,7 @@ Status SpinSolver::Internals::factorize(EigenVariant variant) {
   const double scale = meanDiagonal(E);
   for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
     factor.setShift(relative * scale);
+    countFactorization();
     factor.factorize(E);
     if (factor.info() == Eigen::Success) {
       factorValid = true;
@@ -203,6 +204,7 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh) : d_(std::make_uniqu
   d.cotW = cotanWeights(m);
   d.laplacian = cotanLaplacian(m);
   const int n = m.nVertices() - 1;
+  countFactorization();
   d.lap.compute(d.laplacian.topLeftCorner(n, n));
   if (d.lap.info() != Eigen::Success) {
     d.setup = Status::fail(StatusCode::FactorizationFailed,
@@ -477,6 +479,47 @@ SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& op
   if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
   d.finish(scalePerVertex(x, S, false), options, result, sw);
   return result;
+}
+
+// === Nothing to do
+
+namespace {
+std::atomic<std::uint64_t> factorizations{0};
+}
+
+void countFactorization() {
+  factorizations.fetch_add(1, std::memory_order_relaxed);
+}
+
+std::uint64_t factorizationCount() {
+  return factorizations.load(std::memory_order_relaxed);
+}
+
+bool isIdentityRequest(const TriMesh& mesh, const Eigen::VectorXd& rho, const SpinOptions& options) {
+  if (rho.size() != mesh.nFaces() || mesh.nFaces() == 0) return false;
+  if (options.boundary != BoundaryCondition::Free && options.boundary != BoundaryCondition::Keep) return false;
+  for (Eigen::Index f = 0; f < rho.size(); ++f)
+    if (rho[f] != 0.0) return false; // -0.0 is 0; NaN is not
+  return true;
+}
+
+SpinResult identityResult(const TriMesh& mesh, const SpinOptions& options) {
+  SpinResult r;
+  if (mesh.nFaces() == 0 || mesh.nVertices() < 3) return r.status = Status::invalid("the mesh has no faces"), r;
+  if (!mesh.problems.empty())
+    return r.status = Status::invalid("the mesh needs a repair before it can be solved: " + mesh.problems.summary()), r;
+  r.positions = mesh.V;
+  if (options.placement == Placement::Unit) { // as the reconstruction places a surface
+    const Eigen::RowVector3d c = r.positions.colwise().mean();
+    r.positions.rowwise() -= c;
+    r.positions /= r.positions.rowwise().norm().maxCoeff();
+  }
+  r.lambda = Eigen::MatrixX4d::Zero(mesh.nVertices(), 4);
+  r.lambda.col(0).setOnes();
+  r.converged = true;
+  r.qcPerFace = Eigen::VectorXd::Ones(mesh.nFaces());
+  r.boundaryEdgeWeight = options.boundary == BoundaryCondition::Free ? 0.0 : options.boundaryEdgeWeight;
+  return r;
 }
 
 } // namespace spin

@@ -20,6 +20,9 @@
 #include <vector>
 
 namespace spin {
+
+/// Counts one numeric factorisation (factorizationCount()).
+void countFactorization();
 namespace solver_detail {
 
 class Stopwatch {

@@ -11,6 +11,7 @@
 #include <map>
 #include <string>
 #include <sys/wait.h>
+#include <vector>
 
 namespace {
 
@@ -65,6 +66,18 @@ TEST_F(Cli, ApplyWritesMeshAndStableJson) {
   EXPECT_EQ(j["vertices"], 12 * 24 - 24 + 2);
   EXPECT_NEAR(j["q_mean"].get<double>(), 1.0, 1e-9); // rho = 0: the identity
   EXPECT_TRUE(fs::exists(out("same.obj")));
+  // ... returned as it is, bit for bit, with no set-up and no factorisation (issue 13).
+  EXPECT_EQ(j["seconds"]["setup"]["analysis"].get<double>(), 0.0);
+  EXPECT_EQ(j["seconds"]["update"]["factorization"].get<double>(), 0.0);
+  const auto vertexLines = [](const std::string& path) { // both written with %.17g: equal doubles, equal text
+    std::ifstream file(path);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(file, line);)
+      if (line.rfind("v ", 0) == 0) lines.push_back(line);
+    return lines;
+  };
+  EXPECT_EQ(vertexLines(out("uv.obj")), vertexLines(out("same.obj")));
+  EXPECT_EQ(vertexLines(out("uv.obj")).size(), 12u * 24 - 24 + 2);
 
   // stats of the input against itself and against the output agree on Q = 1.
   const CliRun s = cli("stats " + out("uv.obj") + " " + out("same.obj") + " --json");

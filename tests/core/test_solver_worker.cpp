@@ -93,6 +93,28 @@ TEST(SolverWorker, DeliversTheSameResultAsADirectSolve) {
   EXPECT_EQ(worker.progress().stage, SolveStage::Idle);
 }
 
+// rho = 0 comes back at once as the input, bit for bit, with no set-up and no factorisation (issue 13); the next
+// real job sets the solver up.
+TEST(SolverWorker, ZeroRhoIsAnsweredWithoutASetUp) {
+  auto mesh = cubeSphereMesh(48);
+  SolverWorker worker;
+  SolveJob job = makeJob(mesh, 1);
+  job.rho.setZero();
+  const std::uint64_t before = factorizationCount();
+  worker.submit(job);
+  const std::optional<SolveOutcome> outcome = waitForOutcome(worker);
+  ASSERT_TRUE(outcome);
+  ASSERT_TRUE(outcome->result.status.ok()) << outcome->result.status.message;
+  EXPECT_EQ(outcome->result.positions, mesh->V);
+  EXPECT_FALSE(outcome->solverRebuilt);
+  EXPECT_EQ(factorizationCount(), before);
+  worker.submit(makeJob(mesh, 1));
+  const std::optional<SolveOutcome> real = waitForOutcome(worker);
+  ASSERT_TRUE(real && real->result.status.ok());
+  EXPECT_TRUE(real->solverRebuilt);
+  EXPECT_GT(factorizationCount(), before);
+}
+
 TEST(SolverWorker, TwoQuickSubmitsDeliverOnlyTheNewerGeneration) {
   auto big = cubeSphereMesh(64); // 24,578 vertices: set-up and solve take a good fraction of a second
   auto small = test::sphereMesh(3);

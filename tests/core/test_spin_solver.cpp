@@ -43,6 +43,50 @@ TEST(SpinSolver, ZeroRhoGivesBackTheInputForEveryVariant) {
   }
 }
 
+// Nothing to do, nothing done (issue 13): rho = 0 with the free or the kept boundary is the identity, returned
+// bit for bit without a set-up or a factorisation; its Unit placement is the solver's own; anything else (a
+// nonzero rho anywhere, a turned boundary) is solved.
+TEST(SpinSolver, ZeroRhoIsTheIdentityWithoutAFactorisation) {
+  auto sphere = test::sphereMesh(6);
+  auto disk = test::diskMesh(8);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(sphere->nFaces());
+  SpinOptions o;
+  EXPECT_TRUE(isIdentityRequest(*sphere, zero, o));
+  Eigen::VectorXd negativeZero = zero;
+  negativeZero[3] = -0.0;
+  EXPECT_TRUE(isIdentityRequest(*sphere, negativeZero, o));
+  Eigen::VectorXd one = zero;
+  one[sphere->nFaces() - 1] = 1e-300;
+  EXPECT_FALSE(isIdentityRequest(*sphere, one, o));
+  EXPECT_FALSE(isIdentityRequest(*sphere, Eigen::VectorXd::Zero(3), o));
+  SpinOptions turned;
+  turned.boundary = BoundaryCondition::Rotate;
+  turned.rotateDegrees = 10;
+  EXPECT_FALSE(isIdentityRequest(*disk, Eigen::VectorXd::Zero(disk->nFaces()), turned));
+  SpinOptions keep;
+  keep.boundary = BoundaryCondition::Keep;
+  EXPECT_TRUE(isIdentityRequest(*disk, Eigen::VectorXd::Zero(disk->nFaces()), keep));
+
+  const std::uint64_t before = factorizationCount();
+  const SpinResult r = identityResult(*sphere, o);
+  EXPECT_EQ(factorizationCount(), before);
+  ASSERT_TRUE(r.status.ok());
+  EXPECT_EQ(r.positions, sphere->V); // bit for bit
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.qMean, 1.0);
+  EXPECT_EQ(r.qcPerFace.size(), sphere->nFaces());
+  EXPECT_EQ(r.lambda.col(0), Eigen::VectorXd::Ones(sphere->nVertices()));
+
+  // The solver's answer to the same request is the same surface (to its tolerance), after factorisations.
+  SpinSolver solver(sphere);
+  SpinOptions unit;
+  unit.placement = Placement::Unit;
+  const SpinResult solved = solver.solve(zero, unit);
+  EXPECT_GT(factorizationCount(), before); // the Laplacian and E at least: the counter counts
+  const SpinResult fast = identityResult(*sphere, unit);
+  EXPECT_LT((fast.positions - solved.positions).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 TEST(SpinSolver, ResidualBelowToleranceAndMatchesDenseEigensolver) {
   auto mesh = test::sphereMesh(4);
   const Eigen::VectorXd rho = test::bumpRho(*mesh, {0, 0, 1}, 3.0, 0.5);

@@ -151,6 +151,19 @@ struct SpinResult {
   std::vector<PartStats> parts; // a mesh of several parts: each part's own (empty for one part)
 };
 
+/// Whether (rho, options) asks for nothing: rho exactly 0 everywhere with the free boundary or the kept one
+/// (T~ = T). The spin transformation is then the identity (lambda = 1, gamma = 0) and the input comes back as it
+/// is, so nothing is factorised or even set up (issue 13: opening an 800k-face mesh spent 83 s solving rho = 0).
+/// Other integrable rho (a constant on a closed surface, whose smallest eigenvector is lambda = 1 only while the
+/// constant is below half of D's first eigenvalue) are solved.
+bool isIdentityRequest(const TriMesh& mesh, const Eigen::VectorXd& rhoPerFace, const SpinOptions& options);
+/// The identity's result for a valid mesh: positions = mesh.V bit for bit (Placement::Original) or centred and
+/// scaled to radius 1 (Unit), lambda = 1, residuals 0, Q = 1, converged, no iterations.
+SpinResult identityResult(const TriMesh& mesh, const SpinOptions& options);
+/// Numeric factorisations done in this process (E, the Laplacian, the boundary systems): for the tests that a
+/// request needing none does none.
+std::uint64_t factorizationCount();
+
 /// A mesh of several connected parts is solved part by part: each part its own eigenproblem and factor, placed
 /// by its own best similarity in the original frame (Placement::Original; Unit normalises the assembled result),
 /// so the model stays assembled. Parts below this many triangles stay rigid.
