@@ -8,8 +8,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 COMPILER=${1:-clang}
 case "$COMPILER" in
-  clang) CC=clang CXX=clang++ BUILD_DIR=${2:-build-asan} ;;
-  gcc) CC=gcc CXX=g++ BUILD_DIR=${2:-build-asan-gcc} ;;
+  clang) CC=clang CXX=clang++ BUILD_DIR=${2:-build-asan} LINK_FLAGS="" ;;
+  # GCC links its sanitizer runtimes dynamically by default, and ASan's must then come first in the process
+  # (before the preloaded Mesa driver below): linked statically instead, as clang does.
+  gcc) CC=gcc CXX=g++ BUILD_DIR=${2:-build-asan-gcc} LINK_FLAGS="-static-libasan -static-libubsan" ;;
   *) echo "usage: scripts/asan.sh [clang|gcc] [build-dir]" >&2; exit 2 ;;
 esac
 source scripts/lib/install_missing.sh
@@ -17,6 +19,7 @@ if [ "$COMPILER" = clang ]; then install_missing clang; fi
 # -O1 and line tables only (CMakeLists adds -g1): a shorter build on 2 cores; reports still name file and line.
 CC=$CC CXX=$CXX cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1" \
+  -DCMAKE_EXE_LINKER_FLAGS="$LINK_FLAGS" \
   -DSPIN_SANITIZE="address,undefined" -DSPIN_BUILD_BENCHMARKS=OFF > "$BUILD_DIR.configure.log" 2>&1 ||
   { cat "$BUILD_DIR.configure.log"; exit 1; }
 cmake --build "$BUILD_DIR" -j "$(nproc)"
