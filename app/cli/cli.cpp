@@ -291,5 +291,3 @@ std::string overwritesInput(const Args& a, const std::string& output, const std:
 }
 
 } // namespace spin::cli
-
-namespace spin::cli {} // namespace spin::cli

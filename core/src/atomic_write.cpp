@@ -58,7 +58,7 @@ Status renameIntoPlace(const std::string& tmp, const std::string& path) {
 }
 } // namespace
 
-Status writeAtomically(const std::string& path, const std::function<bool(const std::string&)>& write) {
+Status checkOutputPath(const std::string& path) {
   const fs::path folder = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
   std::error_code exists;
   if (!fs::is_directory(folder, exists))
@@ -66,6 +66,11 @@ Status writeAtomically(const std::string& path, const std::function<bool(const s
                                                  (fs::exists(folder, exists) ? " is not a folder" : " does not exist"));
   if (fs::is_directory(path, exists)) // checked now, not at the rename (which may wait for a group's commit)
     return Status::fail(StatusCode::IoError, path + ": cannot write: a folder has that name");
+  return Status::success();
+}
+
+Status writeAtomically(const std::string& path, const std::function<bool(const std::string&)>& write) {
+  if (Status s = checkOutputPath(path); !s.ok()) return s;
   removeStaleTemporaries(path);
   // A name of its own per writer (process and call), so two writers of one file (a background autosave and a
   // save) never share a temporary file; the process id lets a later run recognise a killed run's leftovers.

@@ -168,9 +168,8 @@ Status copyMaterials(const ObjModel& model, const std::string& objPath, ObjModel
   const fs::path source = fs::absolute(fs::path(model.sourcePath), ec).parent_path();
   const fs::path target = fs::absolute(fs::path(objPath), ec).parent_path();
   if (ec) return Status::fail(StatusCode::IoError, objPath + ": cannot resolve the export's folder");
-  if (!fs::is_directory(target, ec)) // said of the OBJ, not of the first texture copied into it
-    return Status::fail(StatusCode::IoError, objPath + ": cannot write: the folder " + target.string() +
-                                                 (fs::exists(target, ec) ? " is not a folder" : " does not exist"));
+  // Said of the OBJ, not of the first texture copied beside it.
+  if (Status s = checkOutputPath(objPath); !s.ok()) return s;
   if (fs::equivalent(source, target, ec)) return Status::success(); // the references already resolve
   const std::string stem = fs::path(objPath).stem().string();
   std::vector<std::string> names;

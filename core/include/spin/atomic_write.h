@@ -43,6 +43,10 @@ private:
   bool done_ = false;
 };
 
+/// "" when `path` can be written as far as its folder goes, else IoError naming `path` and saying why: its folder
+/// does not exist or is not a folder, or a folder has the file's name. writeAtomically checks it first.
+Status checkOutputPath(const std::string& path);
+
 /// Bytes written with every write checked (a full disk is an error naming its cause), synced, renamed into
 /// place and the folder synced.
 Status writeBytesAtomically(const std::string& path, const std::string& bytes);
