@@ -127,19 +127,22 @@ int cmdApply(int argc, char** argv) {
   j["boundary_edge_weight"] = std::isinf(r.boundaryEdgeWeight) ? json(nullptr) : json(r.boundaryEdgeWeight);
   j.update(meshJson(*mesh));
   const double load = tRead + tBuild + tRho;
-  j["seconds"] = {
-      {"load", {{"total", load}, {"read", tRead}, {"build", tBuild}, {"rho", tRho}}},
-      {"setup",
-       {{"total", st.total()}, {"pattern", st.pattern}, {"analysis", st.analysis}, {"laplacian", st.laplacian}}},
-      {"update",
-       {{"total", r.times.total()},
-        {"assembly", r.times.assembly},
-        {"factorization", r.times.factorization},
-        {"iterations", r.times.iterations},
-        {"poisson", r.times.poisson},
-        {"quality", r.times.quality}}},
-      {"write", {{"total", tWrite}}},
-      {"total", load + st.total() + r.times.total() + tWrite}};
+  j["seconds"] = {{"load", {{"total", load}, {"read", tRead}, {"build", tBuild}, {"rho", tRho}}},
+                  {"setup",
+                   {{"total", st.total()},
+                    {"pattern", st.pattern},
+                    {"ordering", st.ordering},
+                    {"analysis", st.analysis},
+                    {"laplacian", st.laplacian}}},
+                  {"update",
+                   {{"total", r.times.total()},
+                    {"assembly", r.times.assembly},
+                    {"factorization", r.times.factorization},
+                    {"iterations", r.times.iterations},
+                    {"poisson", r.times.poisson},
+                    {"quality", r.times.quality}}},
+                  {"write", {{"total", tWrite}}},
+                  {"total", load + st.total() + r.times.total() + tWrite}};
   if (asJson) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -152,8 +155,8 @@ int cmdApply(int argc, char** argv) {
     std::printf("  poisson     residual %.3g, integrability residual %.3g\n", r.poissonResidual,
                 r.integrabilityResidual);
     std::printf("  conformal   Q_mean %.6f, Q_max %.6f (1 is ideal)\n", r.qMean, r.qMax);
-    std::printf("  seconds     load %.3f, setup %.3f (pattern %.3f, analysis %.3f, laplacian %.3f),\n", load,
-                st.total(), st.pattern, st.analysis, st.laplacian);
+    std::printf("  seconds     load %.3f, setup %.3f (pattern %.3f, ordering %.3f, analysis %.3f, laplacian %.3f),\n",
+                load, st.total(), st.pattern, st.ordering, st.analysis, st.laplacian);
     std::printf("              update %.3f (assembly %.3f, factorization %.3f, iterations %.3f, poisson %.3f), "
                 "write %.3f\n",
                 r.times.total(), r.times.assembly, r.times.factorization, r.times.iterations, r.times.poisson, tWrite);

@@ -16,6 +16,10 @@ SolveStage stageOf(const SolveJob& job) {
   return job.lambda ? SolveStage::Reconstructing : job.preview ? SolveStage::Previewing : SolveStage::Solving;
 }
 
+Status solverCancelled() {
+  return Status::fail(StatusCode::Cancelled, "cancelled");
+}
+
 std::int64_t nowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
@@ -188,14 +192,20 @@ SolveOutcome SolverWorker::execute(const Pending& pending) {
       if (!solver_ || solverMeshVersion_ != job.meshVersion) {
         setStage(SolveStage::Setup);
         solver_.reset(); // free the old factors before allocating the new ones
-        solver_ = std::make_unique<SpinSolver>(job.mesh);
+        solver_ = std::make_unique<SpinSolver>(job.mesh, cancel);
         solverMeshVersion_ = job.meshVersion;
         outcome.solverRebuilt = true;
+        if (solver_->setupStatus().code == StatusCode::Cancelled) {
+          solver_.reset(); // half set up: the next request for this mesh starts again
+          outcome.result.status = solverCancelled();
+          outcome.seconds = 1e-9 * static_cast<double>(nowNs() - t0);
+          return outcome;
+        }
         setStage(stageOf(job));
       }
       outcome.setupTimes = solver_->setupTimes();
       if (cancel.cancelled()) {
-        outcome.result.status = Status::fail(StatusCode::Cancelled, "cancelled");
+        outcome.result.status = solverCancelled();
       } else if (!solver_->setupStatus().ok()) {
         outcome.result.status = solver_->setupStatus();
       } else if (job.lambda) {

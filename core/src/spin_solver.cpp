@@ -166,7 +166,8 @@ void keepLargeBlocksInTheHeap() {
 }
 } // namespace
 
-SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh) : d_(std::make_unique<Internals>()) {
+SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& cancel)
+    : d_(std::make_unique<Internals>()) {
   keepLargeBlocksInTheHeap();
   Internals& d = *d_;
   d.mesh = std::move(mesh);
@@ -180,9 +181,14 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh) : d_(std::make_uniqu
     return;
   }
   if (m.nComponents > 1) {
-    setUpParts();
+    setUpParts(cancel);
     return;
   }
+  const auto cancelled = [&] {
+    if (!cancel.cancelled()) return false;
+    d.setup = Status::fail(StatusCode::Cancelled, "the set-up was cancelled");
+    return true;
+  };
   Stopwatch sw;
   d.faceArea = faceAreas(m.V, m.F);
   d.vertexArea = vertexAreas(m.V, m.F);
@@ -192,20 +198,41 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh) : d_(std::make_uniqu
   d.assembler = std::make_unique<DiracAssembler>(m);
   d.E = d.assembler->pattern();
   d.Enew = d.E;
+  d.cotW = cotanWeights(m);
+  d.laplacian = cotanLaplacian(m);
+  const int n = m.nVertices() - 1;
+  const Eigen::SparseMatrix<double> pinned = d.laplacian.topLeftCorner(n, n);
   d.setupTimes.pattern = sw.lap();
+  if (cancelled()) return;
 
-  d.factor.analyzePattern(d.E);
-  if (d.factor.info() != Eigen::Success || !d.factor.allocateNumeric(CHOLMOD_COMPLEX)) {
+  // One fill-reducing ordering for both factorisations: E's pattern is the vertex graph in 2x2 blocks, so
+  // nested dissection of the |V|-node graph (the pinned Laplacian's, analysed here for its own factor) ordered
+  // in blocks serves E as well as NESDIS of the 2|V|-node graph did, at a fraction of the cost (README,
+  // "Benchmarks": set-up).
+  d.lap.analyzePattern(pinned);
+  const std::vector<int> order = d.lap.permutation();
+  if (d.lap.info() != Eigen::Success || static_cast<int>(order.size()) != n) {
+    d.setup = Status::fail(StatusCode::FactorizationFailed, "the ordering of the mesh's vertex graph failed");
+    return;
+  }
+  d.setupTimes.ordering = sw.lap();
+  if (cancelled()) return;
+
+  std::vector<int> blocks(2 * static_cast<size_t>(m.nVertices()));
+  for (int k = 0; k <= n; ++k) {
+    const int v = k < n ? order[k] : n; // the pinned vertex last
+    blocks[2 * k] = 2 * v;
+    blocks[2 * k + 1] = 2 * v + 1;
+  }
+  if (!d.factor.analyzeInOrder(d.E, blocks) || !d.factor.allocateNumeric(CHOLMOD_COMPLEX)) {
     d.setup = Status::fail(StatusCode::FactorizationFailed, "the symbolic analysis of E failed");
     return;
   }
   d.setupTimes.analysis = sw.lap();
+  if (cancelled()) return;
 
-  d.cotW = cotanWeights(m);
-  d.laplacian = cotanLaplacian(m);
-  const int n = m.nVertices() - 1;
   countFactorization();
-  d.lap.compute(d.laplacian.topLeftCorner(n, n));
+  d.lap.factorize(pinned);
   if (d.lap.info() != Eigen::Success) {
     d.setup = Status::fail(StatusCode::FactorizationFailed,
                            "the cotan Laplacian could not be factorised (degenerate triangles?)");

@@ -185,6 +185,33 @@ public:
     c.nrelax[1] = 48;
     c.nrelax[2] = 128;
   }
+  // The symbolic analysis in a given fill-reducing order (perm[k]: the row eliminated k-th), postordered by
+  // CHOLMOD; false when CHOLMOD refused it (out of memory).
+  bool analyzeInOrder(const Matrix& matrix, std::vector<int>& perm) {
+    cholmod_common& c = this->cholmod();
+    if (this->m_cholmodFactor) cholmod_free_factor(&this->m_cholmodFactor, &c);
+    const int methods = c.nmethods, ordering = c.method[0].ordering;
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    cholmod_sparse A = Eigen::viewAsCholmod(matrix.template selfadjointView<UpLo>());
+    this->m_cholmodFactor = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
+    c.nmethods = methods;
+    c.method[0].ordering = ordering;
+    this->m_isInitialized = true;
+    this->m_analysisIsOk = this->m_cholmodFactor != nullptr;
+    this->m_factorizationIsOk = false;
+    this->m_info = this->m_cholmodFactor ? Eigen::Success : Eigen::NumericalIssue;
+    return this->m_cholmodFactor != nullptr;
+  }
+  // The fill-reducing order of the last analysis (n entries), empty before one.
+  std::vector<int> permutation() const {
+    const cholmod_factor* L = this->m_cholmodFactor;
+    if (!L || !L->Perm) return {};
+    const int* p = static_cast<const int*>(L->Perm);
+    return std::vector<int>(p, p + L->n);
+  }
+  // Entries of the factor L as analysed (complex entries count once).
+  double factorEntries() { return this->m_cholmodFactor ? this->cholmod().lnz : 0.0; }
   // Turns the symbolic factor into numeric supernodal storage and writes zeros into it.
   bool allocateNumeric(int xtype) {
     cholmod_factor* L = this->m_cholmodFactor;
@@ -237,8 +264,10 @@ struct SpinSolver::Internals {
   EigenVariant factorVariant = EigenVariant::Standard;
   double factorShift = 0;
 
-  Eigen::SparseMatrix<double> laplacian;                                  // full, for residuals
-  SupernodalFactor<Eigen::SparseMatrix<double>, Eigen::Lower> lap{false}; // last vertex pinned; factored once
+  Eigen::SparseMatrix<double> laplacian; // full, for residuals
+  // Last vertex pinned; factored once. Its nested-dissection order of the vertex graph is E's too (in 2x2
+  // blocks): one ordering for both factorisations.
+  SupernodalFactor<Eigen::SparseMatrix<double>, Eigen::Lower> lap{true};
 
   bool haveLambda = false;
   Eigen::VectorXcd lastLambda; // complex form of the last lambda (not scaled by V)

@@ -11,7 +11,7 @@
 
 namespace spin {
 
-void SpinSolver::setUpParts() {
+void SpinSolver::setUpParts(const CancelToken& cancel) {
   const TriMesh& m = *d_->mesh;
   parts_ = std::make_unique<Parts>();
   Stopwatch sw;
@@ -41,14 +41,18 @@ void SpinSolver::setUpParts() {
                                     s.message);
         return;
       }
-      part.solver = std::make_unique<SpinSolver>(part.mesh);
+      if (cancel.cancelled()) {
+        d_->setup = Status::fail(StatusCode::Cancelled, "the set-up was cancelled");
+        return;
+      }
+      part.solver = std::make_unique<SpinSolver>(part.mesh, cancel);
       if (!part.solver->setupStatus().ok()) {
         d_->setup = Status::fail(part.solver->setupStatus().code,
                                  "part " + std::to_string(k + 1) + ": " + part.solver->setupStatus().message);
         return;
       }
       const SetupTimes& t = part.solver->setupTimes();
-      d_->setupTimes.pattern += t.pattern, d_->setupTimes.analysis += t.analysis,
+      d_->setupTimes.pattern += t.pattern, d_->setupTimes.ordering += t.ordering, d_->setupTimes.analysis += t.analysis,
           d_->setupTimes.laplacian += t.laplacian;
     }
     parts_->parts.push_back(std::move(part));

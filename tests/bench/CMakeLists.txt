@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(spin_bench_solver bench_solver.cpp)
-target_link_libraries(spin_bench_solver PRIVATE spin::core benchmark::benchmark)
+target_link_libraries(spin_bench_solver PRIVATE spin::core spin_cholmod benchmark::benchmark)
 spin_warnings(spin_bench_solver)
 
 if(SPIN_BUILD_GUI)

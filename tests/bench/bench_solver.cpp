@@ -3,13 +3,17 @@
 // numeric factorisation, iterations, Poisson), cold and warm (rho changed on 2 % of the faces), plus the
 // live-preview update and peak memory. Run: build/bin/spin_bench_solver  (README: "Benchmarks").
 
+#include "spin/dirac.h"
+#include "spin/geometry.h"
 #include "spin/primitives.h"
 #include "spin/spin_solver.h"
 #include "spin/tri_mesh.h"
 
+#include <Eigen/CholmodSupport>
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -76,6 +80,7 @@ void BM_Setup(benchmark::State& state) {
       break;
     }
     t["pattern_s"] += solver.setupTimes().pattern;
+    t["ordering_s"] += solver.setupTimes().ordering;
     t["analysis_s"] += solver.setupTimes().analysis;
     t["laplacian_s"] += solver.setupTimes().laplacian;
     ++n;
@@ -138,8 +143,94 @@ void BM_UpdatePreview(benchmark::State& s) {
 }
 
 // Cube-sphere resolutions: 6 N^2 + 2 vertices = 13,826 / 55,298 / 221,186.
+// The fill-reducing ordering of E (issue 13): nested dissection (CHOLMOD's NESDIS), METIS or AMD on the
+// |V|-node vertex graph (the pinned Laplacian's pattern) expanded to E's 2x2 blocks, against NESDIS on E's own
+// 2|V|-node graph (the set-up before issue 13). Counters: the ordering's and E's symbolic analysis' seconds, the
+// factor's entries (complex, millions) and flops (G), and one numeric factorisation of E for a painted rho.
+// Relaxed supernodes 16/48/128 throughout, as in the solver.
+void BM_Ordering(benchmark::State& state) {
+  auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
+  const int method = static_cast<int>(state.range(1)); // 0 NESDIS, 1 METIS, 2 AMD (vertex graph); 3 NESDIS on E
+  const int nV = mesh->nVertices(), n = nV - 1;
+  DiracAssembler assembler(*mesh);
+  ComplexMatrix E = assembler.pattern();
+  assembler.assemble(paintedRho(*mesh), Eigen::VectorXd::Ones(nV), DiracProduct::AhMA, E);
+  const Eigen::SparseMatrix<double> pinned = cotanLaplacian(*mesh).topLeftCorner(n, n);
+  cholmod_common c;
+  cholmod_start(&c);
+  c.print = 0;
+  c.supernodal = CHOLMOD_SUPERNODAL;
+  c.postorder = 1;
+  c.nrelax[0] = 16, c.nrelax[1] = 48, c.nrelax[2] = 128;
+  c.nmethods = 1;
+  std::map<std::string, double> t;
+  int runs = 0;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    const auto lap = [&] {
+      const auto now = std::chrono::steady_clock::now();
+      const double s = std::chrono::duration<double>(now - t0).count();
+      t0 = now;
+      return s;
+    };
+    const ComplexMatrix& Ec = E;
+    cholmod_sparse Ev = Eigen::viewAsCholmod(Ec.selfadjointView<Eigen::Upper>());
+    cholmod_factor* L = nullptr;
+    if (method == 3) {
+      c.method[0].ordering = CHOLMOD_NESDIS;
+      L = cholmod_analyze(&Ev, &c);
+      t["analysis_s"] += lap();
+    } else {
+      const Eigen::SparseMatrix<double> lower = pinned.triangularView<Eigen::Lower>();
+      cholmod_sparse Lv = Eigen::viewAsCholmod(lower);
+      Lv.stype = -1;
+      c.method[0].ordering = method == 0 ? CHOLMOD_NESDIS : method == 1 ? CHOLMOD_METIS : CHOLMOD_AMD;
+      cholmod_factor* order = cholmod_analyze(&Lv, &c);
+      if (!order) {
+        state.SkipWithError("the vertex graph's ordering failed");
+        break;
+      }
+      const int* p = static_cast<const int*>(order->Perm);
+      std::vector<int> blocks(2 * static_cast<size_t>(nV));
+      for (int k = 0; k <= n; ++k) {
+        const int v = k < n ? p[k] : n;
+        blocks[2 * k] = 2 * v, blocks[2 * k + 1] = 2 * v + 1;
+      }
+      cholmod_free_factor(&order, &c);
+      t["ordering_s"] += lap();
+      c.method[0].ordering = CHOLMOD_GIVEN;
+      L = cholmod_analyze_p(&Ev, blocks.data(), nullptr, 0, &c);
+      t["analysis_s"] += lap();
+    }
+    if (!L) {
+      state.SkipWithError("the analysis failed");
+      break;
+    }
+    t["nnzL_M"] += c.lnz / 1e6;
+    t["flops_G"] += c.fl / 1e9;
+    lap();
+    if (!cholmod_factorize(&Ev, L, &c) || L->minor != L->n) {
+      cholmod_free_factor(&L, &c);
+      state.SkipWithError("the factorisation failed");
+      break;
+    }
+    t["factorization_s"] += lap();
+    cholmod_free_factor(&L, &c);
+    ++runs;
+  }
+  cholmod_finish(&c);
+  state.counters["vertices"] = nV;
+  setCounters(state, t, runs);
+}
+
 #define SPIN_SIZES Arg(48)->Arg(96)->Arg(192)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(BM_Setup)->SPIN_SIZES->Iterations(2);
+BENCHMARK(BM_Ordering)
+    ->ArgsProduct({{48, 96, 192, 288}, {0, 1, 2, 3}})
+    ->ArgNames({"N", "order"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK(BM_UpdateSpinXForm)->SPIN_SIZES->Iterations(3);
 BENCHMARK(BM_UpdateConvergedCold)->SPIN_SIZES->Iterations(3);
 BENCHMARK(BM_UpdateConvergedWarm)->SPIN_SIZES->Iterations(3);

@@ -57,6 +57,7 @@ void drawSolveSummary(const SolveSummary& summary, bool detailed) {
     const SetupTimes& s = summary.setupTimes;
     row("set-up", format("%.3f", s.total()));
     row("  pattern", format("%.3f", s.pattern));
+    row("  ordering", format("%.3f", s.ordering));
     row("  analysis", format("%.3f", s.analysis));
     row("  Laplacian", format("%.3f", s.laplacian));
   }

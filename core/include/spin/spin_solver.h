@@ -110,10 +110,12 @@ private:
   SolveCounters* counters_ = nullptr;
 };
 
-/// Seconds spent per mesh, once.
+/// Seconds spent per mesh, once: E's pattern and the Laplacian, the fill-reducing ordering of the vertex graph
+/// (nested dissection, with the Laplacian's symbolic analysis), E's symbolic analysis in that order expanded to
+/// 2x2 blocks, and the Laplacian's numeric factor.
 struct SetupTimes {
-  double pattern = 0, analysis = 0, laplacian = 0;
-  double total() const { return pattern + analysis + laplacian; }
+  double pattern = 0, ordering = 0, analysis = 0, laplacian = 0;
+  double total() const { return pattern + ordering + analysis + laplacian; }
 };
 /// Seconds spent per rho.
 struct UpdateTimes {
@@ -171,8 +173,10 @@ constexpr int kMinPartFaces = 4;
 
 class SpinSolver {
 public:
-  /// Does the per-mesh set-up (per part for a mesh of several); check setupStatus() before solving.
-  explicit SpinSolver(std::shared_ptr<const TriMesh> mesh);
+  /// Does the per-mesh set-up (per part for a mesh of several); check setupStatus() before solving. The cancel
+  /// token is polled between the set-up's stages (and parts): a cancelled set-up stops at the next one with
+  /// setupStatus() Cancelled, and the solver can only be thrown away.
+  explicit SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& cancel = CancelToken());
   ~SpinSolver();
   SpinSolver(const SpinSolver&) = delete;
   SpinSolver& operator=(const SpinSolver&) = delete;
@@ -214,7 +218,7 @@ private:
   struct Parts; // spin_solver_parts.cpp
   std::unique_ptr<Internals> d_;
   std::unique_ptr<Parts> parts_;
-  void setUpParts();
+  void setUpParts(const CancelToken& cancel);
   enum class PartCall { Solve, Preview };
   SpinResult solveParts(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel,
                         PartCall call);
