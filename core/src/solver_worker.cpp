@@ -56,6 +56,8 @@ SolverWorker::~SolverWorker() {
   }
   wake_.notify_all();
   if (thread_.joinable()) thread_.join();
+  if (setup_) abandonSetup();
+  reapAbandoned(true);
 }
 
 std::uint64_t SolverWorker::submit(SolveJob job) {
@@ -139,9 +141,72 @@ void SolverWorker::run() {
       busy_.store(more, std::memory_order_release);
     }
     if (notify) notify(); // outside the lock: it may call back into takeOutcome()
+    reapAbandoned(false);
   }
   // Free the solver's factors on this thread, before join() returns.
   solver_.reset();
+}
+
+Status SolverWorker::awaitSetup(const SolveJob& job, const CancelToken& cancel) {
+  reapAbandoned(false);
+  if (setup_ && setup_->meshVersion != job.meshVersion) abandonSetup();
+  if (!setup_) {
+    setup_ = std::make_unique<SetupTask>();
+    SetupTask* task = setup_.get();
+    task->mesh = job.mesh;
+    task->meshVersion = job.meshVersion;
+    task->thread = std::thread([task] {
+      // Nothing escapes the thread (see execute()).
+      try {
+        task->solver = std::make_unique<SpinSolver>(task->mesh, CancelToken(&task->abandoned, 0));
+        if (task->abandoned.load(std::memory_order_acquire) != 0) task->solver.reset(); // free it now
+      } catch (const std::bad_alloc&) {
+        task->solver.reset();
+        task->failure = Status::fail(StatusCode::InternalError, "out of memory during the solver's set-up");
+      } catch (const std::exception& e) {
+        task->solver.reset();
+        task->failure = Status::fail(StatusCode::InternalError, std::string("the set-up failed: ") + e.what());
+      } catch (...) {
+        task->solver.reset();
+        task->failure = Status::fail(StatusCode::InternalError, "the set-up failed with an unknown exception");
+      }
+      task->done.store(true, std::memory_order_release);
+    });
+  }
+  while (!setup_->done.load(std::memory_order_acquire)) {
+    if (cancel.cancelled()) {
+      bool keep = false; // a pending request of the same mesh will adopt it
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        keep = !stopping_ && pending_ && pending_->job.meshVersion == setup_->meshVersion;
+      }
+      if (!keep) abandonSetup();
+      return solverCancelled();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  setup_->thread.join();
+  std::unique_ptr<SetupTask> task = std::move(setup_);
+  if (!task->solver) return task->failure.ok() ? solverCancelled() : task->failure;
+  solver_ = std::move(task->solver);
+  solverMeshVersion_ = task->meshVersion;
+  return Status::success(); // a set-up that failed on its own (setupStatus()) is reported by the caller
+}
+
+void SolverWorker::abandonSetup() {
+  setup_->abandoned.store(1, std::memory_order_release);
+  abandoned_.push_back(std::move(setup_));
+}
+
+void SolverWorker::reapAbandoned(bool waitAll) {
+  for (auto it = abandoned_.begin(); it != abandoned_.end();) {
+    if (waitAll || (*it)->done.load(std::memory_order_acquire)) {
+      (*it)->thread.join();
+      it = abandoned_.erase(it);
+    } else {
+      ++it;
+    }
+  }
 }
 
 void SolverWorker::project(const SolveJob& job, const CancelToken& cancel, SolveOutcome& outcome) {
@@ -192,15 +257,13 @@ SolveOutcome SolverWorker::execute(const Pending& pending) {
       if (!solver_ || solverMeshVersion_ != job.meshVersion) {
         setStage(SolveStage::Setup);
         solver_.reset(); // free the old factors before allocating the new ones
-        solver_ = std::make_unique<SpinSolver>(job.mesh, cancel);
-        solverMeshVersion_ = job.meshVersion;
-        outcome.solverRebuilt = true;
-        if (solver_->setupStatus().code == StatusCode::Cancelled) {
-          solver_.reset(); // half set up: the next request for this mesh starts again
-          outcome.result.status = solverCancelled();
+        const Status set = awaitSetup(job, cancel);
+        if (!set.ok()) {
+          outcome.result.status = set;
           outcome.seconds = 1e-9 * static_cast<double>(nowNs() - t0);
           return outcome;
         }
+        outcome.solverRebuilt = true;
         setStage(stageOf(job));
       }
       outcome.setupTimes = solver_->setupTimes();

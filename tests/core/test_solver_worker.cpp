@@ -340,6 +340,68 @@ TEST(SolverWorker, DestructorWithARunningJobReturnsPromptly) {
   EXPECT_LT(shutdown, 0.25 * full);
 }
 
+// Issue 13: Esc during "setting up..." did nothing for the whole set-up (41 s at 800k faces). The set-up runs on
+// its own thread and polls the cancel token between its stages, so the worker is free at once and the next
+// request (another mesh here) is not held up by the abandoned set-up, which stops at its next stage.
+TEST(SolverWorker, CancellingDuringSetupReturnsWithinASecond) {
+  auto big = cubeSphereMesh(192); // 221k vertices: a set-up of about 3 s here, longer under the sanitizers
+  SolverWorker worker;
+  const std::uint64_t generation = worker.submit(makeJob(big, 1));
+  ASSERT_TRUE(waitUntilRunning(worker, generation));
+  const Clock::time_point started = Clock::now();
+  while (worker.progress().stage != SolveStage::Setup && secondsSince(started) < 10.0)
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  ASSERT_EQ(worker.progress().stage, SolveStage::Setup);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200)); // into the set-up's stages
+
+  const Clock::time_point t0 = Clock::now();
+  worker.cancelAll();
+  while (worker.busy() && secondsSince(t0) < 60.0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  const double cancelled = secondsSince(t0);
+  EXPECT_FALSE(worker.busy());
+  EXPECT_LT(cancelled, 1.0);
+  EXPECT_FALSE(worker.takeOutcome()); // a cancelled job answers nothing
+
+  const Clock::time_point t1 = Clock::now();
+  worker.submit(makeJob(cubeSphereMesh(12), 2)); // 866 vertices, another mesh
+  const std::optional<SolveOutcome> next = waitForOutcome(worker, 60.0);
+  const double nextSeconds = secondsSince(t1);
+  ASSERT_TRUE(next);
+  EXPECT_TRUE(next->result.status.ok()) << next->result.status.message;
+  EXPECT_EQ(next->meshVersion, 2u);
+  EXPECT_LT(nextSeconds, 1.0);
+  std::printf("  idle %.3f s after the cancel; the next mesh's solve %.3f s\n", cancelled, nextSeconds);
+}
+
+// A newer request of the same mesh adopts the set-up in flight instead of starting another, and a cancelled
+// set-up leaves no solver behind: the next request of its mesh sets up again, correctly.
+TEST(SolverWorker, ARequestOfTheSameMeshAdoptsTheSetupInFlight) {
+  auto mesh = cubeSphereMesh(64); // 24.6k vertices: a set-up of about 0.25 s
+  SolverWorker worker;
+  const std::uint64_t first = worker.submit(makeJob(mesh, 1, 1.0));
+  ASSERT_TRUE(waitUntilRunning(worker, first));
+  worker.submit(makeJob(mesh, 1, 2.0)); // supersedes the first during its set-up
+  const std::optional<SolveOutcome> o = waitForOutcome(worker, 120.0);
+  ASSERT_TRUE(o);
+  ASSERT_TRUE(o->result.status.ok()) << o->result.status.message;
+  EXPECT_TRUE(o->solverRebuilt);
+  SpinSolver direct(mesh);
+  const SpinResult r = direct.solve(makeJob(mesh, 1, 2.0).rho, SpinOptions());
+  ASSERT_TRUE(r.status.ok());
+  EXPECT_LT((o->result.positions - r.positions).cwiseAbs().maxCoeff(), 1e-6);
+
+  const std::uint64_t third = worker.submit(makeJob(mesh, 3, 1.0)); // another version: a set-up of its own
+  ASSERT_TRUE(waitUntilRunning(worker, third));
+  worker.cancelAll();
+  (void)drain(worker);
+  worker.submit(makeJob(mesh, 3, 2.0));
+  const std::optional<SolveOutcome> again = waitForOutcome(worker, 120.0);
+  ASSERT_TRUE(again);
+  ASSERT_TRUE(again->result.status.ok()) << again->result.status.message;
+  EXPECT_TRUE(again->solverRebuilt);
+  EXPECT_LT((again->result.positions - r.positions).cwiseAbs().maxCoeff(), 1e-6);
+}
+
 TEST(SolverWorker, DestructorOfAnIdleWorker) {
   const Clock::time_point t0 = Clock::now();
   { SolverWorker worker; }

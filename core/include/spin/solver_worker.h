@@ -9,7 +9,11 @@
 // - The UI polls (takeOutcome(), once per frame); the worker never calls back and never touches GL or ImGui.
 // - One SpinSolver, rebuilt only when the job's meshVersion changes (its per-mesh set-up is reused).
 // - Nothing escapes the thread: exceptions (bad_alloc, ...) become an InternalError outcome.
-// - The destructor cancels the running job, wakes the thread and joins it; nothing is detached.
+// - The per-mesh set-up runs on a thread of its own, so a cancelled one is not waited for: the worker stops
+//   waiting at once, and the set-up stops at its next stage (SpinSolver polls between them). It is kept for a
+//   pending request of the same mesh, which adopts it, and abandoned otherwise.
+// - The destructor cancels the running job, wakes the thread and joins it, and joins abandoned set-ups (each
+//   stops at its next stage); nothing is detached.
 
 #include "spin/spin_solver.h"
 #include "spin/status.h"
@@ -24,6 +28,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 namespace spin {
 
@@ -129,6 +134,22 @@ private:
   void project(const SolveJob& job, const CancelToken& cancel, SolveOutcome& outcome);
   void setStage(SolveStage stage) { stage_.store(static_cast<int>(stage), std::memory_order_release); }
 
+  // A SpinSolver being set up on its own thread.
+  struct SetupTask {
+    std::shared_ptr<const TriMesh> mesh;
+    std::uint64_t meshVersion = 0;
+    std::atomic<std::uint64_t> abandoned{0}; // the set-up's CancelToken is (&abandoned, 0): cancelled once 1
+    std::unique_ptr<SpinSolver> solver;      // written by the set-up thread before `done`
+    Status failure;                          // an exception of the set-up
+    std::atomic<bool> done{false};
+    std::thread thread;
+  };
+  /// Makes solver_ the set-up solver of job's mesh (adopting a set-up in flight for it): success, the set-up's
+  /// failure, or Cancelled as soon as `cancel` is.
+  Status awaitSetup(const SolveJob& job, const CancelToken& cancel);
+  void abandonSetup();              // setup_ is told to stop and moved to abandoned_
+  void reapAbandoned(bool waitAll); // joins the abandoned set-ups that are done (all of them: waitAll)
+
   // === Guarded by mutex_
   mutable std::mutex mutex_;
   std::condition_variable wake_;
@@ -148,6 +169,8 @@ private:
   // === Worker thread only
   std::unique_ptr<SpinSolver> solver_;
   std::uint64_t solverMeshVersion_ = 0;
+  std::unique_ptr<SetupTask> setup_;                  // the set-up in flight, if any
+  std::vector<std::unique_ptr<SetupTask>> abandoned_; // set-ups told to stop, not joined yet
 
   std::thread thread_; // last: started once every member above exists
 };
