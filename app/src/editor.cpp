@@ -278,7 +278,8 @@ void Editor::adopt(PreparedMesh prepared, bool keepHistory) {
   if (!doc_.mesh->solvable())
     messages_.warning(fileName(doc_.path) + " opens, but painting and solving wait for a repair: " +
                       doc_.mesh->problems.summary() + " (Mesh problems panel)");
-  solve_.edited(false);
+  // No solve: opening asks for none (issue 13: 83 s of rho = 0 at 800k faces); auto-solve starts with the first
+  // edit, Space solves what the file or its rho image gives.
 }
 
 void Editor::openDropped(const std::vector<std::string>& paths) {

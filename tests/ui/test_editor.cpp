@@ -220,6 +220,21 @@ TEST(Editor, AnOutcomeForAClosedMeshIsDropped) {
   EXPECT_EQ(editor.document().shownGeneration, 0u);
 }
 
+// Issue 13: opening an 800k-face mesh spent 83 s solving rho = 0. Opening asks the worker for nothing, with
+// auto-solve on; the first edit (a rho image here) starts the solve.
+TEST(Editor, OpeningStartsNoSolveAndTheFirstEditDoes) {
+  const std::string dir = tmpDir("no-solve-on-open");
+  writeAssets(dir, 16);
+  Editor editor(testSettings("", /*autoSolve=*/true));
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  EXPECT_FALSE(editor.solving());
+  EXPECT_FALSE(editor.document().hasDeformed);
+  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  EXPECT_TRUE(editor.solving());
+  ASSERT_TRUE(waitForSolve(editor));
+  EXPECT_TRUE(editor.document().hasDeformed) << editor.lastSolveError();
+}
+
 // A stroke with the brush: pressing and dragging the left button over the surface paints rho around the
 // surface point under the cursor, sends live previews, and the release converges the solve.
 TEST(Editor, BrushStrokePaintsRhoAndConvergesOnRelease) {

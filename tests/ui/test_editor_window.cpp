@@ -233,9 +233,10 @@ TEST(EditorWindow, ScriptErrorsNameTheirLine) {
   EXPECT_EQ(runEditor("--no-autosave --script " + dir + "/syntax.txt"), 2);
   EXPECT_NE(readText(kDir + "/log.txt").find("syntax.txt:2: radius is not a number"), std::string::npos)
       << readText(kDir + "/log.txt");
-  std::ofstream(dir + "/expect.txt") << "open \"" + kDemo + "/demo.obj\"\nwait\nexpect qmean > 2\nexport never.obj\n";
+  std::ofstream(dir + "/expect.txt") << "open \"" + kDemo +
+                                            "/demo.obj\"\nsolve\nwait\nexpect qmean > 2\nexport never.obj\n";
   EXPECT_EQ(runEditor("--no-autosave --script " + dir + "/expect.txt"), 1);
-  EXPECT_NE(readText(kDir + "/log.txt").find("expect.txt:3: expect: qmean is 1"), std::string::npos)
+  EXPECT_NE(readText(kDir + "/log.txt").find("expect.txt:4: expect: qmean is 1"), std::string::npos)
       << readText(kDir + "/log.txt");
   EXPECT_FALSE(fs::exists(dir + "/never.obj")); // nothing after the failure ran
   std::ofstream(dir + "/missing.txt") << "open gone.obj\n";

@@ -49,7 +49,7 @@ TEST_F(ProblemsWindow, TwoMaterialsDrawSolveAndExport) {
   fs::create_directories(kDir + "/out");
   std::ofstream(script) << "open " << kData << "/two_parts.obj\nexpect parts == 2\nexpect solvable == 1\n"
                         << "surface original\nview texture\ncamera azimuth 0 elevation 0\nframe\n"
-                        << "screenshot two.png 400x300\nwait\nexpect converged == 1\nexport out/two.obj\n";
+                        << "screenshot two.png 400x300\nsolve\nwait\nexpect converged == 1\nexport out/two.obj\n";
   ASSERT_EQ(runEditor(script), 0) << readText(script + ".log");
   int w = 0, h = 0, c = 0;
   unsigned char* p = stbi_load((kDir + "/two.png").c_str(), &w, &h, &c, 3);
