@@ -20,7 +20,11 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <thread>
 
 namespace fs = std::filesystem;
 
@@ -63,6 +67,18 @@ Editor::Editor(EditorSettings settings)
 }
 
 Editor::~Editor() = default;
+
+bool Editor::finishForExit() {
+  solve_.cancel();
+  loader_.cancelAll();
+  while (exporter_.busy()) {
+    if (std::optional<TaskWorker::Finished> f = exporter_.takeFinished(); f && !f->error.empty())
+      std::fprintf(stderr, "spinpaint: export: %s\n", f->error.c_str());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  session_.finish();
+  return solve_.shutdownWouldWait();
+}
 
 std::string Editor::windowTitle() const {
   if (!doc_.loaded()) return "SpinPaint";

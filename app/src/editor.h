@@ -202,6 +202,11 @@ public:
   const std::vector<Message>& messages() const { return messages_.all(); }
   int errorCount() const { return messages_.errorCount(); }
   bool quitRequested() const { return quit_; }
+  /// Quitting: cancels the solve and any open, finishes every file being written (exports, the autosave) and
+  /// removes this run's recovery file, as the destructor would. Returns whether the destructor would still wait
+  /// for the solver thread (a factorisation cannot be interrupted: seconds at a million faces), when the caller
+  /// may end the process instead: nothing is left to write.
+  bool finishForExit();
   std::string windowTitle() const;
   const RecentFiles& recentFiles() const { return recent_; }
   bool helpShown() const { return showHelp_; }

@@ -462,5 +462,12 @@ int main(int argc, char** argv) {
   const int rc = runEditor(window, cl, editor, std::move(commands));
   glfwDestroyWindow(window);
   glfwTerminate();
+  // Quitting is immediate (issue 13: Ctrl+Q during a set-up left a frozen window for 32 s). The window is gone
+  // and every file is written; a solver thread still inside a factorisation, which cannot be interrupted, is not
+  // waited for: the process ends here.
+  if (editor.finishForExit()) {
+    std::fflush(nullptr);
+    std::_Exit(rc);
+  }
   return rc;
 }

@@ -21,10 +21,15 @@ SessionController::SessionController(std::string recoveryPath, double autosaveSe
       recent_(recent), host_(host), autosaver_(std::make_unique<TaskWorker>(true)) {}
 
 SessionController::~SessionController() {
+  finish();
+}
+
+void SessionController::finish() {
   waitForAutosave(); // a write in flight would otherwise bring the file back after its removal
   if (wroteRecovery_ && !recoveryPath_.empty()) {
     std::error_code ec;
     fs::remove(recoveryPath_, ec);
+    wroteRecovery_ = false;
   }
 }
 

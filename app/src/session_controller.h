@@ -56,6 +56,8 @@ public:
   void forgetPath() { path_.clear(); }
   /// The document now holds exactly what its file holds (after an open or a save).
   void markSaved();
+  /// What the destructor does, now: the autosave in flight finished and this run's recovery file removed.
+  void finish();
 
   // === Autosave
   /// Call once per frame (not while `busy`, e.g. stroking): autosaves when due, from a snapshot of the session

@@ -67,6 +67,8 @@ public:
   /// The generation of the newest request (also a throttled one still waiting), 0 when none was made.
   std::uint64_t newestRequest() const { return newest_; }
   void cancel();
+  /// Whether destroying the controller would wait for the solver thread (SolverWorker::destructorWouldWait).
+  bool shutdownWouldWait() const { return worker_.destructorWouldWait(); }
   /// Takes a finished outcome, if any (UI thread, once per frame). @return true when the document changed
   bool poll();
   /// A new mesh: every request for the old one is dropped, and nothing is shown yet.

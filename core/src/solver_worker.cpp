@@ -155,7 +155,8 @@ Status SolverWorker::awaitSetup(const SolveJob& job, const CancelToken& cancel) 
     SetupTask* task = setup_.get();
     task->mesh = job.mesh;
     task->meshVersion = job.meshVersion;
-    task->thread = std::thread([task] {
+    setupThreads_.fetch_add(1, std::memory_order_acq_rel);
+    task->thread = std::thread([this, task] {
       // Nothing escapes the thread (see execute()).
       try {
         task->solver = std::make_unique<SpinSolver>(task->mesh, CancelToken(&task->abandoned, 0));
@@ -171,6 +172,7 @@ Status SolverWorker::awaitSetup(const SolveJob& job, const CancelToken& cancel) 
         task->failure = Status::fail(StatusCode::InternalError, "the set-up failed with an unknown exception");
       }
       task->done.store(true, std::memory_order_release);
+      setupThreads_.fetch_sub(1, std::memory_order_acq_rel);
     });
   }
   while (!setup_->done.load(std::memory_order_acquire)) {

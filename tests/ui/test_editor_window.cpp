@@ -1,6 +1,7 @@
 // The editor in a real window under Xvfb: open -> solve -> view switch -> screenshot, checking that the pixels
 // change as they should. Skipped (with a message) where xvfb-run is missing.
 
+#include "spin/demo_assets.h"
 #include "spin/obj_io.h"
 #include "spin/rho_source.h"
 #include "window_test_util.h"
@@ -292,3 +293,28 @@ TEST(EditorWindow, AutosaveRecoveryAfterAKilledProcess) {
 }
 
 } // namespace
+
+// Issue 13: Ctrl+Q during a set-up or a factorisation (neither can be interrupted inside CHOLMOD) left a frozen
+// window until it ended. Quitting now finishes every file and ends the process without waiting for the solver:
+// a quit during the solve takes a small part of what waiting for the solve takes. Each run's own open is
+// measured too (a run that only opens and quits) and taken off.
+TEST(EditorWindow, QuittingDuringASolveDoesNotWaitForIt) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  const std::string dir = kDir + "/quit";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ASSERT_TRUE(spin::writeDemoAssets(dir, 100).ok()); // 120k faces: a set-up and solve of a few seconds
+  const std::string args = "--no-autosave \"" + dir + "/demo.obj\" --rho-image \"" + dir + "/demo_rho.png\" --script ";
+  const auto timed = [&](const std::string& name, const std::string& script) {
+    std::ofstream(dir + "/" + name) << script;
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(runEditor(args + "\"" + dir + "/" + name + "\""), 0) << readText(kDir + "/log.txt");
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const double open = timed("open.txt", "quit\n");
+  const double quit = timed("quit.txt", "solve\nsleep 0.2\nquit\n") - 0.2;
+  const double full = timed("full.txt", "solve\nwait\nexpect converged == 1\nquit\n");
+  std::printf("  open and quit %.2f s; quit during the solve %.2f s; the solve waited for %.2f s\n", open, quit, full);
+  ASSERT_GT(full - open, 1.0) << "the solve is too short to tell";
+  EXPECT_LT(quit - open, 0.3 * (full - open));
+}

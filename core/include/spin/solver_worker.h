@@ -122,6 +122,12 @@ public:
   bool busy() const { return busy_.load(std::memory_order_acquire); }
   /// The generation of the newest submit() (or cancelAll()).
   std::uint64_t latestGeneration() const { return latest_.load(std::memory_order_acquire); }
+  /// The destructor would wait: a job runs (a factorisation is not interrupted) or an abandoned set-up has not
+  /// reached its next stage yet. The editor's quit ends the process instead (it has nothing to write).
+  bool destructorWouldWait() const {
+    return busy() || running_.load(std::memory_order_acquire) != 0 ||
+           setupThreads_.load(std::memory_order_acquire) != 0;
+  }
 
 private:
   struct Pending {
@@ -165,6 +171,7 @@ private:
   std::atomic<std::uint64_t> running_{0};  // generation of the running job
   std::atomic<std::int64_t> startedNs_{0}; // steady_clock time the running job started, in nanoseconds
   SolveCounters counters_;                 // of the running job
+  std::atomic<int> setupThreads_{0};       // set-up threads not finished yet
 
   // === Worker thread only
   std::unique_ptr<SpinSolver> solver_;
