@@ -175,15 +175,13 @@ public:
     cholmod_common& c = this->cholmod();
     c.print = 0;                   // failures come back as a Status, not as text on stderr
     if (!nestedDissection) return; // CHOLMOD's defaults: AMD, METIS when AMD fills in too much
-    // Nested dissection gave 30 % fewer flops than AMD at 14k vertices and matched METIS at 220k; larger relaxed
-    // supernodes (CHOLMOD's defaults are 4/16/48) run BLAS-3 on bigger blocks: 1.3-1.6x faster factorisations
-    // on 2 cores (README, "Benchmarks").
+    // Nested dissection gave 30 % fewer flops than AMD at 14k vertices and matched METIS at 220k. CHOLMOD's
+    // default supernode relaxation (4/16/48): with the vertex graph's ordering (issue 13) the larger 16/48/128
+    // used before stored 34-38 % more of L (249M against 186M complex entries at 1.8M faces) and made the
+    // factorisation and the solves slower at every size measured (README, "Benchmarks").
     c.nmethods = 1;
     c.method[0].ordering = CHOLMOD_NESDIS;
     c.postorder = 1;
-    c.nrelax[0] = 16;
-    c.nrelax[1] = 48;
-    c.nrelax[2] = 128;
   }
   // The symbolic analysis in a given fill-reducing order (perm[k]: the row eliminated k-th), postordered by
   // CHOLMOD; false when CHOLMOD refused it (out of memory).

@@ -147,7 +147,7 @@ void BM_UpdatePreview(benchmark::State& s) {
 // |V|-node vertex graph (the pinned Laplacian's pattern) expanded to E's 2x2 blocks, against NESDIS on E's own
 // 2|V|-node graph (the set-up before issue 13). Counters: the ordering's and E's symbolic analysis' seconds, the
 // factor's entries (complex, millions) and flops (G), and one numeric factorisation of E for a painted rho.
-// Relaxed supernodes 16/48/128 throughout, as in the solver.
+// CHOLMOD's default supernode relaxation throughout, as in the solver.
 void BM_Ordering(benchmark::State& state) {
   auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
   const int method = static_cast<int>(state.range(1)); // 0 NESDIS, 1 METIS, 2 AMD (vertex graph); 3 NESDIS on E
@@ -161,7 +161,6 @@ void BM_Ordering(benchmark::State& state) {
   c.print = 0;
   c.supernodal = CHOLMOD_SUPERNODAL;
   c.postorder = 1;
-  c.nrelax[0] = 16, c.nrelax[1] = 48, c.nrelax[2] = 128;
   c.nmethods = 1;
   std::map<std::string, double> t;
   int runs = 0;
