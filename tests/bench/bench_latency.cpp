@@ -189,6 +189,39 @@ void BM_FramesWhileSolving(benchmark::State& state) {
   state.counters["faces"] = s.mesh->nFaces();
 }
 
+// The UI thread's own work in a painting frame (issue 13: no frame over 50 ms while painting, at 1M faces): the
+// dab (nearest faces, region growth, mirror off), the rho upload and a 1280 x 800 frame of the deformed surface
+// (glFinish), with no solve running. Software GL (llvmpipe) draws the frame; a GPU draws it much faster. The
+// counters split the frame: dab_ms, upload_ms, draw_ms, and the longest frame.
+void BM_PaintingFrame(benchmark::State& state) {
+  Studio& s = studio(static_cast<int>(state.range(0)));
+  render::DrawOptions d;
+  d.view = render::View::Checker;
+  std::vector<double> times;
+  double dabs = 0, uploads = 0, draws = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    dab(s);
+    const auto t1 = Clock::now();
+    s.renderer->setRho(s.rho);
+    const auto t2 = Clock::now();
+    s.renderer->draw(s.camera, d, {0, 0, 1280, 800});
+    glFinish();
+    const double t = seconds(t0);
+    dabs += std::chrono::duration<double>(t1 - t0).count();
+    uploads += std::chrono::duration<double>(t2 - t1).count();
+    draws += seconds(t2);
+    times.push_back(t);
+    state.SetIterationTime(t);
+  }
+  counters(state, times, s);
+  const double n = static_cast<double>(times.size());
+  state.counters["dab_ms"] = 1e3 * dabs / n;
+  state.counters["upload_ms"] = 1e3 * uploads / n;
+  state.counters["draw_ms"] = 1e3 * draws / n;
+  state.counters["max_ms"] = 1e3 * *std::max_element(times.begin(), times.end());
+}
+
 // Picking the surface under the cursor (every frame with the brush on): the O(F) cast and the BVH, with the
 // BVH's build and refit (once per mesh, once per new solution).
 struct Caster {
@@ -237,12 +270,34 @@ BENCHMARK(BM_RaycastBvh)->Arg(289)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BvhBuild)->Arg(289)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_BvhRefit)->Arg(289)->Unit(benchmark::kMillisecond)->Iterations(5);
 
-// 12 N^2 faces: 27,648 and 110,592.
-BENCHMARK(BM_DabToScreen)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(30);
-BENCHMARK(BM_StrokeEndToConverged)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(5);
+// 12 N^2 faces: 27,648, 110,592, 442,368 and 995,328 (issue 13's sizes).
+BENCHMARK(BM_DabToScreen)
+    ->Arg(48)
+    ->Arg(96)
+    ->Arg(192)
+    ->Arg(288)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->Iterations(20);
+BENCHMARK(BM_StrokeEndToConverged)
+    ->Arg(48)
+    ->Arg(96)
+    ->Arg(192)
+    ->Arg(288)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->Iterations(3);
+BENCHMARK(BM_PaintingFrame)
+    ->Arg(96)
+    ->Arg(192)
+    ->Arg(288)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->Iterations(30);
 BENCHMARK(BM_FramesWhileSolving)
     ->Args({96, 1})
     ->Args({96, 2})
+    ->Args({288, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(3);
