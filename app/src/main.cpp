@@ -309,11 +309,15 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
       std::string title;
       int frame = 0;
       bool finished = false;
+      double frameSeconds = 0; // the last frame's own cost (UI, scene, swap)
       while (!finished && !(batch && glfwWindowShouldClose(window)) && !editor.quitRequested()) {
         // Idle: wait for events (at most 50 ms). Solving: keep drawing the progress, but at a rate that leaves
-        // the CPU to the solver (software GL shares it). Batch: as fast as possible unless a solve runs.
+        // the CPU to the solver: at most 20 frames a second, and no more than a seventh of the time drawing
+        // (issue 13: software GL took 244 ms a frame at 1M faces, and the editor's solve ran 2.7x slower than
+        // the CLI's). Any event (a mouse move, a key) still draws at once. Batch: as fast as possible unless a
+        // solve runs.
         if (editor.solving())
-          glfwWaitEventsTimeout(1.0 / 20.0);
+          glfwWaitEventsTimeout(std::min(2.0, std::max(1.0 / 20.0, 6.0 * frameSeconds)));
         else if (batch && !script)
           glfwPollEvents();
         else
@@ -329,6 +333,7 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
           editor.perform(Action::Quit);
         }
 
+        const auto frameStart = std::chrono::steady_clock::now();
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
@@ -379,6 +384,7 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
           }
         }
         glfwSwapBuffers(window);
+        frameSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - frameStart).count();
       }
       if (batch) {
         // Report what the UI showed, so a script can tell what failed.
