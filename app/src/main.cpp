@@ -190,7 +190,23 @@ Editor* editorOf(GLFWwindow* window) {
   return static_cast<Editor*>(glfwGetWindowUserPointer(window));
 }
 
+// Input since the last drawn frame: while a solve runs, frames are drawn for input at once and otherwise paced.
+bool inputSinceFrame = false;
+void onCursor(GLFWwindow*, double, double) {
+  inputSinceFrame = true;
+}
+void onButton(GLFWwindow*, int, int, int) {
+  inputSinceFrame = true;
+}
+void onScroll(GLFWwindow*, double, double) {
+  inputSinceFrame = true;
+}
+void onResize(GLFWwindow*, int, int) {
+  inputSinceFrame = true;
+}
+
 void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) {
+  inputSinceFrame = true;
   Editor* editor = editorOf(window);
   if (!editor || action != GLFW_PRESS) return;
   if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard) return;
@@ -246,6 +262,10 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
     editor.setOnSolveOutcome([] { glfwPostEmptyEvent(); });
     glfwSetKeyCallback(window, onKey);
     glfwSetDropCallback(window, onDrop);
+    glfwSetCursorPosCallback(window, onCursor);
+    glfwSetMouseButtonCallback(window, onButton);
+    glfwSetScrollCallback(window, onScroll);
+    glfwSetFramebufferSizeCallback(window, onResize);
     ImGui_ImplGlfw_InitForOpenGL(window, true); // chains to the callbacks above
     ImGui_ImplOpenGL3_Init("#version 330");
 
@@ -309,15 +329,26 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
       std::string title;
       int frame = 0;
       bool finished = false;
-      double frameSeconds = 0; // the last frame's own cost (UI, scene, swap)
+      double frameSeconds = 0;                           // the last frame's own cost (UI, scene, swap)
+      auto lastFrame = std::chrono::steady_clock::now(); // when it started
+      // Runs the script's commands that can run now; false once it is over.
+      const auto stepScript = [&] {
+        if (!script || frame < 2) return true; // the panels have laid out the view
+        const ScriptRunner::State state = script->step(editor.scriptTable());
+        if (state == ScriptRunner::State::Failed) {
+          std::fprintf(stderr, "spinpaint: %s\n", script->error().c_str());
+          rc = kFailure;
+          return false;
+        }
+        return state != ScriptRunner::State::Done;
+      };
       while (!finished && !(batch && glfwWindowShouldClose(window)) && !editor.quitRequested()) {
-        // Idle: wait for events (at most 50 ms). Solving: keep drawing the progress, but at a rate that leaves
-        // the CPU to the solver: at most 20 frames a second, and no more than a seventh of the time drawing
-        // (issue 13: software GL took 244 ms a frame at 1M faces, and the editor's solve ran 2.7x slower than
-        // the CLI's). Any event (a mouse move, a key) still draws at once. Batch: as fast as possible unless a
-        // solve runs.
+        // Idle: wait for events (at most 50 ms). Solving: 20 wake-ups a second for the solver's outcome and the
+        // script, but a frame only for input or when no more than a seventh of the time goes to drawing (6x
+        // the last frame's cost, at most 2 s apart): issue 13, software GL took 244 ms a frame at 1M faces and
+        // the editor's solve ran 2.7x slower than the CLI's. Batch: as fast as possible unless a solve runs.
         if (editor.solving())
-          glfwWaitEventsTimeout(std::min(2.0, std::max(1.0 / 20.0, 6.0 * frameSeconds)));
+          glfwWaitEventsTimeout(1.0 / 20.0);
         else if (batch && !script)
           glfwPollEvents();
         else
@@ -332,8 +363,15 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
           glfwSetWindowShouldClose(window, GLFW_FALSE); // the close button asks about unsaved changes
           editor.perform(Action::Quit);
         }
+        const double sinceFrame = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastFrame).count();
+        if (editor.solving() && !inputSinceFrame && sinceFrame < std::min(2.0, 6.0 * frameSeconds)) {
+          finished = !stepScript(); // a wait or a sleep goes on without a frame
+          continue;
+        }
+        inputSinceFrame = false;
 
         const auto frameStart = std::chrono::steady_clock::now();
+        lastFrame = frameStart;
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
@@ -357,16 +395,7 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
         if (const std::string shot = editor.takeWindowScreenshotRequest(); !shot.empty())
           editor.windowScreenshotDone(saveWindow(shot, width, height));
 
-        if (script && frame >= 2) { // the panels have laid out the view
-          const ScriptRunner::State state = script->step(editor.scriptTable());
-          if (state == ScriptRunner::State::Failed) {
-            std::fprintf(stderr, "spinpaint: %s\n", script->error().c_str());
-            rc = kFailure;
-            finished = true;
-          } else if (state == ScriptRunner::State::Done) {
-            finished = true;
-          }
-        }
+        if (!stepScript()) finished = true;
 
         if (!cl.screenshot.empty() && frame >= cl.frames) {
           const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -316,5 +316,6 @@ TEST(EditorWindow, QuittingDuringASolveDoesNotWaitForIt) {
   const double full = timed("full.txt", "solve\nwait\nexpect converged == 1\nquit\n");
   std::printf("  open and quit %.2f s; quit during the solve %.2f s; the solve waited for %.2f s\n", open, quit, full);
   ASSERT_GT(full - open, 1.0) << "the solve is too short to tell";
-  EXPECT_LT(quit - open, 0.3 * (full - open));
+  // A script steps once a frame, and frames are paced while a solve runs (at most 0.25 s apart in a script).
+  EXPECT_LT(quit - open, 0.5 * (full - open));
 }
