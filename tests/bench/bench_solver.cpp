@@ -234,6 +234,7 @@ BENCHMARK(BM_UpdateSpinXForm)->SPIN_SIZES->Iterations(3);
 BENCHMARK(BM_UpdateConvergedCold)->SPIN_SIZES->Iterations(3);
 BENCHMARK(BM_UpdateConvergedWarm)->SPIN_SIZES->Iterations(3);
 BENCHMARK(BM_UpdatePreview)->SPIN_SIZES->Iterations(3);
+BENCHMARK(BM_UpdatePreview)->Arg(288)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3); // 995k faces
 
 } // namespace
 
