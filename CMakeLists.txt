@@ -54,6 +54,7 @@ add_library(spin_core STATIC
   core/src/status.cpp
   core/src/atomic_write.cpp
   core/src/obj_io.cpp
+  core/src/obj_scan.cpp
   core/src/obj_write.cpp
   core/src/tri_mesh.cpp
   core/src/geometry.cpp
