@@ -117,6 +117,7 @@ if(SPIN_BUILD_GUI)
   add_library(spin_render STATIC
     render/src/camera.cpp
     render/src/renderer.cpp
+    render/src/renderer_materials.cpp
     ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp)
   add_library(spin::render ALIAS spin_render)
   target_include_directories(spin_render PUBLIC render/include PRIVATE render/src)

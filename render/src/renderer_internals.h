@@ -1,0 +1,135 @@
+#pragma once
+// Renderer's insides, shared by renderer.cpp (set-up, uploads, drawing, pixels) and renderer_materials.cpp
+// (materials and textures). Not a public header.
+
+#include "spin/render/renderer.h"
+
+#include "spin/geometry.h"
+
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <glm/gtc/type_ptr.hpp>
+#include <vector>
+
+namespace spin::render {
+
+struct Renderer::Internals {
+  GLuint meshProgram = 0, overlayProgram = 0;
+  GLuint vao[3] = {0, 0, 0};            // per surface: original, deformed, target
+  GLuint positionNormal[3] = {0, 0, 0}; // per surface: 6 floats per corner
+  GLuint uvBuffer = 0, rhoBuffer = 0, qualityBuffer = 0, maskBuffer = 0;
+  bool hasMask = false;
+  GLuint overlayVao = 0, overlayBuffer = 0;
+  GLuint linesProgram = 0, linesVao = 0, linesBuffer = 0;
+  const LineSet* uploadedLines = nullptr; // the set linesBuffer holds
+  std::weak_ptr<const LineSet> uploadedLinesOwner;
+  int nLineCorners = 0;
+  GLuint texture = 0;
+  int nCorners = 0;
+  // Materials (setMaterials): the corners grouped by material in an index buffer, one range per material.
+  struct Range {
+    int first = 0, count = 0; // in corners of the index buffer
+    GLuint texture = 0;       // 0: none
+    bool hasColor = false;
+    float color[3] = {1, 1, 1};
+  };
+  std::vector<Range> ranges;
+  std::vector<GLuint> materialTextures;
+  GLuint indexBuffer = 0;
+  void clearMaterials() {
+    if (!materialTextures.empty())
+      glDeleteTextures(static_cast<GLsizei>(materialTextures.size()), materialTextures.data());
+    materialTextures.clear();
+    ranges.clear();
+  }
+  Eigen::MatrixX3i F;
+  float rhoMaxAbs = 0;
+  bool hasTexture = false;
+  float center[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  float radius[3] = {1, 1, 1};
+  bool hasTarget = false;
+
+  void uploadPositions(int s, const Eigen::MatrixX3d& positions) {
+    const Eigen::MatrixX3d N = vertexNormals(positions, F);
+    std::vector<float> data(static_cast<size_t>(nCorners) * 6);
+    for (int f = 0; f < F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) {
+        float* out = &data[(static_cast<size_t>(f) * 3 + c) * 6];
+        const int v = F(f, c);
+        for (int k = 0; k < 3; ++k)
+          out[k] = static_cast<float>(positions(v, k)), out[3 + k] = static_cast<float>(N(v, k));
+      }
+    glBindBuffer(GL_ARRAY_BUFFER, positionNormal[s]);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, data.size() * sizeof(float), data.data());
+    // Bounding sphere: box centre and the largest distance from it.
+    const Eigen::RowVector3d lo = positions.colwise().minCoeff(), hi = positions.colwise().maxCoeff();
+    const Eigen::RowVector3d mid = 0.5 * (lo + hi);
+    for (int k = 0; k < 3; ++k) center[s][k] = static_cast<float>(mid[k]);
+    radius[s] = static_cast<float>((positions.rowwise() - mid).rowwise().norm().maxCoeff());
+  }
+
+  void drawLines(const OrbitCamera& camera, const LineSet& lines, const std::shared_ptr<const LineSet>& owner,
+                 const Viewport& vp) {
+    if (uploadedLines != &lines || uploadedLinesOwner.lock() != owner) {
+      // Two triangles per segment: corners (a, -1) (a, +1) (b, -1) and (b, -1) (a, +1) (b, +1), b's side flipped
+      // (its "other" end is a, so its normal points the other way).
+      const std::size_t n = std::min(lines.size(), lines.points.size() / 6);
+      std::vector<float> data;
+      data.reserve(n * 6 * 11);
+      for (std::size_t i = 0; i < n; ++i) {
+        const float* a = &lines.points[6 * i];
+        const float* b = a + 3;
+        const float* c = &lines.colors[4 * i];
+        const auto corner = [&](const float* self, const float* other, float side) {
+          data.insert(data.end(), self, self + 3);
+          data.insert(data.end(), other, other + 3);
+          data.push_back(side);
+          data.insert(data.end(), c, c + 4);
+        };
+        corner(a, b, -1), corner(a, b, 1), corner(b, a, 1);
+        corner(b, a, 1), corner(a, b, 1), corner(b, a, -1);
+      }
+      glBindBuffer(GL_ARRAY_BUFFER, linesBuffer);
+      glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_DYNAMIC_DRAW);
+      nLineCorners = static_cast<int>(n * 6);
+      uploadedLines = &lines;
+      uploadedLinesOwner = owner;
+    }
+    const float aspect = static_cast<float>(vp.width) / static_cast<float>(vp.height);
+    glUseProgram(linesProgram);
+    glUniformMatrix4fv(glGetUniformLocation(linesProgram, "uView"), 1, GL_FALSE, glm::value_ptr(camera.view()));
+    glUniformMatrix4fv(glGetUniformLocation(linesProgram, "uProjection"), 1, GL_FALSE,
+                       glm::value_ptr(camera.projection(aspect)));
+    glUniform2f(glGetUniformLocation(linesProgram, "uViewportSize"), static_cast<float>(vp.width),
+                static_cast<float>(vp.height));
+    glUniform1f(glGetUniformLocation(linesProgram, "uWidth"), lines.width);
+    glUniform1f(glGetUniformLocation(linesProgram, "uDepthBias"), 2e-4f);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glBindVertexArray(linesVao);
+    if (lines.hiddenAlpha > 0) { // behind the surface: faint
+      glDepthFunc(GL_GREATER);
+      glUniform1f(glGetUniformLocation(linesProgram, "uAlphaScale"), lines.hiddenAlpha);
+      glDrawArrays(GL_TRIANGLES, 0, nLineCorners);
+    }
+    glDepthFunc(GL_LEQUAL);
+    glUniform1f(glGetUniformLocation(linesProgram, "uAlphaScale"), 1.0f);
+    glDrawArrays(GL_TRIANGLES, 0, nLineCorners);
+    glBindVertexArray(0);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+
+  void uploadFaceScalar(GLuint buffer, const Eigen::VectorXd& perFace) {
+    std::vector<float> data(nCorners, 0.0f);
+    for (int f = 0; f < F.rows() && f < perFace.size(); ++f)
+      data[3 * f] = data[3 * f + 1] = data[3 * f + 2] = static_cast<float>(perFace[f]);
+    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, data.size() * sizeof(float), data.data());
+  }
+};
+
+} // namespace spin::render

@@ -1,0 +1,132 @@
+// The renderer's materials and textures: a mesh's OBJ materials (per-face texture or colour, drawn as ranges
+// of corners grouped by material) and the single texture of a textured mesh without materials.
+
+#include "renderer_internals.h"
+
+#include "spin/rho_source.h"
+
+#include <algorithm>
+#include <stb_image.h>
+#include <string>
+#include <vector>
+
+namespace spin::render {
+
+namespace {
+// Reads an image into a new mipmapped texture; 0 and a reason when it cannot be read.
+GLuint loadTexture(const std::string& path, std::string& reason) {
+  if (const Status s = checkImageFile(path, kMaxTexturePixels); !s.ok()) { // before decoding anything
+    reason = s.message;
+    return 0;
+  }
+  int w = 0, h = 0, channels = 0;
+  stbi_set_flip_vertically_on_load(1); // OpenGL's v = 0 is the image's bottom row
+  stbi_uc* pixels = stbi_load(path.c_str(), &w, &h, &channels, 4);
+  stbi_set_flip_vertically_on_load(0);
+  if (!pixels) {
+    reason = stbi_failure_reason() ? stbi_failure_reason() : "unreadable";
+    return 0;
+  }
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  stbi_image_free(pixels);
+  return t;
+}
+} // namespace
+
+std::vector<MaterialDraw> materialsOf(const ObjModel& model) {
+  std::vector<MaterialDraw> out(model.materialNames.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (i < model.diffuseTextures.size()) out[i].texturePath = model.diffuseTextures[i];
+    if (i < model.diffuseColors.size() && model.diffuseColors[i].maxCoeff() > 0) {
+      out[i].hasColor = true;
+      for (int k = 0; k < 3; ++k) out[i].color[k] = static_cast<float>(model.diffuseColors[i][k]);
+    }
+  }
+  return out;
+}
+
+std::vector<int> faceMaterialsOf(const ObjModel& model, const TriMesh& mesh) {
+  std::vector<int> out(mesh.nFaces(), -1);
+  for (int f = 0; f < mesh.nFaces(); ++f) {
+    const int p = f < static_cast<int>(mesh.faceToPolygon.size()) ? mesh.faceToPolygon[f] : -1;
+    if (p >= 0 && p < static_cast<int>(model.polyMaterial.size())) out[f] = model.polyMaterial[p];
+  }
+  return out;
+}
+
+std::vector<std::string> Renderer::setMaterials(const std::vector<MaterialDraw>& materials,
+                                                const std::vector<int>& faceMaterial) {
+  Internals& d = *d_;
+  std::vector<std::string> warnings;
+  d.clearMaterials();
+  d.hasTexture = false;
+  const int nF = d.nCorners / 3;
+  if (static_cast<int>(faceMaterial.size()) != nF) return {"the material list does not match the mesh"};
+  const int nM = static_cast<int>(materials.size());
+  // Corners grouped by material: range 0 is "no material" (-1), then each material in order.
+  std::vector<int> count(nM + 1, 0);
+  for (int m : faceMaterial) ++count[(m >= 0 && m < nM) ? m + 1 : 0];
+  std::vector<int> start(nM + 2, 0);
+  for (int k = 0; k <= nM; ++k) start[k + 1] = start[k] + count[k];
+  std::vector<GLuint> index(static_cast<size_t>(d.nCorners));
+  std::vector<int> at(start.begin(), start.end() - 1);
+  for (int f = 0; f < nF; ++f) {
+    const int k = (faceMaterial[f] >= 0 && faceMaterial[f] < nM) ? faceMaterial[f] + 1 : 0;
+    for (int c = 0; c < 3; ++c) index[3 * static_cast<size_t>(at[k]) + c] = static_cast<GLuint>(3 * f + c);
+    ++at[k];
+  }
+  for (int s = 0; s < 3; ++s) {
+    glBindVertexArray(d.vao[s]);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.indexBuffer);
+  }
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, index.size() * sizeof(GLuint), index.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  for (int k = 0; k <= nM; ++k) {
+    if (count[k] == 0) continue;
+    Internals::Range r;
+    r.first = 3 * start[k], r.count = 3 * count[k];
+    if (k > 0) {
+      const MaterialDraw& m = materials[k - 1];
+      if (!m.texturePath.empty()) {
+        std::string reason;
+        r.texture = loadTexture(m.texturePath, reason);
+        if (r.texture)
+          d.materialTextures.push_back(r.texture);
+        else
+          warnings.push_back(m.texturePath + ": cannot read texture (" + reason + "): its faces show the checker");
+      }
+      r.hasColor = m.hasColor;
+      std::copy(m.color, m.color + 3, r.color);
+    }
+    d.ranges.push_back(r);
+  }
+  return warnings;
+}
+
+Status Renderer::setTexture(const std::string& path) {
+  std::string reason;
+  const GLuint t = loadTexture(path, reason); // the same reading and upload as a material's texture
+  if (!t) return Status::invalid(path + ": cannot read texture (" + reason + ")"); // the previous one stays
+  d_->clearMaterials();
+  if (d_->texture) glDeleteTextures(1, &d_->texture);
+  d_->texture = t;
+  d_->hasTexture = true;
+  return Status::success();
+}
+
+void Renderer::clearTexture() {
+  d_->hasTexture = false;
+  d_->clearMaterials();
+}
+bool Renderer::hasTexture() const {
+  return d_->hasTexture || !d_->materialTextures.empty();
+}
+
+} // namespace spin::render
