@@ -300,24 +300,42 @@ int BrushPainter::nearestFace(const Eigen::Vector3d& p) const {
     c[k] = std::min(dims_[k] - 1, std::max(0, static_cast<int>(std::floor((p[k] - origin_[k]) / cell_))));
   int best = -1;
   double bestD = std::numeric_limits<double>::infinity();
-  // Grow the searched shell of cells until a found face cannot be beaten by a farther shell.
+  const auto visit = [&](int x, int y, int z) {
+    ++work_;
+    if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) return;
+    const std::uint64_t key = (static_cast<std::uint64_t>(z) * dims_[1] + y) * dims_[0] + x;
+    const auto [first, last] = std::equal_range(cellKey_.begin(), cellKey_.end(), key);
+    for (auto it = first; it != last; ++it) {
+      const int f = cellFace_[static_cast<size_t>(it - cellKey_.begin())];
+      ++work_;
+      const double d = (centroid_.row(f).transpose() - p).squaredNorm();
+      if (d < bestD) bestD = d, best = f;
+    }
+  };
+  // Grow the searched shell of cells (only the shell: 6 faces of the cube of radius r) until a found face cannot
+  // be beaten by a farther shell. A point far inside an empty part of the grid (a mirror image inside a model)
+  // would need ~(far / cell)^3 cells: once the cells visited pass the number of faces, one pass over every
+  // centroid is cheaper and ends the search.
+  const std::size_t budget = static_cast<std::size_t>(mesh_.nFaces()), start = work_;
   for (int r = 0; r <= std::max({dims_[0], dims_[1], dims_[2]}); ++r) {
     for (int z = c[2] - r; z <= c[2] + r; ++z)
-      for (int y = c[1] - r; y <= c[1] + r; ++y)
-        for (int x = c[0] - r; x <= c[0] + r; ++x) {
-          ++work_;
-          if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) continue;
-          if (std::max({std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2])}) != r) continue;
-          const std::uint64_t key = (static_cast<std::uint64_t>(z) * dims_[1] + y) * dims_[0] + x;
-          const auto [first, last] = std::equal_range(cellKey_.begin(), cellKey_.end(), key);
-          for (auto it = first; it != last; ++it) {
-            const int f = cellFace_[static_cast<size_t>(it - cellKey_.begin())];
-            ++work_;
-            const double d = (centroid_.row(f).transpose() - p).squaredNorm();
-            if (d < bestD) bestD = d, best = f;
-          }
+      for (int y = c[1] - r; y <= c[1] + r; ++y) {
+        if (std::abs(z - c[2]) == r || std::abs(y - c[1]) == r) {
+          for (int x = c[0] - r; x <= c[0] + r; ++x) visit(x, y, z);
+        } else {
+          visit(c[0] - r, y, z);
+          if (r > 0) visit(c[0] + r, y, z);
         }
+      }
     if (best >= 0 && std::sqrt(bestD) <= r * cell_) break;
+    if (work_ - start > budget) {
+      for (int f = 0; f < mesh_.nFaces(); ++f) {
+        ++work_;
+        const double d = (centroid_.row(f).transpose() - p).squaredNorm();
+        if (d < bestD) bestD = d, best = f;
+      }
+      break;
+    }
   }
   return best;
 }

@@ -267,6 +267,32 @@ TEST(Brush, ADabCostsItsRegionNotTheMesh) {
   }
 }
 
+// The nearest face of a point far from every face (a mirror image inside a model, the centre of a sphere here)
+// is the true nearest, found with work of at most about two passes over the faces: the shell search walked
+// (2r+1)^3 cells per shell, ~10^9 steps for the centre of a 1M-face sphere.
+TEST(Brush, TheNearestFaceOfAFarPointCostsAtMostTheMesh) {
+  auto mesh = test::cubeSphereMesh(91); // 99k faces
+  BrushPainter painter(*mesh);
+  Eigen::MatrixX3d centroids(mesh->nFaces(), 3);
+  for (int f = 0; f < mesh->nFaces(); ++f)
+    centroids.row(f) = (mesh->V.row(mesh->F(f, 0)) + mesh->V.row(mesh->F(f, 1)) + mesh->V.row(mesh->F(f, 2))) / 3.0;
+  Brush brush;
+  brush.radius = 0.05;
+  brush.mirror[0] = true;
+  Eigen::VectorXd rho = Eigen::VectorXd::Zero(mesh->nFaces());
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Vector3d(0.9, 0.1, 0)}) {
+    const int f = painter.nearestFace(p);
+    ASSERT_GE(f, 0);
+    Eigen::Index brute = 0;
+    const double bestD = (centroids.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&brute);
+    EXPECT_NEAR((centroids.row(f).transpose() - p).squaredNorm(), bestD, 1e-15);
+    // Through a dab: a point inside the sphere, and its mirror image (also inside).
+    painter.dabAt(p, -1, brush, rho);
+    EXPECT_LT(painter.lastDabWork(), 4u * static_cast<std::size_t>(mesh->nFaces()) + 20000u) << p.transpose();
+  }
+}
+
 // Symmetry: a dab with the x mirror paints the mirror image too, with the same values on mirrored faces.
 TEST(Brush, MirroredDabsPaintBothSides) {
   auto sphere = test::sphereMesh(16);
