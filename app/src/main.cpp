@@ -364,7 +364,8 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
           editor.perform(Action::Quit);
         }
         const double sinceFrame = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastFrame).count();
-        if (editor.solving() && !inputSinceFrame && sinceFrame < std::min(2.0, 6.0 * frameSeconds)) {
+        if (editor.solving() && !inputSinceFrame && sinceFrame < std::min(2.0, 6.0 * frameSeconds) &&
+            (!script || script->waitingWithoutFrames())) {
           finished = !stepScript(); // a wait or a sleep goes on without a frame
           continue;
         }

@@ -110,6 +110,12 @@ public:
   /// the scene is drawn (screen strokes pick the surface under window coordinates).
   State step(const ScriptTable& table);
   State state() const { return state_; }
+  /// The next command is a `wait` or a `sleep`, which need no drawn frames (while a solve runs the frame loop
+  /// steps them without drawing; a stroke or a drag takes one sample a drawn frame).
+  bool waitingWithoutFrames() const {
+    return state_ == State::Running && next_ < commands_.size() &&
+           (commands_[next_].name == "wait" || commands_[next_].name == "sleep");
+  }
   /// "FILE:LINE: what" of the failure.
   const std::string& error() const { return error_; }
   /// Lines of what ran ("FILE:LINE: command ok"), for a log.
