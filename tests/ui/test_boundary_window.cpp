@@ -68,23 +68,27 @@ protected:
 
 TEST_F(BoundaryWindow, AScriptedDragShowsPreviewsThenTheConvergedSurface) {
   const std::string script = kDir + "/drag.txt";
-  std::ofstream(script) << "open " << kDemo << "/demo_cap.obj\n"
-                        << "panel Boundary on\nboundary handles on\nboundary keep\nwait\n"
-                           "expect qmean < 1.000001\n" // kept tangents and rho = 0: the cap itself
-                           "boundary handle add 1 0 0\nboundary handle add -0.5 0 0.866\n"
-                           "boundary handle add -0.5 0 -0.866\nwait\nexpect boundary-handles == 3\n"
-                           "screenshot before.png\n"
-                           "boundary handle drag 1 twist 640 400 650 392 660 385 670 380\n" // in the surface: closable
-                           "expect previews > 2\n" // live previews landed during the drag
-                           "wait\nexpect converged == 1\nexpect qmax < 5\n"
-                           "expect boundary-edge-angle-max < 30\n" // soft: reported, not met exactly
-                           "screenshot after.png\nexport-tangents dragged.txt\nexport soft.obj\n"
-                           // Exact edges meet targets a closed rim can follow (turns of both signs: on the equator a
-                           // twist lifts the rim, and a lift of one sign cannot close).
-                           "boundary handle set 1 twist 10\nboundary handle set 2 twist -10\n"
-                           "boundary edges exact\nsolve\nwait\nexpect boundary-edge-angle-max < 0.05\n"
-                           "expect qmax < 5\nwindow-screenshot window.png\nundo\nundo\nundo\nwait\n"
-                           "expect boundary-handles == 3\nundo\nundo\nundo\nundo\nwait\nexpect qmean < 1.000001\n";
+  std::ofstream(script)
+      << "open " << kDemo << "/demo_cap.obj\n"
+      << "panel Boundary on\nboundary handles on\nboundary keep\nwait\n"
+         "expect qmean < 1.000001\n" // kept tangents and rho = 0: the cap itself
+         "boundary handle add 1 0 0\nboundary handle add -0.5 0 0.866\n"
+         "boundary handle add -0.5 0 -0.866\nwait\nexpect boundary-handles == 3\n"
+         "screenshot before.png\n"
+         "boundary handle drag 1 twist 640 400 643 397 646 395 650 392 653 390 656 388 660 385 663 383 666 382 "
+         "670 380\n" // in the surface: closable
+         // Live previews landed during the drag. The first one sets up and factorises (the kept boundary at
+         // rho = 0 before it is the identity, answered without a factor), so more than one, not a count.
+         "expect previews > 1\n"
+         "wait\nexpect converged == 1\nexpect qmax < 5\n"
+         "expect boundary-edge-angle-max < 30\n" // soft: reported, not met exactly
+         "screenshot after.png\nexport-tangents dragged.txt\nexport soft.obj\n"
+         // Exact edges meet targets a closed rim can follow (turns of both signs: on the equator a
+         // twist lifts the rim, and a lift of one sign cannot close).
+         "boundary handle set 1 twist 10\nboundary handle set 2 twist -10\n"
+         "boundary edges exact\nsolve\nwait\nexpect boundary-edge-angle-max < 0.05\n"
+         "expect qmax < 5\nwindow-screenshot window.png\nundo\nundo\nundo\nwait\n"
+         "expect boundary-handles == 3\nundo\nundo\nundo\nundo\nwait\nexpect qmean < 1.000001\n";
   ASSERT_EQ(runEditor(script, kDir), 0) << readText(script + ".log");
   const Image before = load(kDir + "/before.png"), after = load(kDir + "/after.png");
   ASSERT_GT(before.w, 0);
