@@ -64,6 +64,8 @@ add_library(spin_core STATIC
   core/src/spin_solver.cpp
   core/src/spin_solver_boundary.cpp
   core/src/spin_solver_parts.cpp
+  core/src/proxy_preview.cpp
+  core/src/decimate.cpp
   core/src/rho_source.cpp
   core/src/primitives.cpp
   core/src/solver_worker.cpp

@@ -41,6 +41,23 @@ double entry(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::
   return t0;
 }
 
+/// Squared distance from p to the box (0 inside).
+double boxDistance2(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& p) {
+  return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).squaredNorm();
+}
+
+/// Barycentric coordinates of q (a point of triangle abc) for a, b, c; the centroid's for a degenerate one.
+Eigen::Vector3d barycentricOf(const Eigen::Vector3d& q, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                              const Eigen::Vector3d& c) {
+  const Eigen::Vector3d e0 = b - a, e1 = c - a, w = q - a;
+  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = w.dot(e0), d21 = w.dot(e1);
+  const double det = d00 * d11 - d01 * d01;
+  if (!(det > 1e-300)) return Eigen::Vector3d::Constant(1.0 / 3.0);
+  const double v = std::clamp((d11 * d20 - d01 * d21) / det, 0.0, 1.0);
+  const double u = std::clamp((d00 * d21 - d01 * d20) / det, 0.0, 1.0 - v);
+  return Eigen::Vector3d(1 - v - u, v, u);
+}
+
 } // namespace
 
 TriangleBvh::TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) : V_(V), F_(F) {
@@ -124,6 +141,42 @@ SurfaceHit TriangleBvh::raycast(const Ray& ray, bool frontFacesOnly) const {
       stack[top++] = tl < tr ? n.left : n.right;
     }
   }
+  return best;
+}
+
+SurfaceHit TriangleBvh::nearest(const Eigen::Vector3d& p, int hintFace, double* distance2) const {
+  SurfaceHit best;
+  double bestD2 = std::numeric_limits<double>::infinity();
+  const auto visit = [&](int f) {
+    const Eigen::Vector3d a = V_.row(F_(f, 0)), b = V_.row(F_(f, 1)), c = V_.row(F_(f, 2));
+    const Eigen::Vector3d q = closestPointOnTriangle(p, a, b, c);
+    const double d2 = (q - p).squaredNorm();
+    if (d2 >= bestD2) return;
+    bestD2 = d2;
+    best.hit = true;
+    best.face = f;
+    best.point = q;
+    best.barycentric = barycentricOf(q, a, b, c);
+  };
+  if (hintFace >= 0 && hintFace < F_.rows()) visit(hintFace);
+  if (!nodes_.empty()) {
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[stack[--top]];
+      if (boxDistance2(n.lo, n.hi, p) >= bestD2) continue;
+      if (n.count > 0) {
+        for (int i = n.first; i < n.first + n.count; ++i) visit(order_[i]);
+      } else if (top + 2 <= 128) {
+        const double dl = boxDistance2(nodes_[n.left].lo, nodes_[n.left].hi, p);
+        const double dr = boxDistance2(nodes_[n.right].lo, nodes_[n.right].hi, p);
+        stack[top++] = dl < dr ? n.right : n.left; // the nearer child last, so it is visited first
+        stack[top++] = dl < dr ? n.left : n.right;
+      }
+    }
+  }
+  if (distance2) *distance2 = bestD2;
   return best;
 }
 

@@ -156,10 +156,15 @@ Status SolverWorker::awaitSetup(const SolveJob& job, const CancelToken& cancel) 
     task->mesh = job.mesh;
     task->meshVersion = job.meshVersion;
     setupThreads_.fetch_add(1, std::memory_order_acq_rel);
-    task->thread = std::thread([this, task] {
+    const int proxyMin = proxyMinFaces_.load(std::memory_order_relaxed);
+    const int proxyFaces = proxyFaces_.load(std::memory_order_relaxed);
+    task->thread = std::thread([this, task, proxyMin, proxyFaces] {
       // Nothing escapes the thread (see execute()).
       try {
-        task->solver = std::make_unique<SpinSolver>(task->mesh, CancelToken(&task->abandoned, 0));
+        const CancelToken abandoned(&task->abandoned, 0);
+        task->solver = std::make_unique<SpinSolver>(task->mesh, abandoned);
+        if (proxyMin > 0 && task->solver->setupStatus().ok())
+          (void)task->solver->prepareProxyPreview(proxyMin, proxyFaces, abandoned);     // -1: abandoned, below
         if (task->abandoned.load(std::memory_order_acquire) != 0) task->solver.reset(); // free it now
       } catch (const std::bad_alloc&) {
         task->solver.reset();

@@ -2,6 +2,7 @@
 
 #include "spin/dirac.h"
 #include "spin/geometry.h"
+#include "spin/proxy_preview.h"
 #include "spin/quaternion.h"
 
 #include <Eigen/CholmodSupport>
@@ -140,6 +141,7 @@ void SpinSolver::Internals::finish(const Eigen::VectorXcd& lambdaComplex, const 
   }
   lastLambda = lambdaComplex;
   haveLambda = true;
+  solvedRhoValid = false; // solve() marks its own
   if (options.computeQuality) {
     result.qcPerFace = quasiConformalError(mesh->V, result.positions, mesh->F);
     const QuasiConformalStats q = quasiConformalStats(result.qcPerFace, faceArea);
@@ -392,8 +394,23 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
 
   const Status keep = result.status;
   d.finish(lambda, options, result, sw);
+  if (result.status.ok() && keep.ok()) {
+    d.solvedRho = rho;
+    d.solvedRhoValid = true;
+    ++d.solvedSerial;
+    // The proxy's base for the next stroke's previews (one proxy solve, ~0.2 s at 50k faces), timed as iterations.
+    if (proxy_ && proxy_->rebase(*this, options, cancel)) result.times.iterations += sw.lap();
+  }
   if (result.status.ok() && !keep.ok()) result.status = keep; // NotConverged stays visible
   return result;
+}
+
+bool SpinSolver::lastSolved(Eigen::MatrixX4d& lambda, const Eigen::VectorXd*& rho, std::uint64_t& serial) const {
+  if (parts_ || !d_->haveLambda || !d_->solvedRhoValid) return false;
+  lambda = fromComplexForm(d_->lastLambda);
+  rho = &d_->solvedRho;
+  serial = d_->solvedSerial;
+  return true;
 }
 
 SpinResult SpinSolver::reconstruct(const Eigen::MatrixX4d& lambda, const SpinOptions& options) {
@@ -404,17 +421,50 @@ SpinResult SpinSolver::reconstruct(const Eigen::MatrixX4d& lambda, const SpinOpt
   if (lambda.rows() != d.mesh->nVertices() || !lambda.allFinite())
     return result.status = Status::invalid("lambda needs one finite quaternion per vertex"), result;
   Stopwatch sw;
-  const bool had = d.haveLambda;
+  const bool had = d.haveLambda, solved = d.solvedRhoValid;
   const Eigen::VectorXcd keep = d.lastLambda;
   d.finish(toComplexForm(lambda), options, result, sw);
   d.haveLambda = had;
   d.lastLambda = keep;
+  d.solvedRhoValid = solved;
   return result;
+}
+
+int SpinSolver::prepareProxyPreview(int minFaces, int targetFaces, const CancelToken& cancel) {
+  if (!d_->setup.ok()) return 0;
+  if (parts_) {
+    int n = 0;
+    for (Parts::Part& part : parts_->parts) {
+      if (!part.solver) continue;
+      const int k = part.solver->prepareProxyPreview(minFaces, targetFaces, cancel);
+      if (k < 0) return -1;
+      n += k;
+    }
+    return n;
+  }
+  if (proxy_) return proxy_->status().ok() ? 1 : 0;
+  if (d_->mesh->nFaces() < minFaces) return 0;
+  auto proxy = std::make_unique<ProxyPreview>(*d_->mesh, targetFaces, cancel);
+  if (proxy->status().code == StatusCode::Cancelled) return -1;
+  proxy_ = std::move(proxy); // kept when it failed, so it is not tried again
+  return proxy_->status().ok() ? 1 : 0;
+}
+
+int SpinSolver::proxyPreviewParts() const {
+  if (!parts_) return proxy_ && proxy_->status().ok() ? 1 : 0;
+  int n = 0;
+  for (const Parts::Part& part : parts_->parts)
+    if (part.solver) n += part.solver->proxyPreviewParts();
+  return n;
 }
 
 SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel) {
   if (parts_) return solveParts(rho, options, cancel, PartCall::Preview);
   Internals& d = *d_;
+  if (proxy_ && proxy_->status().ok() && d.setup.ok() &&
+      (d.mesh->closed() || options.boundary == BoundaryCondition::Free) &&
+      (options.variant == EigenVariant::Standard || options.variant == EigenVariant::Generalized))
+    return proxy_->preview(*this, rho, options, cancel);
   // Under a boundary condition (Sec. 5.7) the preview steps with the last boundary solve's factor (the free
   // factor and the plain reconstruction would show the free boundary's surface); without one yet, it solves.
   const bool constrained = !d.mesh->closed() && options.boundary != BoundaryCondition::Free;

@@ -269,6 +269,10 @@ struct SpinSolver::Internals {
 
   bool haveLambda = false;
   Eigen::VectorXcd lastLambda; // complex form of the last lambda (not scaled by V)
+  // The rho lastLambda solves, while it is the last solve()'s (lastSolved()).
+  Eigen::VectorXd solvedRho;
+  bool solvedRhoValid = false;
+  std::uint64_t solvedSerial = 0;
   // The smallest eigenvector of the factored matrix (scaled form), from the solve that factorised it: the
   // direction the factor amplifies most, deflated out of the preview's corrections.
   Eigen::VectorXcd factorVector;

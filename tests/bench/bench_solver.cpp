@@ -6,6 +6,7 @@
 #include "spin/dirac.h"
 #include "spin/geometry.h"
 #include "spin/primitives.h"
+#include "spin/proxy_preview.h"
 #include "spin/spin_solver.h"
 #include "spin/tri_mesh.h"
 
@@ -90,7 +91,15 @@ void BM_Setup(benchmark::State& state) {
   peakMemory(state);
 }
 
-// mode 0: SpinXForm's work (3 iterations); 1: converged cold; 2: converged warm after a dab; 3: preview after a dab.
+// The root mean square distance of two surfaces' vertices, relative to the first's bounding-box diagonal.
+double relativeDistance(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
+  const double diagonal = (a.colwise().maxCoeff() - a.colwise().minCoeff()).norm();
+  return std::sqrt((a - b).rowwise().squaredNorm().mean()) / diagonal;
+}
+
+// mode 0: SpinXForm's work (3 iterations); 1: converged cold; 2: converged warm after a dab; 3: preview after a
+// dab with the previous factor; 4: preview after a dab on a proxy of kProxyPreviewFaces (proxy_preview.h). The
+// previews report their distance to the dab's converged surface (relativeDistance, measured outside the timing).
 void runUpdate(benchmark::State& state, int mode) {
   auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
   SpinSolver solver(mesh);
@@ -98,15 +107,23 @@ void runUpdate(benchmark::State& state, int mode) {
   SpinOptions o;
   o.variant = mode == 0 ? EigenVariant::SpinXForm : EigenVariant::Standard;
   o.computeQuality = false;
-  solver.solve(rho, o); // a previous solve: the factor and lambda a stroke would start from
   std::map<std::string, double> t;
+  if (mode == 4) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (solver.prepareProxyPreview(0, kProxyPreviewFaces) != 1) {
+      state.SkipWithError("no proxy");
+      return;
+    }
+    state.counters["proxy_build_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  solver.solve(rho, o); // a previous solve: the factor and lambda a stroke would start from
   int n = 0, flip = 0;
   for (auto _ : state) {
     state.PauseTiming();
     const Eigen::VectorXd next = (mode >= 2) ? dab(*mesh, rho, (flip++ % 2) ? 0.5 : 0.25) : rho;
     if (mode == 1) solver.resetWarmStart();
     state.ResumeTiming();
-    const SpinResult r = mode == 3 ? solver.preview(next, o) : solver.solve(next, o);
+    const SpinResult r = mode >= 3 ? solver.preview(next, o) : solver.solve(next, o);
     if (!r.status.ok()) {
       state.SkipWithError(r.status.message.c_str());
       break;
@@ -118,8 +135,9 @@ void runUpdate(benchmark::State& state, int mode) {
     t["solves"] += r.iterations;
     t["residual"] += r.eigenResidual;
     ++n;
-    if (mode == 3) { // keep previews relative to the same factor: re-solve outside the timing
+    if (mode >= 3) { // the distance; then keep previews relative to the same factor: re-solve outside the timing
       state.PauseTiming();
+      t["distance"] += relativeDistance(solver.solve(next, o).positions, r.positions);
       solver.solve(rho, o);
       state.ResumeTiming();
     }
@@ -140,6 +158,9 @@ void BM_UpdateConvergedWarm(benchmark::State& s) {
 }
 void BM_UpdatePreview(benchmark::State& s) {
   runUpdate(s, 3);
+}
+void BM_UpdateProxyPreview(benchmark::State& s) {
+  runUpdate(s, 4);
 }
 
 // Cube-sphere resolutions: 6 N^2 + 2 vertices = 13,826 / 55,298 / 221,186.
@@ -235,6 +256,13 @@ BENCHMARK(BM_UpdateConvergedCold)->SPIN_SIZES->Iterations(3);
 BENCHMARK(BM_UpdateConvergedWarm)->SPIN_SIZES->Iterations(3);
 BENCHMARK(BM_UpdatePreview)->SPIN_SIZES->Iterations(3);
 BENCHMARK(BM_UpdatePreview)->Arg(288)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3); // 995k faces
+BENCHMARK(BM_UpdateProxyPreview)
+    ->Arg(96)
+    ->Arg(192)
+    ->Arg(288)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 } // namespace
 

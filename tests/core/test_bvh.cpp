@@ -58,5 +58,36 @@ TEST(Bvh, RefitFollowsNewPositions) {
   expectSameHits(bvh, W, sphere->F, 300, 2);
 }
 
+// The nearest point is the brute-force nearest over every face, for points inside, on and outside the surface,
+// with and without a (far) hint face; its barycentric coordinates give the point back.
+TEST(Bvh, NearestPointsAreThoseOfTheBruteForceSearch) {
+  auto sphere = test::sphereMesh(16);
+  const Eigen::MatrixX3d& V = sphere->V;
+  const Eigen::MatrixX3i& F = sphere->F;
+  TriangleBvh bvh(V, F);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3d p = Eigen::Vector3d(u(rng), u(rng), u(rng)) * (i % 3 == 0 ? 0.5 : i % 3 == 1 ? 1.0 : 2.5);
+    double best = 1e300;
+    for (int f = 0; f < F.rows(); ++f)
+      best =
+          std::min(best, (closestPointOnTriangle(p, V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))) - p).squaredNorm());
+    for (int hint : {-1, 0, static_cast<int>(F.rows()) - 1}) {
+      double d2 = -1;
+      const SurfaceHit h = bvh.nearest(p, hint, &d2);
+      ASSERT_TRUE(h.hit);
+      EXPECT_NEAR(d2, best, 1e-14) << "point " << i;
+      EXPECT_NEAR((h.point - p).squaredNorm(), d2, 1e-14);
+      const Eigen::Vector3d back = h.barycentric[0] * V.row(F(h.face, 0)).transpose() +
+                                   h.barycentric[1] * V.row(F(h.face, 1)).transpose() +
+                                   h.barycentric[2] * V.row(F(h.face, 2)).transpose();
+      EXPECT_LT((back - h.point).norm(), 1e-12);
+      EXPECT_GE(h.barycentric.minCoeff(), 0.0);
+      EXPECT_NEAR(h.barycentric.sum(), 1.0, 1e-12);
+    }
+  }
+}
+
 } // namespace
 } // namespace spin

@@ -23,6 +23,10 @@ public:
   void refit(const Eigen::MatrixX3d& V);
   /// The nearest hit as spin::raycast gives it, against the positions of the last build or refit.
   SurfaceHit raycast(const Ray& ray, bool frontFacesOnly = true) const;
+  /// The point of the surface nearest to p (distance2 its squared distance, barycentric its coordinates in
+  /// face), against the positions of the last build or refit. A hint face near p (-1: none) only makes the
+  /// search faster: its distance bounds the boxes to visit. Ties go to the face visited first.
+  SurfaceHit nearest(const Eigen::Vector3d& p, int hintFace = -1, double* distance2 = nullptr) const;
   bool empty() const { return nodes_.empty(); }
   int nFaces() const { return static_cast<int>(order_.size()); }
 

@@ -11,10 +11,12 @@
 // - Nothing escapes the thread: exceptions (bad_alloc, ...) become an InternalError outcome.
 // - The per-mesh set-up runs on a thread of its own, so a cancelled one is not waited for: the worker stops
 //   waiting at once, and the set-up stops at its next stage (SpinSolver polls between them). It is kept for a
-//   pending request of the same mesh, which adopts it, and abandoned otherwise.
+//   pending request of the same mesh, which adopts it, and abandoned otherwise. A large mesh's proxy for previews
+//   (proxy_preview.h) is built there too, after the solver's own set-up.
 // - The destructor cancels the running job, wakes the thread and joins it, and joins abandoned set-ups (each
 //   stops at its next stage); nothing is detached.
 
+#include "spin/proxy_preview.h"
 #include "spin/spin_solver.h"
 #include "spin/status.h"
 #include "spin/tri_mesh.h"
@@ -116,6 +118,14 @@ public:
     onOutcome_ = std::move(callback);
   }
 
+  /// Previews of a mesh (or of each part) of at least minFaces triangles solve on a proxy of about targetFaces
+  /// (proxy_preview.h), built with the set-up; minFaces 0 turns proxies off. Takes effect at the next mesh's
+  /// set-up. Default: kProxyPreviewMinFaces and kProxyPreviewFaces.
+  void setProxyPreview(int minFaces, int targetFaces) {
+    proxyMinFaces_.store(minFaces, std::memory_order_relaxed);
+    proxyFaces_.store(targetFaces, std::memory_order_relaxed);
+  }
+
   /// Any thread, non-blocking.
   SolveProgress progress() const;
   /// A job is pending or running (from submit() until its outcome is published or dropped).
@@ -172,6 +182,7 @@ private:
   std::atomic<std::int64_t> startedNs_{0}; // steady_clock time the running job started, in nanoseconds
   SolveCounters counters_;                 // of the running job
   std::atomic<int> setupThreads_{0};       // set-up threads not finished yet
+  std::atomic<int> proxyMinFaces_{kProxyPreviewMinFaces}, proxyFaces_{kProxyPreviewFaces};
 
   // === Worker thread only
   std::unique_ptr<SpinSolver> solver_;

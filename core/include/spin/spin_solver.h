@@ -171,6 +171,8 @@ std::uint64_t factorizationCount();
 /// so the model stays assembled. Parts below this many triangles stay rigid.
 constexpr int kMinPartFaces = 4;
 
+class ProxyPreview; // proxy_preview.h
+
 class SpinSolver {
 public:
   /// Does the per-mesh set-up (per part for a mesh of several); check setupStatus() before solving. The cancel
@@ -197,6 +199,16 @@ public:
   SpinResult preview(const Eigen::VectorXd& rhoPerFace, const SpinOptions& options,
                      const CancelToken& cancel = CancelToken());
 
+  /// Makes preview() of a large mesh solve on a coarse proxy (proxy_preview.h) instead of stepping with the
+  /// previous factor: for the mesh, or each part of a mesh of several, with at least minFaces triangles, a proxy
+  /// of about targetFaces is built (once; seconds at a million faces). Applies to the free boundary (or a closed
+  /// surface) and the Standard and Generalized variants; other previews keep the previous factor. A part whose
+  /// decimation fails keeps it too. Returns the number of parts (1 for a mesh of one) that got a proxy; 0 when
+  /// none is large enough or the set-up failed, -1 when cancelled.
+  int prepareProxyPreview(int minFaces, int targetFaces, const CancelToken& cancel = CancelToken());
+  /// The parts that preview on a proxy (0: none).
+  int proxyPreviewParts() const;
+
   /// The surface of a given similarity field (#V quaternions): Poisson reconstruction (Eq. 8, Sec. 5.6),
   /// placement and quality only (e.g. the Dirac spheres of Figure 9). Leaves the warm start alone.
   SpinResult reconstruct(const Eigen::MatrixX4d& lambda, const SpinOptions& options);
@@ -204,6 +216,11 @@ public:
   /// The unit tangents T of the boundary vertices (#V, zero inside): the outgoing boundary edge (Sec. 7.4), or
   /// the central difference.
   Eigen::MatrixX3d boundaryTangents(BoundaryTangent kind = BoundaryTangent::Outgoing) const;
+
+  /// The lambda of the last solve() that succeeded (#V quaternions) and the rho it was for; serial changes with
+  /// every such solve. False when there is none, or when a preview or a reconstruction moved the warm start
+  /// since (the proxy preview's base, proxy_preview.h). One part only (false for a mesh of several).
+  bool lastSolved(Eigen::MatrixX4d& lambda, const Eigen::VectorXd*& rho, std::uint64_t& serial) const;
 
   /// Forgets the previous lambda (the next solve starts from lambda = 1).
   void resetWarmStart();
@@ -218,6 +235,7 @@ private:
   struct Parts; // spin_solver_parts.cpp
   std::unique_ptr<Internals> d_;
   std::unique_ptr<Parts> parts_;
+  std::unique_ptr<ProxyPreview> proxy_;
   void setUpParts(const CancelToken& cancel);
   enum class PartCall { Solve, Preview };
   SpinResult solveParts(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel,

@@ -1,0 +1,91 @@
+#pragma once
+// The multiresolution preview of a large mesh (issue 13): a brush dab on a million faces is previewed on a
+// coarse stand-in of the surface, not with the fine factor.
+//
+// Built once per mesh (on the solver's thread, after its set-up):
+// - the proxy: the mesh decimated to about targetFaces triangles by edge collapses (decimate.h: its vertices are
+//   a subset of the mesh's, its topology the mesh's), with a SpinSolver of its own;
+// - for each fine vertex, the proxy face nearest to it and the barycentric coordinates there (lambda's lift);
+// - for each fine face, the proxy face nearest to its centroid (rho's transfer, by area).
+// Each preview: rho averaged by area onto the proxy's faces, the proxy's eigenproblem stepped with the proxy's
+// factor of the last solve (kProxyPreviewSteps preview steps; solved where it has none), and the fine surface
+// reconstructed with the fine mesh's pre-factored Laplacian (SpinSolver::reconstruct): no
+// factorisation of the fine E. The fine lambda is
+// - after a converged fine solve (lambda0 for rho0, SpinSolver::lastSolved): lambda0 plus the lifted change the
+//   proxy sees from rho0 to rho (the proxy's lambdas aligned to lambda0 at the proxy's vertices by the best
+//   quaternion factor). The proxy's error then scales with the change since the last solve, not with the
+//   whole deformation, and a preview of rho0 is the converged surface itself;
+// - before any fine solve: the proxy's lambda, lifted.
+// The converged fine solve still follows when the stroke ends. README, "Large meshes": its distance to the
+// converged surface and its cost.
+
+#include "spin/spin_solver.h"
+#include "spin/status.h"
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace spin {
+
+/// Meshes of at least this many faces preview on a proxy when SpinSolver::prepareProxyPreview is called with
+/// the default size; below it the previous factor's preview is faster (README, "Large meshes").
+constexpr int kProxyPreviewMinFaces = 200000;
+/// The proxy's size by default.
+constexpr int kProxyPreviewFaces = 50000;
+/// The proxy's preview steps (SpinSolver::preview on the proxy, with its factor of the last solve's rho), or
+/// options.previewIterations when that is more: at 110k faces 4 steps were 16 times nearer the converged
+/// surface than 2, for 0.06 s more (README, "Large meshes").
+constexpr int kProxyPreviewSteps = 4;
+
+class ProxyPreview {
+public:
+  /// Builds the proxy of `fine` (one connected part) with about targetFaces triangles. status() fails when
+  /// the decimation does not give a solvable surface of the same topology; the caller then keeps the
+  /// previous factor's preview. The cancel token is polled between the stages.
+  ProxyPreview(const TriMesh& fine, int targetFaces, const CancelToken& cancel = CancelToken());
+  ~ProxyPreview();
+  ProxyPreview(const ProxyPreview&) = delete;
+  ProxyPreview& operator=(const ProxyPreview&) = delete;
+
+  const Status& status() const { return status_; }
+  const TriMesh& proxy() const { return *proxy_; }
+  double buildSeconds() const { return buildSeconds_; }
+
+  /// rho per proxy face: the area-weighted mean of the fine faces whose centroids are nearest to it (a proxy
+  /// face that none is nearest to takes the rho of a fine face at one of its corners).
+  Eigen::VectorXd transferRho(const Eigen::VectorXd& fineRho) const;
+  /// lambda per fine vertex: the proxy's lambda interpolated at the vertex's nearest proxy point.
+  Eigen::MatrixX4d liftLambda(const Eigen::MatrixX4d& proxyLambda) const;
+
+  /// The preview of rho on the fine mesh (see the header comment), reconstructed by `fine` (the fine mesh's
+  /// solver). preview = true, converged = false; eigenvalue, residual and iterations are the proxy's.
+  SpinResult preview(SpinSolver& fine, const Eigen::VectorXd& fineRho, const SpinOptions& options,
+                     const CancelToken& cancel);
+
+  /// Solves the proxy for the rho of the fine solver's last solve (its base; SpinSolver::solve calls this at
+  /// its end, so a stroke's first preview needs one proxy solve, not two). False when there is no such solve.
+  bool rebase(const SpinSolver& fine, const SpinOptions& options, const CancelToken& cancel);
+
+private:
+  Status build(const TriMesh& fine, int targetFaces, const CancelToken& cancel);
+  Status status_;
+  std::shared_ptr<TriMesh> proxy_;
+  std::unique_ptr<SpinSolver> solver_;
+  std::vector<int> proxyToFine_;   // #proxy V: the fine vertex it is
+  std::vector<int> vertexFace_;    // #fine V: the nearest proxy face
+  Eigen::MatrixX3d vertexBary_;    // #fine V: barycentric coordinates in it
+  std::vector<int> faceTarget_;    // #fine F: the proxy face nearest to the centroid
+  Eigen::VectorXd fineArea_;       // #fine F
+  Eigen::VectorXd mappedArea_;     // #proxy F: the fine area mapped onto each proxy face
+  std::vector<int> emptyFallback_; // #proxy F: a fine face at a corner, used where mappedArea_ is 0
+  double buildSeconds_ = 0;
+  // The proxy's lambda for the fine solver's last solve (its serial), aligned to the fine lambda.
+  Eigen::MatrixX4d baseLambda_;
+  std::uint64_t baseSerial_ = 0;
+  bool haveBase_ = false;
+};
+
+} // namespace spin

@@ -1,0 +1,234 @@
+#include "spin/proxy_preview.h"
+
+#include "spin/bvh.h"
+#include "spin/decimate.h"
+#include "spin/geometry.h"
+#include "spin/quaternion.h"
+
+#include "spin_solver_internals.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace spin {
+
+namespace {
+
+Status cancelledSetup() {
+  return Status::fail(StatusCode::Cancelled, "the proxy's set-up was cancelled");
+}
+
+} // namespace
+
+ProxyPreview::~ProxyPreview() = default;
+
+ProxyPreview::ProxyPreview(const TriMesh& fine, int targetFaces, const CancelToken& cancel) {
+  status_ = build(fine, targetFaces, cancel); // in the body: build() fills the members declared after status_
+}
+
+Status ProxyPreview::build(const TriMesh& fine, int targetFaces, const CancelToken& cancel) {
+  Stopwatch sw;
+  const int nV = fine.nVertices(), nF = fine.nFaces();
+  if (!fine.solvable() || fine.nComponents != 1) {
+    return Status::invalid("the proxy preview needs one connected, solvable surface");
+  }
+  if (targetFaces < 4 || targetFaces >= nF) {
+    return Status::invalid("the proxy must have fewer faces than the mesh (" + std::to_string(nF) + ")");
+  }
+
+  // === Decimation: the shortest edges collapsed first, down to the target (decimate.h).
+  Decimation dec;
+  const Status decimated = decimate(fine, targetFaces, dec, cancel);
+  if (!decimated.ok()) return decimated;
+  const Eigen::MatrixX3i& kept = dec.F;
+
+  // The kept vertices, renumbered; their positions are the fine mesh's own.
+  std::vector<int> local(nV, -1), global;
+  for (Eigen::Index t = 0; t < kept.rows(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (local[kept(t, k)] < 0) local[kept(t, k)] = static_cast<int>(global.size()), global.push_back(kept(t, k));
+  Eigen::MatrixX3d V(global.size(), 3);
+  for (size_t i = 0; i < global.size(); ++i) V.row(i) = fine.V.row(global[i]);
+  Eigen::MatrixX3i F(kept.rows(), 3);
+  for (Eigen::Index t = 0; t < kept.rows(); ++t)
+    for (int k = 0; k < 3; ++k) F(t, k) = local[kept(t, k)];
+  proxy_ = std::make_shared<TriMesh>();
+  const Status built = buildTriMesh(V, F, *proxy_);
+  if (!built.ok()) return Status::invalid("the decimated surface is not solvable: " + built.message);
+  if (proxy_->nComponents != 1 || proxy_->genus != fine.genus || proxy_->nBoundaryLoops() != fine.nBoundaryLoops())
+    return Status::invalid("the decimated surface changed its topology");
+  if (cancel.cancelled()) return cancelledSetup();
+
+  // === The maps. Each fine vertex kept by the decimation is a proxy vertex: a corner of a proxy face.
+  const int nP = proxy_->nFaces();
+  proxyToFine_ = global;
+  vertexFace_.assign(nV, -1);
+  vertexBary_.setZero(nV, 3);
+  for (int t = 0; t < nP; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int v = global[F(t, k)];
+      if (vertexFace_[v] >= 0) continue;
+      vertexFace_[v] = t;
+      vertexBary_(v, k) = 1;
+    }
+  const TriangleBvh bvh(V, F);
+  int hint = 0;
+  for (int v = 0; v < nV; ++v) {
+    if (vertexFace_[v] >= 0) {
+      hint = vertexFace_[v];
+      continue;
+    }
+    if ((v & 4095) == 0 && cancel.cancelled()) return cancelledSetup();
+    const SurfaceHit h = bvh.nearest(fine.V.row(v).transpose(), hint);
+    vertexFace_[v] = hint = h.face;
+    vertexBary_.row(v) = h.barycentric.transpose();
+  }
+  fineArea_ = faceAreas(fine.V, fine.F);
+  faceTarget_.resize(nF);
+  mappedArea_.setZero(nP);
+  for (int f = 0; f < nF; ++f) {
+    if ((f & 4095) == 0 && cancel.cancelled()) return cancelledSetup();
+    const Eigen::Vector3d c = (fine.V.row(fine.F(f, 0)) + fine.V.row(fine.F(f, 1)) + fine.V.row(fine.F(f, 2))) / 3.0;
+    const int t = bvh.nearest(c, vertexFace_[fine.F(f, 0)]).face;
+    faceTarget_[f] = t;
+    mappedArea_[t] += fineArea_[f];
+  }
+  // A fine face at the first corner of each proxy face, for the proxy faces that no centroid is nearest to.
+  std::vector<int> faceAtVertex(nV, -1);
+  for (int f = 0; f < nF; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (faceAtVertex[fine.F(f, k)] < 0) faceAtVertex[fine.F(f, k)] = f;
+  emptyFallback_.resize(nP);
+  for (int t = 0; t < nP; ++t) emptyFallback_[t] = faceAtVertex[global[F(t, 0)]];
+  if (cancel.cancelled()) return cancelledSetup();
+
+  solver_ = std::make_unique<SpinSolver>(proxy_, cancel);
+  if (!solver_->setupStatus().ok())
+    return Status::fail(solver_->setupStatus().code, "the proxy's set-up failed: " + solver_->setupStatus().message);
+  buildSeconds_ = sw.lap();
+  return Status::success();
+}
+
+Eigen::VectorXd ProxyPreview::transferRho(const Eigen::VectorXd& fineRho) const {
+  const int nP = proxy_->nFaces();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(nP);
+  for (Eigen::Index f = 0; f < fineRho.size(); ++f) sum[faceTarget_[f]] += fineArea_[f] * fineRho[f];
+  for (int t = 0; t < nP; ++t) sum[t] = mappedArea_[t] > 0 ? sum[t] / mappedArea_[t] : fineRho[emptyFallback_[t]];
+  return sum;
+}
+
+Eigen::MatrixX4d ProxyPreview::liftLambda(const Eigen::MatrixX4d& proxyLambda) const {
+  const Eigen::Index nV = static_cast<Eigen::Index>(vertexFace_.size());
+  Eigen::MatrixX4d lambda(nV, 4);
+  for (Eigen::Index v = 0; v < nV; ++v) {
+    const int t = vertexFace_[v];
+    lambda.row(v) = vertexBary_(v, 0) * proxyLambda.row(proxy_->F(t, 0)) +
+                    vertexBary_(v, 1) * proxyLambda.row(proxy_->F(t, 1)) +
+                    vertexBary_(v, 2) * proxyLambda.row(proxy_->F(t, 2));
+  }
+  return lambda;
+}
+
+namespace {
+
+Quaternion row(const Eigen::MatrixX4d& q, Eigen::Index i) {
+  return {q(i, 0), q(i, 1), q(i, 2), q(i, 3)};
+}
+
+/// The quaternion c minimising sum |a_i c - b_i|^2 over the rows (a rotation and a scale of a's field as a whole,
+/// the freedom of an eigenvector's quaternionic line): c = sum conj(a_i) b_i / sum |a_i|^2.
+Quaternion bestFactor(const Eigen::MatrixX4d& a, const Eigen::MatrixX4d& b, const std::vector<int>& bRows) {
+  Quaternion num = Quaternion::real(0);
+  double den = 0;
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    const Quaternion ai = row(a, i);
+    num += ai.conj() * row(b, bRows.empty() ? i : bRows[i]);
+    den += a.row(i).squaredNorm();
+  }
+  return den > 0 ? num * (1.0 / den) : Quaternion::real(1);
+}
+
+Eigen::MatrixX4d timesRight(const Eigen::MatrixX4d& a, const Quaternion& c) {
+  Eigen::MatrixX4d out(a.rows(), 4);
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    const Quaternion q = row(a, i) * c;
+    out.row(i) << q.w, q.x, q.y, q.z;
+  }
+  return out;
+}
+
+} // namespace
+
+namespace {
+
+SpinOptions proxyOptions(const SpinOptions& options) {
+  SpinOptions o = options;
+  o.computeQuality = false;
+  o.placement = Placement::Original;
+  o.tolerance = std::max(options.tolerance, 1e-6); // the proxy's own error is far larger
+  o.previewIterations = std::max(options.previewIterations, kProxyPreviewSteps);
+  return o;
+}
+
+} // namespace
+
+bool ProxyPreview::rebase(const SpinSolver& fine, const SpinOptions& options, const CancelToken& cancel) {
+  haveBase_ = false;
+  Eigen::MatrixX4d base;
+  const Eigen::VectorXd* baseRho = nullptr;
+  std::uint64_t serial = 0;
+  if (!status_.ok() || !fine.lastSolved(base, baseRho, serial)) return false;
+  const SpinResult solved = solver_->solve(transferRho(*baseRho), proxyOptions(options), cancel);
+  if (!solved.status.ok()) return false;
+  baseLambda_ = timesRight(solved.lambda, bestFactor(solved.lambda, base, proxyToFine_));
+  baseSerial_ = serial;
+  haveBase_ = true;
+  return true;
+}
+
+SpinResult ProxyPreview::preview(SpinSolver& fine, const Eigen::VectorXd& fineRho, const SpinOptions& options,
+                                 const CancelToken& cancel) {
+  SpinResult result;
+  if (!status_.ok()) return result.status = status_, result;
+  if (fineRho.size() != static_cast<Eigen::Index>(faceTarget_.size()) || !fineRho.allFinite())
+    return result.status = Status::invalid("rho needs one finite value per face"), result;
+  Stopwatch sw;
+  Eigen::MatrixX4d base;
+  const Eigen::VectorXd* baseRho = nullptr;
+  std::uint64_t serial = 0;
+  // Based on the last fine solve when there is one (rebased here if its solve did not; plain lift if that fails).
+  const bool based =
+      fine.lastSolved(base, baseRho, serial) && ((haveBase_ && serial == baseSerial_) || rebase(fine, options, cancel));
+  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+  double transfer = 0, proxySolve = sw.lap();
+  int iterations = 0;
+  const Eigen::VectorXd rho = transferRho(fineRho);
+  transfer += sw.lap();
+  // Steps with the proxy's factor of its base (from rebase()); a solve where there is none.
+  const SpinResult solved = solver_->preview(rho, proxyOptions(options), cancel);
+  if (!solved.status.ok()) return result.status = solved.status, result;
+  iterations += solved.iterations;
+  proxySolve += sw.lap();
+  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+  Eigen::MatrixX4d lambda;
+  if (based) {
+    const Eigen::MatrixX4d aligned = timesRight(solved.lambda, bestFactor(solved.lambda, baseLambda_, {}));
+    lambda = base + liftLambda(aligned - baseLambda_);
+  } else {
+    lambda = liftLambda(solved.lambda);
+  }
+  const double lift = sw.lap();
+  result = fine.reconstruct(lambda, options);
+  if (!result.status.ok()) return result;
+  result.preview = true;
+  result.converged = false;
+  result.eigenvalue = solved.eigenvalue;
+  result.eigenResidual = solved.eigenResidual;
+  result.iterations = iterations;
+  result.times.assembly = transfer;
+  result.times.iterations = proxySolve + lift; // the proxy's whole solve, its factorisation included
+  return result;
+}
+
+} // namespace spin
