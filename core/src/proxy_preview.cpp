@@ -118,16 +118,20 @@ Eigen::VectorXd ProxyPreview::transferRho(const Eigen::VectorXd& fineRho) const 
   return sum;
 }
 
-Eigen::MatrixX4d ProxyPreview::liftLambda(const Eigen::MatrixX4d& proxyLambda) const {
+Eigen::MatrixXd ProxyPreview::lift(const Eigen::MatrixXd& perProxyVertex) const {
   const Eigen::Index nV = static_cast<Eigen::Index>(vertexFace_.size());
-  Eigen::MatrixX4d lambda(nV, 4);
+  Eigen::MatrixXd out(nV, perProxyVertex.cols());
   for (Eigen::Index v = 0; v < nV; ++v) {
     const int t = vertexFace_[v];
-    lambda.row(v) = vertexBary_(v, 0) * proxyLambda.row(proxy_->F(t, 0)) +
-                    vertexBary_(v, 1) * proxyLambda.row(proxy_->F(t, 1)) +
-                    vertexBary_(v, 2) * proxyLambda.row(proxy_->F(t, 2));
+    out.row(v) = vertexBary_(v, 0) * perProxyVertex.row(proxy_->F(t, 0)) +
+                 vertexBary_(v, 1) * perProxyVertex.row(proxy_->F(t, 1)) +
+                 vertexBary_(v, 2) * perProxyVertex.row(proxy_->F(t, 2));
   }
-  return lambda;
+  return out;
+}
+
+Eigen::MatrixX4d ProxyPreview::liftLambda(const Eigen::MatrixX4d& proxyLambda) const {
+  return lift(proxyLambda);
 }
 
 namespace {
@@ -165,7 +169,6 @@ namespace {
 SpinOptions proxyOptions(const SpinOptions& options) {
   SpinOptions o = options;
   o.computeQuality = false;
-  o.placement = Placement::Original;
   o.tolerance = std::max(options.tolerance, 1e-6); // the proxy's own error is far larger
   o.previewIterations = std::max(options.previewIterations, kProxyPreviewSteps);
   return o;
@@ -173,61 +176,73 @@ SpinOptions proxyOptions(const SpinOptions& options) {
 
 } // namespace
 
-bool ProxyPreview::rebase(const SpinSolver& fine, const SpinOptions& options, const CancelToken& cancel) {
-  haveBase_ = false;
-  Eigen::MatrixX4d base;
-  const Eigen::VectorXd* baseRho = nullptr;
+bool ProxyPreview::rebase(const SpinSolver& fine, const Eigen::MatrixX3d& finePositions, const SpinOptions& options,
+                          const CancelToken& cancel) {
+  base_.valid = false;
+  Eigen::MatrixX4d lambda;
+  const Eigen::VectorXd* rho = nullptr;
   std::uint64_t serial = 0;
-  if (!status_.ok() || !fine.lastSolved(base, baseRho, serial)) return false;
-  const SpinResult solved = solver_->solve(transferRho(*baseRho), proxyOptions(options), cancel);
+  if (!status_.ok() || !fine.lastSolved(lambda, rho, serial) || finePositions.rows() != fine.mesh().nVertices())
+    return false;
+  const SpinResult solved = solver_->solve(transferRho(*rho), proxyOptions(options), cancel);
   if (!solved.status.ok()) return false;
-  baseLambda_ = timesRight(solved.lambda, bestFactor(solved.lambda, base, proxyToFine_));
-  baseSerial_ = serial;
-  haveBase_ = true;
+  base_.fine = finePositions;
+  base_.proxy = solved.positions;
+  base_.fineLambda = lambda;
+  base_.proxyLambda = timesRight(solved.lambda, bestFactor(solved.lambda, lambda, proxyToFine_));
+  base_.serial = serial;
+  base_.placement = options.placement;
+  base_.valid = true;
   return true;
 }
 
-SpinResult ProxyPreview::preview(SpinSolver& fine, const Eigen::VectorXd& fineRho, const SpinOptions& options,
+SpinResult ProxyPreview::preview(const SpinSolver& fine, const Eigen::VectorXd& fineRho, const SpinOptions& options,
                                  const CancelToken& cancel) {
   SpinResult result;
   if (!status_.ok()) return result.status = status_, result;
   if (fineRho.size() != static_cast<Eigen::Index>(faceTarget_.size()) || !fineRho.allFinite())
     return result.status = Status::invalid("rho needs one finite value per face"), result;
   Stopwatch sw;
-  Eigen::MatrixX4d base;
-  const Eigen::VectorXd* baseRho = nullptr;
+  // The base: the last fine solve's, when this proxy was rebased after it; else the input (rho = 0).
+  Eigen::MatrixX4d unused;
+  const Eigen::VectorXd* rho0 = nullptr;
   std::uint64_t serial = 0;
-  // Based on the last fine solve when there is one (rebased here if its solve did not; plain lift if that fails).
-  const bool based =
-      fine.lastSolved(base, baseRho, serial) && ((haveBase_ && serial == baseSerial_) || rebase(fine, options, cancel));
-  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
-  double transfer = 0, proxySolve = sw.lap();
-  int iterations = 0;
+  const bool based = base_.valid && base_.placement == options.placement && fine.lastSolved(unused, rho0, serial) &&
+                     serial == base_.serial;
+  if (!based) {
+    base_.valid = false;
+    base_.fine = identityResult(fine.mesh(), options).positions;
+    base_.proxy = identityResult(*proxy_, options).positions;
+    base_.fineLambda = Eigen::MatrixX4d::Zero(fine.mesh().nVertices(), 4);
+    base_.fineLambda.col(0).setOnes();
+    base_.proxyLambda = Eigen::MatrixX4d::Zero(proxy_->nVertices(), 4);
+    base_.proxyLambda.col(0).setOnes();
+  }
   const Eigen::VectorXd rho = transferRho(fineRho);
-  transfer += sw.lap();
-  // Steps with the proxy's factor of its base (from rebase()); a solve where there is none.
+  result.times.assembly = sw.lap();
+  // Steps with the proxy's factor of its base (rebase()'s solve); a solve where there is none yet.
   const SpinResult solved = solver_->preview(rho, proxyOptions(options), cancel);
   if (!solved.status.ok()) return result.status = solved.status, result;
-  iterations += solved.iterations;
-  proxySolve += sw.lap();
+  result.times.iterations = sw.lap(); // the proxy's whole preview (its reconstruction included)
   if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
-  Eigen::MatrixX4d lambda;
-  if (based) {
-    const Eigen::MatrixX4d aligned = timesRight(solved.lambda, bestFactor(solved.lambda, baseLambda_, {}));
-    lambda = base + liftLambda(aligned - baseLambda_);
-  } else {
-    lambda = liftLambda(solved.lambda);
+  // The change the proxy sees, lifted: positions moved by the proxy's displacement, lambda by its change (the
+  // proxy's lambda aligned to its base first: an eigenvector is defined up to a quaternion factor).
+  result.positions = base_.fine + lift(solved.positions - base_.proxy);
+  const Eigen::MatrixX4d aligned = timesRight(solved.lambda, bestFactor(solved.lambda, base_.proxyLambda, {}));
+  result.lambda = base_.fineLambda + lift(aligned - base_.proxyLambda);
+  result.times.poisson = sw.lap();
+  if (options.computeQuality) {
+    result.qcPerFace = quasiConformalError(fine.mesh().V, result.positions, fine.mesh().F);
+    const QuasiConformalStats q = quasiConformalStats(result.qcPerFace, fineArea_);
+    result.qMean = q.mean;
+    result.qMax = q.max;
   }
-  const double lift = sw.lap();
-  result = fine.reconstruct(lambda, options);
-  if (!result.status.ok()) return result;
+  result.times.quality = sw.lap();
   result.preview = true;
   result.converged = false;
   result.eigenvalue = solved.eigenvalue;
   result.eigenResidual = solved.eigenResidual;
-  result.iterations = iterations;
-  result.times.assembly = transfer;
-  result.times.iterations = proxySolve + lift; // the proxy's whole solve, its factorisation included
+  result.iterations = solved.iterations;
   return result;
 }
 

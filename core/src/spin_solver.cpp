@@ -399,7 +399,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
     d.solvedRhoValid = true;
     ++d.solvedSerial;
     // The proxy's base for the next stroke's previews (one proxy solve, ~0.2 s at 50k faces), timed as iterations.
-    if (proxy_ && proxy_->rebase(*this, options, cancel)) result.times.iterations += sw.lap();
+    if (proxy_ && proxy_->rebase(*this, result.positions, options, cancel)) result.times.iterations += sw.lap();
   }
   if (result.status.ok() && !keep.ok()) result.status = keep; // NotConverged stays visible
   return result;

@@ -8,14 +8,13 @@
 // - for each fine vertex, the proxy face nearest to it and the barycentric coordinates there (lambda's lift);
 // - for each fine face, the proxy face nearest to its centroid (rho's transfer, by area).
 // Each preview: rho averaged by area onto the proxy's faces, the proxy's eigenproblem stepped with the proxy's
-// factor of the last solve (kProxyPreviewSteps preview steps; solved where it has none), and the fine surface
-// reconstructed with the fine mesh's pre-factored Laplacian (SpinSolver::reconstruct): no
-// factorisation of the fine E. The fine lambda is
-// - after a converged fine solve (lambda0 for rho0, SpinSolver::lastSolved): lambda0 plus the lifted change the
-//   proxy sees from rho0 to rho (the proxy's lambdas aligned to lambda0 at the proxy's vertices by the best
-//   quaternion factor). The proxy's error then scales with the change since the last solve, not with the
-//   whole deformation, and a preview of rho0 is the converged surface itself;
-// - before any fine solve: the proxy's lambda, lifted.
+// factor of the last solve (kProxyPreviewSteps preview steps; solved where it has none) and reconstructed on the
+// proxy, and the change the proxy sees lifted to the fine mesh: the fine surface of the last converged solve
+// (its base; the input before any) moved by the proxy's displacement since its own base, interpolated at each
+// fine vertex (lambda likewise, after aligning the proxy's lambda to its base by the best quaternion factor).
+// No fine factorisation and no fine Poisson solve: a preview costs the proxy's steps and O(F). Its error scales
+// with the change since the last solve, not with the whole deformation; a preview of the last solve's rho gives
+// that solve's surface back.
 // The converged fine solve still follows when the stroke ends. README, "Large meshes": its distance to the
 // converged surface and its cost.
 
@@ -60,14 +59,17 @@ public:
   /// lambda per fine vertex: the proxy's lambda interpolated at the vertex's nearest proxy point.
   Eigen::MatrixX4d liftLambda(const Eigen::MatrixX4d& proxyLambda) const;
 
-  /// The preview of rho on the fine mesh (see the header comment), reconstructed by `fine` (the fine mesh's
-  /// solver). preview = true, converged = false; eigenvalue, residual and iterations are the proxy's.
-  SpinResult preview(SpinSolver& fine, const Eigen::VectorXd& fineRho, const SpinOptions& options,
+  /// The preview of rho on the fine mesh (see the header comment); `fine` is the fine mesh's solver (its last
+  /// solve is the base once rebase() saw it). preview = true, converged = false; eigenvalue, residual and
+  /// iterations are the proxy's; the Poisson residuals are not computed (0).
+  SpinResult preview(const SpinSolver& fine, const Eigen::VectorXd& fineRho, const SpinOptions& options,
                      const CancelToken& cancel);
 
-  /// Solves the proxy for the rho of the fine solver's last solve (its base; SpinSolver::solve calls this at
-  /// its end, so a stroke's first preview needs one proxy solve, not two). False when there is no such solve.
-  bool rebase(const SpinSolver& fine, const SpinOptions& options, const CancelToken& cancel);
+  /// Makes the fine solver's last solve (its lambda and rho, and finePositions, its surface) the base of the
+  /// next previews: one proxy solve of that rho (SpinSolver::solve calls this at its end). False when there is
+  /// no such solve or the proxy's solve failed (the previews then start from the input).
+  bool rebase(const SpinSolver& fine, const Eigen::MatrixX3d& finePositions, const SpinOptions& options,
+              const CancelToken& cancel);
 
 private:
   Status build(const TriMesh& fine, int targetFaces, const CancelToken& cancel);
@@ -82,10 +84,15 @@ private:
   Eigen::VectorXd mappedArea_;     // #proxy F: the fine area mapped onto each proxy face
   std::vector<int> emptyFallback_; // #proxy F: a fine face at a corner, used where mappedArea_ is 0
   double buildSeconds_ = 0;
-  // The proxy's lambda for the fine solver's last solve (its serial), aligned to the fine lambda.
-  Eigen::MatrixX4d baseLambda_;
-  std::uint64_t baseSerial_ = 0;
-  bool haveBase_ = false;
+  // What the previews' change is measured from: the fine solver's last solve and the proxy's solve of its rho.
+  struct Base {
+    Eigen::MatrixX3d fine, proxy;             // the surfaces
+    Eigen::MatrixX4d fineLambda, proxyLambda; // the proxy's aligned to the fine one at the proxy's vertices
+    std::uint64_t serial = 0;                 // SpinSolver::lastSolved's
+    Placement placement = Placement::Original;
+    bool valid = false; // false: the input (rho = 0), set up by each preview
+  } base_;
+  Eigen::MatrixXd lift(const Eigen::MatrixXd& perProxyVertex) const;
 };
 
 } // namespace spin
