@@ -437,6 +437,7 @@ int SpinSolver::prepareProxyPreview(int minFaces, int targetFaces, const CancelT
     for (Parts::Part& part : parts_->parts) {
       if (!part.solver) continue;
       const int k = part.solver->prepareProxyPreview(minFaces, targetFaces, cancel);
+      d_->setupTimes.proxy += part.solver->setupTimes().proxy;
       if (k < 0) return -1;
       n += k;
     }
@@ -444,7 +445,9 @@ int SpinSolver::prepareProxyPreview(int minFaces, int targetFaces, const CancelT
   }
   if (proxy_) return proxy_->status().ok() ? 1 : 0;
   if (d_->mesh->nFaces() < minFaces) return 0;
+  Stopwatch sw;
   auto proxy = std::make_unique<ProxyPreview>(*d_->mesh, targetFaces, cancel);
+  d_->setupTimes.proxy = sw.lap();
   if (proxy->status().code == StatusCode::Cancelled) return -1;
   proxy_ = std::move(proxy); // kept when it failed, so it is not tried again
   return proxy_->status().ok() ? 1 : 0;

@@ -343,6 +343,36 @@ TEST(SolverWorker, DestructorWithARunningJobReturnsPromptly) {
 // Issue 13: Esc during "setting up..." did nothing for the whole set-up (41 s at 800k faces). The set-up runs on
 // its own thread and polls the cancel token between its stages, so the worker is free at once and the next
 // request (another mesh here) is not held up by the abandoned set-up, which stops at its next stage.
+// With a proxy size set, the set-up builds the proxy and previews come from it: near the converged surface of
+// their rho, from the last converged solve.
+TEST(SolverWorker, PreviewJobsOfALargeMeshUseItsProxy) {
+  auto mesh = cubeSphereMesh(32); // 12,288 faces, "large" for this worker
+  SolverWorker worker;
+  worker.setProxyPreview(10000, 3000);
+  worker.submit(makeJob(mesh, 1, 2.0));
+  std::optional<SolveOutcome> o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  ASSERT_TRUE(o->result.status.ok()) << o->result.status.message;
+  EXPECT_GT(o->setupTimes.proxy, 0.0);
+  const Eigen::MatrixX3d before = o->result.positions;
+
+  SolveJob preview = makeJob(mesh, 1, 2.4);
+  preview.preview = true;
+  worker.submit(std::move(preview));
+  o = waitForOutcome(worker);
+  ASSERT_TRUE(o.has_value());
+  ASSERT_TRUE(o->result.status.ok()) << o->result.status.message;
+  EXPECT_TRUE(o->result.preview);
+  EXPECT_EQ(o->result.poissonResidual, 0.0); // no fine Poisson solve: the proxy's displacement, lifted
+  SpinSolver direct(mesh);
+  const SpinResult converged = direct.solve(makeJob(mesh, 1, 2.4).rho, SpinOptions());
+  ASSERT_TRUE(converged.converged);
+  const double change = (converged.positions - before).rowwise().norm().mean();
+  const double off = (converged.positions - o->result.positions).rowwise().norm().mean();
+  EXPECT_GT(change, 1e-3);
+  EXPECT_LT(off, 0.2 * change) << "change " << change << " off " << off;
+}
+
 TEST(SolverWorker, CancellingDuringSetupReturnsWithinASecond) {
   auto big = cubeSphereMesh(192); // 221k vertices: a set-up of about 3 s here, longer under the sanitizers
   SolverWorker worker;

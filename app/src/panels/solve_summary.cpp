@@ -60,6 +60,7 @@ void drawSolveSummary(const SolveSummary& summary, bool detailed) {
     row("  ordering", format("%.3f", s.ordering));
     row("  analysis", format("%.3f", s.analysis));
     row("  Laplacian", format("%.3f", s.laplacian));
+    if (s.proxy > 0) row("  preview proxy", format("%.3f", s.proxy));
   }
   ImGui::EndTable();
 }

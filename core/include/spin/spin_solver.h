@@ -112,10 +112,11 @@ private:
 
 /// Seconds spent per mesh, once: E's pattern and the Laplacian, the fill-reducing ordering of the vertex graph
 /// (nested dissection, with the Laplacian's symbolic analysis), E's symbolic analysis in that order expanded to
-/// 2x2 blocks, and the Laplacian's numeric factor.
+/// 2x2 blocks, and the Laplacian's numeric factor; and the proxy for previews, when one was prepared
+/// (prepareProxyPreview).
 struct SetupTimes {
-  double pattern = 0, ordering = 0, analysis = 0, laplacian = 0;
-  double total() const { return pattern + ordering + analysis + laplacian; }
+  double pattern = 0, ordering = 0, analysis = 0, laplacian = 0, proxy = 0;
+  double total() const { return pattern + ordering + analysis + laplacian + proxy; }
 };
 /// Seconds spent per rho.
 struct UpdateTimes {
