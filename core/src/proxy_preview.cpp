@@ -196,7 +196,7 @@ bool ProxyPreview::rebase(const SpinSolver& fine, const Eigen::MatrixX3d& finePo
   return true;
 }
 
-SpinResult ProxyPreview::preview(const SpinSolver& fine, const Eigen::VectorXd& fineRho, const SpinOptions& options,
+SpinResult ProxyPreview::preview(SpinSolver& fine, const Eigen::VectorXd& fineRho, const SpinOptions& options,
                                  const CancelToken& cancel) {
   SpinResult result;
   if (!status_.ok()) return result.status = status_, result;
@@ -209,15 +209,7 @@ SpinResult ProxyPreview::preview(const SpinSolver& fine, const Eigen::VectorXd& 
   std::uint64_t serial = 0;
   const bool based = base_.valid && base_.placement == options.placement && fine.lastSolved(unused, rho0, serial) &&
                      serial == base_.serial;
-  if (!based) {
-    base_.valid = false;
-    base_.fine = identityResult(fine.mesh(), options).positions;
-    base_.proxy = identityResult(*proxy_, options).positions;
-    base_.fineLambda = Eigen::MatrixX4d::Zero(fine.mesh().nVertices(), 4);
-    base_.fineLambda.col(0).setOnes();
-    base_.proxyLambda = Eigen::MatrixX4d::Zero(proxy_->nVertices(), 4);
-    base_.proxyLambda.col(0).setOnes();
-  }
+  if (!based) base_.valid = false;
   const Eigen::VectorXd rho = transferRho(fineRho);
   result.times.assembly = sw.lap();
   // Steps with the proxy's factor of its base (rebase()'s solve); a solve where there is none yet.
@@ -225,13 +217,24 @@ SpinResult ProxyPreview::preview(const SpinSolver& fine, const Eigen::VectorXd& 
   if (!solved.status.ok()) return result.status = solved.status, result;
   result.times.iterations = sw.lap(); // the proxy's whole preview (its reconstruction included)
   if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
-  // The change the proxy sees, lifted: positions moved by the proxy's displacement, lambda by its change (the
-  // proxy's lambda aligned to its base first: an eigenvector is defined up to a quaternion factor).
-  result.positions = base_.fine + lift(solved.positions - base_.proxy);
-  const Eigen::MatrixX4d aligned = timesRight(solved.lambda, bestFactor(solved.lambda, base_.proxyLambda, {}));
-  result.lambda = base_.fineLambda + lift(aligned - base_.proxyLambda);
-  result.times.poisson = sw.lap();
-  if (options.computeQuality) {
+  if (!based) {
+    // No base: the whole deformation is the proxy's. Its displacement, lifted, would show the proxy's edges as
+    // creases (the kinks of a piecewise linear field), so its lambda is lifted and integrated on the fine mesh
+    // (the fine Poisson solve with the pre-factored Laplacian: 0.25 s at a million faces).
+    const double proxyTime = result.times.iterations, transfer = result.times.assembly;
+    result = fine.reconstruct(liftLambda(solved.lambda), options);
+    if (!result.status.ok()) return result;
+    result.times.assembly = transfer;
+    result.times.iterations = proxyTime;
+  } else {
+    // The change since the base, lifted: positions moved by the proxy's displacement, lambda by its change (the
+    // proxy's lambda aligned to its base first: an eigenvector is defined up to a quaternion factor).
+    result.positions = base_.fine + lift(solved.positions - base_.proxy);
+    const Eigen::MatrixX4d aligned = timesRight(solved.lambda, bestFactor(solved.lambda, base_.proxyLambda, {}));
+    result.lambda = base_.fineLambda + lift(aligned - base_.proxyLambda);
+    result.times.poisson = sw.lap();
+  }
+  if (based && options.computeQuality) {
     result.qcPerFace = quasiConformalError(fine.mesh().V, result.positions, fine.mesh().F);
     const QuasiConformalStats q = quasiConformalStats(result.qcPerFace, fineArea_);
     result.qMean = q.mean;

@@ -107,7 +107,7 @@ TEST(ProxyPreview, APreviewOnTheProxyLandsNearTheConvergedSurfaceAndNearerWithAF
     ASSERT_TRUE(preview.status.ok()) << preview.status.message;
     EXPECT_TRUE(preview.preview);
     EXPECT_EQ(factorizationCount() - factorizations, 1u); // the proxy's E only: nothing fine
-    EXPECT_LT(preview.qMean, 1.1); // the lifted displacement stays nearly conformal (converged: 1.013)
+    EXPECT_LT(preview.qMean, 1.05); // the lifted lambda, integrated, stays nearly conformal (converged: 1.013)
     off[i] = relativeDistance(converged.positions, preview.positions);
     std::printf("proxy of %d faces: the bump moved %.4f, the preview is %.5f off (%.1f %%), Q mean %.4f\n", sizes[i],
                 moved, off[i], 100 * off[i] / moved, preview.qMean);

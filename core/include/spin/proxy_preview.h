@@ -9,12 +9,15 @@
 // - for each fine face, the proxy face nearest to its centroid (rho's transfer, by area).
 // Each preview: rho averaged by area onto the proxy's faces, the proxy's eigenproblem stepped with the proxy's
 // factor of the last solve (kProxyPreviewSteps preview steps; solved where it has none) and reconstructed on the
-// proxy, and the change the proxy sees lifted to the fine mesh: the fine surface of the last converged solve
-// (its base; the input before any) moved by the proxy's displacement since its own base, interpolated at each
-// fine vertex (lambda likewise, after aligning the proxy's lambda to its base by the best quaternion factor).
-// No fine factorisation and no fine Poisson solve: a preview costs the proxy's steps and O(F). Its error scales
-// with the change since the last solve, not with the whole deformation; a preview of the last solve's rho gives
-// that solve's surface back.
+// proxy, and the change the proxy sees lifted to the fine mesh:
+// - after a converged fine solve (its base): the fine surface of that solve moved by the proxy's displacement
+//   since its own solve of the base's rho, interpolated at each fine vertex (lambda likewise, after aligning the
+//   proxy's lambda to its base by the best quaternion factor). No fine factorisation and no fine Poisson solve:
+//   the proxy's steps and O(F). The error scales with the change since the last solve, not with the whole
+//   deformation; a preview of the last solve's rho gives that solve's surface back;
+// - before any fine solve: the proxy's lambda, interpolated, and the fine surface integrated from it with the
+//   fine mesh's pre-factored Laplacian (SpinSolver::reconstruct); a lifted displacement would show the proxy's
+//   edges as creases when it is the whole deformation.
 // The converged fine solve still follows when the stroke ends. README, "Large meshes": its distance to the
 // converged surface and its cost.
 
@@ -61,8 +64,8 @@ public:
 
   /// The preview of rho on the fine mesh (see the header comment); `fine` is the fine mesh's solver (its last
   /// solve is the base once rebase() saw it). preview = true, converged = false; eigenvalue, residual and
-  /// iterations are the proxy's; the Poisson residuals are not computed (0).
-  SpinResult preview(const SpinSolver& fine, const Eigen::VectorXd& fineRho, const SpinOptions& options,
+  /// iterations are the proxy's; from a base, the Poisson residuals are not computed (0).
+  SpinResult preview(SpinSolver& fine, const Eigen::VectorXd& fineRho, const SpinOptions& options,
                      const CancelToken& cancel);
 
   /// Makes the fine solver's last solve (its lambda and rho, and finePositions, its surface) the base of the
@@ -90,7 +93,7 @@ private:
     Eigen::MatrixX4d fineLambda, proxyLambda; // the proxy's aligned to the fine one at the proxy's vertices
     std::uint64_t serial = 0;                 // SpinSolver::lastSolved's
     Placement placement = Placement::Original;
-    bool valid = false; // false: the input (rho = 0), set up by each preview
+    bool valid = false;
   } base_;
   Eigen::MatrixXd lift(const Eigen::MatrixXd& perProxyVertex) const;
 };
