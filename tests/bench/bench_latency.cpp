@@ -70,7 +70,9 @@ void show(Studio& s, const SolveOutcome& o, bool uploadRho = true) {
   glFinish();
 }
 
-// A cube sphere of 12 N^2 faces, set up as the editor has it after opening: the worker has solved once.
+void dab(Studio& s);
+
+// A cube sphere of 12 N^2 faces, set up as the editor has it after a first stroke: the worker has solved once.
 Studio& studio(int N) {
   static std::map<int, std::unique_ptr<Studio>> studios;
   auto& s = studios[N];
@@ -90,6 +92,9 @@ Studio& studio(int N) {
     if (!s->renderer) std::abort();
     s->renderer->setMesh(*mesh);
     s->camera.frame({0, 0, 0}, 1.0f);
+    // A first stroke's converged solve (rho = 0 would be answered without a set-up): the set-up and the base of
+    // the previews of a large mesh's proxy are made.
+    dab(*s);
     SolveJob job = makeJob(s->mesh, s->rho, false);
     show(*s, waitFor(s->worker, s->worker.submit(job)));
   }
@@ -117,7 +122,8 @@ void counters(benchmark::State& state, std::vector<double> t, const Studio& s) {
   state.counters["faces"] = s.mesh->nFaces();
 }
 
-// Dab -> preview (previous factor, 2 steps; rho uploaded meanwhile, as the editor does) -> surface on screen.
+// Dab -> preview (below kProxyPreviewMinFaces the previous factor, 2 steps; above, the proxy's, 4 steps; rho
+// uploaded meanwhile, as the editor does) -> surface on screen.
 void BM_DabToScreen(benchmark::State& state) {
   Studio& s = studio(static_cast<int>(state.range(0)));
   std::vector<double> times;
