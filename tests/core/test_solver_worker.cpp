@@ -252,23 +252,27 @@ TEST(SolverWorker, FailuresComeBackAsOutcomes) {
   EXPECT_TRUE(o->result.status.ok()) << o->result.status.message;
 }
 
+/// A converged solve of the bump at amplitude a0, then a preview at a1: both outcomes (nullopt where none came).
+std::pair<std::optional<SolveOutcome>, std::optional<SolveOutcome>>
+solveThenPreview(SolverWorker& worker, const std::shared_ptr<TriMesh>& mesh, double a0, double a1) {
+  worker.submit(makeJob(mesh, 1, a0));
+  std::optional<SolveOutcome> solved = waitForOutcome(worker);
+  SolveJob preview = makeJob(mesh, 1, a1);
+  preview.preview = true;
+  worker.submit(std::move(preview));
+  return {std::move(solved), waitForOutcome(worker)};
+}
+
 TEST(SolverWorker, PreviewJobsUseThePreviousFactor) {
   auto mesh = test::sphereMesh(4);
   SolverWorker worker;
-  worker.submit(makeJob(mesh, 1, 2.0));
-  std::optional<SolveOutcome> o = waitForOutcome(worker);
-  ASSERT_TRUE(o.has_value());
-  ASSERT_TRUE(o->result.status.ok());
-  EXPECT_FALSE(o->result.preview);
-
-  SolveJob preview = makeJob(mesh, 1, 2.2);
-  preview.preview = true;
-  worker.submit(std::move(preview));
-  o = waitForOutcome(worker);
-  ASSERT_TRUE(o.has_value());
-  ASSERT_TRUE(o->result.status.ok()) << o->result.status.message;
-  EXPECT_TRUE(o->result.preview);
-  EXPECT_EQ(o->result.positions.rows(), mesh->nVertices());
+  const auto [solved, preview] = solveThenPreview(worker, mesh, 2.0, 2.2);
+  ASSERT_TRUE(solved && preview);
+  ASSERT_TRUE(solved->result.status.ok());
+  EXPECT_FALSE(solved->result.preview);
+  ASSERT_TRUE(preview->result.status.ok()) << preview->result.status.message;
+  EXPECT_TRUE(preview->result.preview);
+  EXPECT_EQ(preview->result.positions.rows(), mesh->nVertices());
 }
 
 TEST(SolverWorker, ProgressShowsTheRunningJob) {
@@ -349,18 +353,11 @@ TEST(SolverWorker, PreviewJobsOfALargeMeshUseItsProxy) {
   auto mesh = cubeSphereMesh(32); // 12,288 faces, "large" for this worker
   SolverWorker worker;
   worker.setProxyPreview(10000, 3000);
-  worker.submit(makeJob(mesh, 1, 2.0));
-  std::optional<SolveOutcome> o = waitForOutcome(worker);
-  ASSERT_TRUE(o.has_value());
-  ASSERT_TRUE(o->result.status.ok()) << o->result.status.message;
-  EXPECT_GT(o->setupTimes.proxy, 0.0);
-  const Eigen::MatrixX3d before = o->result.positions;
-
-  SolveJob preview = makeJob(mesh, 1, 2.4);
-  preview.preview = true;
-  worker.submit(std::move(preview));
-  o = waitForOutcome(worker);
-  ASSERT_TRUE(o.has_value());
+  const auto [solved, o] = solveThenPreview(worker, mesh, 2.0, 2.4);
+  ASSERT_TRUE(solved && o);
+  ASSERT_TRUE(solved->result.status.ok()) << solved->result.status.message;
+  EXPECT_GT(solved->setupTimes.proxy, 0.0);
+  const Eigen::MatrixX3d& before = solved->result.positions;
   ASSERT_TRUE(o->result.status.ok()) << o->result.status.message;
   EXPECT_TRUE(o->result.preview);
   EXPECT_EQ(o->result.poissonResidual, 0.0); // no fine Poisson solve: the proxy's displacement, lifted
