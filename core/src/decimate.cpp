@@ -40,7 +40,6 @@ public:
 
   int facesLeft() const { return left_; }
   bool gone(int v) const { return gone_[v] != 0; }
-  const std::vector<int>& removed() const { return removed_; }
 
   double length2(int a, int b) const { return (mesh_.V.row(a) - mesh_.V.row(b)).squaredNorm(); }
 
@@ -119,7 +118,6 @@ public:
     around_[u].clear();
     around_[u].shrink_to_fit();
     gone_[u] = 1;
-    removed_.push_back(u);
     left_ -= 2;
     for (int w : nu_)
       if (w != v) heap.push({length2(v, w), v, w});
@@ -169,7 +167,7 @@ private:
   std::vector<std::array<int, 3>> faces_;
   std::vector<char> alive_, gone_;
   std::vector<std::vector<int>> around_; // the live faces at each vertex
-  std::vector<int> nu_, nv_, removed_;
+  std::vector<int> nu_, nv_;
   int left_ = 0;
 };
 
@@ -202,7 +200,6 @@ Status decimate(const TriMesh& mesh, int targetFaces, Decimation& out, const Can
     if (c.facesLeft() == before) break;
   }
   out.F = c.result();
-  out.removed = c.removed();
   return Status::success();
 }
 

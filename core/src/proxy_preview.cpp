@@ -28,7 +28,6 @@ ProxyPreview::ProxyPreview(const TriMesh& fine, int targetFaces, const CancelTok
 }
 
 Status ProxyPreview::build(const TriMesh& fine, int targetFaces, const CancelToken& cancel) {
-  Stopwatch sw;
   const int nV = fine.nVertices(), nF = fine.nFaces();
   if (!fine.solvable() || fine.nComponents != 1) {
     return Status::invalid("the proxy preview needs one connected, solvable surface");
@@ -106,7 +105,6 @@ Status ProxyPreview::build(const TriMesh& fine, int targetFaces, const CancelTok
   solver_ = std::make_unique<SpinSolver>(proxy_, cancel);
   if (!solver_->setupStatus().ok())
     return Status::fail(solver_->setupStatus().code, "the proxy's set-up failed: " + solver_->setupStatus().message);
-  buildSeconds_ = sw.lap();
   return Status::success();
 }
 
@@ -204,11 +202,8 @@ SpinResult ProxyPreview::preview(SpinSolver& fine, const Eigen::VectorXd& fineRh
     return result.status = Status::invalid("rho needs one finite value per face"), result;
   Stopwatch sw;
   // The base: the last fine solve's, when this proxy was rebased after it; else the input (rho = 0).
-  Eigen::MatrixX4d unused;
-  const Eigen::VectorXd* rho0 = nullptr;
-  std::uint64_t serial = 0;
-  const bool based = base_.valid && base_.placement == options.placement && fine.lastSolved(unused, rho0, serial) &&
-                     serial == base_.serial;
+  const std::uint64_t serial = fine.lastSolvedSerial(); // not lastSolved(): no copy of lambda per preview
+  const bool based = base_.valid && base_.placement == options.placement && serial != 0 && serial == base_.serial;
   if (!based) base_.valid = false;
   const Eigen::VectorXd rho = transferRho(fineRho);
   result.times.assembly = sw.lap();
@@ -247,6 +242,51 @@ SpinResult ProxyPreview::preview(SpinSolver& fine, const Eigen::VectorXd& fineRh
   result.eigenResidual = solved.eigenResidual;
   result.iterations = solved.iterations;
   return result;
+}
+
+// === SpinSolver's side of the proxy (here, to keep spin_solver.cpp to the solve itself)
+
+bool SpinSolver::lastSolved(Eigen::MatrixX4d& lambda, const Eigen::VectorXd*& rho, std::uint64_t& serial) const {
+  if (parts_ || !d_->haveLambda || !d_->solvedRhoValid) return false;
+  lambda = fromComplexForm(d_->lastLambda);
+  rho = &d_->solvedRho;
+  serial = d_->solvedSerial;
+  return true;
+}
+
+int SpinSolver::prepareProxyPreview(int minFaces, int targetFaces, const CancelToken& cancel) {
+  if (!d_->setup.ok()) return 0;
+  if (parts_) {
+    int n = 0;
+    for (Parts::Part& part : parts_->parts) {
+      if (!part.solver) continue;
+      const int k = part.solver->prepareProxyPreview(minFaces, targetFaces, cancel);
+      d_->setupTimes.proxy += part.solver->setupTimes().proxy;
+      if (k < 0) return -1;
+      n += k;
+    }
+    return n;
+  }
+  if (proxy_) return proxy_->status().ok() ? 1 : 0;
+  if (d_->mesh->nFaces() < minFaces) return 0;
+  Stopwatch sw;
+  auto proxy = std::make_unique<ProxyPreview>(*d_->mesh, targetFaces, cancel);
+  d_->setupTimes.proxy = sw.lap();
+  if (proxy->status().code == StatusCode::Cancelled) return -1;
+  proxy_ = std::move(proxy); // kept when it failed, so it is not tried again
+  return proxy_->status().ok() ? 1 : 0;
+}
+
+int SpinSolver::proxyPreviewParts() const {
+  if (!parts_) return proxy_ && proxy_->status().ok() ? 1 : 0;
+  int n = 0;
+  for (const Parts::Part& part : parts_->parts)
+    if (part.solver) n += part.solver->proxyPreviewParts();
+  return n;
+}
+
+std::uint64_t SpinSolver::lastSolvedSerial() const {
+  return parts_ || !d_->haveLambda || !d_->solvedRhoValid ? 0 : d_->solvedSerial;
 }
 
 } // namespace spin

@@ -405,14 +405,6 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
   return result;
 }
 
-bool SpinSolver::lastSolved(Eigen::MatrixX4d& lambda, const Eigen::VectorXd*& rho, std::uint64_t& serial) const {
-  if (parts_ || !d_->haveLambda || !d_->solvedRhoValid) return false;
-  lambda = fromComplexForm(d_->lastLambda);
-  rho = &d_->solvedRho;
-  serial = d_->solvedSerial;
-  return true;
-}
-
 SpinResult SpinSolver::reconstruct(const Eigen::MatrixX4d& lambda, const SpinOptions& options) {
   if (parts_) return reconstructParts(lambda, options);
   Internals& d = *d_;
@@ -428,37 +420,6 @@ SpinResult SpinSolver::reconstruct(const Eigen::MatrixX4d& lambda, const SpinOpt
   d.lastLambda = keep;
   d.solvedRhoValid = solved;
   return result;
-}
-
-int SpinSolver::prepareProxyPreview(int minFaces, int targetFaces, const CancelToken& cancel) {
-  if (!d_->setup.ok()) return 0;
-  if (parts_) {
-    int n = 0;
-    for (Parts::Part& part : parts_->parts) {
-      if (!part.solver) continue;
-      const int k = part.solver->prepareProxyPreview(minFaces, targetFaces, cancel);
-      d_->setupTimes.proxy += part.solver->setupTimes().proxy;
-      if (k < 0) return -1;
-      n += k;
-    }
-    return n;
-  }
-  if (proxy_) return proxy_->status().ok() ? 1 : 0;
-  if (d_->mesh->nFaces() < minFaces) return 0;
-  Stopwatch sw;
-  auto proxy = std::make_unique<ProxyPreview>(*d_->mesh, targetFaces, cancel);
-  d_->setupTimes.proxy = sw.lap();
-  if (proxy->status().code == StatusCode::Cancelled) return -1;
-  proxy_ = std::move(proxy); // kept when it failed, so it is not tried again
-  return proxy_->status().ok() ? 1 : 0;
-}
-
-int SpinSolver::proxyPreviewParts() const {
-  if (!parts_) return proxy_ && proxy_->status().ok() ? 1 : 0;
-  int n = 0;
-  for (const Parts::Part& part : parts_->parts)
-    if (part.solver) n += part.solver->proxyPreviewParts();
-  return n;
 }
 
 SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel) {

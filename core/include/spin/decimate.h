@@ -23,8 +23,7 @@
 namespace spin {
 
 struct Decimation {
-  Eigen::MatrixX3i F;       // the kept triangles, in the input's vertex numbers, counter-clockwise as before
-  std::vector<int> removed; // the vertices merged away, in collapse order
+  Eigen::MatrixX3i F; // the kept triangles, in the input's vertex numbers, counter-clockwise as before
 };
 
 /// Collapses edges of `mesh` (one solvable surface) until about targetFaces triangles are left.

@@ -54,7 +54,6 @@ public:
 
   const Status& status() const { return status_; }
   const TriMesh& proxy() const { return *proxy_; }
-  double buildSeconds() const { return buildSeconds_; }
 
   /// rho per proxy face: the area-weighted mean of the fine faces whose centroids are nearest to it (a proxy
   /// face that none is nearest to takes the rho of a fine face at one of its corners).
@@ -86,7 +85,6 @@ private:
   Eigen::VectorXd fineArea_;       // #fine F
   Eigen::VectorXd mappedArea_;     // #proxy F: the fine area mapped onto each proxy face
   std::vector<int> emptyFallback_; // #proxy F: a fine face at a corner, used where mappedArea_ is 0
-  double buildSeconds_ = 0;
   // What the previews' change is measured from: the fine solver's last solve and the proxy's solve of its rho.
   struct Base {
     Eigen::MatrixX3d fine, proxy;             // the surfaces

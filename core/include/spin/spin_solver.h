@@ -222,6 +222,8 @@ public:
   /// every such solve. False when there is none, or when a preview or a reconstruction moved the warm start
   /// since (the proxy preview's base, proxy_preview.h). One part only (false for a mesh of several).
   bool lastSolved(Eigen::MatrixX4d& lambda, const Eigen::VectorXd*& rho, std::uint64_t& serial) const;
+  /// lastSolved()'s serial without its lambda (0: none).
+  std::uint64_t lastSolvedSerial() const;
 
   /// Forgets the previous lambda (the next solve starts from lambda = 1).
   void resetWarmStart();
