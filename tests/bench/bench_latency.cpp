@@ -127,7 +127,7 @@ void counters(benchmark::State& state, std::vector<double> t, const Studio& s) {
 void BM_DabToScreen(benchmark::State& state) {
   Studio& s = studio(static_cast<int>(state.range(0)));
   std::vector<double> times;
-  double solve = 0, screen = 0;
+  double solve = 0, screen = 0, steps = 0, lift = 0, quality = 0;
   for (auto _ : state) {
     dab(s);
     const auto t0 = Clock::now(); // the dab has ended
@@ -140,6 +140,9 @@ void BM_DabToScreen(benchmark::State& state) {
     show(s, o, false);
     const double t = seconds(t0);
     solve += o.seconds;
+    steps += o.result.times.assembly + o.result.times.iterations;
+    lift += o.result.times.poisson;
+    quality += o.result.times.quality;
     screen += seconds(t1);
     times.push_back(t);
     state.SetIterationTime(t);
@@ -147,6 +150,10 @@ void BM_DabToScreen(benchmark::State& state) {
   counters(state, times, s);
   state.counters["solve_ms"] = 1e3 * solve / static_cast<double>(times.size());   // in the worker
   state.counters["screen_ms"] = 1e3 * screen / static_cast<double>(times.size()); // upload and frame
+  // The worker's time split: rho moved and the eigen steps; the surface (lift or Poisson); the quality.
+  state.counters["steps_ms"] = 1e3 * steps / static_cast<double>(times.size());
+  state.counters["surface_ms"] = 1e3 * lift / static_cast<double>(times.size());
+  state.counters["quality_ms"] = 1e3 * quality / static_cast<double>(times.size());
 }
 
 // The end of a stroke -> the converged solve (new factorisation, iterations to 1e-10) -> surface on screen.

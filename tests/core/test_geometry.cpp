@@ -47,6 +47,45 @@ TEST(Geometry, QuasiConformalErrorOfKnownMaps) {
   EXPECT_NEAR(st.max, 3.0, 1e-12);
 }
 
+// Against an independent reference: the singular values of the affine map, from Eigen's SVD of the 3x2 matrix
+// taking each triangle's edges in an orthonormal frame of its plane to the deformed edges (in 3D), on random
+// triangles of every shape (slivers, flips and collapses included).
+TEST(Geometry, QuasiConformalErrorMatchesTheSvdOfEachTrianglesMap) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const int count = 2000;
+  Eigen::MatrixX3d V(3 * count, 3), W(3 * count, 3);
+  Eigen::MatrixX3i F(count, 3);
+  for (int f = 0; f < count; ++f) {
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 3; ++k) V(3 * f + c, k) = n(rng), W(3 * f + c, k) = n(rng);
+    if (f % 10 == 1) W.row(3 * f + 2) = 0.5 * (W.row(3 * f) + W.row(3 * f + 1)) + 1e-3 * W.row(3 * f + 2); // sliver
+    if (f % 10 == 2) W.row(3 * f + 2) = 2 * W.row(3 * f + 1) - W.row(3 * f);                               // collapsed
+    if (f % 10 == 3) W.block(3 * f, 0, 3, 3) = -0.3 * V.block(3 * f, 0, 3, 3);                             // similarity
+    F.row(f) << 3 * f, 3 * f + 1, 3 * f + 2;
+  }
+  const Eigen::VectorXd q = quasiConformalError(V, W, F);
+  for (int f = 0; f < count; ++f) {
+    const Eigen::Vector3d e1 = (V.row(3 * f + 1) - V.row(3 * f)).transpose();
+    const Eigen::Vector3d e2 = (V.row(3 * f + 2) - V.row(3 * f)).transpose();
+    const Eigen::Vector3d x = e1.normalized(), y = (e2 - e2.dot(x) * x).normalized();
+    Eigen::Matrix2d S;
+    S << e1.dot(x), e2.dot(x), e1.dot(y), e2.dot(y);
+    Eigen::Matrix<double, 3, 2> D;
+    D.col(0) = (W.row(3 * f + 1) - W.row(3 * f)).transpose();
+    D.col(1) = (W.row(3 * f + 2) - W.row(3 * f)).transpose();
+    const Eigen::Vector2d sv = Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>>(D * S.inverse()).singularValues();
+    if (f % 10 == 2) {
+      EXPECT_TRUE(std::isinf(q[f]) || q[f] > 1e12) << "face " << f << ": " << q[f];
+    } else {
+      EXPECT_NEAR(q[f], sv[0] / sv[1], 1e-9 * sv[0] / sv[1]) << "face " << f;
+    }
+    if (f % 10 == 3) {
+      EXPECT_NEAR(q[f], 1.0, 1e-12) << "face " << f;
+    }
+  }
+}
+
 TEST(Geometry, BestSimilarityRecoversAKnownSimilarity) {
   auto mesh = test::sphereMesh(3);
   Similarity s;
