@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -110,43 +111,91 @@ Status writeObjImpl(const std::string& path, const ObjModel& model, const std::v
   });
 }
 
+// Lines of numbers through a small buffer: std::to_chars writes the shortest text that reads back as the same
+// double (a round trip as exact as %.17g, and shorter), several times faster than fprintf's %.17g, which took
+// 2.2 s for a 1.8M-face mesh's vertex, normal and face lines.
+class LineWriter {
+public:
+  explicit LineWriter(std::FILE* o) : o_(o) {}
+  ~LineWriter() { flush(); }
+  LineWriter(const LineWriter&) = delete;
+  LineWriter& operator=(const LineWriter&) = delete;
+  LineWriter& text(const char* s) {
+    for (; *s; ++s) room(), *p_++ = *s;
+    return *this;
+  }
+  LineWriter& number(double x) { // shortest round trip
+    room();
+    *p_++ = ' ';
+    p_ = std::to_chars(p_, end_, x).ptr;
+    return *this;
+  }
+  LineWriter& number(double x, int precision) { // as %.{precision}g
+    room();
+    *p_++ = ' ';
+    p_ = std::to_chars(p_, end_, x, std::chars_format::general, precision).ptr;
+    return *this;
+  }
+  LineWriter& integer(int i) {
+    room();
+    p_ = std::to_chars(p_, end_, i).ptr;
+    return *this;
+  }
+  LineWriter& end() { return text("\n"); }
+  void flush() {
+    if (p_ != buffer_) std::fwrite(buffer_, 1, static_cast<size_t>(p_ - buffer_), o_);
+    p_ = buffer_;
+  }
+
+private:
+  void room() { // every write above needs at most 32 characters (a double's shortest form is 24)
+    if (end_ - p_ < 64) flush();
+  }
+  std::FILE* o_;
+  char buffer_[1 << 16];
+  char* p_ = buffer_;
+  char* const end_ = buffer_ + sizeof buffer_;
+};
+
 void writeBody(std::FILE* o, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions,
                const std::vector<Eigen::Vector3d>& normals, const std::vector<std::string>& mtllibs) {
+  LineWriter line(o); // holds nothing before the vertex lines, so the header's fprintf lines come first
   const std::string& origin = model.originPath.empty() ? model.sourcePath : model.originPath;
   std::fprintf(o, "# Written by SpinPaint%s%s\n", origin.empty() ? "" : " from ",
                origin.empty() ? "" : fs::path(origin).filename().string().c_str());
   std::fprintf(o, "# %zu vertices, %d faces\n", positions.size(), model.nPolygons());
-  for (const std::string& line : model.headerComments) std::fprintf(o, "# %s\n", line.c_str());
+  for (const std::string& comment : model.headerComments) std::fprintf(o, "# %s\n", comment.c_str());
   for (const std::string& name : mtllibs) std::fprintf(o, "mtllib %s\n", escapeMtllib(name).c_str());
-  for (const Eigen::Vector3d& v : positions) std::fprintf(o, "v %.17g %.17g %.17g\n", v.x(), v.y(), v.z());
-  for (const Eigen::Vector2d& t : model.texcoords) std::fprintf(o, "vt %.17g %.17g\n", t.x(), t.y());
+  for (const Eigen::Vector3d& v : positions) line.text("v").number(v.x()).number(v.y()).number(v.z()).end();
+  for (const Eigen::Vector2d& t : model.texcoords) line.text("vt").number(t.x()).number(t.y()).end();
   for (const Eigen::Vector3d& n : normals) {
     const double len = n.norm();
     if (len > 0 && std::isfinite(len))
-      std::fprintf(o, "vn %.9g %.9g %.9g\n", n.x() / len, n.y() / len, n.z() / len);
+      line.text("vn").number(n.x() / len, 9).number(n.y() / len, 9).number(n.z() / len, 9).end();
     else
-      std::fputs("vn 0 0 1\n", o);
+      line.text("vn 0 0 1").end();
   }
   int material = -1;
   for (int p = 0; p < model.nPolygons(); ++p) {
     const int mat = model.polyMaterial.empty() ? -1 : model.polyMaterial[p];
     if (mat != material) {
       if (mat >= 0)
-        std::fprintf(o, "usemtl %s\n", model.materialNames[mat].c_str());
+        line.text("usemtl ").text(model.materialNames[mat].c_str()).end();
       else
-        std::fputs("usemtl\n", o); // back to no material
+        line.text("usemtl").end(); // back to no material
       material = mat;
     }
-    std::fputc('f', o);
+    line.text("f");
     for (int c = model.polyStart[p]; c < model.polyStart[p + 1]; ++c) {
       const int v = model.cornerV[c] + 1;
       const int vt = model.cornerVT.empty() ? -1 : model.cornerVT[c];
+      line.text(" ").integer(v);
       if (vt >= 0)
-        std::fprintf(o, " %d/%d/%d", v, vt + 1, v);
+        line.text("/").integer(vt + 1).text("/").integer(v);
       else
-        std::fprintf(o, " %d//%d", v, v);
+        line.text("//").integer(v);
     }
-    std::fputc('\n', o);
+    line.end();
   }
 }
 
