@@ -14,6 +14,7 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -169,6 +170,26 @@ void BM_UpdateProxyPreview(benchmark::State& s) {
 // 2|V|-node graph (the set-up before issue 13). Counters: the ordering's and E's symbolic analysis' seconds, the
 // factor's entries (complex, millions) and flops (G), and one numeric factorisation of E for a painted rho.
 // CHOLMOD's default supernode relaxation throughout, as in the solver.
+// The solver's ordering (SpinSolver's set-up): the pinned vertex graph's (its Laplacian's pattern) by CHOLMOD's
+// `ordering`, the pinned vertex last, expanded to E's 2x2 blocks. Empty when the ordering failed.
+std::vector<int> blockOrder(const Eigen::SparseMatrix<double>& pinned, cholmod_common& c, int ordering) {
+  const Eigen::SparseMatrix<double> lower = pinned.triangularView<Eigen::Lower>();
+  cholmod_sparse Lv = Eigen::viewAsCholmod(lower);
+  Lv.stype = -1;
+  c.method[0].ordering = ordering;
+  cholmod_factor* order = cholmod_analyze(&Lv, &c);
+  if (!order) return {};
+  const int n = static_cast<int>(pinned.rows());
+  const int* p = static_cast<const int*>(order->Perm);
+  std::vector<int> blocks(2 * static_cast<size_t>(n + 1));
+  for (int k = 0; k <= n; ++k) {
+    const int v = k < n ? p[k] : n;
+    blocks[2 * k] = 2 * v, blocks[2 * k + 1] = 2 * v + 1;
+  }
+  cholmod_free_factor(&order, &c);
+  return blocks;
+}
+
 void BM_Ordering(benchmark::State& state) {
   auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
   const int method = static_cast<int>(state.range(1)); // 0 NESDIS, 1 METIS, 2 AMD (vertex graph); 3 NESDIS on E
@@ -201,22 +222,14 @@ void BM_Ordering(benchmark::State& state) {
       L = cholmod_analyze(&Ev, &c);
       t["analysis_s"] += lap();
     } else {
-      const Eigen::SparseMatrix<double> lower = pinned.triangularView<Eigen::Lower>();
-      cholmod_sparse Lv = Eigen::viewAsCholmod(lower);
-      Lv.stype = -1;
-      c.method[0].ordering = method == 0 ? CHOLMOD_NESDIS : method == 1 ? CHOLMOD_METIS : CHOLMOD_AMD;
-      cholmod_factor* order = cholmod_analyze(&Lv, &c);
-      if (!order) {
+      std::vector<int> blocks = blockOrder(pinned, c,
+                                           method == 0   ? CHOLMOD_NESDIS
+                                           : method == 1 ? CHOLMOD_METIS
+                                                         : CHOLMOD_AMD);
+      if (blocks.empty()) {
         state.SkipWithError("the vertex graph's ordering failed");
         break;
       }
-      const int* p = static_cast<const int*>(order->Perm);
-      std::vector<int> blocks(2 * static_cast<size_t>(nV));
-      for (int k = 0; k <= n; ++k) {
-        const int v = k < n ? p[k] : n;
-        blocks[2 * k] = 2 * v, blocks[2 * k + 1] = 2 * v + 1;
-      }
-      cholmod_free_factor(&order, &c);
       t["ordering_s"] += lap();
       c.method[0].ordering = CHOLMOD_GIVEN;
       L = cholmod_analyze_p(&Ev, blocks.data(), nullptr, 0, &c);
@@ -243,6 +256,85 @@ void BM_Ordering(benchmark::State& state) {
   setCounters(state, t, runs);
 }
 
+// Partial refactorisation (issue 13's route): when a stroke changes rho on a region, the columns of E's factor
+// that change are those of the region's vertices and all their ancestors in the elimination tree; a refactor
+// of "the affected subtree only" must redo their supernodes. This measures that share of the factorisation's
+// flops (sum over a supernode's columns of its rows squared) in the solver's ordering, for a brush region of
+// `radius` (on the unit sphere) at 16 places: the mean and largest share, and the region's share of the faces.
+void BM_PartialRefactorShare(benchmark::State& state) {
+  auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
+  const double radius = static_cast<double>(state.range(1)) / 100.0;
+  const int nV = mesh->nVertices();
+  DiracAssembler assembler(*mesh);
+  const ComplexMatrix E = assembler.pattern();
+  const Eigen::SparseMatrix<double> pinned = cotanLaplacian(*mesh).topLeftCorner(nV - 1, nV - 1);
+  cholmod_common c;
+  cholmod_start(&c);
+  c.print = 0;
+  c.supernodal = CHOLMOD_SUPERNODAL;
+  c.postorder = 1;
+  c.nmethods = 1;
+  std::vector<int> blocks = blockOrder(pinned, c, CHOLMOD_NESDIS);
+  c.method[0].ordering = CHOLMOD_GIVEN;
+  cholmod_sparse Ev = Eigen::viewAsCholmod(E.selfadjointView<Eigen::Upper>());
+  cholmod_factor* L = blocks.empty() ? nullptr : cholmod_analyze_p(&Ev, blocks.data(), nullptr, 0, &c);
+  if (!L || !L->is_super) {
+    state.SkipWithError("the analysis failed");
+    cholmod_finish(&c);
+    return;
+  }
+  const auto* super = static_cast<const int*>(L->super);
+  const auto* pi = static_cast<const int*>(L->pi);
+  const auto* rows = static_cast<const int*>(L->s);
+  const auto* perm = static_cast<const int*>(L->Perm);
+  const int nSuper = static_cast<int>(L->nsuper);
+  std::vector<int> superOf(L->n), position(L->n);
+  std::vector<double> flops(nSuper);
+  std::vector<int> parent(nSuper, -1);
+  double total = 0;
+  for (int s = 0; s < nSuper; ++s) {
+    const int k = super[s + 1] - super[s], m = pi[s + 1] - pi[s];
+    for (int j = super[s]; j < super[s + 1]; ++j) superOf[j] = s;
+    for (int j = 0; j < k; ++j) flops[s] += static_cast<double>(m - j) * (m - j);
+    total += flops[s];
+  }
+  for (int s = 0; s < nSuper; ++s) {
+    const int k = super[s + 1] - super[s], m = pi[s + 1] - pi[s];
+    if (m > k) parent[s] = superOf[rows[pi[s] + k]]; // the first row below the supernode's own columns
+  }
+  for (size_t k = 0; k < L->n; ++k) position[perm[k]] = static_cast<int>(k);
+  double meanShare = 0, maxShare = 0, faces = 0;
+  int places = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < 16; ++i, ++places) {
+      const double z = -0.9 + 1.8 * (i + 0.5) / 16.0, a = 2.4 * i; // a spiral of places over the sphere
+      const Eigen::Vector3d centre(std::sqrt(1 - z * z) * std::cos(a), std::sqrt(1 - z * z) * std::sin(a), z);
+      std::vector<char> touched(nSuper, 0);
+      int inRegion = 0;
+      for (int f = 0; f < mesh->nFaces(); ++f) {
+        if ((mesh->V.row(mesh->F(f, 0)).transpose().normalized() - centre).norm() > radius) continue;
+        ++inRegion;
+        for (int corner = 0; corner < 3; ++corner) touched[superOf[position[2 * mesh->F(f, corner)]]] = 1;
+      }
+      double redo = 0;
+      for (int s = 0; s < nSuper; ++s) { // children come before their parents (postorder)
+        if (!touched[s]) continue;
+        redo += flops[s];
+        if (parent[s] >= 0) touched[parent[s]] = 1;
+      }
+      meanShare += redo / total;
+      maxShare = std::max(maxShare, redo / total);
+      faces += static_cast<double>(inRegion) / mesh->nFaces();
+    }
+  }
+  cholmod_free_factor(&L, &c);
+  cholmod_finish(&c);
+  state.counters["vertices"] = nV;
+  state.counters["region_faces_pct"] = 100 * faces / places;
+  state.counters["redo_mean_pct"] = 100 * meanShare / places;
+  state.counters["redo_max_pct"] = 100 * maxShare; // the largest of all places
+}
+
 #define SPIN_SIZES Arg(48)->Arg(96)->Arg(192)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(BM_Setup)->SPIN_SIZES->Iterations(2);
 BENCHMARK(BM_Ordering)
@@ -250,6 +342,11 @@ BENCHMARK(BM_Ordering)
     ->ArgNames({"N", "order"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_PartialRefactorShare)
+    ->ArgsProduct({{96, 192, 288}, {5, 15, 40}})
+    ->ArgNames({"N", "radius_pct"})
+    ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK(BM_UpdateSpinXForm)->SPIN_SIZES->Iterations(3);
 BENCHMARK(BM_UpdateConvergedCold)->SPIN_SIZES->Iterations(3);
