@@ -160,27 +160,34 @@ void BM_DabToScreen(benchmark::State& state) {
 void BM_StrokeEndToConverged(benchmark::State& state) {
   Studio& s = studio(static_cast<int>(state.range(0)));
   std::vector<double> times;
+  double factorization = 0, iterations = 0;
   for (auto _ : state) {
     for (int i = 0; i < 5; ++i) dab(s); // the stroke (not timed)
     const auto t0 = Clock::now();
     SolveJob job = makeJob(s.mesh, s.rho, false);
     const SolveOutcome o = waitFor(s.worker, s.worker.submit(job));
     if (!o.result.status.ok()) state.SkipWithError(o.result.status.message.c_str());
+    factorization += o.result.times.factorization;
+    iterations += o.result.times.iterations;
     show(s, o);
     const double t = seconds(t0);
     times.push_back(t);
     state.SetIterationTime(t);
   }
   counters(state, times, s);
+  // The solve's split (means): the numeric factorisation; the iterations (the proxy's rebase included).
+  state.counters["factorization_ms"] = 1e3 * factorization / static_cast<double>(times.size());
+  state.counters["iterations_ms"] = 1e3 * iterations / static_cast<double>(times.size());
 }
 
 // Frames the UI thread draws (1280 x 800, the deformed surface re-uploaded each frame as while stroking) while
-// the worker runs a converged solve: the frame rate the editor keeps while solving.
+// the worker runs a converged solve: the frame rate the editor keeps while solving, and the solve's own time
+// (with OPENBLAS_NUM_THREADS=1 for the worker at one BLAS thread less than this machine's 2 cores).
 void BM_FramesWhileSolving(benchmark::State& state) {
   Studio& s = studio(static_cast<int>(state.range(0)));
   render::DrawOptions d;
   d.view = render::View::Checker;
-  double frames = 0, time = 0;
+  double frames = 0, time = 0, factorization = 0, iterations = 0;
   for (auto _ : state) {
     for (int i = 0; i < 5; ++i) dab(s);
     const std::uint64_t g = s.worker.submit(makeJob(s.mesh, s.rho, false));
@@ -188,18 +195,35 @@ void BM_FramesWhileSolving(benchmark::State& state) {
     std::optional<SolveOutcome> o;
     int n = 0;
     const int scale = static_cast<int>(state.range(1)); // 1: full resolution, 2: half in each direction
+    // Paced (third argument k > 0): 20 wake-ups a second and a frame only when k times the last frame's cost has
+    // passed since it, at most 2 s apart; k = 6 is the editor without input while a solve runs (main.cpp).
+    const int pacing = static_cast<int>(state.range(2));
+    const bool paced = pacing > 0;
+    double frameCost = 0;
+    auto lastFrame = Clock::now();
     while (!(o = s.worker.takeOutcome()) || o->generation != g) {
+      if (paced) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (seconds(lastFrame) < std::min(2.0, pacing * frameCost)) continue;
+      }
+      lastFrame = Clock::now();
       s.renderer->draw(s.camera, d, {0, 0, 1280 / scale, 800 / scale});
       glFinish();
+      frameCost = seconds(lastFrame);
       ++n;
     }
     const double t = seconds(t0);
     frames += n;
     time += t;
+    factorization += o->result.times.factorization;
+    iterations += o->result.times.iterations;
     state.SetIterationTime(t);
   }
   state.counters["fps"] = time > 0 ? frames / time : 0;
   state.counters["faces"] = s.mesh->nFaces();
+  state.counters["solve_ms"] = 1e3 * time / static_cast<double>(state.iterations()); // means
+  state.counters["factorization_ms"] = 1e3 * factorization / static_cast<double>(state.iterations());
+  state.counters["iterations_ms"] = 1e3 * iterations / static_cast<double>(state.iterations());
 }
 
 // The UI thread's own work in a painting frame (issue 13: no frame over 50 ms while painting, at 1M faces): the
@@ -308,9 +332,11 @@ BENCHMARK(BM_PaintingFrame)
     ->UseManualTime()
     ->Iterations(30);
 BENCHMARK(BM_FramesWhileSolving)
-    ->Args({96, 1})
-    ->Args({96, 2})
-    ->Args({288, 1})
+    ->Args({96, 1, 0})
+    ->Args({96, 2, 0})
+    ->Args({288, 1, 0})
+    ->Args({288, 1, 1})
+    ->Args({288, 1, 6})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(3);
