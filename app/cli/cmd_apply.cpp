@@ -2,6 +2,7 @@
 
 #include "cli.h"
 
+#include "spin/ordering_cache.h"
 #include "spin/spin_solver.h"
 
 #include <cmath>
@@ -28,7 +29,7 @@ json partsJson(const std::vector<PartStats>& parts) {
 // === apply
 int cmdApply(int argc, char** argv) {
   std::set<std::string> valueOptions = kSolveOptions, flags = kRepairFlags;
-  valueOptions.insert("-o");
+  valueOptions.insert({"-o", "--ordering-cache"});
   valueOptions.insert(kRepairValueOptions.begin(), kRepairValueOptions.end());
   flags.insert({"--json", "--repair", "--overwrite-input"});
   const Args a = parseArgs(argc, argv, 2, valueOptions, flags);
@@ -80,7 +81,16 @@ int cmdApply(int argc, char** argv) {
   if (identity) {
     r = identityResult(*mesh, options);
   } else {
-    solver = std::make_unique<SpinSolver>(mesh);
+    // --ordering-cache FOLDER (or "default": $XDG_CACHE_HOME/spinpaint/orderings): the vertex graph's ordering
+    // is read from there when a run on the same connectivity stored it (6-7 s of the set-up at 1.8M faces).
+    std::shared_ptr<const OrderingCache> orderings;
+    if (a.has("--ordering-cache")) {
+      const std::string folder =
+          a.get("--ordering-cache") == "default" ? OrderingCache::defaultFolder() : a.get("--ordering-cache");
+      if (folder.empty()) return usageError("--ordering-cache default needs $XDG_CACHE_HOME or $HOME");
+      orderings = std::make_shared<const OrderingCache>(folder);
+    }
+    solver = std::make_unique<SpinSolver>(mesh, CancelToken(), orderings);
     if (!solver->setupStatus().ok()) return fail(exitCodeFor(solver->setupStatus()), solver->setupStatus().message);
     s = loadBoundaryTangents(a, *mesh, *solver, options);
     if (!s.ok()) return fail(exitCodeFor(s), s.message);
@@ -132,6 +142,7 @@ int cmdApply(int argc, char** argv) {
                    {{"total", st.total()},
                     {"pattern", st.pattern},
                     {"ordering", st.ordering},
+                    {"ordering_cached", st.cachedOrderings > 0},
                     {"analysis", st.analysis},
                     {"laplacian", st.laplacian}}},
                   {"update",
@@ -155,8 +166,9 @@ int cmdApply(int argc, char** argv) {
     std::printf("  poisson     residual %.3g, integrability residual %.3g\n", r.poissonResidual,
                 r.integrabilityResidual);
     std::printf("  conformal   Q_mean %.6f, Q_max %.6f (1 is ideal)\n", r.qMean, r.qMax);
-    std::printf("  seconds     load %.3f, setup %.3f (pattern %.3f, ordering %.3f, analysis %.3f, laplacian %.3f),\n",
-                load, st.total(), st.pattern, st.ordering, st.analysis, st.laplacian);
+    std::printf("  seconds     load %.3f, setup %.3f (pattern %.3f, ordering %.3f%s, analysis %.3f, laplacian %.3f),\n",
+                load, st.total(), st.pattern, st.ordering, st.cachedOrderings > 0 ? " cached" : "", st.analysis,
+                st.laplacian);
     std::printf("              update %.3f (assembly %.3f, factorization %.3f, iterations %.3f, poisson %.3f), "
                 "write %.3f\n",
                 r.times.total(), r.times.assembly, r.times.factorization, r.times.iterations, r.times.poisson, tWrite);

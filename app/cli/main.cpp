@@ -24,7 +24,7 @@ const Command kCommands[] = {
      "                [--variant standard|generalized|spinxform] [--place original|unit] [--tolerance T]\n"
      "                [--max-iterations N] [--boundary free|keep|rotate:DEGREES|flatten|file:PATH|mesh:PATH]\n"
      "                [--boundary-edges soft|exact|weighted:K] [--boundary-tangent central|outgoing]\n"
-     "                [--repair [the repair options]] [--largest-part] [--json]\n"},
+     "                [--repair [the repair options]] [--largest-part] [--ordering-cache FOLDER|default] [--json]\n"},
 #ifdef SPIN_HAVE_RENDER
     {"render", cmdRender,
      "  spinpaint-cli render IN.obj -o OUT.png [--deformed-with] [the apply options: --rho-image IMG | --rho-file F |\n"

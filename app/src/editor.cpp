@@ -35,6 +35,8 @@ Editor::Editor(EditorSettings settings)
       session_(settings.recoveryPath, settings.autosaveSeconds, doc_, messages_, recent_, *this) {
   const Status s = recent_.load();
   if (!s.ok()) messages_.warning(s.message);
+  if (!settings.orderingCache.empty())
+    solve_.setOrderingCache(std::make_shared<const OrderingCache>(settings.orderingCache));
   defineActions();
   const EditorParts parts{doc_, solve_, viewport_, messages_, dialogs_, actions_};
   // The Tools panel, in order. A new tool is one line here (and its files).

@@ -50,6 +50,7 @@ struct EditorSettings {
   bool autoSolve = true;       // solve after every edit of rho (a live preview while stroking)
   std::string recoveryPath;    // autosave target while there are unsaved changes; "" = no autosave
   double autosaveSeconds = 30; // at most this long between an edit and its autosave
+  std::string orderingCache;   // folder of the set-up's vertex-graph orderings (ordering_cache.h); "" = none
 };
 
 class Editor : private SessionHost {

@@ -6,6 +6,7 @@
 #include "file_dialog.h"
 #include "script.h"
 
+#include "spin/ordering_cache.h"
 #include "spin/render/renderer.h"
 #include "spin/spin_solver.h"
 
@@ -54,6 +55,7 @@ struct CommandLine {
   std::string script;   // --script FILE: run editor actions, exit 0 when all worked
   bool recover = false; // --recover: reopen the autosaved work of a run that did not end cleanly, unasked
   bool noAutosave = false;
+  bool noOrderingCache = false;
   double autosaveSeconds = 30;
 };
 
@@ -66,6 +68,7 @@ void printUsage(std::FILE* out) {
                "                 [--orthographic] [--size WxH] [--solve] [--no-recent]\n"
                "                 [--screenshot OUT.png [--frames N] [--timeout SECONDS]]\n"
                "                 [--script FILE] [--recover] [--no-autosave] [--autosave-seconds S]\n"
+               "                 [--no-ordering-cache]\n"
                "\n"
                "  --script FILE    run the editor actions in FILE (see the README), then exit: 0 when every\n"
                "                   command worked, 1 when one failed (its line is printed), 2 for a bad script\n"
@@ -74,7 +77,9 @@ void printUsage(std::FILE* out) {
                "  --solve          press Solve once the mesh is loaded\n"
                "  --screenshot     render N frames (default 30; with --solve, until the solve is shown), save the\n"
                "                   window as a PNG and exit: 0 when everything worked, 1 when anything failed\n"
-               "  --no-recent      neither read nor write the recent-files list\n");
+               "  --no-recent      neither read nor write the recent-files list\n"
+               "  --no-ordering-cache  compute every mesh's fill-reducing ordering afresh (default: kept in\n"
+               "                   $XDG_CACHE_HOME/spinpaint/orderings, read back for the same connectivity)\n");
 }
 
 int usageError(const char* message) {
@@ -147,6 +152,8 @@ int parseCommandLine(int argc, char** argv, CommandLine& cl) {
       cl.recover = true;
     } else if (a == "--no-autosave") {
       cl.noAutosave = true;
+    } else if (a == "--no-ordering-cache") {
+      cl.noOrderingCache = true;
     } else if (a == "--autosave-seconds") {
       const char* v = value("--autosave-seconds");
       if (!v || !parseNumber(v, cl.autosaveSeconds) || cl.autosaveSeconds < 0)
@@ -451,6 +458,7 @@ int main(int argc, char** argv) {
     // One recovery file per running editor: two windows never remove each other's autosaved work.
     settings.recoveryPath = configDirectory() + "/recovery-" + std::to_string(::getpid()) + kSessionExtension;
   settings.autosaveSeconds = cl.autosaveSeconds;
+  if (!cl.noOrderingCache) settings.orderingCache = spin::OrderingCache::defaultFolder();
   Editor editor(settings); // its solver thread is joined when main returns
   std::vector<ScriptCommand> commands;
   if (!cl.script.empty()) { // a bad script fails before a window opens

@@ -84,6 +84,8 @@ public:
   const std::string& lastError() const { return lastError_; }
   /// Called on the solver thread when an outcome is ready (the platform layer wakes its event loop).
   void setOnOutcome(std::function<void()> callback) { worker_.setOnOutcome(std::move(callback)); }
+  /// The set-ups' ordering cache (SolverWorker::setOrderingCache).
+  void setOrderingCache(std::shared_ptr<const OrderingCache> cache) { worker_.setOrderingCache(std::move(cache)); }
 
 private:
   /// A job of the document as it is; `withBoundary`: under the document's boundary condition (solves and

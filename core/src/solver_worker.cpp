@@ -158,11 +158,16 @@ Status SolverWorker::awaitSetup(const SolveJob& job, const CancelToken& cancel) 
     setupThreads_.fetch_add(1, std::memory_order_acq_rel);
     const int proxyMin = proxyMinFaces_.load(std::memory_order_relaxed);
     const int proxyFaces = proxyFaces_.load(std::memory_order_relaxed);
-    task->thread = std::thread([this, task, proxyMin, proxyFaces] {
+    std::shared_ptr<const OrderingCache> orderings;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      orderings = orderings_;
+    }
+    task->thread = std::thread([this, task, proxyMin, proxyFaces, orderings] {
       // Nothing escapes the thread (see execute()).
       try {
         const CancelToken abandoned(&task->abandoned, 0);
-        task->solver = std::make_unique<SpinSolver>(task->mesh, abandoned);
+        task->solver = std::make_unique<SpinSolver>(task->mesh, abandoned, orderings);
         if (proxyMin > 0 && task->solver->setupStatus().ok())
           (void)task->solver->prepareProxyPreview(proxyMin, proxyFaces, abandoned);     // -1: abandoned, below
         if (task->abandoned.load(std::memory_order_acquire) != 0) task->solver.reset(); // free it now

@@ -2,6 +2,7 @@
 
 #include "spin/dirac.h"
 #include "spin/geometry.h"
+#include "spin/ordering_cache.h"
 #include "spin/proxy_preview.h"
 #include "spin/quaternion.h"
 
@@ -168,7 +169,8 @@ void keepLargeBlocksInTheHeap() {
 }
 } // namespace
 
-SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& cancel)
+SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& cancel,
+                       std::shared_ptr<const OrderingCache> orderings)
     : d_(std::make_unique<Internals>()) {
   keepLargeBlocksInTheHeap();
   Internals& d = *d_;
@@ -183,7 +185,7 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& c
     return;
   }
   if (m.nComponents > 1) {
-    setUpParts(cancel);
+    setUpParts(cancel, orderings);
     return;
   }
   const auto cancelled = [&] {
@@ -211,8 +213,18 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& c
   // nested dissection of the |V|-node graph (the pinned Laplacian's, analysed here for its own factor) ordered
   // in blocks serves E as well as NESDIS of the 2|V|-node graph did, at a fraction of the cost (README,
   // "Benchmarks": set-up).
-  d.lap.analyzePattern(pinned);
-  const std::vector<int> order = d.lap.permutation();
+  // From the cache when it holds this connectivity's (the pinned Laplacian analysed in that order: the same
+  // fill, no nested dissection); else computed and stored there.
+  std::vector<int> order;
+  if (orderings && orderings->load(m, n, order) && d.lap.analyzeInOrder(pinned, order)) {
+    order = d.lap.permutation(); // as CHOLMOD postordered it
+    d.setupTimes.cachedOrderings = 1;
+  } else {
+    d.lap.analyzePattern(pinned);
+    order = d.lap.permutation();
+    if (d.lap.info() == Eigen::Success && static_cast<int>(order.size()) == n && orderings)
+      (void)orderings->store(m, order); // a cache: a failed write costs only the next set-up's time
+  }
   if (d.lap.info() != Eigen::Success || static_cast<int>(order.size()) != n) {
     d.setup = Status::fail(StatusCode::FactorizationFailed, "the ordering of the mesh's vertex graph failed");
     return;

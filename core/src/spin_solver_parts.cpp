@@ -11,7 +11,7 @@
 
 namespace spin {
 
-void SpinSolver::setUpParts(const CancelToken& cancel) {
+void SpinSolver::setUpParts(const CancelToken& cancel, const std::shared_ptr<const OrderingCache>& orderings) {
   const TriMesh& m = *d_->mesh;
   parts_ = std::make_unique<Parts>();
   Stopwatch sw;
@@ -45,7 +45,7 @@ void SpinSolver::setUpParts(const CancelToken& cancel) {
         d_->setup = Status::fail(StatusCode::Cancelled, "the set-up was cancelled");
         return;
       }
-      part.solver = std::make_unique<SpinSolver>(part.mesh, cancel);
+      part.solver = std::make_unique<SpinSolver>(part.mesh, cancel, orderings);
       if (!part.solver->setupStatus().ok()) {
         d_->setup = Status::fail(part.solver->setupStatus().code,
                                  "part " + std::to_string(k + 1) + ": " + part.solver->setupStatus().message);
@@ -53,7 +53,7 @@ void SpinSolver::setUpParts(const CancelToken& cancel) {
       }
       const SetupTimes& t = part.solver->setupTimes();
       d_->setupTimes.pattern += t.pattern, d_->setupTimes.ordering += t.ordering, d_->setupTimes.analysis += t.analysis,
-          d_->setupTimes.laplacian += t.laplacian;
+          d_->setupTimes.laplacian += t.laplacian, d_->setupTimes.cachedOrderings += t.cachedOrderings;
     }
     parts_->parts.push_back(std::move(part));
   }

@@ -226,6 +226,24 @@ TEST(SolverWorker, MeshVersionChangeRebuildsTheSolver) {
   EXPECT_EQ(o->result.positions.rows(), a->nVertices());
 }
 
+// With an ordering cache the first set-up of a mesh stores its ordering and the next one (the mesh reopened:
+// another version) reads it; both solve alike.
+TEST(SolverWorker, ASecondSetUpOfTheSameMeshReadsItsOrderingFromTheCache) {
+  auto mesh = cubeSphereMesh(8);
+  SolverWorker worker;
+  worker.setOrderingCache(std::make_shared<const OrderingCache>(test::tmpDir("worker_orderings")));
+  worker.submit(makeJob(mesh, 1));
+  std::optional<SolveOutcome> first = waitForOutcome(worker);
+  ASSERT_TRUE(first.has_value() && first->result.status.ok());
+  EXPECT_EQ(first->setupTimes.cachedOrderings, 0);
+  worker.submit(makeJob(mesh, 2));
+  std::optional<SolveOutcome> second = waitForOutcome(worker);
+  ASSERT_TRUE(second.has_value() && second->result.status.ok());
+  EXPECT_TRUE(second->solverRebuilt);
+  EXPECT_EQ(second->setupTimes.cachedOrderings, 1);
+  EXPECT_LT((first->result.positions - second->result.positions).cwiseAbs().maxCoeff(), 1e-8);
+}
+
 TEST(SolverWorker, FailuresComeBackAsOutcomes) {
   auto mesh = test::sphereMesh(2);
   SolverWorker worker;

@@ -57,7 +57,7 @@ void drawSolveSummary(const SolveSummary& summary, bool detailed) {
     const SetupTimes& s = summary.setupTimes;
     row("set-up", format("%.3f", s.total()));
     row("  pattern", format("%.3f", s.pattern));
-    row("  ordering", format("%.3f", s.ordering));
+    row("  ordering", format("%.3f", s.ordering) + (s.cachedOrderings > 0 ? " (cached)" : ""));
     row("  analysis", format("%.3f", s.analysis));
     row("  Laplacian", format("%.3f", s.laplacian));
     if (s.proxy > 0) row("  preview proxy", format("%.3f", s.proxy));

@@ -16,6 +16,7 @@
 // - The destructor cancels the running job, wakes the thread and joins it, and joins abandoned set-ups (each
 //   stops at its next stage); nothing is detached.
 
+#include "spin/ordering_cache.h"
 #include "spin/proxy_preview.h"
 #include "spin/spin_solver.h"
 #include "spin/status.h"
@@ -126,6 +127,13 @@ public:
     proxyFaces_.store(targetFaces, std::memory_order_relaxed);
   }
 
+  /// Set-ups read the vertex graph's ordering from this cache and store it there (ordering_cache.h); null, the
+  /// default, computes it every time. Takes effect at the next mesh's set-up.
+  void setOrderingCache(std::shared_ptr<const OrderingCache> cache) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    orderings_ = std::move(cache);
+  }
+
   /// Any thread, non-blocking.
   SolveProgress progress() const;
   /// A job is pending or running (from submit() until its outcome is published or dropped).
@@ -183,6 +191,7 @@ private:
   SolveCounters counters_;                 // of the running job
   std::atomic<int> setupThreads_{0};       // set-up threads not finished yet
   std::atomic<int> proxyMinFaces_{kProxyPreviewMinFaces}, proxyFaces_{kProxyPreviewFaces};
+  std::shared_ptr<const OrderingCache> orderings_; // under mutex_
 
   // === Worker thread only
   std::unique_ptr<SpinSolver> solver_;

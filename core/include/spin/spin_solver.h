@@ -116,6 +116,7 @@ private:
 /// (prepareProxyPreview).
 struct SetupTimes {
   double pattern = 0, ordering = 0, analysis = 0, laplacian = 0, proxy = 0;
+  int cachedOrderings = 0; // orderings read from an OrderingCache (one per part) instead of computed
   double total() const { return pattern + ordering + analysis + laplacian + proxy; }
 };
 /// Seconds spent per rho.
@@ -172,14 +173,18 @@ std::uint64_t factorizationCount();
 /// so the model stays assembled. Parts below this many triangles stay rigid.
 constexpr int kMinPartFaces = 4;
 
-class ProxyPreview; // proxy_preview.h
+class ProxyPreview;  // proxy_preview.h
+class OrderingCache; // ordering_cache.h
 
 class SpinSolver {
 public:
   /// Does the per-mesh set-up (per part for a mesh of several); check setupStatus() before solving. The cancel
   /// token is polled between the set-up's stages (and parts): a cancelled set-up stops at the next one with
   /// setupStatus() Cancelled, and the solver can only be thrown away.
-  explicit SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& cancel = CancelToken());
+  /// With `orderings`, the vertex graph's ordering is read from that cache when it holds one for this mesh's
+  /// connectivity (SetupTimes::cachedOrderings counts them) and stored there after it is computed.
+  explicit SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& cancel = CancelToken(),
+                      std::shared_ptr<const OrderingCache> orderings = nullptr);
   ~SpinSolver();
   SpinSolver(const SpinSolver&) = delete;
   SpinSolver& operator=(const SpinSolver&) = delete;
@@ -239,7 +244,7 @@ private:
   std::unique_ptr<Internals> d_;
   std::unique_ptr<Parts> parts_;
   std::unique_ptr<ProxyPreview> proxy_;
-  void setUpParts(const CancelToken& cancel);
+  void setUpParts(const CancelToken& cancel, const std::shared_ptr<const OrderingCache>& orderings);
   enum class PartCall { Solve, Preview };
   SpinResult solveParts(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel,
                         PartCall call);
