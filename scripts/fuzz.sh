@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes the parsers of untrusted input with libFuzzer (clang, AddressSanitizer, UndefinedBehaviorSanitizer):
 # OBJ files (with their .mtl, then checked and repaired), rho files, rho / displacement images and texture headers,
-# boundary tangent files, sessions and editor scripts, each for SECONDS (default 60), from the seeds in
+# boundary tangent files, sessions and editor scripts, ordering-cache files, each for SECONDS (default 60), from the seeds in
 # tests/fuzz/seeds (every class of input that once broke something), the test meshes and the bundled assets, with
 # the dictionaries in tests/fuzz/dict. Fails on the first crash, sanitizer report, leak, input slower than 10 s or
 # process above 2 GB (the input is left in the build folder as crash-*, leak-*, timeout-* or oom-*: make it a
@@ -14,7 +14,7 @@ SECONDS_EACH=${1:-60}
 BUILD_DIR=${2:-build-fuzz}
 source scripts/lib/install_missing.sh
 install_missing clang libfuzzer-14-dev cmake ninja-build
-TARGETS=(obj rho_file image tangent_file session script)
+TARGETS=(obj rho_file image tangent_file session script ordering_cache)
 CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSPIN_SANITIZE="address,undefined" -DSPIN_FUZZ=ON -DSPIN_BUILD_TESTS=OFF -DSPIN_BUILD_BENCHMARKS=OFF \
   > "$BUILD_DIR.configure.log" 2>&1 || { cat "$BUILD_DIR.configure.log"; exit 1; }
