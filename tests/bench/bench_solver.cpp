@@ -170,6 +170,15 @@ void BM_UpdateProxyPreview(benchmark::State& s) {
 // 2|V|-node graph (the set-up before issue 13). Counters: the ordering's and E's symbolic analysis' seconds, the
 // factor's entries (complex, millions) and flops (G), and one numeric factorisation of E for a painted rho.
 // CHOLMOD's default supernode relaxation throughout, as in the solver.
+// CHOLMOD as the solver's factors use it: supernodal, postordered, one ordering method (set by the caller).
+void startSupernodal(cholmod_common& c) {
+  cholmod_start(&c);
+  c.print = 0;
+  c.supernodal = CHOLMOD_SUPERNODAL;
+  c.postorder = 1;
+  c.nmethods = 1;
+}
+
 // The solver's ordering (SpinSolver's set-up): the pinned vertex graph's (its Laplacian's pattern) by CHOLMOD's
 // `ordering`, the pinned vertex last, expanded to E's 2x2 blocks. Empty when the ordering failed.
 std::vector<int> blockOrder(const Eigen::SparseMatrix<double>& pinned, cholmod_common& c, int ordering) {
@@ -199,11 +208,7 @@ void BM_Ordering(benchmark::State& state) {
   assembler.assemble(paintedRho(*mesh), Eigen::VectorXd::Ones(nV), DiracProduct::AhMA, E);
   const Eigen::SparseMatrix<double> pinned = cotanLaplacian(*mesh).topLeftCorner(n, n);
   cholmod_common c;
-  cholmod_start(&c);
-  c.print = 0;
-  c.supernodal = CHOLMOD_SUPERNODAL;
-  c.postorder = 1;
-  c.nmethods = 1;
+  startSupernodal(c);
   std::map<std::string, double> t;
   int runs = 0;
   for (auto _ : state) {
@@ -269,11 +274,7 @@ void BM_PartialRefactorShare(benchmark::State& state) {
   const ComplexMatrix E = assembler.pattern();
   const Eigen::SparseMatrix<double> pinned = cotanLaplacian(*mesh).topLeftCorner(nV - 1, nV - 1);
   cholmod_common c;
-  cholmod_start(&c);
-  c.print = 0;
-  c.supernodal = CHOLMOD_SUPERNODAL;
-  c.postorder = 1;
-  c.nmethods = 1;
+  startSupernodal(c);
   std::vector<int> blocks = blockOrder(pinned, c, CHOLMOD_NESDIS);
   c.method[0].ordering = CHOLMOD_GIVEN;
   cholmod_sparse Ev = Eigen::viewAsCholmod(E.selfadjointView<Eigen::Upper>());

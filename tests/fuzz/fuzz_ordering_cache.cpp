@@ -3,8 +3,8 @@
 // byte picks the file: 0 the bytes as they are, else a valid header (tag, key, count) before them, so the
 // entries' checks are reached.
 
+#include "fuzz_mesh.h"
 #include "spin/ordering_cache.h"
-#include "spin/tri_mesh.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -14,33 +14,10 @@
 #include <unistd.h>
 #include <vector>
 
-namespace {
-spin::TriMesh& mesh() {
-  static spin::TriMesh m = [] {
-    const int n = 4;
-    Eigen::MatrixX3d V((n + 1) * (n + 1), 3);
-    Eigen::MatrixX3i F(2 * n * n, 3);
-    for (int i = 0; i <= n; ++i)
-      for (int j = 0; j <= n; ++j) V.row(i * (n + 1) + j) << j, i, 0;
-    int f = 0;
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        const int a = i * (n + 1) + j;
-        F.row(f++) << a, a + 1, a + n + 2;
-        F.row(f++) << a, a + n + 2, a + n + 1;
-      }
-    spin::TriMesh t;
-    if (!spin::buildTriMesh(V, F, t).ok()) std::abort();
-    return t;
-  }();
-  return m;
-}
-} // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::string folder = "/tmp/spin_fuzz_orderings_" + std::to_string(getpid());
   static const spin::OrderingCache cache(folder);
-  const spin::TriMesh& m = mesh();
+  const spin::TriMesh& m = fuzz::squareMesh();
   const int n = m.nVertices() - 1;
   static const std::string header = [&] { // a valid file's first 20 bytes, from store()
     std::vector<int> identity(n);
