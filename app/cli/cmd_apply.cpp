@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <system_error>
 
 namespace spin::cli {
 
@@ -88,6 +90,11 @@ int cmdApply(int argc, char** argv) {
       const std::string folder =
           a.get("--ordering-cache") == "default" ? OrderingCache::defaultFolder() : a.get("--ordering-cache");
       if (folder.empty()) return usageError("--ordering-cache default needs $XDG_CACHE_HOME or $HOME");
+      std::error_code ec; // a cache that cannot be kept costs only time, but the user asked for it
+      std::filesystem::create_directories(folder, ec);
+      if (ec)
+        std::cerr << "spinpaint-cli: warning: --ordering-cache " << folder << ": " << ec.message()
+                  << "; the ordering is computed and not kept\n";
       orderings = std::make_shared<const OrderingCache>(folder);
     }
     solver = std::make_unique<SpinSolver>(mesh, CancelToken(), orderings);

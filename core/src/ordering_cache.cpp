@@ -3,13 +3,14 @@
 
 #include "spin/ordering_cache.h"
 
+#include "spin/atomic_write.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
-#include <unistd.h>
 
 namespace spin {
 
@@ -37,6 +38,12 @@ std::uint64_t connectivityHash(const TriMesh& mesh) {
   return h;
 }
 
+std::string hexKey(std::uint64_t hash) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
 } // namespace
 
 OrderingCache::OrderingCache(std::string folder, std::uint64_t maxBytes)
@@ -51,19 +58,17 @@ std::string OrderingCache::defaultFolder() {
 }
 
 std::string OrderingCache::key(const TriMesh& mesh) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(connectivityHash(mesh)));
-  return text;
+  return hexKey(connectivityHash(mesh));
 }
 
-std::string OrderingCache::pathFor(const std::string& key) const {
-  return (fs::path(folder_) / (key + ".order")).string();
+std::string OrderingCache::pathFor(std::uint64_t hash) const {
+  return (fs::path(folder_) / (hexKey(hash) + ".order")).string();
 }
 
 bool OrderingCache::load(const TriMesh& mesh, int n, std::vector<int>& order) const {
   if (folder_.empty() || n <= 0) return false;
-  const std::uint64_t hash = connectivityHash(mesh);
-  std::FILE* in = std::fopen(pathFor(key(mesh)).c_str(), "rb");
+  const std::uint64_t hash = connectivityHash(mesh); // once per call: it reads every face
+  std::FILE* in = std::fopen(pathFor(hash).c_str(), "rb");
   if (!in) return false;
   char header[kHeader];
   std::vector<std::int32_t> values;
@@ -96,22 +101,18 @@ bool OrderingCache::store(const TriMesh& mesh, const std::vector<int>& order) co
   std::error_code ec;
   fs::create_directories(folder_, ec);
   if (ec) return false;
-  const std::string path = pathFor(key(mesh));
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  std::FILE* out = std::fopen(tmp.c_str(), "wb");
-  if (!out) return false;
   const std::uint64_t hash = connectivityHash(mesh);
   const auto count = static_cast<std::int32_t>(order.size());
   const std::vector<std::int32_t> values(order.begin(), order.end());
-  bool ok = std::fwrite(kTag, 1, sizeof kTag, out) == sizeof kTag && std::fwrite(&hash, sizeof hash, 1, out) == 1 &&
-            std::fwrite(&count, sizeof count, 1, out) == 1 &&
-            std::fwrite(values.data(), sizeof(std::int32_t), values.size(), out) == values.size();
-  ok = std::fclose(out) == 0 && ok;
-  if (ok) ok = std::rename(tmp.c_str(), path.c_str()) == 0;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    return false;
-  }
+  const Status written = writeAtomically(pathFor(hash), [&](const std::string& tmp) {
+    std::FILE* out = std::fopen(tmp.c_str(), "wb");
+    if (!out) return false;
+    const bool ok = std::fwrite(kTag, 1, sizeof kTag, out) == sizeof kTag &&
+                    std::fwrite(&hash, sizeof hash, 1, out) == 1 && std::fwrite(&count, sizeof count, 1, out) == 1 &&
+                    std::fwrite(values.data(), sizeof(std::int32_t), values.size(), out) == values.size();
+    return std::fclose(out) == 0 && ok;
+  });
+  if (!written.ok()) return false;
   prune();
   return true;
 }

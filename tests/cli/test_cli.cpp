@@ -69,7 +69,7 @@ TEST_F(Cli, ApplyWritesMeshAndStableJson) {
   // ... returned as it is, bit for bit, with no set-up and no factorisation (issue 13).
   EXPECT_EQ(j["seconds"]["setup"]["analysis"].get<double>(), 0.0);
   EXPECT_EQ(j["seconds"]["update"]["factorization"].get<double>(), 0.0);
-  const auto vertexLines = [](const std::string& path) { // both written with %.17g: equal doubles, equal text
+  const auto vertexLines = [](const std::string& path) { // both by writeObj: equal doubles, equal text
     std::ifstream file(path);
     std::vector<std::string> lines;
     for (std::string line; std::getline(file, line);)
@@ -108,6 +108,30 @@ TEST_F(Cli, ApplyWithRhoFileDeforms) {
   const nlohmann::json js = nlohmann::json::parse(s.out);
   EXPECT_NEAR(js["q_mean"].get<double>(), j["q_mean"].get<double>(), 1e-6); // the file holds what was solved
   EXPECT_GT(std::abs(js["volume_change"].get<double>()), 1e-3);             // and it changed shape
+}
+
+// --ordering-cache: the first apply stores the ordering, the second reads it and writes the same mesh; a
+// folder that cannot be made is a warning, and the solve goes on.
+TEST_F(Cli, ApplyKeepsTheOrderingInTheGivenCache) {
+  const std::string base = "apply " + out("ico.obj") + " --rho-const 0.5 --json --ordering-cache ";
+  const CliRun first = cli(base + out("orderings") + " -o " + out("a.obj"));
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_FALSE(nlohmann::json::parse(first.out)["seconds"]["setup"]["ordering_cached"].get<bool>());
+  const CliRun second = cli(base + out("orderings") + " -o " + out("b.obj"));
+  ASSERT_EQ(second.code, 0) << second.err;
+  EXPECT_TRUE(nlohmann::json::parse(second.out)["seconds"]["setup"]["ordering_cached"].get<bool>());
+  const auto text = [](const std::string& path) {
+    std::ifstream in(path);
+    std::string all((std::istreambuf_iterator<char>(in)), {});
+    return all.substr(all.find("\nv ")); // after the header, which names the output
+  };
+  EXPECT_EQ(text(out("a.obj")), text(out("b.obj")));
+
+  std::ofstream(out("file")) << "x";
+  const CliRun unwritable = cli(base + out("file") + "/orderings -o " + out("c.obj"));
+  ASSERT_EQ(unwritable.code, 0) << unwritable.err;
+  EXPECT_NE(unwritable.err.find("warning: --ordering-cache"), std::string::npos) << unwritable.err;
+  EXPECT_FALSE(nlohmann::json::parse(unwritable.out)["seconds"]["setup"]["ordering_cached"].get<bool>());
 }
 
 TEST_F(Cli, FilterSmoothsRhoOverTheSurface) {

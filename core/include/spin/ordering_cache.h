@@ -27,13 +27,14 @@ public:
   /// The ordering stored for `mesh` with `n` entries, or false (none, unreadable, or not a permutation of 0..n-1).
   bool load(const TriMesh& mesh, int n, std::vector<int>& order) const;
 
-  /// Stores `order` for `mesh` (under a temporary name, then renamed); false when it could not be written.
+  /// Stores `order` for `mesh` (writeAtomically: a temporary name, then renamed); false when it could not be
+  /// written.
   bool store(const TriMesh& mesh, const std::vector<int>& order) const;
 
   const std::string& folder() const { return folder_; }
 
 private:
-  std::string pathFor(const std::string& key) const;
+  std::string pathFor(std::uint64_t hash) const;
   void prune() const;
   std::string folder_;
   std::uint64_t maxBytes_;
