@@ -66,6 +66,7 @@ add_library(spin_core STATIC
   core/src/spin_solver_parts.cpp
   core/src/proxy_preview.cpp
   core/src/decimate.cpp
+  core/src/stand_in.cpp
   core/src/ordering_cache.cpp
   core/src/rho_source.cpp
   core/src/primitives.cpp

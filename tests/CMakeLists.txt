@@ -25,6 +25,7 @@ add_executable(spin_core_tests
   core/test_brush.cpp
   core/test_bvh.cpp
   core/test_proxy_preview.cpp
+  core/test_stand_in.cpp
   core/test_ordering_cache.cpp
 )
 find_package(ZLIB REQUIRED)

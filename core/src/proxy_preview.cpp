@@ -4,6 +4,7 @@
 #include "spin/decimate.h"
 #include "spin/geometry.h"
 #include "spin/quaternion.h"
+#include "spin/stand_in.h"
 
 #include "spin_solver_internals.h"
 
@@ -83,23 +84,7 @@ Status ProxyPreview::build(const TriMesh& fine, int targetFaces, const CancelTok
     vertexFace_[v] = hint = h.face;
     vertexBary_.row(v) = h.barycentric.transpose();
   }
-  fineArea_ = faceAreas(fine.V, fine.F);
-  faceTarget_.resize(nF);
-  mappedArea_.setZero(nP);
-  for (int f = 0; f < nF; ++f) {
-    if ((f & 4095) == 0 && cancel.cancelled()) return cancelledSetup();
-    const Eigen::Vector3d c = (fine.V.row(fine.F(f, 0)) + fine.V.row(fine.F(f, 1)) + fine.V.row(fine.F(f, 2))) / 3.0;
-    const int t = bvh.nearest(c, vertexFace_[fine.F(f, 0)]).face;
-    faceTarget_[f] = t;
-    mappedArea_[t] += fineArea_[f];
-  }
-  // A fine face at the first corner of each proxy face, for the proxy faces that no centroid is nearest to.
-  std::vector<int> faceAtVertex(nV, -1);
-  for (int f = 0; f < nF; ++f)
-    for (int k = 0; k < 3; ++k)
-      if (faceAtVertex[fine.F(f, k)] < 0) faceAtVertex[fine.F(f, k)] = f;
-  emptyFallback_.resize(nP);
-  for (int t = 0; t < nP; ++t) emptyFallback_[t] = faceAtVertex[global[F(t, 0)]];
+  if (!buildFaceTransfer(fine, kept, bvh, &vertexFace_, cancel, transfer_)) return cancelledSetup();
   if (cancel.cancelled()) return cancelledSetup();
 
   solver_ = std::make_unique<SpinSolver>(proxy_, cancel);
@@ -109,11 +94,7 @@ Status ProxyPreview::build(const TriMesh& fine, int targetFaces, const CancelTok
 }
 
 Eigen::VectorXd ProxyPreview::transferRho(const Eigen::VectorXd& fineRho) const {
-  const int nP = proxy_->nFaces();
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(nP);
-  for (Eigen::Index f = 0; f < fineRho.size(); ++f) sum[faceTarget_[f]] += fineArea_[f] * fineRho[f];
-  for (int t = 0; t < nP; ++t) sum[t] = mappedArea_[t] > 0 ? sum[t] / mappedArea_[t] : fineRho[emptyFallback_[t]];
-  return sum;
+  return transfer_.apply(fineRho);
 }
 
 Eigen::MatrixXd ProxyPreview::lift(const Eigen::MatrixXd& perProxyVertex) const {
@@ -198,7 +179,7 @@ SpinResult ProxyPreview::preview(SpinSolver& fine, const Eigen::VectorXd& fineRh
                                  const CancelToken& cancel) {
   SpinResult result;
   if (!status_.ok()) return result.status = status_, result;
-  if (fineRho.size() != static_cast<Eigen::Index>(faceTarget_.size()) || !fineRho.allFinite())
+  if (fineRho.size() != static_cast<Eigen::Index>(transfer_.target.size()) || !fineRho.allFinite())
     return result.status = Status::invalid("rho needs one finite value per face"), result;
   Stopwatch sw;
   // The base: the last fine solve's, when this proxy was rebased after it; else the input (rho = 0).
@@ -231,7 +212,7 @@ SpinResult ProxyPreview::preview(SpinSolver& fine, const Eigen::VectorXd& fineRh
   }
   if (based && options.computeQuality) {
     result.qcPerFace = quasiConformalError(fine.mesh().V, result.positions, fine.mesh().F);
-    const QuasiConformalStats q = quasiConformalStats(result.qcPerFace, fineArea_);
+    const QuasiConformalStats q = quasiConformalStats(result.qcPerFace, transfer_.fineArea);
     result.qMean = q.mean;
     result.qMax = q.max;
   }

@@ -22,6 +22,7 @@
 // converged surface and its cost.
 
 #include "spin/spin_solver.h"
+#include "spin/stand_in.h"
 #include "spin/status.h"
 #include "spin/tri_mesh.h"
 
@@ -78,13 +79,10 @@ private:
   Status status_;
   std::shared_ptr<TriMesh> proxy_;
   std::unique_ptr<SpinSolver> solver_;
-  std::vector<int> proxyToFine_;   // #proxy V: the fine vertex it is
-  std::vector<int> vertexFace_;    // #fine V: the nearest proxy face
-  Eigen::MatrixX3d vertexBary_;    // #fine V: barycentric coordinates in it
-  std::vector<int> faceTarget_;    // #fine F: the proxy face nearest to the centroid
-  Eigen::VectorXd fineArea_;       // #fine F
-  Eigen::VectorXd mappedArea_;     // #proxy F: the fine area mapped onto each proxy face
-  std::vector<int> emptyFallback_; // #proxy F: a fine face at a corner, used where mappedArea_ is 0
+  std::vector<int> proxyToFine_; // #proxy V: the fine vertex it is
+  std::vector<int> vertexFace_;  // #fine V: the nearest proxy face
+  Eigen::MatrixX3d vertexBary_;  // #fine V: barycentric coordinates in it
+  FaceTransfer transfer_;        // rho's transfer: each fine face to the proxy face nearest its centroid
   // What the previews' change is measured from: the fine solver's last solve and the proxy's solve of its rho.
   struct Base {
     Eigen::MatrixX3d fine, proxy;             // the surfaces

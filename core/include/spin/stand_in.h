@@ -1,0 +1,62 @@
+#pragma once
+// A coarse stand-in of a large mesh for drawing while the view moves (issue 13: no frame longer than 50 ms
+// while painting a million faces, on a software rasteriser as on a GPU). A software rasteriser's frame costs
+// its triangles (llvmpipe: about 170 ms for 1M faces at 1280x800, 22 ms for 50k), so the editor draws this
+// copy of about kStandInFaces triangles while the camera or a brush moves, and the mesh itself once they stop.
+//
+// The stand-in is the mesh decimated by edge collapses (decimate.h: its vertices are a subset of the mesh's),
+// kept in the mesh's vertex numbers, so any surface of the mesh (the original, a solution, a target) is drawn
+// coarse by reading its positions at those vertices. Per-face values (rho, the quasi-conformal error, the
+// mask) go to it as the area-weighted mean of the fine faces whose centroids are nearest to each coarse face
+// (FaceTransfer, which the proxy preview uses for rho too). Each coarse corner takes the UV of its vertex in
+// the fine face around it nearest to the coarse face's centroid (the right side of a UV seam for a face that
+// does not cross it; one that crosses it stretches the texture across itself), and each coarse face the
+// material of a fine face under it.
+
+#include "spin/spin_solver.h"
+#include "spin/status.h"
+#include "spin/tri_mesh.h"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace spin {
+
+class TriangleBvh;
+
+/// Meshes of at least this many faces get a stand-in in the editor.
+constexpr int kStandInMinFaces = 200000;
+/// The stand-in's size.
+constexpr int kStandInFaces = 50000;
+
+/// Per-face values of a fine mesh carried to the faces of a coarse one: the area-weighted mean of the fine faces
+/// mapped to each coarse face (their integral kept); a coarse face that none maps to takes the value of
+/// `fallback`, a fine face at one of its corners.
+struct FaceTransfer {
+  std::vector<int> target;    // #fine F: the coarse face nearest to the fine face's centroid
+  Eigen::VectorXd fineArea;   // #fine F
+  Eigen::VectorXd mappedArea; // #coarse F: the fine area mapped to it
+  std::vector<int> fallback;  // #coarse F
+  /// Values per coarse face from values per fine face (#fine F).
+  Eigen::VectorXd apply(const Eigen::VectorXd& perFineFace) const;
+};
+
+/// Maps the faces of `fine` to the coarse faces `coarseF` (in fine's vertex numbers; `bvh` holds them, in the
+/// same order). vertexFace, when given, is a coarse face near each fine vertex (the search's hint). False when
+/// cancelled.
+bool buildFaceTransfer(const TriMesh& fine, const Eigen::MatrixX3i& coarseF, const TriangleBvh& bvh,
+                       const std::vector<int>* vertexFace, const CancelToken& cancel, FaceTransfer& out);
+
+struct StandIn {
+  Eigen::MatrixX3i F;        // the coarse triangles, in the fine mesh's vertex numbers
+  Eigen::MatrixXd cornerUV;  // #F x 6 (u0 v0 u1 v1 u2 v2); empty when the mesh has no UVs
+  std::vector<int> fineFace; // #F: a fine face under each coarse face (whose material it is drawn with)
+  FaceTransfer transfer;
+  int nFaces() const { return static_cast<int>(F.rows()); }
+};
+
+/// Builds the stand-in of `fine` with about targetFaces triangles. InvalidInput when the mesh is not solvable
+/// (decimate.h needs a manifold) or not larger than the target; Cancelled when the token was cancelled.
+Status buildStandIn(const TriMesh& fine, int targetFaces, StandIn& out, const CancelToken& cancel = CancelToken());
+
+} // namespace spin

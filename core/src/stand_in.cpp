@@ -1,0 +1,106 @@
+#include "spin/stand_in.h"
+
+#include "spin/bvh.h"
+#include "spin/decimate.h"
+#include "spin/geometry.h"
+
+#include <limits>
+#include <string>
+
+namespace spin {
+
+Eigen::VectorXd FaceTransfer::apply(const Eigen::VectorXd& perFineFace) const {
+  const Eigen::Index nC = mappedArea.size();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(nC);
+  const Eigen::Index n = std::min<Eigen::Index>(perFineFace.size(), static_cast<Eigen::Index>(target.size()));
+  for (Eigen::Index f = 0; f < n; ++f) sum[target[f]] += fineArea[f] * perFineFace[f];
+  for (Eigen::Index t = 0; t < nC; ++t) {
+    const int fb = fallback[t];
+    sum[t] = mappedArea[t] > 0 ? sum[t] / mappedArea[t] : (fb >= 0 && fb < n ? perFineFace[fb] : 0.0);
+  }
+  return sum;
+}
+
+bool buildFaceTransfer(const TriMesh& fine, const Eigen::MatrixX3i& coarseF, const TriangleBvh& bvh,
+                       const std::vector<int>* vertexFace, const CancelToken& cancel, FaceTransfer& out) {
+  const int nF = fine.nFaces(), nC = static_cast<int>(coarseF.rows());
+  out.fineArea = faceAreas(fine.V, fine.F);
+  out.target.resize(nF);
+  out.mappedArea.setZero(nC);
+  int hint = 0;
+  for (int f = 0; f < nF; ++f) {
+    if ((f & 4095) == 0 && cancel.cancelled()) return false;
+    const Eigen::Vector3d c = (fine.V.row(fine.F(f, 0)) + fine.V.row(fine.F(f, 1)) + fine.V.row(fine.F(f, 2))) / 3.0;
+    const int t = bvh.nearest(c, vertexFace ? (*vertexFace)[fine.F(f, 0)] : hint).face;
+    out.target[f] = hint = t;
+    out.mappedArea[t] += out.fineArea[f];
+  }
+  // A fine face at the first corner of each coarse face, for the coarse faces that no centroid is nearest to.
+  std::vector<int> faceAtVertex(fine.nVertices(), -1);
+  for (int f = 0; f < nF; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (faceAtVertex[fine.F(f, k)] < 0) faceAtVertex[fine.F(f, k)] = f;
+  out.fallback.resize(nC);
+  for (int t = 0; t < nC; ++t) out.fallback[t] = faceAtVertex[coarseF(t, 0)];
+  return true;
+}
+
+Status buildStandIn(const TriMesh& fine, int targetFaces, StandIn& out, const CancelToken& cancel) {
+  const auto cancelled = [] { return Status::fail(StatusCode::Cancelled, "the stand-in's build was cancelled"); };
+  if (!fine.solvable()) return Status::invalid("a stand-in needs a surface that decimates (a manifold)");
+  if (targetFaces < 4 || targetFaces >= fine.nFaces())
+    return Status::invalid("a stand-in must have fewer faces than the mesh (" + std::to_string(fine.nFaces()) + ")");
+  Decimation dec;
+  if (const Status s = decimate(fine, targetFaces, dec, cancel); !s.ok()) return s;
+  StandIn in;
+  in.F = dec.F;
+  const TriangleBvh bvh(fine.V, in.F);
+  if (!buildFaceTransfer(fine, in.F, bvh, nullptr, cancel, in.transfer)) return cancelled();
+
+  // The fine faces around each vertex (compressed rows), for the corners' UVs.
+  const int nV = fine.nVertices(), nF = fine.nFaces(), nC = in.nFaces();
+  std::vector<int> start(nV + 1, 0), around(3 * static_cast<size_t>(nF));
+  for (int f = 0; f < nF; ++f)
+    for (int k = 0; k < 3; ++k) ++start[fine.F(f, k) + 1];
+  for (int v = 0; v < nV; ++v) start[v + 1] += start[v];
+  std::vector<int> at(start.begin(), start.end() - 1);
+  for (int f = 0; f < nF; ++f)
+    for (int k = 0; k < 3; ++k) around[at[fine.F(f, k)]++] = f;
+  const auto centroid = [&](const Eigen::MatrixX3i& F, int f) -> Eigen::Vector3d {
+    return (fine.V.row(F(f, 0)) + fine.V.row(F(f, 1)) + fine.V.row(F(f, 2))).transpose() / 3.0;
+  };
+
+  // Each coarse face's material is the one of the fine face mapped to it nearest its centroid.
+  in.fineFace.assign(nC, -1);
+  std::vector<double> nearest(nC, std::numeric_limits<double>::infinity());
+  for (int f = 0; f < nF; ++f) {
+    const int t = in.transfer.target[f];
+    const double d = (centroid(fine.F, f) - centroid(in.F, t)).squaredNorm();
+    if (d < nearest[t]) nearest[t] = d, in.fineFace[t] = f;
+  }
+  if (fine.hasUV) in.cornerUV.setZero(nC, 6);
+  for (int t = 0; t < nC; ++t) {
+    if ((t & 4095) == 0 && cancel.cancelled()) return cancelled();
+    const Eigen::Vector3d c = centroid(in.F, t);
+    for (int k = 0; k < 3; ++k) {
+      const int v = in.F(t, k);
+      int best = -1;
+      double bestD = std::numeric_limits<double>::infinity();
+      for (int i = start[v]; i < start[v + 1]; ++i) {
+        const double d = (centroid(fine.F, around[i]) - c).squaredNorm();
+        if (d < bestD) bestD = d, best = around[i];
+      }
+      if (best < 0) continue; // cannot happen: every coarse vertex is a corner of a fine face
+      if (k == 0 && in.fineFace[t] < 0) in.fineFace[t] = best; // where no fine face maps to t
+      if (fine.hasUV)
+        for (int j = 0; j < 3; ++j)
+          if (fine.F(best, j) == v)
+            in.cornerUV(t, 2 * k) = fine.cornerUV(best, 2 * j),
+                               in.cornerUV(t, 2 * k + 1) = fine.cornerUV(best, 2 * j + 1);
+    }
+  }
+  out = std::move(in);
+  return Status::success();
+}
+
+} // namespace spin
