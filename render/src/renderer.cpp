@@ -105,17 +105,12 @@ Renderer::~Renderer() {
   glDeleteProgram(d_->linesProgram);
   glDeleteVertexArrays(1, &d_->linesVao);
   glDeleteBuffers(1, &d_->linesBuffer);
-  glDeleteVertexArrays(3, d_->vao);
-  glDeleteBuffers(3, d_->positionNormal);
-  glDeleteBuffers(1, &d_->uvBuffer);
-  glDeleteBuffers(1, &d_->rhoBuffer);
-  glDeleteBuffers(1, &d_->qualityBuffer);
-  glDeleteBuffers(1, &d_->maskBuffer);
+  d_->full.destroy();
+  d_->coarse.destroy();
   glDeleteVertexArrays(1, &d_->overlayVao);
   glDeleteBuffers(1, &d_->overlayBuffer);
   if (d_->texture) glDeleteTextures(1, &d_->texture);
   d_->clearMaterials();
-  glDeleteBuffers(1, &d_->indexBuffer);
 }
 
 std::unique_ptr<Renderer> Renderer::create(std::string* error) {
@@ -135,13 +130,8 @@ std::unique_ptr<Renderer> Renderer::create(std::string* error) {
   if (!d.overlayProgram) return nullptr;
   d.linesProgram = link(shaders::lines_vert, fragmentSource(shaders::lines_frag), error);
   if (!d.linesProgram) return nullptr;
-  glGenVertexArrays(3, d.vao);
-  glGenBuffers(3, d.positionNormal);
-  glGenBuffers(1, &d.uvBuffer);
-  glGenBuffers(1, &d.rhoBuffer);
-  glGenBuffers(1, &d.qualityBuffer);
-  glGenBuffers(1, &d.maskBuffer);
-  glGenBuffers(1, &d.indexBuffer);
+  d.full.create();
+  d.coarse.create();
   glGenVertexArrays(1, &d.overlayVao);
   glGenBuffers(1, &d.overlayBuffer);
   glBindVertexArray(d.overlayVao);
@@ -167,75 +157,113 @@ std::unique_ptr<Renderer> Renderer::create(std::string* error) {
   return r;
 }
 
-void Renderer::setMesh(const TriMesh& mesh) {
-  Internals& d = *d_;
-  d.F = mesh.F;
-  d.nCorners = 3 * mesh.nFaces();
-  const size_t n = static_cast<size_t>(d.nCorners);
+void Geometry::allocate(const Eigen::MatrixX3i& faces, const Eigen::MatrixXd* cornerUV) {
+  F = faces;
+  nCorners = 3 * static_cast<int>(F.rows());
+  ranges.clear();
+  const size_t n = static_cast<size_t>(nCorners);
   std::vector<float> uv(2 * n, 0.0f);
-  if (mesh.hasUV)
-    for (int f = 0; f < mesh.nFaces(); ++f)
-      for (int k = 0; k < 6; ++k) uv[6 * static_cast<size_t>(f) + k] = static_cast<float>(mesh.cornerUV(f, k));
-  glBindBuffer(GL_ARRAY_BUFFER, d.uvBuffer);
+  if (cornerUV && cornerUV->rows() == F.rows())
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 6; ++k) uv[6 * static_cast<size_t>(f) + k] = static_cast<float>((*cornerUV)(f, k));
+  glBindBuffer(GL_ARRAY_BUFFER, uvBuffer);
   glBufferData(GL_ARRAY_BUFFER, uv.size() * sizeof(float), uv.data(), GL_STATIC_DRAW);
   const std::vector<float> zeros(n, 0.0f), ones(n, 1.0f);
-  glBindBuffer(GL_ARRAY_BUFFER, d.rhoBuffer);
+  glBindBuffer(GL_ARRAY_BUFFER, rhoBuffer);
   glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), zeros.data(), GL_DYNAMIC_DRAW);
-  glBindBuffer(GL_ARRAY_BUFFER, d.qualityBuffer);
+  glBindBuffer(GL_ARRAY_BUFFER, qualityBuffer);
   glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), ones.data(), GL_DYNAMIC_DRAW);
-  glBindBuffer(GL_ARRAY_BUFFER, d.maskBuffer);
+  glBindBuffer(GL_ARRAY_BUFFER, maskBuffer);
   glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), zeros.data(), GL_DYNAMIC_DRAW);
-  d.hasMask = false;
-  d.hasTarget = false;
   for (int s = 0; s < 3; ++s) {
-    glBindVertexArray(d.vao[s]);
-    glBindBuffer(GL_ARRAY_BUFFER, d.positionNormal[s]);
+    glBindVertexArray(vao[s]);
+    glBindBuffer(GL_ARRAY_BUFFER, positionNormal[s]);
     glBufferData(GL_ARRAY_BUFFER, n * 6 * sizeof(float), nullptr, GL_DYNAMIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
-    glBindBuffer(GL_ARRAY_BUFFER, d.uvBuffer);
+    glBindBuffer(GL_ARRAY_BUFFER, uvBuffer);
     glEnableVertexAttribArray(2);
     glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glBindBuffer(GL_ARRAY_BUFFER, d.rhoBuffer);
+    glBindBuffer(GL_ARRAY_BUFFER, rhoBuffer);
     glEnableVertexAttribArray(3);
     glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glBindBuffer(GL_ARRAY_BUFFER, d.qualityBuffer);
+    glBindBuffer(GL_ARRAY_BUFFER, qualityBuffer);
     glEnableVertexAttribArray(4);
     glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
     // The original position under every corner (the brush ring measures on the original surface).
-    glBindBuffer(GL_ARRAY_BUFFER, d.positionNormal[0]);
+    glBindBuffer(GL_ARRAY_BUFFER, positionNormal[0]);
     glEnableVertexAttribArray(5);
     glVertexAttribPointer(5, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-    glBindBuffer(GL_ARRAY_BUFFER, d.maskBuffer);
+    glBindBuffer(GL_ARRAY_BUFFER, maskBuffer);
     glEnableVertexAttribArray(6);
     glVertexAttribPointer(6, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indexBuffer);
     glBindVertexArray(0);
-    d.uploadPositions(s, mesh.V);
   }
+}
+
+void Renderer::setMesh(const TriMesh& mesh) {
+  Internals& d = *d_;
+  d.standIn.reset();
+  d.coarse.allocate(Eigen::MatrixX3i(), nullptr);
+  d.full.allocate(mesh.F, mesh.hasUV ? &mesh.cornerUV : nullptr);
+  d.rho.resize(0), d.quality.resize(0), d.mask.resize(0);
+  d.staleRho = d.staleQuality = d.staleMask = false;
+  d.hasMask = false;
+  d.hasTarget = false;
+  for (int s = 0; s < 3; ++s) d.uploadPositions(s, mesh.V);
   d.rhoMaxAbs = 0;
   clearTexture();
 }
 
+void Renderer::setStandIn(std::shared_ptr<const StandIn> standIn) {
+  Internals& d = *d_;
+  if (standIn && (standIn->F.size() == 0 || standIn->F.maxCoeff() >= d.positions[0].rows() ||
+                  standIn->transfer.target.size() != static_cast<size_t>(d.full.F.rows())))
+    standIn.reset(); // not of this mesh
+  d.flushFull();     // the mesh takes what it was waiting for: from now on it waits again only with a stand-in
+  d.standIn = std::move(standIn);
+  if (!d.standIn) {
+    d.coarse.allocate(Eigen::MatrixX3i(), nullptr);
+    return;
+  }
+  const StandIn& s = *d.standIn;
+  d.coarse.allocate(s.F, s.cornerUV.rows() == s.F.rows() ? &s.cornerUV : nullptr);
+  for (int k = 0; k < 3; ++k) d.coarse.uploadPositions(k, d.positions[k]);
+  if (d.rho.size()) d.coarse.uploadFaceScalar(d.coarse.rhoBuffer, s.transfer.apply(d.rho));
+  if (d.quality.size()) d.coarse.uploadFaceScalar(d.coarse.qualityBuffer, s.transfer.apply(d.quality));
+  if (d.mask.size()) d.coarse.uploadFaceScalar(d.coarse.maskBuffer, s.transfer.apply(d.mask));
+  d.standInRanges();
+}
+
+bool Renderer::hasStandIn() const {
+  return d_->standIn != nullptr;
+}
+
+int Renderer::drawnFaces(bool standIn) const {
+  return static_cast<int>((standIn && d_->standIn ? d_->coarse : d_->full).F.rows());
+}
+
 void Renderer::updatePositions(Surface surface, const Eigen::MatrixX3d& positions) {
-  SPIN_ASSERT(positions.rows() * 3 <= d_->nCorners || d_->F.rows() == 0, "positions do not match the mesh");
+  SPIN_ASSERT(positions.rows() * 3 <= d_->full.nCorners || d_->full.F.rows() == 0, "positions do not match the mesh");
   d_->uploadPositions(static_cast<int>(surface), positions);
   if (surface == Surface::Target) d_->hasTarget = true;
 }
 
 void Renderer::setRho(const Eigen::VectorXd& rho) {
-  d_->uploadFaceScalar(d_->rhoBuffer, rho);
+  d_->setFaceScalar(d_->rho, d_->staleRho, &Geometry::rhoBuffer, rho);
   d_->rhoMaxAbs = rho.size() ? static_cast<float>(rho.cwiseAbs().maxCoeff()) : 0.0f;
 }
 
 void Renderer::setMask(const Eigen::VectorXd& mask) {
-  d_->uploadFaceScalar(d_->maskBuffer, mask); // zeros where it has no entry
+  d_->setFaceScalar(d_->mask, d_->staleMask, &Geometry::maskBuffer, mask); // zeros where it has no entry
   d_->hasMask = mask.size() > 0;
 }
 
 void Renderer::setQuality(const Eigen::VectorXd& q, double, double) {
-  d_->uploadFaceScalar(d_->qualityBuffer, q);
+  d_->setFaceScalar(d_->quality, d_->staleQuality, &Geometry::qualityBuffer, q);
 }
 
 void Renderer::bounds(Surface surface, float center[3], float* radius) const {
@@ -252,7 +280,10 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
   glClearColor(o.background[0], o.background[1], o.background[2], o.transparentBackground ? 0.0f : 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glDisable(GL_SCISSOR_TEST);
-  if (d.nCorners == 0 || vp.width <= 0 || vp.height <= 0) return;
+  if (d.full.nCorners == 0 || vp.width <= 0 || vp.height <= 0) return;
+  const bool coarse = o.standIn && d.standIn;
+  if (!coarse) d.flushFull();
+  Geometry& g = coarse ? d.coarse : d.full;
 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -268,7 +299,7 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
   glUniform1f(glGetUniformLocation(d.meshProgram, "uUVScale"), o.uvScale);
   const float range = o.rhoRange > 0 ? o.rhoRange : d.rhoMaxAbs;
   glUniform1f(glGetUniformLocation(d.meshProgram, "uRhoRange"), range);
-  glUniform1i(glGetUniformLocation(d.meshProgram, "uWireframe"), o.wireframe ? 1 : 0);
+  glUniform1i(glGetUniformLocation(d.meshProgram, "uWireframe"), o.wireframe && !coarse ? 1 : 0);
   glUniform1f(glGetUniformLocation(d.meshProgram, "uBrushRadius"), o.brushRadius);
   glUniform3fv(glGetUniformLocation(d.meshProgram, "uBrushCenter"), 1, o.brushCenter);
   glUniform3fv(glGetUniformLocation(d.meshProgram, "uBrushColor"), 1, o.brushColor);
@@ -283,9 +314,9 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
   }
   glUniform1i(glGetUniformLocation(d.meshProgram, "uTexture"), 0);
   glUniform1i(glGetUniformLocation(d.meshProgram, "uHasColor"), 0);
-  glBindVertexArray(d.vao[static_cast<int>(o.surface)]);
-  if (o.view == View::Texture && !d.ranges.empty()) {
-    for (const Internals::Range& r : d.ranges) { // each material its own texture or colour
+  glBindVertexArray(g.vao[static_cast<int>(o.surface)]);
+  if (o.view == View::Texture && !g.ranges.empty()) {
+    for (const Geometry::Range& r : g.ranges) { // each material its own texture or colour
       glUniform1i(glGetUniformLocation(d.meshProgram, "uHasTexture"), r.texture ? 1 : 0);
       glUniform1i(glGetUniformLocation(d.meshProgram, "uHasColor"), r.hasColor ? 1 : 0);
       glUniform3fv(glGetUniformLocation(d.meshProgram, "uColor"), 1, r.color);
@@ -300,7 +331,7 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
     }
     glUniform1i(glGetUniformLocation(d.meshProgram, "uHasColor"), 0);
   } else {
-    glDrawArrays(GL_TRIANGLES, 0, d.nCorners);
+    glDrawArrays(GL_TRIANGLES, 0, g.nCorners);
   }
   glBindVertexArray(0);
   if (o.ghost && d.hasTarget && o.surface != Surface::Target) {
@@ -314,8 +345,8 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
-    glBindVertexArray(d.vao[2]);
-    glDrawArrays(GL_TRIANGLES, 0, d.nCorners);
+    glBindVertexArray(g.vao[2]);
+    glDrawArrays(GL_TRIANGLES, 0, g.nCorners);
     glBindVertexArray(0);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);

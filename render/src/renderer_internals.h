@@ -5,6 +5,7 @@
 #include "spin/render/renderer.h"
 
 #include "spin/geometry.h"
+#include "spin/stand_in.h"
 
 #include <GL/gl.h>
 #include <GL/glext.h>
@@ -14,20 +15,14 @@
 
 namespace spin::render {
 
-struct Renderer::Internals {
-  GLuint meshProgram = 0, overlayProgram = 0;
+// One level of the drawn mesh (the mesh itself, or its stand-in): one vertex per face corner, per surface the
+// positions and normals, and the corners' UVs and per-face scalars shared by the three surfaces.
+struct Geometry {
   GLuint vao[3] = {0, 0, 0};            // per surface: original, deformed, target
   GLuint positionNormal[3] = {0, 0, 0}; // per surface: 6 floats per corner
   GLuint uvBuffer = 0, rhoBuffer = 0, qualityBuffer = 0, maskBuffer = 0;
-  bool hasMask = false;
-  GLuint overlayVao = 0, overlayBuffer = 0;
-  GLuint linesProgram = 0, linesVao = 0, linesBuffer = 0;
-  const LineSet* uploadedLines = nullptr; // the set linesBuffer holds
-  std::weak_ptr<const LineSet> uploadedLinesOwner;
-  int nLineCorners = 0;
-  GLuint texture = 0;
-  int nCorners = 0;
-  // Materials (setMaterials): the corners grouped by material in an index buffer, one range per material.
+  GLuint indexBuffer = 0; // the corners grouped by material (ranges)
+  // Materials (setMaterials): one range of the index buffer per material.
   struct Range {
     int first = 0, count = 0; // in corners of the index buffer
     GLuint texture = 0;       // 0: none
@@ -35,21 +30,30 @@ struct Renderer::Internals {
     float color[3] = {1, 1, 1};
   };
   std::vector<Range> ranges;
-  std::vector<GLuint> materialTextures;
-  GLuint indexBuffer = 0;
-  void clearMaterials() {
-    if (!materialTextures.empty())
-      glDeleteTextures(static_cast<GLsizei>(materialTextures.size()), materialTextures.data());
-    materialTextures.clear();
-    ranges.clear();
-  }
-  Eigen::MatrixX3i F;
-  float rhoMaxAbs = 0;
-  bool hasTexture = false;
-  float center[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  float radius[3] = {1, 1, 1};
-  bool hasTarget = false;
+  Eigen::MatrixX3i F; // in the mesh's vertex numbers (a stand-in's too)
+  int nCorners = 0;
 
+  void create() {
+    glGenVertexArrays(3, vao);
+    glGenBuffers(3, positionNormal);
+    glGenBuffers(1, &uvBuffer);
+    glGenBuffers(1, &rhoBuffer);
+    glGenBuffers(1, &qualityBuffer);
+    glGenBuffers(1, &maskBuffer);
+    glGenBuffers(1, &indexBuffer);
+  }
+  void destroy() {
+    glDeleteVertexArrays(3, vao);
+    glDeleteBuffers(3, positionNormal);
+    glDeleteBuffers(1, &uvBuffer);
+    glDeleteBuffers(1, &rhoBuffer);
+    glDeleteBuffers(1, &qualityBuffer);
+    glDeleteBuffers(1, &maskBuffer);
+    glDeleteBuffers(1, &indexBuffer);
+  }
+  /// Sizes the buffers for triangles F (cornerUV: #F x 6, or null for zeros), binds the attributes, clears
+  /// rho, quality and mask; positions are left for uploadPositions.
+  void allocate(const Eigen::MatrixX3i& faces, const Eigen::MatrixXd* cornerUV);
   void uploadPositions(int s, const Eigen::MatrixX3d& positions) {
     const Eigen::MatrixX3d N = vertexNormals(positions, F);
     std::vector<float> data(static_cast<size_t>(nCorners) * 6);
@@ -62,11 +66,99 @@ struct Renderer::Internals {
       }
     glBindBuffer(GL_ARRAY_BUFFER, positionNormal[s]);
     glBufferSubData(GL_ARRAY_BUFFER, 0, data.size() * sizeof(float), data.data());
+  }
+  void uploadFaceScalar(GLuint buffer, const Eigen::VectorXd& perFace) {
+    std::vector<float> data(nCorners, 0.0f);
+    for (int f = 0; f < F.rows() && f < perFace.size(); ++f)
+      data[3 * f] = data[3 * f + 1] = data[3 * f + 2] = static_cast<float>(perFace[f]);
+    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, data.size() * sizeof(float), data.data());
+  }
+  /// Groups the corners by material: slot[f] in [0, templates.size()) is face f's range (0: no material);
+  /// each range takes its texture and colour from its template.
+  void setRanges(const std::vector<int>& slot, const std::vector<Range>& templates);
+};
+
+struct Renderer::Internals {
+  GLuint meshProgram = 0, overlayProgram = 0;
+  Geometry full;   // the mesh
+  Geometry coarse; // its stand-in (setStandIn), when it has one
+  std::shared_ptr<const StandIn> standIn;
+  // What the surfaces, rho, quality and mask are now, as last given (the stand-in takes them when it comes),
+  // and which of them the full mesh's buffers have not taken yet: with a stand-in, the mesh's uploads wait
+  // for a draw of the mesh itself, so a frame of the stand-in never pays for them.
+  Eigen::MatrixX3d positions[3];
+  Eigen::VectorXd rho, quality, mask;
+  bool stalePositions[3] = {false, false, false};
+  bool staleRho = false, staleQuality = false, staleMask = false;
+  std::vector<int> faceSlot;                  // per face of the mesh: its material range (setMaterials)
+  std::vector<Geometry::Range> slotTemplates; // per slot: its texture and colour
+  bool hasMask = false;
+  GLuint overlayVao = 0, overlayBuffer = 0;
+  GLuint linesProgram = 0, linesVao = 0, linesBuffer = 0;
+  const LineSet* uploadedLines = nullptr; // the set linesBuffer holds
+  std::weak_ptr<const LineSet> uploadedLinesOwner;
+  int nLineCorners = 0;
+  GLuint texture = 0;
+  std::vector<GLuint> materialTextures;
+  void clearMaterials() {
+    if (!materialTextures.empty())
+      glDeleteTextures(static_cast<GLsizei>(materialTextures.size()), materialTextures.data());
+    materialTextures.clear();
+    full.ranges.clear();
+    coarse.ranges.clear();
+    faceSlot.clear();
+    slotTemplates.clear();
+  }
+  float rhoMaxAbs = 0;
+  bool hasTexture = false;
+  float center[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  float radius[3] = {1, 1, 1};
+  bool hasTarget = false;
+
+  void uploadPositions(int s, const Eigen::MatrixX3d& p) {
+    positions[s] = p;
+    if (standIn) {
+      coarse.uploadPositions(s, p);
+      stalePositions[s] = true;
+    } else {
+      full.uploadPositions(s, p);
+      stalePositions[s] = false;
+    }
     // Bounding sphere: box centre and the largest distance from it.
-    const Eigen::RowVector3d lo = positions.colwise().minCoeff(), hi = positions.colwise().maxCoeff();
+    const Eigen::RowVector3d lo = p.colwise().minCoeff(), hi = p.colwise().maxCoeff();
     const Eigen::RowVector3d mid = 0.5 * (lo + hi);
     for (int k = 0; k < 3; ++k) center[s][k] = static_cast<float>(mid[k]);
-    radius[s] = static_cast<float>((positions.rowwise() - mid).rowwise().norm().maxCoeff());
+    radius[s] = static_cast<float>((p.rowwise() - mid).rowwise().norm().maxCoeff());
+  }
+  /// A per-face scalar of the mesh: kept, given to the stand-in at once and to the mesh now or at its next draw.
+  void setFaceScalar(Eigen::VectorXd& kept, bool& stale, GLuint Geometry::*buffer, const Eigen::VectorXd& perFace) {
+    kept = perFace;
+    if (standIn) {
+      coarse.uploadFaceScalar(coarse.*buffer, perFace.size() ? standIn->transfer.apply(perFace) : perFace);
+      stale = true;
+    } else {
+      full.uploadFaceScalar(full.*buffer, perFace);
+      stale = false;
+    }
+  }
+  /// The stand-in's material ranges: each coarse face in the range of the fine face under it.
+  void standInRanges() {
+    if (!standIn || faceSlot.empty()) return;
+    std::vector<int> slot(standIn->nFaces(), 0);
+    for (int t = 0; t < standIn->nFaces(); ++t) {
+      const int f = standIn->fineFace[t];
+      if (f >= 0 && f < static_cast<int>(faceSlot.size())) slot[t] = faceSlot[f];
+    }
+    coarse.setRanges(slot, slotTemplates);
+  }
+  /// Before a draw of the mesh itself: what it has not taken yet.
+  void flushFull() {
+    for (int s = 0; s < 3; ++s)
+      if (stalePositions[s]) full.uploadPositions(s, positions[s]), stalePositions[s] = false;
+    if (staleRho) full.uploadFaceScalar(full.rhoBuffer, rho), staleRho = false;
+    if (staleQuality) full.uploadFaceScalar(full.qualityBuffer, quality), staleQuality = false;
+    if (staleMask) full.uploadFaceScalar(full.maskBuffer, mask), staleMask = false;
   }
 
   void drawLines(const OrbitCamera& camera, const LineSet& lines, const std::shared_ptr<const LineSet>& owner,
@@ -121,14 +213,6 @@ struct Renderer::Internals {
     glDepthFunc(GL_LESS);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
-  }
-
-  void uploadFaceScalar(GLuint buffer, const Eigen::VectorXd& perFace) {
-    std::vector<float> data(nCorners, 0.0f);
-    for (int f = 0; f < F.rows() && f < perFace.size(); ++f)
-      data[3 * f] = data[3 * f + 1] = data[3 * f + 2] = static_cast<float>(perFace[f]);
-    glBindBuffer(GL_ARRAY_BUFFER, buffer);
-    glBufferSubData(GL_ARRAY_BUFFER, 0, data.size() * sizeof(float), data.data());
   }
 };
 

@@ -61,52 +61,63 @@ std::vector<int> faceMaterialsOf(const ObjModel& model, const TriMesh& mesh) {
   return out;
 }
 
+void Geometry::setRanges(const std::vector<int>& slot, const std::vector<Range>& templates) {
+  const int nSlots = static_cast<int>(templates.size()), nF = static_cast<int>(F.rows());
+  std::vector<int> count(nSlots, 0);
+  for (int k : slot) ++count[k];
+  std::vector<int> start(nSlots + 1, 0);
+  for (int k = 0; k < nSlots; ++k) start[k + 1] = start[k] + count[k];
+  std::vector<GLuint> index(static_cast<size_t>(nCorners));
+  std::vector<int> at(start.begin(), start.end() - 1);
+  for (int f = 0; f < nF; ++f) {
+    for (int c = 0; c < 3; ++c) index[3 * static_cast<size_t>(at[slot[f]]) + c] = static_cast<GLuint>(3 * f + c);
+    ++at[slot[f]];
+  }
+  glBindVertexArray(vao[0]); // the index buffer is bound in every surface's vertex array (allocate)
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indexBuffer);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, index.size() * sizeof(GLuint), index.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  ranges.clear();
+  for (int k = 0; k < nSlots; ++k) {
+    if (count[k] == 0) continue;
+    Range r = templates[k];
+    r.first = 3 * start[k], r.count = 3 * count[k];
+    ranges.push_back(r);
+  }
+}
+
 std::vector<std::string> Renderer::setMaterials(const std::vector<MaterialDraw>& materials,
                                                 const std::vector<int>& faceMaterial) {
   Internals& d = *d_;
   std::vector<std::string> warnings;
   d.clearMaterials();
   d.hasTexture = false;
-  const int nF = d.nCorners / 3;
+  const int nF = static_cast<int>(d.full.F.rows());
   if (static_cast<int>(faceMaterial.size()) != nF) return {"the material list does not match the mesh"};
   const int nM = static_cast<int>(materials.size());
-  // Corners grouped by material: range 0 is "no material" (-1), then each material in order.
-  std::vector<int> count(nM + 1, 0);
-  for (int m : faceMaterial) ++count[(m >= 0 && m < nM) ? m + 1 : 0];
-  std::vector<int> start(nM + 2, 0);
-  for (int k = 0; k <= nM; ++k) start[k + 1] = start[k] + count[k];
-  std::vector<GLuint> index(static_cast<size_t>(d.nCorners));
-  std::vector<int> at(start.begin(), start.end() - 1);
-  for (int f = 0; f < nF; ++f) {
-    const int k = (faceMaterial[f] >= 0 && faceMaterial[f] < nM) ? faceMaterial[f] + 1 : 0;
-    for (int c = 0; c < 3; ++c) index[3 * static_cast<size_t>(at[k]) + c] = static_cast<GLuint>(3 * f + c);
-    ++at[k];
-  }
-  for (int s = 0; s < 3; ++s) {
-    glBindVertexArray(d.vao[s]);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.indexBuffer);
-  }
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, index.size() * sizeof(GLuint), index.data(), GL_STATIC_DRAW);
-  glBindVertexArray(0);
-  for (int k = 0; k <= nM; ++k) {
-    if (count[k] == 0) continue;
-    Internals::Range r;
-    r.first = 3 * start[k], r.count = 3 * count[k];
-    if (k > 0) {
-      const MaterialDraw& m = materials[k - 1];
-      if (!m.texturePath.empty()) {
-        std::string reason;
-        r.texture = loadTexture(m.texturePath, reason);
-        if (r.texture)
-          d.materialTextures.push_back(r.texture);
-        else
-          warnings.push_back(m.texturePath + ": cannot read texture (" + reason + "): its faces show the checker");
-      }
-      r.hasColor = m.hasColor;
-      std::copy(m.color, m.color + 3, r.color);
+  // Slot 0 is "no material" (-1), then each material in order.
+  d.faceSlot.resize(nF);
+  for (int f = 0; f < nF; ++f) d.faceSlot[f] = (faceMaterial[f] >= 0 && faceMaterial[f] < nM) ? faceMaterial[f] + 1 : 0;
+  std::vector<char> used(nM + 1, 0);
+  for (int k : d.faceSlot) used[k] = 1;
+  d.slotTemplates.assign(nM + 1, Geometry::Range());
+  for (int k = 1; k <= nM; ++k) {
+    if (!used[k]) continue; // a material no face uses: its texture is not read
+    const MaterialDraw& m = materials[k - 1];
+    Geometry::Range& r = d.slotTemplates[k];
+    if (!m.texturePath.empty()) {
+      std::string reason;
+      r.texture = loadTexture(m.texturePath, reason);
+      if (r.texture)
+        d.materialTextures.push_back(r.texture);
+      else
+        warnings.push_back(m.texturePath + ": cannot read texture (" + reason + "): its faces show the checker");
     }
-    d.ranges.push_back(r);
+    r.hasColor = m.hasColor;
+    std::copy(m.color, m.color + 3, r.color);
   }
+  d.full.setRanges(d.faceSlot, d.slotTemplates);
+  d.standInRanges();
   return warnings;
 }
 

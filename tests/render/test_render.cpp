@@ -6,6 +6,7 @@
 #include "spin/primitives.h"
 #include "spin/render/renderer.h"
 #include "spin/spin_solver.h"
+#include "spin/stand_in.h"
 #include "spin/tri_mesh.h"
 
 #include <GL/gl.h>
@@ -364,6 +365,96 @@ TEST_F(RenderTest, EachMaterialIsDrawnWithItsOwnTextureOrColour) {
       redLeft += red(fallback.at(x, y)), blueRight += blue(fallback.at(x + kSize / 2, y));
   EXPECT_EQ(redLeft, 0);
   EXPECT_GT(blueRight, 500);
+}
+
+// The stand-in (issue 13): drawn instead of the mesh where asked, the same surface coarser. The checker view of
+// a 1056-face two-material model and of its 264-face stand-in differ in few pixels; each material keeps its
+// texture or colour; new positions and rho reach the stand-in at once and the mesh at its next own draw, which
+// is then the picture a renderer without a stand-in draws.
+TEST_F(RenderTest, TheStandInDrawsTheSameSurfaceCoarserAndTheMeshCatchesUp) {
+  ObjModel model;
+  ASSERT_TRUE(readObj(std::string(SPIN_TEST_DATA_DIR) + "/two_parts.obj", model).ok());
+  TriMesh parts;
+  ASSERT_TRUE(buildTriMeshReporting(model, parts).ok());
+  auto standIn = std::make_shared<StandIn>();
+  ASSERT_TRUE(buildStandIn(parts, parts.nFaces() / 4, *standIn).ok());
+  renderer_->setMesh(parts);
+  EXPECT_TRUE(renderer_->setMaterials(materialsOf(model), faceMaterialsOf(model, parts)).empty());
+  camera_.azimuth = 0;
+  camera_.elevation = 0;
+  camera_.frame({0, 0, 0}, 2.2f);
+  DrawOptions o;
+  o.surface = Surface::Deformed;
+  o.view = View::Texture;
+  const Image full = draw(o);
+  o.standIn = true;
+  EXPECT_EQ(draw(o).rgba, full.rgba); // no stand-in yet: the mesh
+  renderer_->setStandIn(standIn);
+  ASSERT_TRUE(renderer_->hasStandIn());
+  EXPECT_EQ(renderer_->drawnFaces(true), standIn->nFaces());
+  EXPECT_EQ(renderer_->drawnFaces(false), parts.nFaces());
+  const Image coarse = draw(o);
+  const auto covered = [&](const Image& img) {
+    return countPixels(img, [&](const std::uint8_t* p) { return std::abs(p[0] - img.at(1, 1)[0]) > 6; });
+  };
+  EXPECT_GT(covered(full), kSize * kSize / 8);
+  EXPECT_NEAR(covered(coarse), covered(full), covered(full) * 0.05); // the same surface, a little inside it
+  if (std::getenv("SPIN_KEEP_PICTURES")) {
+    EXPECT_TRUE(writePng(kOut + "/stand_in_full.png", kSize, kSize, full.rgba).ok());
+    EXPECT_TRUE(writePng(kOut + "/stand_in_coarse.png", kSize, kSize, coarse.rgba).ok());
+  }
+  const auto blue = [](const std::uint8_t* p) { return p[2] > 120 && p[0] < 80 && p[2] > p[1] + 40; };
+  const auto red = [](const std::uint8_t* p) { return p[0] > 120 && p[1] < 60 && p[2] < 60; };
+  int differ = 0, blueRight = 0, redLeft = 0, blueLeft = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      const std::uint8_t *a = full.at(x, y), *b = coarse.at(x, y);
+      differ += std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]) > 60;
+      (x < kSize / 2 ? redLeft : blueRight) += x < kSize / 2 ? red(b) : blue(b);
+      if (x < kSize / 2) blueLeft += blue(b);
+    }
+  std::printf("stand-in of %d faces for %d: %d of %d pixels differ\n", standIn->nFaces(), parts.nFaces(), differ,
+              kSize * kSize);
+  EXPECT_LT(differ, kSize * kSize / 10); // checker squares' edges move a little on the coarser surface
+  EXPECT_GT(differ, 0);                  // and it is a coarser surface
+  EXPECT_GT(redLeft, 100);
+  EXPECT_GT(blueRight, 500);
+  EXPECT_EQ(blueLeft, 0);
+
+  // New positions and rho: the stand-in shows them at once; the mesh's next draw is the reference's picture.
+  Eigen::MatrixX3d squashed = parts.V;
+  squashed.col(1) *= 0.3;
+  Eigen::VectorXd rho(parts.nFaces());
+  for (int f = 0; f < parts.nFaces(); ++f) rho[f] = parts.V(parts.F(f, 0), 0);
+  renderer_->updatePositions(Surface::Deformed, squashed);
+  renderer_->setRho(rho);
+  o.view = View::Rho;
+  const auto lit = [](const std::uint8_t* p) { return p[0] > 80 || p[2] > 80; };
+  const Image coarseMoved = draw(o);
+  EXPECT_LT(countPixels(coarseMoved, lit), countPixels(coarse, lit) * 0.6);
+  o.standIn = false;
+  const Image fullMoved = draw(o);
+  std::string error;
+  std::unique_ptr<Renderer> reference = Renderer::create(&error);
+  ASSERT_TRUE(reference) << error;
+  reference->setMesh(parts);
+  reference->updatePositions(Surface::Deformed, squashed);
+  reference->setRho(rho);
+  reference->draw(camera_, o, {0, 0, kSize, kSize});
+  glFinish();
+  EXPECT_EQ(Renderer::readPixels({0, 0, kSize, kSize}), fullMoved.rgba);
+
+  // A stand-in of another mesh is refused; a new mesh drops the stand-in.
+  renderer_->setStandIn(nullptr);
+  EXPECT_FALSE(renderer_->hasStandIn());
+  auto other = std::make_shared<StandIn>();
+  ASSERT_TRUE(buildStandIn(mesh_, mesh_.nFaces() / 4, *other).ok());
+  renderer_->setStandIn(other);
+  EXPECT_FALSE(renderer_->hasStandIn());
+  renderer_->setStandIn(standIn);
+  EXPECT_TRUE(renderer_->hasStandIn());
+  renderer_->setMesh(mesh_);
+  EXPECT_FALSE(renderer_->hasStandIn());
 }
 
 // Lines over a surface: a red ring around the sphere's equator, seen from above the equator, is full red where

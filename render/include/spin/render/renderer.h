@@ -7,6 +7,7 @@
 // rebuilt per frame.
 
 #include "spin/obj_io.h"
+#include "spin/stand_in.h"
 #include "spin/status.h"
 #include "spin/tri_mesh.h"
 
@@ -72,6 +73,9 @@ struct DrawOptions {
   bool ghost = false;
   float ghostColor[3] = {0.45f, 0.95f, 0.75f};
   float ghostAlpha = 0.35f;
+  // Draw the mesh's stand-in (Renderer::setStandIn), when it has one, instead of the mesh: a frame that costs
+  // the stand-in's triangles, for while the view moves. No wireframe on it.
+  bool standIn = false;
   // Lines over this surface (in its coordinates); none when null. A renderer uploads a set once and draws it
   // again while the same set is given.
   std::shared_ptr<const LineSet> lines;
@@ -111,6 +115,15 @@ public:
   std::vector<std::string> setMaterials(const std::vector<MaterialDraw>& materials,
                                         const std::vector<int>& faceMaterial);
   bool hasTexture() const;
+
+  /// A coarse copy of the mesh drawn instead of it where DrawOptions::standIn asks (stand_in.h; null: none;
+  /// setMesh drops it; one of another mesh is refused). It takes the surfaces, rho, quality, mask and materials
+  /// the mesh has now and every later one. While there is one, the mesh's own uploads wait for its next draw,
+  /// so a frame of the stand-in never pays for them (a frame of the mesh pays for all that waited).
+  void setStandIn(std::shared_ptr<const StandIn> standIn);
+  bool hasStandIn() const;
+  /// The triangles a draw with DrawOptions::standIn = standIn draws.
+  int drawnFaces(bool standIn) const;
 
   /// New positions of one surface (#V by 3, TriMesh order): re-uploads positions and normals only.
   void updatePositions(Surface surface, const Eigen::MatrixX3d& positions);
