@@ -182,6 +182,7 @@ if(SPIN_BUILD_GUI)
     app/src/solve_controller.cpp
     app/src/ui_widgets.cpp
     app/src/viewport.cpp
+    app/src/stand_in_display.cpp
     app/src/panels/help_window.cpp
     app/src/panels/inspector.cpp
     app/src/panels/messages_window.cpp

@@ -197,6 +197,7 @@ public:
   render::DrawOptions& drawOptions() { return viewport_.draw; }
   render::OrbitCamera& camera() { return viewport_.camera; }
   const Viewport& viewport() const { return viewport_; }
+  Viewport& viewport() { return viewport_; }
 
   // === State for the platform layer, scripts and tests
   const Document& document() const { return doc_; }

@@ -140,6 +140,11 @@ void Editor::drawMenuBar() {
       if (ImGui::MenuItem(kViewLabels[i], nullptr, draw.view == kViews[i])) draw.view = kViews[i];
     ImGui::Separator();
     ImGui::MenuItem("Wireframe", "W", &draw.wireframe);
+    ImGui::MenuItem("Stand-in while moving", nullptr, &viewport_.standIn().enabled);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("A mesh of 200,000 faces or more draws a 50,000-face copy while the camera or a brush\n"
+                        "moves, when its own frames take over 50 ms (a software renderer); the mesh itself\n"
+                        "once the view rests");
     ImGui::Separator();
     const char* const surfaceLabels[] = {"Original", "Deformed", "Side by side (Tab cycles)"};
     for (int i = 0; i < 3; ++i)

@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <glm/glm.hpp>
 
@@ -182,6 +183,7 @@ void Viewport::navigate(const ImGuiIO& io, bool overScene) {
       dragButton_ = -1;
     } else if (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f) {
       frameOnFirstSolution_ = false;
+      standIn_.noteMotion();
       const float h = std::max(sceneRect_.h, 1.0f);
       if (dragPans_)
         camera.pan(2.0f * io.MouseDelta.x / h, -2.0f * io.MouseDelta.y / h);
@@ -192,6 +194,7 @@ void Viewport::navigate(const ImGuiIO& io, bool overScene) {
   if (overScene && io.MouseWheel != 0.0f) {
     camera.zoom(std::pow(0.88f, io.MouseWheel));
     frameOnFirstSolution_ = false;
+    standIn_.noteMotion();
   }
   if (overScene && ImGui::IsMouseDoubleClicked(0)) {
     pendingPick_ = std::make_pair(io.MousePos.x, io.MousePos.y);
@@ -235,8 +238,10 @@ void Viewport::upload() {
       messages_.warning(w);
     }
     uploadedMesh_ = doc_.meshVersion;
+    standIn_.meshChanged(doc_.mesh); // setMesh dropped the last one's
     uploadedRho_ = uploadedMask_ = uploadedDeformed_ = uploadedTarget_ = ~std::uint64_t(0);
   }
+  standIn_.poll(*renderer_);
   if (uploadedRho_ != doc_.rhoRevision) {
     if (doc_.rho.size() == doc_.mesh->nFaces()) renderer_->setRho(doc_.effectiveRho());
     uploadedRho_ = doc_.rhoRevision;
@@ -275,12 +280,23 @@ void Viewport::drawScene(int framebufferWidth, int framebufferHeight, const Deco
     return;
   }
   upload();
+  // While the view moves, a large mesh's slow frames give way to its stand-in's; a frame of the mesh is timed
+  // (glFinish: a GPU's frames too) after the uploads that waited, to decide the next moving frames.
+  const bool coarse = standIn_.choose(*renderer_);
+  const bool timed = !coarse && renderer_->hasStandIn();
+  if (timed) renderer_->catchUp();
+  const auto t0 = std::chrono::steady_clock::now();
   for (const auto& [surface, viewport] : layout(area)) {
     render::DrawOptions o = draw;
     o.surface = surface;
+    o.standIn = coarse;
     if (surfaceMode == SurfaceMode::SideBySide && surface != render::Surface::Deformed) o.colorBar = false;
     if (decorate) decorate(o);
     renderer_->draw(camera, o, viewport);
+  }
+  if (timed) {
+    render::Renderer::finish();
+    standIn_.fullFrameTook(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   if (pendingPick_) {
     pickOrbitCenter(pendingPick_->first, pendingPick_->second);

@@ -8,6 +8,7 @@
 
 #include "document.h"
 #include "messages.h"
+#include "stand_in_display.h"
 
 #include "spin/brush.h"
 #include "spin/bvh.h"
@@ -96,6 +97,12 @@ public:
   /// The on-screen size (points) of a length at the orbit target's depth.
   float pointsPerUnit() const;
 
+  // === The stand-in of a large mesh, drawn while the view moves (stand_in_display.h)
+  StandInDisplay& standIn() { return standIn_; }
+  const StandInDisplay& standIn() const { return standIn_; }
+  /// Something moves what the view shows (a brush dab): the next frames may draw the stand-in.
+  void noteMotion() { standIn_.noteMotion(); }
+
   // === Drawing (GL context of the renderer)
   /// Draws into the view left between the panels of a framebuffer of the given size (pixels).
   void drawScene(int framebufferWidth, int framebufferHeight, const Decorate& decorate);
@@ -123,6 +130,7 @@ private:
   std::optional<std::pair<float, float>> pendingPick_; // window coordinates of a double-click
   // Ray casts on the deformed surface: the original's BVH refit lazily to each new solution.
   mutable TriangleBvh bvhDeformed_;
+  StandInDisplay standIn_;
   mutable std::uint64_t bvhDeformedRevision_ = 0, bvhMeshVersion_ = 0;
   // What the renderer holds.
   std::uint64_t uploadedMesh_ = 0, uploadedRho_ = 0, uploadedMask_ = 0, uploadedDeformed_ = 0, uploadedTarget_ = 0;

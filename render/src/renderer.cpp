@@ -238,6 +238,14 @@ void Renderer::setStandIn(std::shared_ptr<const StandIn> standIn) {
   d.standInRanges();
 }
 
+void Renderer::catchUp() {
+  d_->flushFull();
+}
+
+void Renderer::finish() {
+  glFinish();
+}
+
 bool Renderer::hasStandIn() const {
   return d_->standIn != nullptr;
 }

@@ -31,6 +31,10 @@ void drawSceneLabels(const Document& doc, const SolveController& solve, const Vi
                   : solve.solving()     ? "solving..." // the progress line is at the bottom
                                         : "not solved yet: press Space");
   }
+  if (viewport.standIn().drewStandIn()) {
+    const char* text = "stand-in while moving";
+    draw->AddText(ImVec2(scene.x + scene.w - ImGui::CalcTextSize(text).x - pad, scene.y + pad), dimColor, text);
+  }
   if (solve.solving()) {
     const std::string text = progressText(solve.progress());
     draw->AddText(ImVec2(scene.x + pad, scene.y + scene.h - ImGui::GetFontSize() - pad), textColor, text.c_str());

@@ -107,10 +107,12 @@ bool BrushTool::strokeTo(const Eigen::Vector3d& point, int seedFace) {
   if (!changed) return true;
   if (masking) {
     doc.maskChanged();
+    parts_.viewport.noteMotion();
     return true;
   }
   doc.rhoChanged();
   parts_.solve.edited(true);
+  parts_.viewport.noteMotion(); // a large mesh draws its stand-in while the stroke goes on
   return true;
 }
 

@@ -122,6 +122,10 @@ public:
   /// so a frame of the stand-in never pays for them (a frame of the mesh pays for all that waited).
   void setStandIn(std::shared_ptr<const StandIn> standIn);
   bool hasStandIn() const;
+  /// Uploads to the mesh what waits for its next draw (a draw of the mesh does it first).
+  void catchUp();
+  /// Waits for the drawing to finish (glFinish).
+  static void finish();
   /// The triangles a draw with DrawOptions::standIn = standIn draws.
   int drawnFaces(bool standIn) const;
 

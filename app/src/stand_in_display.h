@@ -1,0 +1,65 @@
+#pragma once
+// The stand-in of a large mesh on screen (core's stand_in.h; issue 13): a copy of about 50k faces, built in the
+// background when a mesh of at least 200k faces is shown, and drawn instead of the mesh while the view moves
+// (a camera drag, the wheel, a brush stroke, and kLinger seconds after) when the mesh's own frames are slower
+// than the budget (50 ms: measured on the mesh's frames, glFinish included, so a GPU that draws the mesh fast
+// never sees the stand-in). Once the view rests, the next frame is the mesh's, with every upload that waited.
+
+#include "spin/render/renderer.h"
+#include "spin/stand_in.h"
+#include "spin/task_worker.h"
+#include "spin/tri_mesh.h"
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+
+namespace spin::app {
+
+class StandInDisplay {
+public:
+  /// How long after the last motion frames still draw the stand-in (seconds).
+  static constexpr double kLinger = 0.35;
+  /// The mesh's frames slower than this (ms) make moving frames draw the stand-in, by default.
+  static constexpr double kFrameBudgetMs = 50.0;
+
+  StandInDisplay();
+  /// View > Stand-in while moving (default on).
+  bool enabled = true;
+  /// Meshes of at least minFaces get a stand-in of about `faces` (minFaces 0: none); from the next mesh on.
+  void setSize(int minFaces, int faces) { minFaces_ = minFaces, faces_ = faces; }
+  void setFrameBudget(double ms) { budgetMs_ = ms; }
+
+  /// A new mesh on the renderer (which dropped its stand-in): builds this one's in the background if it is large.
+  void meshChanged(const std::shared_ptr<const TriMesh>& mesh);
+  /// Gives the renderer the stand-in once it is built (cheap when there is none to give).
+  void poll(render::Renderer& renderer);
+  /// Something moves the view or what it shows.
+  void noteMotion() { lastMotion_ = Clock::now(); }
+  /// Whether the frame about to be drawn draws the stand-in.
+  bool choose(const render::Renderer& renderer);
+  /// How long a frame of the mesh took (ms).
+  void fullFrameTook(double ms) { fullFrameMs_ = ms; }
+
+  bool building() const { return building_; }
+  bool drewStandIn() const { return drew_; }
+  double fullFrameMs() const { return fullFrameMs_; }
+  double buildSeconds() const { return buildSeconds_; }
+
+private:
+  using Clock = std::chrono::steady_clock;
+  struct Result {
+    StandIn standIn;
+    Status status;
+    double seconds = 0;
+  };
+  TaskWorker builder_{true}; // background priority: the UI and the solver go first
+  std::uint64_t request_ = 0;
+  std::shared_ptr<Result> result_;
+  bool building_ = false, drew_ = false;
+  int minFaces_ = kStandInMinFaces, faces_ = kStandInFaces;
+  double budgetMs_ = kFrameBudgetMs, fullFrameMs_ = 0, buildSeconds_ = 0;
+  Clock::time_point lastMotion_{};
+};
+
+} // namespace spin::app

@@ -1,0 +1,108 @@
+// The stand-in of a large mesh in the editor's view (issue 13, stand_in_display.h), with a real renderer
+// (OSMesa): built in the background after the mesh opens, drawn while the camera or a brush moves when the
+// mesh's own frames are over the budget, and the mesh itself once the view rests, when it is switched off, or
+// when the mesh's frames are within the budget. The sizes are scaled down (10,000 faces and more get a stand-in
+// of 2000) so the test opens a small mesh.
+
+#include "osmesa_context.h"
+#include "ui_test_util.h"
+
+#include "spin/obj_io.h"
+#include "spin/primitives.h"
+
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <thread>
+
+namespace spin::app {
+namespace {
+
+using namespace spin::app::testing;
+
+TEST(StandInView, DrawnWhileTheViewMovesAndTheMeshOnceItRests) {
+  const std::string dir = tmpDir("stand_in");
+  ObjModel model = uvSphere(96, 64); // 12,096 faces, UVs with a seam
+  ASSERT_TRUE(writeObj(dir + "/sphere.obj", model, model.positions).ok());
+  std::string error;
+  auto context = headless::OsMesaContext::create(1280, 800, &error);
+  ASSERT_TRUE(context) << error;
+  HeadlessImGui imgui;
+  ImGuiIO& io = ImGui::GetIO();
+  Editor editor(testSettings("", false));
+  editor.attachRenderer(render::Renderer::create(&error));
+  ASSERT_TRUE(editor.hasRenderer()) << error;
+  StandInDisplay& standIn = editor.viewport().standIn();
+  standIn.setSize(10000, 2000);
+  standIn.setFrameBudget(0.0); // every frame of the mesh is "slow": moving frames draw the stand-in
+  const auto frame = [&] { headlessFrame(editor, true); };
+
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  frame();
+  EXPECT_TRUE(standIn.building());
+  const auto t0 = std::chrono::steady_clock::now();
+  while (standIn.building() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    frame();
+  }
+  ASSERT_FALSE(standIn.building());
+  EXPECT_GT(standIn.buildSeconds(), 0);
+  frame();                             // a frame of the mesh, timed
+  EXPECT_FALSE(standIn.drewStandIn()); // nothing moves
+  EXPECT_GT(standIn.fullFrameMs(), 0);
+
+  // A camera drag (middle button: pan) over the view: the stand-in while it moves and just after.
+  io.MousePos = ImVec2(620, 400);
+  io.MouseDown[2] = true;
+  frame();
+  EXPECT_FALSE(standIn.drewStandIn()); // pressed, not moved yet
+  io.MousePos.x += 8;
+  frame();
+  EXPECT_TRUE(standIn.drewStandIn());
+  io.MouseDown[2] = false;
+  frame();
+  EXPECT_TRUE(standIn.drewStandIn()); // within kLinger of the last move
+  std::this_thread::sleep_for(std::chrono::duration<double>(StandInDisplay::kLinger + 0.05));
+  frame();
+  EXPECT_FALSE(standIn.drewStandIn()); // the view rests: the mesh
+
+  // A brush stroke moves what the view shows.
+  editor.brushEnabled() = true;
+  editor.brush().radius = 0.3;
+  io.MousePos = ImVec2(620, 400);
+  io.MouseDown[0] = true;
+  frame();
+  io.MousePos.x += 6;
+  frame();
+  EXPECT_GT(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
+  frame();
+  EXPECT_TRUE(standIn.drewStandIn());
+  io.MouseDown[0] = false;
+  frame();
+
+  // Switched off, or the mesh's frames within the budget: the mesh while moving too.
+  standIn.enabled = false;
+  editor.viewport().noteMotion();
+  frame();
+  EXPECT_FALSE(standIn.drewStandIn());
+  standIn.enabled = true;
+  standIn.setFrameBudget(1e9);
+  editor.viewport().noteMotion();
+  frame();
+  EXPECT_FALSE(standIn.drewStandIn());
+
+  // A mesh under the size gets none.
+  writeAssets(dir); // a 512-face sphere
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  frame();
+  EXPECT_FALSE(standIn.building());
+  standIn.setFrameBudget(0.0);
+  editor.viewport().noteMotion();
+  frame();
+  EXPECT_FALSE(standIn.drewStandIn());
+  editor.releaseRenderer();
+}
+
+} // namespace
+} // namespace spin::app
