@@ -142,7 +142,7 @@ void Editor::drawMenuBar() {
     ImGui::MenuItem("Wireframe", "W", &draw.wireframe);
     ImGui::MenuItem("Stand-in while moving", nullptr, &viewport_.standIn().enabled);
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("A mesh of 200,000 faces or more draws a 50,000-face copy while the camera or a brush\n"
+      ImGui::SetTooltip("A mesh of 200,000 faces or more draws a 30,000-face copy while the camera or a brush\n"
                         "moves, when its own frames take over 50 ms (a software renderer); the mesh itself\n"
                         "once the view rests");
     ImGui::Separator();

@@ -161,6 +161,8 @@ void Geometry::allocate(const Eigen::MatrixX3i& faces, const Eigen::MatrixXd* co
   F = faces;
   nCorners = 3 * static_cast<int>(F.rows());
   ranges.clear();
+  used.clear();
+  local.resize(0, 3);
   const size_t n = static_cast<size_t>(nCorners);
   std::vector<float> uv(2 * n, 0.0f);
   if (cornerUV && cornerUV->rows() == F.rows())
@@ -231,6 +233,15 @@ void Renderer::setStandIn(std::shared_ptr<const StandIn> standIn) {
   }
   const StandIn& s = *d.standIn;
   d.coarse.allocate(s.F, s.cornerUV.rows() == s.F.rows() ? &s.cornerUV : nullptr);
+  // The vertices the stand-in uses, renumbered in order.
+  std::vector<int> number(static_cast<size_t>(d.positions[0].rows()), -1);
+  d.coarse.local.resize(s.F.rows(), 3);
+  for (Eigen::Index t = 0; t < s.F.rows(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      int& n = number[s.F(t, k)];
+      if (n < 0) n = static_cast<int>(d.coarse.used.size()), d.coarse.used.push_back(s.F(t, k));
+      d.coarse.local(t, k) = n;
+    }
   for (int k = 0; k < 3; ++k) d.coarse.uploadPositions(k, d.positions[k]);
   if (d.rho.size()) d.coarse.uploadFaceScalar(d.coarse.rhoBuffer, s.transfer.apply(d.rho));
   if (d.quality.size()) d.coarse.uploadFaceScalar(d.coarse.qualityBuffer, s.transfer.apply(d.quality));
@@ -276,6 +287,7 @@ void Renderer::setQuality(const Eigen::VectorXd& q, double, double) {
 
 void Renderer::bounds(Surface surface, float center[3], float* radius) const {
   const int s = static_cast<int>(surface);
+  d_->updateBounds(s);
   for (int k = 0; k < 3; ++k) center[k] = d_->center[s][k];
   *radius = d_->radius[s];
 }

@@ -32,6 +32,10 @@ struct Geometry {
   std::vector<Range> ranges;
   Eigen::MatrixX3i F; // in the mesh's vertex numbers (a stand-in's too)
   int nCorners = 0;
+  // A stand-in uses few of the mesh's vertices: those (used) and F in their numbers (local), so its normals
+  // cost its own size. Empty for the mesh itself.
+  std::vector<int> used;
+  Eigen::MatrixX3i local;
 
   void create() {
     glGenVertexArrays(3, vao);
@@ -55,14 +59,21 @@ struct Geometry {
   /// rho, quality and mask; positions are left for uploadPositions.
   void allocate(const Eigen::MatrixX3i& faces, const Eigen::MatrixXd* cornerUV);
   void uploadPositions(int s, const Eigen::MatrixX3d& positions) {
-    const Eigen::MatrixX3d N = vertexNormals(positions, F);
+    const bool compact = !used.empty();
+    Eigen::MatrixX3d P;
+    if (compact) {
+      P.resize(static_cast<Eigen::Index>(used.size()), 3);
+      for (size_t i = 0; i < used.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = positions.row(used[i]);
+    }
+    const Eigen::MatrixX3d& X = compact ? P : positions;
+    const Eigen::MatrixX3i& T = compact ? local : F;
+    const Eigen::MatrixX3d N = vertexNormals(X, T);
     std::vector<float> data(static_cast<size_t>(nCorners) * 6);
-    for (int f = 0; f < F.rows(); ++f)
+    for (int f = 0; f < T.rows(); ++f)
       for (int c = 0; c < 3; ++c) {
         float* out = &data[(static_cast<size_t>(f) * 3 + c) * 6];
-        const int v = F(f, c);
-        for (int k = 0; k < 3; ++k)
-          out[k] = static_cast<float>(positions(v, k)), out[3 + k] = static_cast<float>(N(v, k));
+        const int v = T(f, c);
+        for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(X(v, k)), out[3 + k] = static_cast<float>(N(v, k));
       }
     glBindBuffer(GL_ARRAY_BUFFER, positionNormal[s]);
     glBufferSubData(GL_ARRAY_BUFFER, 0, data.size() * sizeof(float), data.data());
@@ -114,6 +125,7 @@ struct Renderer::Internals {
   bool hasTexture = false;
   float center[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
   float radius[3] = {1, 1, 1};
+  bool boundsStale[3] = {false, false, false}; // computed when asked for (Renderer::bounds)
   bool hasTarget = false;
 
   void uploadPositions(int s, const Eigen::MatrixX3d& p) {
@@ -125,7 +137,14 @@ struct Renderer::Internals {
       full.uploadPositions(s, p);
       stalePositions[s] = false;
     }
-    // Bounding sphere: box centre and the largest distance from it.
+    boundsStale[s] = true;
+  }
+  /// Bounding sphere of a surface: box centre and the largest distance from it.
+  void updateBounds(int s) {
+    if (!boundsStale[s]) return;
+    boundsStale[s] = false;
+    const Eigen::MatrixX3d& p = positions[s];
+    if (p.rows() == 0) return;
     const Eigen::RowVector3d lo = p.colwise().minCoeff(), hi = p.colwise().maxCoeff();
     const Eigen::RowVector3d mid = 0.5 * (lo + hi);
     for (int k = 0; k < 3; ++k) center[s][k] = static_cast<float>(mid[k]);

@@ -47,7 +47,18 @@ struct Studio {
   render::OrbitCamera camera;
   Eigen::VectorXd rho;
   int dabs = 0;
+  std::shared_ptr<const StandIn> standIn; // built on first use
 };
+
+// The renderer with or without the mesh's stand-in (stand_in.h, as the editor builds it).
+void useStandIn(Studio& s, bool on) {
+  if (on && !s.standIn) {
+    auto built = std::make_shared<StandIn>();
+    if (!buildStandIn(*s.mesh, kStandInFaces, *built).ok()) std::abort();
+    s.standIn = built;
+  }
+  s.renderer->setStandIn(on ? s.standIn : nullptr);
+}
 
 double seconds(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -183,10 +194,13 @@ void BM_StrokeEndToConverged(benchmark::State& state) {
 // Frames the UI thread draws (1280 x 800, the deformed surface re-uploaded each frame as while stroking) while
 // the worker runs a converged solve: the frame rate the editor keeps while solving, and the solve's own time
 // (with OPENBLAS_NUM_THREADS=1 for the worker at one BLAS thread less than this machine's 2 cores).
+// Fourth argument 1: the frames draw the mesh's stand-in (the editor while the camera orbits a large mesh).
 void BM_FramesWhileSolving(benchmark::State& state) {
   Studio& s = studio(static_cast<int>(state.range(0)));
+  useStandIn(s, state.range(3) != 0);
   render::DrawOptions d;
   d.view = render::View::Checker;
+  d.standIn = state.range(3) != 0;
   double frames = 0, time = 0, factorization = 0, iterations = 0;
   for (auto _ : state) {
     for (int i = 0; i < 5; ++i) dab(s);
@@ -224,16 +238,23 @@ void BM_FramesWhileSolving(benchmark::State& state) {
   state.counters["solve_ms"] = 1e3 * time / static_cast<double>(state.iterations()); // means
   state.counters["factorization_ms"] = 1e3 * factorization / static_cast<double>(state.iterations());
   state.counters["iterations_ms"] = 1e3 * iterations / static_cast<double>(state.iterations());
+  state.counters["drawn_faces"] = s.renderer->drawnFaces(d.standIn);
+  useStandIn(s, false);
 }
 
 // The UI thread's own work in a painting frame (issue 13: no frame over 50 ms while painting, at 1M faces): the
-// dab (nearest faces, region growth, mirror off), the rho upload and a 1280 x 800 frame of the deformed surface
-// (glFinish), with no solve running. Software GL (llvmpipe) draws the frame; a GPU draws it much faster. The
-// counters split the frame: dab_ms, upload_ms, draw_ms, and the longest frame.
+// dab (nearest faces, region growth, mirror off), the rho upload, new positions of the deformed surface (as a
+// preview brings them; here every frame) and a 1280 x 800 frame of it (glFinish), with no solve running.
+// Second argument 1: the frame draws the mesh's stand-in, as the editor does while a stroke goes on (the mesh's
+// uploads wait). Software GL (llvmpipe) draws the frame; a GPU draws it much faster. The counters split the
+// frame: dab_ms, upload_ms, draw_ms, and the longest frame.
 void BM_PaintingFrame(benchmark::State& state) {
   Studio& s = studio(static_cast<int>(state.range(0)));
+  useStandIn(s, state.range(1) != 0);
   render::DrawOptions d;
   d.view = render::View::Checker;
+  d.standIn = state.range(1) != 0;
+  const Eigen::MatrixX3d deformed = s.mesh->V * 1.01;
   std::vector<double> times;
   double dabs = 0, uploads = 0, draws = 0;
   for (auto _ : state) {
@@ -241,6 +262,7 @@ void BM_PaintingFrame(benchmark::State& state) {
     dab(s);
     const auto t1 = Clock::now();
     s.renderer->setRho(s.rho);
+    s.renderer->updatePositions(render::Surface::Deformed, deformed);
     const auto t2 = Clock::now();
     s.renderer->draw(s.camera, d, {0, 0, 1280, 800});
     glFinish();
@@ -257,6 +279,8 @@ void BM_PaintingFrame(benchmark::State& state) {
   state.counters["upload_ms"] = 1e3 * uploads / n;
   state.counters["draw_ms"] = 1e3 * draws / n;
   state.counters["max_ms"] = 1e3 * *std::max_element(times.begin(), times.end());
+  state.counters["drawn_faces"] = s.renderer->drawnFaces(d.standIn);
+  useStandIn(s, false);
 }
 
 // Picking the surface under the cursor (every frame with the brush on): the O(F) cast and the BVH, with the
@@ -325,18 +349,20 @@ BENCHMARK(BM_StrokeEndToConverged)
     ->UseManualTime()
     ->Iterations(3);
 BENCHMARK(BM_PaintingFrame)
-    ->Arg(96)
-    ->Arg(192)
-    ->Arg(288)
+    ->Args({96, 0})
+    ->Args({192, 0})
+    ->Args({288, 0})
+    ->Args({288, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(30);
 BENCHMARK(BM_FramesWhileSolving)
-    ->Args({96, 1, 0})
-    ->Args({96, 2, 0})
-    ->Args({288, 1, 0})
-    ->Args({288, 1, 1})
-    ->Args({288, 1, 6})
+    ->Args({96, 1, 0, 0})
+    ->Args({96, 2, 0, 0})
+    ->Args({288, 1, 0, 0})
+    ->Args({288, 1, 1, 0})
+    ->Args({288, 1, 6, 0})
+    ->Args({288, 1, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(3);

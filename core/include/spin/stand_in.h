@@ -1,8 +1,9 @@
 #pragma once
 // A coarse stand-in of a large mesh for drawing while the view moves (issue 13: no frame longer than 50 ms
 // while painting a million faces, on a software rasteriser as on a GPU). A software rasteriser's frame costs
-// its triangles (llvmpipe: about 170 ms for 1M faces at 1280x800, 22 ms for 50k), so the editor draws this
-// copy of about kStandInFaces triangles while the camera or a brush moves, and the mesh itself once they stop.
+// its triangles (llvmpipe at 1280x800 on this 2-core machine: 198 ms for 995k faces, 36 ms for 30k, 43 ms for
+// 50k, 20 ms for 5k), so the editor draws this copy of about kStandInFaces triangles while the camera or a brush
+// moves, and the mesh itself once they stop.
 //
 // The stand-in is the mesh decimated by edge collapses (decimate.h: its vertices are a subset of the mesh's),
 // kept in the mesh's vertex numbers, so any surface of the mesh (the original, a solution, a target) is drawn
@@ -26,8 +27,8 @@ class TriangleBvh;
 
 /// Meshes of at least this many faces get a stand-in in the editor.
 constexpr int kStandInMinFaces = 200000;
-/// The stand-in's size.
-constexpr int kStandInFaces = 50000;
+/// The stand-in's size: a painting frame at 995k faces drawing it took 44 ms (30k), 53 ms (50k).
+constexpr int kStandInFaces = 30000;
 
 /// Per-face values of a fine mesh carried to the faces of a coarse one: the area-weighted mean of the fine faces
 /// mapped to each coarse face (their integral kept); a coarse face that none maps to takes the value of
