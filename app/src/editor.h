@@ -144,6 +144,8 @@ public:
   void setOnSolveOutcome(std::function<void()> callback) { solve_.setOnOutcome(std::move(callback)); }
   /// A solve is pending or running (or its outcome not polled yet).
   bool solving() const { return solve_.solving(); }
+  /// A live preview is in flight (a stroke goes on), not a converged solve.
+  bool previewing() const { return solve_.live(); }
   /// A solve or a tool's job is running.
   bool busy() const;
   /// Frames should keep coming (a solve or a job runs, a drag is in progress).

@@ -370,8 +370,12 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
           glfwSetWindowShouldClose(window, GLFW_FALSE); // the close button asks about unsaved changes
           editor.perform(Action::Quit);
         }
+        // With input (orbiting) while a converged solve runs, a frame once 3x the last one's cost has passed since
+        // it started: a third of the time to drawing. Frames back to back took the CPU from the solver's BLAS
+        // threads on 2 cores (README, "Large meshes"). A stroke's previews are not paced: its frames are the dabs.
         const double sinceFrame = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastFrame).count();
-        if (editor.solving() && !inputSinceFrame && sinceFrame < std::min(2.0, 6.0 * frameSeconds) &&
+        const double pace = !inputSinceFrame ? 6.0 : editor.previewing() ? 0.0 : 3.0;
+        if (editor.solving() && sinceFrame < std::min(2.0, pace * frameSeconds) &&
             (!script || script->waitingWithoutFrames())) {
           finished = !stepScript(); // a wait or a sleep goes on without a frame
           continue;

@@ -76,6 +76,8 @@ public:
 
   /// A solve is pending or running (or its outcome not polled yet).
   bool solving() const { return worker_.busy() || awaiting_ != 0; }
+  /// A live job (a preview, a reconstruction) is in flight: a stroke or a drag goes on.
+  bool live() const { return liveInFlight_; }
   SolveProgress progress() const { return worker_.progress(); }
   const SolveSummary& last() const { return last_; }
   /// Live previews shown since the mesh was opened.

@@ -209,15 +209,17 @@ void BM_FramesWhileSolving(benchmark::State& state) {
     std::optional<SolveOutcome> o;
     int n = 0;
     const int scale = static_cast<int>(state.range(1)); // 1: full resolution, 2: half in each direction
-    // Paced (third argument k > 0): 20 wake-ups a second and a frame only when k times the last frame's cost has
-    // passed since it, at most 2 s apart; k = 6 is the editor without input while a solve runs (main.cpp).
+    // Paced (third argument k > 0): a frame only when k times the last frame's cost has passed since it started,
+    // at most 2 s apart; k = 6 is the editor without input while a solve runs (20 wake-ups a second), k = 3 the
+    // editor with input while a solve runs (wake-ups every 8 ms, as a moving mouse's events) (main.cpp).
     const int pacing = static_cast<int>(state.range(2));
     const bool paced = pacing > 0;
     double frameCost = 0;
     auto lastFrame = Clock::now();
     while (!(o = s.worker.takeOutcome()) || o->generation != g) {
       if (paced) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        // The editor wakes 20 times a second without input; a moving mouse's events wake it about every 8 ms.
+        std::this_thread::sleep_for(std::chrono::milliseconds(pacing >= 6 ? 50 : 8));
         if (seconds(lastFrame) < std::min(2.0, pacing * frameCost)) continue;
       }
       lastFrame = Clock::now();
@@ -283,6 +285,22 @@ void BM_PaintingFrame(benchmark::State& state) {
   useStandIn(s, false);
 }
 
+// The stand-in's build (stand_in.h: the decimation to kStandInFaces, the face map, the corners' UVs), once per
+// mesh in the editor's background.
+void BM_StandInBuild(benchmark::State& state) {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  cubeSphere(static_cast<int>(state.range(0)), V, F);
+  TriMesh mesh;
+  if (!buildTriMesh(V, F, mesh).ok()) std::abort();
+  for (auto _ : state) {
+    StandIn s;
+    if (!buildStandIn(mesh, kStandInFaces, s).ok()) state.SkipWithError("no stand-in");
+    state.counters["stand_in_faces"] = s.nFaces();
+  }
+  state.counters["faces"] = mesh.nFaces();
+}
+
 // Picking the surface under the cursor (every frame with the brush on): the O(F) cast and the BVH, with the
 // BVH's build and refit (once per mesh, once per new solution).
 struct Caster {
@@ -326,6 +344,7 @@ void BM_BvhRefit(benchmark::State& state) {
   const Eigen::MatrixX3d W = 1.1 * c.V;
   for (auto _ : state) bvh.refit(W);
 }
+BENCHMARK(BM_StandInBuild)->Arg(96)->Arg(288)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_RaycastBruteForce)->Arg(289)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RaycastBvh)->Arg(289)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BvhBuild)->Arg(289)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -363,6 +382,8 @@ BENCHMARK(BM_FramesWhileSolving)
     ->Args({288, 1, 1, 0})
     ->Args({288, 1, 6, 0})
     ->Args({288, 1, 0, 1})
+    ->Args({288, 1, 3, 0})
+    ->Args({288, 1, 3, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(3);
