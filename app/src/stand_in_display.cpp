@@ -4,7 +4,7 @@ namespace spin::app {
 
 StandInDisplay::StandInDisplay() = default;
 
-void StandInDisplay::meshChanged(const std::shared_ptr<const TriMesh>& mesh) {
+void StandInDisplay::meshChanged(const std::shared_ptr<const TriMesh>& mesh, std::vector<int> faceMaterial) {
   builder_.cancelAll();
   request_ = 0;
   result_.reset();
@@ -16,13 +16,15 @@ void StandInDisplay::meshChanged(const std::shared_ptr<const TriMesh>& mesh) {
   result_ = result;
   building_ = true;
   const int faces = faces_;
-  request_ = builder_.submit([mesh, result, faces](const CancelToken& cancel, TaskProgress& progress) {
-    progress.set(0.0, "building the stand-in");
-    const auto t0 = Clock::now();
-    result->status = buildStandIn(*mesh, faces, result->standIn, cancel);
-    result->seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    return result->status.ok() ? std::string() : result->status.message;
-  });
+  if (faceMaterial.size() != static_cast<size_t>(mesh->nFaces())) faceMaterial.clear();
+  request_ = builder_.submit(
+      [mesh, result, faces, labels = std::move(faceMaterial)](const CancelToken& cancel, TaskProgress& progress) {
+        progress.set(0.0, "building the stand-in");
+        const auto t0 = Clock::now();
+        result->status = buildStandIn(*mesh, faces, result->standIn, cancel, labels.empty() ? nullptr : &labels);
+        result->seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        return result->status.ok() ? std::string() : result->status.message;
+      });
 }
 
 void StandInDisplay::poll(render::Renderer& renderer) {

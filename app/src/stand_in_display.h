@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 namespace spin::app {
 
@@ -31,7 +32,8 @@ public:
   void setFrameBudget(double ms) { budgetMs_ = ms; }
 
   /// A new mesh on the renderer (which dropped its stand-in): builds this one's in the background if it is large.
-  void meshChanged(const std::shared_ptr<const TriMesh>& mesh);
+  /// faceMaterial: each face's material (the stand-in keeps the borders between them); empty for none.
+  void meshChanged(const std::shared_ptr<const TriMesh>& mesh, std::vector<int> faceMaterial = {});
   /// Gives the renderer the stand-in once it is built (cheap when there is none to give).
   void poll(render::Renderer& renderer);
   /// Something moves the view or what it shows.

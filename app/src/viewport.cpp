@@ -232,13 +232,13 @@ void Viewport::upload() {
   if (fresh) {
     renderer_->setMesh(*doc_.mesh);
     // Every material its own texture or Kd colour; one that cannot be read shows the checker.
-    for (const std::string& w :
-         renderer_->setMaterials(render::materialsOf(doc_.model), render::faceMaterialsOf(doc_.model, *doc_.mesh))) {
+    std::vector<int> faceMaterial = render::faceMaterialsOf(doc_.model, *doc_.mesh);
+    for (const std::string& w : renderer_->setMaterials(render::materialsOf(doc_.model), faceMaterial)) {
       doc_.info.textureMissing = true;
       messages_.warning(w);
     }
     uploadedMesh_ = doc_.meshVersion;
-    standIn_.meshChanged(doc_.mesh); // setMesh dropped the last one's
+    standIn_.meshChanged(doc_.mesh, std::move(faceMaterial)); // setMesh dropped the last one's
     uploadedRho_ = uploadedMask_ = uploadedDeformed_ = uploadedTarget_ = ~std::uint64_t(0);
   }
   standIn_.poll(*renderer_);

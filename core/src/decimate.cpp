@@ -27,7 +27,8 @@ constexpr double kMinNormalCosine = 0.3;
 
 class Collapser {
 public:
-  Collapser(const TriMesh& mesh) : mesh_(mesh), faces_(mesh.nFaces()), alive_(mesh.nFaces(), 1) {
+  Collapser(const TriMesh& mesh, const std::vector<char>* pinned)
+      : mesh_(mesh), pinned_(pinned), faces_(mesh.nFaces()), alive_(mesh.nFaces(), 1) {
     around_.resize(mesh.nVertices());
     for (int f = 0; f < mesh.nFaces(); ++f)
       for (int k = 0; k < 3; ++k) {
@@ -52,7 +53,7 @@ public:
   /// The worst shape quality of the faces that merging u into v leaves, -1 when the link condition or the shape
   /// checks forbid it.
   double check(int u, int v) {
-    if (mesh_.isBoundaryVertex[u]) return -1;
+    if (mesh_.isBoundaryVertex[u] || (pinned_ && (*pinned_)[u])) return -1;
     int tips[2], shared[2], nShared = 0;
     for (int f : around_[u])
       if (contains(f, v)) {
@@ -164,6 +165,7 @@ private:
   }
 
   const TriMesh& mesh_;
+  const std::vector<char>* pinned_; // vertices that stay, besides the boundary's (null: none)
   std::vector<std::array<int, 3>> faces_;
   std::vector<char> alive_, gone_;
   std::vector<std::vector<int>> around_; // the live faces at each vertex
@@ -173,9 +175,12 @@ private:
 
 } // namespace
 
-Status decimate(const TriMesh& mesh, int targetFaces, Decimation& out, const CancelToken& cancel) {
+Status decimate(const TriMesh& mesh, int targetFaces, Decimation& out, const CancelToken& cancel,
+                const std::vector<char>* pinned) {
   if (!mesh.solvable() || mesh.nFaces() == 0) return Status::invalid("decimation needs a solvable surface");
-  Collapser c(mesh);
+  if (pinned && pinned->size() != static_cast<size_t>(mesh.nVertices()))
+    return Status::invalid("the pinned vertices do not match the mesh");
+  Collapser c(mesh, pinned);
   // Rounds: a collapse refused once can become possible after its neighbours moved, so the edges left are
   // queued again while a round still collapsed something.
   for (int round = 0; round < 4 && c.facesLeft() > targetFaces; ++round) {

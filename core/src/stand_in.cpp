@@ -45,13 +45,34 @@ bool buildFaceTransfer(const TriMesh& fine, const Eigen::MatrixX3i& coarseF, con
   return true;
 }
 
-Status buildStandIn(const TriMesh& fine, int targetFaces, StandIn& out, const CancelToken& cancel) {
+Status buildStandIn(const TriMesh& fine, int targetFaces, StandIn& out, const CancelToken& cancel,
+                    const std::vector<int>* faceLabel) {
   const auto cancelled = [] { return Status::fail(StatusCode::Cancelled, "the stand-in's build was cancelled"); };
+  if (faceLabel && faceLabel->size() != static_cast<size_t>(fine.nFaces()))
+    return Status::invalid("the face labels do not match the mesh");
   if (!fine.solvable()) return Status::invalid("a stand-in needs a surface that decimates (a manifold)");
   if (targetFaces < 4 || targetFaces >= fine.nFaces())
     return Status::invalid("a stand-in must have fewer faces than the mesh (" + std::to_string(fine.nFaces()) + ")");
+  // The vertices on a UV seam or between two labels (materials) stay, so no coarse face crosses a seam (it would
+  // stretch the texture across the atlas) or mixes two materials.
+  const int nV0 = fine.nVertices();
+  std::vector<char> pinned(nV0, 0);
+  std::vector<int> firstFace(nV0, -1), firstCorner(nV0, -1);
+  for (int f = 0; f < fine.nFaces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = fine.F(f, k);
+      if (firstFace[v] < 0) {
+        firstFace[v] = f, firstCorner[v] = k;
+        continue;
+      }
+      const int g = firstFace[v], j = firstCorner[v];
+      if (fine.hasUV && (fine.cornerUV(f, 2 * k) != fine.cornerUV(g, 2 * j) ||
+                         fine.cornerUV(f, 2 * k + 1) != fine.cornerUV(g, 2 * j + 1)))
+        pinned[v] = 1;
+      if (faceLabel && (*faceLabel)[f] != (*faceLabel)[g]) pinned[v] = 1;
+    }
   Decimation dec;
-  if (const Status s = decimate(fine, targetFaces, dec, cancel); !s.ok()) return s;
+  if (const Status s = decimate(fine, targetFaces, dec, cancel, &pinned); !s.ok()) return s;
   StandIn in;
   in.F = dec.F;
   const TriangleBvh bvh(fine.V, in.F);

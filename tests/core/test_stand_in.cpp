@@ -91,13 +91,11 @@ TEST(StandIn, CornersKeepTheirVerticesUVsAndFacesTakeTheirSideOfASeam) {
   StandIn s;
   ASSERT_TRUE(buildStandIn(*fine, fine->nFaces() / 8, s).ok());
   ASSERT_EQ(s.cornerUV.rows(), s.nFaces());
-  int far = 0;
   for (int t = 0; t < s.nFaces(); ++t) {
     const Eigen::Vector3d c = centroidOf(fine->V, s.F, t);
     double lo = 1e9, hi = -1e9;
     for (int k = 0; k < 3; ++k) lo = std::min(lo, fine->V(s.F(t, k), 0)), hi = std::max(hi, fine->V(s.F(t, k), 0));
-    if (lo < 0.5 && hi > 0.5) continue; // crosses the seam
-    ++far;
+    ASSERT_FALSE(lo < 0.5 && hi > 0.5) << "face " << t << " crosses the seam"; // its vertices stay
     const double shift = c.x() < 0.5 ? 5.0 : 0.0;
     for (int k = 0; k < 3; ++k) {
       const int v = s.F(t, k);
@@ -106,7 +104,24 @@ TEST(StandIn, CornersKeepTheirVerticesUVsAndFacesTakeTheirSideOfASeam) {
       ASSERT_NEAR(s.cornerUV(t, 2 * k + 1), fine->V(v, 1) + shift, 1e-12);
     }
   }
-  EXPECT_GT(far, s.nFaces() / 2);
+}
+
+TEST(StandIn, NoFaceMixesTwoLabels) {
+  // The unit square, no UVs, labelled 0 left of x = 0.5 and 1 right of it (two materials).
+  auto fine = diskMesh(60);
+  std::vector<int> label(fine->nFaces());
+  for (int f = 0; f < fine->nFaces(); ++f) label[f] = centroidOf(fine->V, fine->F, f).x() < 0.5 ? 0 : 1;
+  StandIn s;
+  ASSERT_TRUE(buildStandIn(*fine, fine->nFaces() / 8, s, CancelToken(), &label).ok());
+  EXPECT_LT(s.nFaces(), fine->nFaces() / 4);
+  for (int t = 0; t < s.nFaces(); ++t) {
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 3; ++k) lo = std::min(lo, fine->V(s.F(t, k), 0)), hi = std::max(hi, fine->V(s.F(t, k), 0));
+    ASSERT_FALSE(lo < 0.5 && hi > 0.5) << "face " << t << " mixes the labels";
+    EXPECT_EQ(label[s.fineFace[t]], centroidOf(fine->V, s.F, t).x() < 0.5 ? 0 : 1) << t;
+  }
+  label.pop_back();
+  EXPECT_EQ(buildStandIn(*fine, 500, s, CancelToken(), &label).code, StatusCode::InvalidInput);
 }
 
 TEST(StandIn, RefusesWhatItCannotBuildAndStopsWhenCancelled) {

@@ -26,7 +26,9 @@ struct Decimation {
   Eigen::MatrixX3i F; // the kept triangles, in the input's vertex numbers, counter-clockwise as before
 };
 
-/// Collapses edges of `mesh` (one solvable surface) until about targetFaces triangles are left.
-Status decimate(const TriMesh& mesh, int targetFaces, Decimation& out, const CancelToken& cancel = CancelToken());
+/// Collapses edges of `mesh` (one solvable surface) until about targetFaces triangles are left. `pinned` (one
+/// entry per vertex, optional) marks vertices that stay as the boundary's do (a stand-in's UV seams).
+Status decimate(const TriMesh& mesh, int targetFaces, Decimation& out, const CancelToken& cancel = CancelToken(),
+                const std::vector<char>* pinned = nullptr);
 
 } // namespace spin

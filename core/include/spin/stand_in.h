@@ -9,10 +9,10 @@
 // kept in the mesh's vertex numbers, so any surface of the mesh (the original, a solution, a target) is drawn
 // coarse by reading its positions at those vertices. Per-face values (rho, the quasi-conformal error, the
 // mask) go to it as the area-weighted mean of the fine faces whose centroids are nearest to each coarse face
-// (FaceTransfer, which the proxy preview uses for rho too). Each coarse corner takes the UV of its vertex in
-// the fine face around it nearest to the coarse face's centroid (the right side of a UV seam for a face that
-// does not cross it; one that crosses it stretches the texture across itself), and each coarse face the
-// material of a fine face under it.
+// (FaceTransfer, which the proxy preview uses for rho too). The vertices of UV seams and material borders are
+// not collapsed, so no coarse face crosses one; each coarse corner takes the UV of its vertex in the fine face
+// around it nearest to the coarse face's centroid (the coarse face's side of a seam), and each coarse face the
+// material of the fine face under it nearest its centroid.
 
 #include "spin/spin_solver.h"
 #include "spin/status.h"
@@ -56,8 +56,11 @@ struct StandIn {
   int nFaces() const { return static_cast<int>(F.rows()); }
 };
 
-/// Builds the stand-in of `fine` with about targetFaces triangles. InvalidInput when the mesh is not solvable
-/// (decimate.h needs a manifold) or not larger than the target; Cancelled when the token was cancelled.
-Status buildStandIn(const TriMesh& fine, int targetFaces, StandIn& out, const CancelToken& cancel = CancelToken());
+/// Builds the stand-in of `fine` with about targetFaces triangles. The vertices of UV seams and, with faceLabel
+/// (one per face: its material), of the borders between labels are kept, so no coarse face crosses either.
+/// InvalidInput when the mesh is not solvable (decimate.h needs a manifold) or not larger than the target;
+/// Cancelled when the token was cancelled.
+Status buildStandIn(const TriMesh& fine, int targetFaces, StandIn& out, const CancelToken& cancel = CancelToken(),
+                    const std::vector<int>* faceLabel = nullptr);
 
 } // namespace spin
