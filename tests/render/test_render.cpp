@@ -124,6 +124,18 @@ protected:
     return n;
   }
 
+  // tests/data/two_parts.obj (a checker-textured sphere and a Kd-blue one) drawn with its materials, framed
+  // from the front.
+  void showTwoParts(ObjModel& model, TriMesh& parts) {
+    ASSERT_TRUE(readObj(std::string(SPIN_TEST_DATA_DIR) + "/two_parts.obj", model).ok());
+    ASSERT_TRUE(buildTriMeshReporting(model, parts).ok());
+    renderer_->setMesh(parts);
+    EXPECT_TRUE(renderer_->setMaterials(materialsOf(model), faceMaterialsOf(model, parts)).empty());
+    camera_.azimuth = 0;
+    camera_.elevation = 0;
+    camera_.frame({0, 0, 0}, 2.2f);
+  }
+
   std::unique_ptr<headless::OsMesaContext> context_;
   std::unique_ptr<Renderer> renderer_;
   TriMesh mesh_;
@@ -326,14 +338,8 @@ TEST_F(RenderTest, TheGhostShowsTheTargetOverTheSurface) {
 // the checker (a warning), the blue one stays blue.
 TEST_F(RenderTest, EachMaterialIsDrawnWithItsOwnTextureOrColour) {
   ObjModel model;
-  ASSERT_TRUE(readObj(std::string(SPIN_TEST_DATA_DIR) + "/two_parts.obj", model).ok());
   TriMesh parts;
-  ASSERT_TRUE(buildTriMeshReporting(model, parts).ok());
-  renderer_->setMesh(parts);
-  EXPECT_TRUE(renderer_->setMaterials(materialsOf(model), faceMaterialsOf(model, parts)).empty());
-  camera_.azimuth = 0;
-  camera_.elevation = 0;
-  camera_.frame({0, 0, 0}, 2.2f);
+  ASSERT_NO_FATAL_FAILURE(showTwoParts(model, parts));
   DrawOptions o;
   o.surface = Surface::Original;
   o.view = View::Texture;
@@ -373,16 +379,11 @@ TEST_F(RenderTest, EachMaterialIsDrawnWithItsOwnTextureOrColour) {
 // is then the picture a renderer without a stand-in draws.
 TEST_F(RenderTest, TheStandInDrawsTheSameSurfaceCoarserAndTheMeshCatchesUp) {
   ObjModel model;
-  ASSERT_TRUE(readObj(std::string(SPIN_TEST_DATA_DIR) + "/two_parts.obj", model).ok());
   TriMesh parts;
-  ASSERT_TRUE(buildTriMeshReporting(model, parts).ok());
+  ASSERT_NO_FATAL_FAILURE(showTwoParts(model, parts));
   auto standIn = std::make_shared<StandIn>();
-  ASSERT_TRUE(buildStandIn(parts, parts.nFaces() / 4, *standIn).ok());
-  renderer_->setMesh(parts);
-  EXPECT_TRUE(renderer_->setMaterials(materialsOf(model), faceMaterialsOf(model, parts)).empty());
-  camera_.azimuth = 0;
-  camera_.elevation = 0;
-  camera_.frame({0, 0, 0}, 2.2f);
+  const std::vector<int> faceMaterial = faceMaterialsOf(model, parts);
+  ASSERT_TRUE(buildStandIn(parts, parts.nFaces() / 4, *standIn, CancelToken(), &faceMaterial).ok());
   DrawOptions o;
   o.surface = Surface::Deformed;
   o.view = View::Texture;
