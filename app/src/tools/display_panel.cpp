@@ -56,6 +56,7 @@ void DisplayPanel::drawPanel() {
   ImGui::Checkbox("wireframe", &v.draw.wireframe);
   ImGui::SameLine();
   ImGui::Checkbox("orthographic", &v.camera.orthographic);
+  ImGui::Checkbox("stand-in while moving", &v.standIn().enabled);
   ImGui::SliderFloat("UV scale", &v.draw.uvScale, 1.0f, 64.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
   if (ImGui::Button("Frame all (Home)")) v.frameAll();
 }
@@ -68,6 +69,15 @@ void DisplayPanel::addScriptCommands(ScriptTable& table) {
                        v.draw.view = view;
                        return true;
                      }});
+  table.add("stand-in", {1, 1,
+                         [](const ScriptArgs& a) {
+                           bool flag = false;
+                           return scriptOnOff(a[0], flag) ? "" : "stand-in takes on or off";
+                         },
+                         [&v](const ScriptArgs& a, ScriptContext&) {
+                           scriptOnOff(a[0], v.standIn().enabled);
+                           return true;
+                         }});
   table.add("surface", {1, 1,
                         [](const ScriptArgs& a) {
                           return a[0] != "original" && a[0] != "deformed" && a[0] != "side-by-side"
