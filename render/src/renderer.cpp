@@ -222,10 +222,15 @@ void Renderer::setMesh(const TriMesh& mesh) {
 
 void Renderer::setStandIn(std::shared_ptr<const StandIn> standIn) {
   Internals& d = *d_;
-  if (standIn && (standIn->F.size() == 0 || standIn->F.maxCoeff() >= d.positions[0].rows() ||
-                  standIn->transfer.target.size() != static_cast<size_t>(d.full.F.rows())))
-    standIn.reset(); // not of this mesh
-  d.flushFull();     // the mesh takes what it was waiting for: from now on it waits again only with a stand-in
+  if (standIn) {
+    const StandIn& s = *standIn;
+    const size_t nC = static_cast<size_t>(s.nFaces());
+    const bool fits = nC > 0 && s.F.minCoeff() >= 0 && s.F.maxCoeff() < d.positions[0].rows() &&
+                      s.transfer.target.size() == static_cast<size_t>(d.full.F.rows()) && s.fineFace.size() == nC &&
+                      static_cast<size_t>(s.transfer.mappedArea.size()) == nC && s.transfer.fallback.size() == nC;
+    if (!fits) standIn.reset(); // not of this mesh
+  }
+  d.flushFull(); // the mesh takes what it was waiting for: from now on it waits again only with a stand-in
   d.standIn = std::move(standIn);
   if (!d.standIn) {
     d.coarse.allocate(Eigen::MatrixX3i(), nullptr);
