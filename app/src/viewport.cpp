@@ -282,8 +282,8 @@ void Viewport::drawScene(int framebufferWidth, int framebufferHeight, const Deco
   upload();
   // While the view moves, a large mesh's slow frames give way to its stand-in's; a frame of the mesh is timed
   // (glFinish: a GPU's frames too) after the uploads that waited, to decide the next moving frames.
-  const bool coarse = standIn_.choose(*renderer_);
-  const bool timed = !coarse && renderer_->hasStandIn();
+  const bool coarse = standIn_.choose(*renderer_, pendingPick_.has_value()); // a double-click reads the depth
+  const bool timed = !coarse && standIn_.timesFrames(*renderer_);
   if (timed) renderer_->catchUp();
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto& [surface, viewport] : layout(area)) {

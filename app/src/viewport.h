@@ -55,6 +55,7 @@ public:
   void attachRenderer(std::unique_ptr<render::Renderer> renderer);
   void releaseRenderer() { renderer_.reset(); }
   bool hasRenderer() const { return renderer_ != nullptr; }
+  const render::Renderer* renderer() const { return renderer_.get(); }
 
   // === What is shown
   render::OrbitCamera camera;

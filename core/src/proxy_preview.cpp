@@ -84,7 +84,10 @@ Status ProxyPreview::build(const TriMesh& fine, int targetFaces, const CancelTok
     vertexFace_[v] = hint = h.face;
     vertexBary_.row(v) = h.barycentric.transpose();
   }
-  if (!buildFaceTransfer(fine, kept, bvh, &vertexFace_, cancel, transfer_)) return cancelledSetup();
+  const NearestCoarseFace nearest = [&](int f, const Eigen::Vector3d& c, int) {
+    return bvh.nearest(c, vertexFace_[fine.F(f, 0)]).face;
+  };
+  if (!buildFaceTransfer(fine, kept, nearest, cancel, transfer_)) return cancelledSetup();
   if (cancel.cancelled()) return cancelledSetup();
 
   solver_ = std::make_unique<SpinSolver>(proxy_, cancel);

@@ -4,6 +4,7 @@
 #include "spin/decimate.h"
 #include "spin/geometry.h"
 
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -21,8 +22,8 @@ Eigen::VectorXd FaceTransfer::apply(const Eigen::VectorXd& perFineFace) const {
   return sum;
 }
 
-bool buildFaceTransfer(const TriMesh& fine, const Eigen::MatrixX3i& coarseF, const TriangleBvh& bvh,
-                       const std::vector<int>* vertexFace, const CancelToken& cancel, FaceTransfer& out) {
+bool buildFaceTransfer(const TriMesh& fine, const Eigen::MatrixX3i& coarseF, const NearestCoarseFace& nearest,
+                       const CancelToken& cancel, FaceTransfer& out) {
   const int nF = fine.nFaces(), nC = static_cast<int>(coarseF.rows());
   out.fineArea = faceAreas(fine.V, fine.F);
   out.target.resize(nF);
@@ -31,7 +32,7 @@ bool buildFaceTransfer(const TriMesh& fine, const Eigen::MatrixX3i& coarseF, con
   for (int f = 0; f < nF; ++f) {
     if ((f & 4095) == 0 && cancel.cancelled()) return false;
     const Eigen::Vector3d c = (fine.V.row(fine.F(f, 0)) + fine.V.row(fine.F(f, 1)) + fine.V.row(fine.F(f, 2))) / 3.0;
-    const int t = bvh.nearest(c, vertexFace ? (*vertexFace)[fine.F(f, 0)] : hint).face;
+    const int t = nearest(f, c, hint);
     out.target[f] = hint = t;
     out.mappedArea[t] += out.fineArea[f];
   }
@@ -73,13 +74,44 @@ Status buildStandIn(const TriMesh& fine, int targetFaces, StandIn& out, const Ca
     }
   Decimation dec;
   if (const Status s = decimate(fine, targetFaces, dec, cancel, &pinned); !s.ok()) return s;
+  // Seams, borders and boundaries everywhere (many small UV charts) can leave little to collapse: then the
+  // stand-in would cost as much to draw as the mesh.
+  if (dec.F.rows() > std::max<Eigen::Index>(2 * static_cast<Eigen::Index>(targetFaces), fine.nFaces() / 4))
+    return Status::invalid("the mesh decimates to " + std::to_string(dec.F.rows()) +
+                           " faces only (its UV seams, material borders and boundaries stay): no stand-in");
   StandIn in;
   in.F = dec.F;
-  const TriangleBvh bvh(fine.V, in.F);
-  if (!buildFaceTransfer(fine, in.F, bvh, nullptr, cancel, in.transfer)) return cancelled();
+  // Each fine face maps to the nearest coarse face of its own connected part (parts that touch or pass through
+  // each other keep their own rho and materials): one BVH per part.
+  const int nC = in.nFaces(), nParts = std::max(1, fine.nComponents);
+  std::vector<int> faceAt(fine.nVertices(), -1);
+  for (int f = 0; f < fine.nFaces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (faceAt[fine.F(f, k)] < 0) faceAt[fine.F(f, k)] = f;
+  const auto partOf = [&](int fineFace) {
+    return fine.faceComponent.size() == static_cast<size_t>(fine.nFaces()) ? fine.faceComponent[fineFace] : 0;
+  };
+  std::vector<std::vector<int>> partFaces(nParts); // coarse faces per part
+  for (int t = 0; t < nC; ++t) partFaces[std::min(nParts - 1, std::max(0, partOf(faceAt[in.F(t, 0)])))].push_back(t);
+  std::vector<TriangleBvh> bvhs(nParts);
+  for (int c = 0; c < nParts; ++c) {
+    if (partFaces[c].empty()) return Status::invalid("a part of the mesh has no face left in its stand-in");
+    Eigen::MatrixX3i Fc(static_cast<Eigen::Index>(partFaces[c].size()), 3);
+    for (size_t i = 0; i < partFaces[c].size(); ++i) Fc.row(static_cast<Eigen::Index>(i)) = in.F.row(partFaces[c][i]);
+    bvhs[c] = TriangleBvh(fine.V, Fc);
+  }
+  std::vector<int> localOf(nC, 0); // a coarse face's number in its part's BVH
+  for (int c = 0; c < nParts; ++c)
+    for (size_t i = 0; i < partFaces[c].size(); ++i) localOf[partFaces[c][i]] = static_cast<int>(i);
+  const NearestCoarseFace nearest = [&](int f, const Eigen::Vector3d& centroid, int hint) {
+    const int c = std::min(nParts - 1, std::max(0, partOf(f)));
+    const int local = hint >= 0 && hint < nC && partOf(faceAt[in.F(hint, 0)]) == c ? localOf[hint] : -1;
+    return partFaces[c][bvhs[c].nearest(centroid, local).face];
+  };
+  if (!buildFaceTransfer(fine, in.F, nearest, cancel, in.transfer)) return cancelled();
 
   // The fine faces around each vertex (compressed rows), for the corners' UVs.
-  const int nV = fine.nVertices(), nF = fine.nFaces(), nC = in.nFaces();
+  const int nV = fine.nVertices(), nF = fine.nFaces();
   std::vector<int> start(nV + 1, 0), around(3 * static_cast<size_t>(nF));
   for (int f = 0; f < nF; ++f)
     for (int k = 0; k < 3; ++k) ++start[fine.F(f, k) + 1];
@@ -93,11 +125,11 @@ Status buildStandIn(const TriMesh& fine, int targetFaces, StandIn& out, const Ca
 
   // Each coarse face's material is the one of the fine face mapped to it nearest its centroid.
   in.fineFace.assign(nC, -1);
-  std::vector<double> nearest(nC, std::numeric_limits<double>::infinity());
+  std::vector<double> closest(nC, std::numeric_limits<double>::infinity());
   for (int f = 0; f < nF; ++f) {
     const int t = in.transfer.target[f];
     const double d = (centroid(fine.F, f) - centroid(in.F, t)).squaredNorm();
-    if (d < nearest[t]) nearest[t] = d, in.fineFace[t] = f;
+    if (d < closest[t]) closest[t] = d, in.fineFace[t] = f;
   }
   if (fine.hasUV) in.cornerUV.setZero(nC, 6);
   for (int t = 0; t < nC; ++t) {

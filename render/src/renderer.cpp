@@ -225,9 +225,15 @@ void Renderer::setStandIn(std::shared_ptr<const StandIn> standIn) {
   if (standIn) {
     const StandIn& s = *standIn;
     const size_t nC = static_cast<size_t>(s.nFaces());
+    const int nF = static_cast<int>(d.full.F.rows());
+    const auto within = [](const std::vector<int>& v, int lo, int hi) {
+      return std::all_of(v.begin(), v.end(), [&](int x) { return x >= lo && x < hi; });
+    };
     const bool fits = nC > 0 && s.F.minCoeff() >= 0 && s.F.maxCoeff() < d.positions[0].rows() &&
-                      s.transfer.target.size() == static_cast<size_t>(d.full.F.rows()) && s.fineFace.size() == nC &&
-                      static_cast<size_t>(s.transfer.mappedArea.size()) == nC && s.transfer.fallback.size() == nC;
+                      s.transfer.target.size() == static_cast<size_t>(nF) && s.transfer.fineArea.size() == nF &&
+                      s.fineFace.size() == nC && static_cast<size_t>(s.transfer.mappedArea.size()) == nC &&
+                      s.transfer.fallback.size() == nC && within(s.transfer.target, 0, static_cast<int>(nC)) &&
+                      within(s.transfer.fallback, -1, nF) && within(s.fineFace, -1, nF);
     if (!fits) standIn.reset(); // not of this mesh
   }
   d.flushFull(); // the mesh takes what it was waiting for: from now on it waits again only with a stand-in
@@ -260,6 +266,10 @@ void Renderer::catchUp() {
 
 void Renderer::finish() {
   glFinish();
+}
+
+int Renderer::lastDrawnFaces() const {
+  return d_->lastDrawn;
 }
 
 bool Renderer::hasStandIn() const {
@@ -309,6 +319,7 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
   const bool coarse = o.standIn && d.standIn;
   if (!coarse) d.flushFull();
   Geometry& g = coarse ? d.coarse : d.full;
+  d.lastDrawn = static_cast<int>(g.F.rows());
 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);

@@ -127,6 +127,7 @@ struct Renderer::Internals {
   float radius[3] = {1, 1, 1};
   bool boundsStale[3] = {false, false, false}; // computed when asked for (Renderer::bounds)
   bool hasTarget = false;
+  int lastDrawn = 0; // faces of the last draw
 
   void uploadPositions(int s, const Eigen::MatrixX3d& p) {
     positions[s] = p;

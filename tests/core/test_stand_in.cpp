@@ -124,6 +124,47 @@ TEST(StandIn, NoFaceMixesTwoLabels) {
   EXPECT_EQ(buildStandIn(*fine, 500, s, CancelToken(), &label).code, StatusCode::InvalidInput);
 }
 
+TEST(StandIn, EachFaceMapsToACoarseFaceOfItsOwnPart) {
+  // Two spheres passing through each other (centres 0.6 apart): every fine face's coarse face is of its part, so
+  // a value per part is carried exactly, with no mixing where they cross.
+  Eigen::MatrixX3d V1, V2;
+  Eigen::MatrixX3i F1, F2;
+  cubeSphere(24, V1, F1);
+  cubeSphere(24, V2, F2);
+  V2.col(0).array() += 0.6;
+  Eigen::MatrixX3d V(V1.rows() + V2.rows(), 3);
+  V << V1, V2;
+  Eigen::MatrixX3i F(F1.rows() + F2.rows(), 3);
+  F << F1, (F2.array() + static_cast<int>(V1.rows())).matrix();
+  TriMesh fine;
+  ASSERT_TRUE(buildTriMeshReporting(modelFromArrays(V, F), fine).ok()); // several parts allowed
+  ASSERT_EQ(fine.nComponents, 2);
+  ASSERT_TRUE(fine.solvable());
+  StandIn s;
+  ASSERT_TRUE(buildStandIn(fine, fine.nFaces() / 6, s).ok());
+  const auto partOfVertex = [&](int v) { return v < V1.rows() ? 0 : 1; };
+  for (int f = 0; f < fine.nFaces(); ++f)
+    ASSERT_EQ(partOfVertex(s.F(s.transfer.target[f], 0)), fine.faceComponent[f] == fine.faceComponent[0] ? 0 : 1)
+        << "fine face " << f << " maps to the other part";
+  Eigen::VectorXd part(fine.nFaces());
+  for (int f = 0; f < fine.nFaces(); ++f) part[f] = f < F1.rows() ? 0.0 : 1.0;
+  const Eigen::VectorXd coarse = s.transfer.apply(part);
+  for (int t = 0; t < s.nFaces(); ++t) ASSERT_EQ(coarse[t], partOfVertex(s.F(t, 0))) << "coarse face " << t;
+}
+
+TEST(StandIn, RefusesAMeshThatSeamsKeepFromDecimating) {
+  // Every face its own UV chart: every vertex is on a seam, nothing collapses.
+  auto fine = cubeSphereMesh(16);
+  fine->hasUV = true;
+  fine->cornerUV.resize(fine->nFaces(), 6);
+  for (int f = 0; f < fine->nFaces(); ++f)
+    for (int k = 0; k < 6; ++k) fine->cornerUV(f, k) = 0.001 * f + 0.1 * k;
+  StandIn s;
+  const Status st = buildStandIn(*fine, fine->nFaces() / 8, s);
+  EXPECT_EQ(st.code, StatusCode::InvalidInput);
+  EXPECT_NE(st.message.find("seams"), std::string::npos) << st.message;
+}
+
 TEST(StandIn, RefusesWhatItCannotBuildAndStopsWhenCancelled) {
   auto fine = cubeSphereMesh(16);
   StandIn s;

@@ -445,6 +445,34 @@ TEST_F(RenderTest, TheStandInDrawsTheSameSurfaceCoarserAndTheMeshCatchesUp) {
   glFinish();
   EXPECT_EQ(Renderer::readPixels({0, 0, kSize, kSize}), fullMoved.rgba);
 
+  // The same for the mask, the quality, a target (the ghost) and the original surface, after stand-in frames of
+  // each: every surface and scalar the mesh waited for is the reference's.
+  Eigen::VectorXd mask(parts.nFaces()), quality(parts.nFaces());
+  for (int f = 0; f < parts.nFaces(); ++f)
+    mask[f] = parts.V(parts.F(f, 0), 1) > 0 ? 1.0 : 0.0, quality[f] = 1.0 + 0.5 * std::abs(parts.V(parts.F(f, 0), 2));
+  Eigen::MatrixX3d target = parts.V, lifted = parts.V;
+  target.col(0).array() += 0.3;
+  lifted.col(1).array() += 0.2;
+  for (Renderer* r : {renderer_.get(), reference.get()}) {
+    r->setMask(mask);
+    r->setQuality(quality, 0, 0);
+    r->updatePositions(Surface::Target, target);
+    r->updatePositions(Surface::Original, lifted);
+  }
+  o.view = View::QuasiConformal;
+  o.ghost = true;
+  for (Surface surface : {Surface::Deformed, Surface::Original}) {
+    o.surface = surface;
+    o.standIn = true;
+    draw(o);
+    o.standIn = false;
+    const Image caughtUp = draw(o);
+    reference->draw(camera_, o, {0, 0, kSize, kSize});
+    glFinish();
+    EXPECT_EQ(Renderer::readPixels({0, 0, kSize, kSize}), caughtUp.rgba) << static_cast<int>(surface);
+  }
+  o.ghost = false;
+
   // A stand-in of another mesh is refused; a new mesh drops the stand-in.
   renderer_->setStandIn(nullptr);
   EXPECT_FALSE(renderer_->hasStandIn());

@@ -36,17 +36,38 @@ TEST(StandInView, DrawnWhileTheViewMovesAndTheMeshOnceItRests) {
   StandInDisplay& standIn = editor.viewport().standIn();
   standIn.setSize(10000, 2000);
   standIn.setFrameBudget(0.0); // every frame of the mesh is "slow": moving frames draw the stand-in
+  standIn.setLinger(1.5);      // longer than the default, for a loaded machine's frames
   const auto frame = [&] { headlessFrame(editor, true); };
+  // What the renderer drew last: the stand-in's faces or the mesh's.
+  const auto drewCoarse = [&] {
+    const render::Renderer* r = editor.viewport().renderer();
+    return r && r->hasStandIn() && r->lastDrawnFaces() == r->drawnFaces(true);
+  };
+  const auto waitForStandIn = [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (standIn.building() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      frame();
+    }
+  };
 
+  // Off when the mesh opens: no build until it is switched on.
+  standIn.enabled = false;
+  ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
+  frame();
+  EXPECT_FALSE(standIn.building());
+  EXPECT_FALSE(editor.viewport().renderer()->hasStandIn());
+  // A new mesh while a build runs: that build is dropped, the new mesh's is made.
+  standIn.enabled = true;
+  frame();
+  EXPECT_TRUE(standIn.building());
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
   frame();
   EXPECT_TRUE(standIn.building());
-  const auto t0 = std::chrono::steady_clock::now();
-  while (standIn.building() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    frame();
-  }
+  waitForStandIn();
   ASSERT_FALSE(standIn.building());
+  ASSERT_TRUE(standIn.failure().empty()) << standIn.failure();
+  ASSERT_TRUE(editor.viewport().renderer()->hasStandIn());
   EXPECT_GT(standIn.buildSeconds(), 0);
   frame();                             // a frame of the mesh, timed
   EXPECT_FALSE(standIn.drewStandIn()); // nothing moves
@@ -60,12 +81,14 @@ TEST(StandInView, DrawnWhileTheViewMovesAndTheMeshOnceItRests) {
   io.MousePos.x += 8;
   frame();
   EXPECT_TRUE(standIn.drewStandIn());
+  EXPECT_TRUE(drewCoarse()); // and the renderer drew it
   io.MouseDown[2] = false;
   frame();
-  EXPECT_TRUE(standIn.drewStandIn()); // within kLinger of the last move
-  std::this_thread::sleep_for(std::chrono::duration<double>(StandInDisplay::kLinger + 0.05));
+  EXPECT_TRUE(standIn.drewStandIn()); // within the linger of the last move
+  std::this_thread::sleep_for(std::chrono::milliseconds(1600));
   frame();
   EXPECT_FALSE(standIn.drewStandIn()); // the view rests: the mesh
+  EXPECT_FALSE(drewCoarse());
 
   // A brush stroke moves what the view shows.
   editor.brushEnabled() = true;
@@ -78,6 +101,7 @@ TEST(StandInView, DrawnWhileTheViewMovesAndTheMeshOnceItRests) {
   EXPECT_GT(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
   frame();
   EXPECT_TRUE(standIn.drewStandIn());
+  EXPECT_TRUE(drewCoarse());
   io.MouseDown[0] = false;
   frame();
 
@@ -86,6 +110,7 @@ TEST(StandInView, DrawnWhileTheViewMovesAndTheMeshOnceItRests) {
   editor.viewport().noteMotion();
   frame();
   EXPECT_FALSE(standIn.drewStandIn());
+  EXPECT_FALSE(drewCoarse());
   standIn.enabled = true;
   standIn.setFrameBudget(1e9);
   editor.viewport().noteMotion();

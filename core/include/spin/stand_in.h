@@ -19,11 +19,10 @@
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 namespace spin {
-
-class TriangleBvh;
 
 /// Meshes of at least this many faces get a stand-in in the editor.
 constexpr int kStandInMinFaces = 200000;
@@ -42,11 +41,12 @@ struct FaceTransfer {
   Eigen::VectorXd apply(const Eigen::VectorXd& perFineFace) const;
 };
 
-/// Maps the faces of `fine` to the coarse faces `coarseF` (in fine's vertex numbers; `bvh` holds them, in the
-/// same order). vertexFace, when given, is a coarse face near each fine vertex (the search's hint). False when
+/// The coarse face a fine face maps to: nearest(fineFace, its centroid, the previous fine face's coarse face).
+using NearestCoarseFace = std::function<int(int, const Eigen::Vector3d&, int)>;
+/// Maps the faces of `fine` to the coarse faces `coarseF` (in fine's vertex numbers) by `nearest`. False when
 /// cancelled.
-bool buildFaceTransfer(const TriMesh& fine, const Eigen::MatrixX3i& coarseF, const TriangleBvh& bvh,
-                       const std::vector<int>* vertexFace, const CancelToken& cancel, FaceTransfer& out);
+bool buildFaceTransfer(const TriMesh& fine, const Eigen::MatrixX3i& coarseF, const NearestCoarseFace& nearest,
+                       const CancelToken& cancel, FaceTransfer& out);
 
 struct StandIn {
   Eigen::MatrixX3i F;        // the coarse triangles, in the fine mesh's vertex numbers
@@ -58,8 +58,9 @@ struct StandIn {
 
 /// Builds the stand-in of `fine` with about targetFaces triangles. The vertices of UV seams and, with faceLabel
 /// (one per face: its material), of the borders between labels are kept, so no coarse face crosses either.
-/// InvalidInput when the mesh is not solvable (decimate.h needs a manifold) or not larger than the target;
-/// Cancelled when the token was cancelled.
+/// Each fine face maps to a coarse face of its own connected part. InvalidInput when the mesh is not solvable
+/// (decimate.h needs a manifold), not larger than the target, or decimates to more than max(2 targetFaces,
+/// faces / 4) (seams and borders everywhere); Cancelled when the token was cancelled.
 Status buildStandIn(const TriMesh& fine, int targetFaces, StandIn& out, const CancelToken& cancel = CancelToken(),
                     const std::vector<int>* faceLabel = nullptr);
 

@@ -128,6 +128,8 @@ public:
   static void finish();
   /// The triangles a draw with DrawOptions::standIn = standIn draws.
   int drawnFaces(bool standIn) const;
+  /// The triangles the last draw drew (of the mesh or of its stand-in; 0 before any).
+  int lastDrawnFaces() const;
 
   /// New positions of one surface (#V by 3, TriMesh order): re-uploads positions and normals only.
   void updatePositions(Surface surface, const Eigen::MatrixX3d& positions);
