@@ -72,11 +72,12 @@ SolveOutcome waitFor(SolverWorker& worker, std::uint64_t generation) {
   }
 }
 
-void show(Studio& s, const SolveOutcome& o, bool uploadRho = true) {
+void show(Studio& s, const SolveOutcome& o, bool uploadRho = true, bool standIn = false) {
   if (uploadRho) s.renderer->setRho(s.rho);
   s.renderer->updatePositions(render::Surface::Deformed, o.result.positions);
   render::DrawOptions d;
   d.view = render::View::Checker;
+  d.standIn = standIn;
   s.renderer->draw(s.camera, d, {0, 0, 1280, 800});
   glFinish();
 }
@@ -135,8 +136,11 @@ void counters(benchmark::State& state, std::vector<double> t, const Studio& s) {
 
 // Dab -> preview (below kProxyPreviewMinFaces the previous factor, 2 steps; above, the proxy's, 4 steps; rho
 // uploaded meanwhile, as the editor does) -> surface on screen.
+// Second argument 1: the new surface is drawn on the mesh's stand-in, as the editor does while a stroke goes on.
 void BM_DabToScreen(benchmark::State& state) {
   Studio& s = studio(static_cast<int>(state.range(0)));
+  const bool standIn = state.range(1) != 0;
+  useStandIn(s, standIn);
   std::vector<double> times;
   double solve = 0, screen = 0, steps = 0, lift = 0, quality = 0;
   for (auto _ : state) {
@@ -148,7 +152,7 @@ void BM_DabToScreen(benchmark::State& state) {
     s.renderer->setRho(s.rho);
     const SolveOutcome o = waitFor(s.worker, g);
     const auto t1 = Clock::now();
-    show(s, o, false);
+    show(s, o, false, standIn);
     const double t = seconds(t0);
     solve += o.seconds;
     steps += o.result.times.assembly + o.result.times.iterations;
@@ -165,6 +169,7 @@ void BM_DabToScreen(benchmark::State& state) {
   state.counters["steps_ms"] = 1e3 * steps / static_cast<double>(times.size());
   state.counters["surface_ms"] = 1e3 * lift / static_cast<double>(times.size());
   state.counters["quality_ms"] = 1e3 * quality / static_cast<double>(times.size());
+  useStandIn(s, false);
 }
 
 // The end of a stroke -> the converged solve (new factorisation, iterations to 1e-10) -> surface on screen.
@@ -352,10 +357,11 @@ BENCHMARK(BM_BvhRefit)->Arg(289)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 // 12 N^2 faces: 27,648, 110,592, 442,368 and 995,328 (issue 13's sizes).
 BENCHMARK(BM_DabToScreen)
-    ->Arg(48)
-    ->Arg(96)
-    ->Arg(192)
-    ->Arg(288)
+    ->Args({48, 0})
+    ->Args({96, 0})
+    ->Args({192, 0})
+    ->Args({288, 0})
+    ->Args({288, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(20);
