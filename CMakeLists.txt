@@ -81,6 +81,7 @@ add_library(spin_core STATIC
   core/src/tangent_file.cpp
   core/src/boundary_edit.cpp
   core/src/boundary_schur.cpp
+  core/src/cholmod_threads.cpp
   core/src/demo_assets.cpp
 )
 add_library(spin::core ALIAS spin_core)

@@ -27,6 +27,7 @@ add_executable(spin_core_tests
   core/test_proxy_preview.cpp
   core/test_stand_in.cpp
   core/test_ordering_cache.cpp
+  core/test_cholmod_threads.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(spin_core_tests PRIVATE spin::core GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)

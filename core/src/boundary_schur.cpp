@@ -90,6 +90,7 @@ Status BoundarySchur::analyze(const Eigen::SparseMatrix<double>& upper, const st
 }
 
 Status BoundarySchur::factorize(const Eigen::SparseMatrix<double>& upper, double shift) {
+  limitCholmodOpenMPThreads();
   factored_ = false;
   if (!L_) return Status::fail(StatusCode::InternalError, "not analysed");
   cholmod_sparse e = Eigen::viewAsCholmod(upper.selfadjointView<Eigen::Upper>());

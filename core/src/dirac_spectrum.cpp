@@ -2,6 +2,7 @@
 #define EIGEN_USE_BLAS
 #include "spin/dirac_spectrum.h"
 
+#include "spin/cholmod_threads.h"
 #include "spin/dirac.h"
 
 #include <Eigen/CholmodSupport>
@@ -132,6 +133,7 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance, const 
   Eigen::CholmodSupernodalLLT<ComplexMatrix, Eigen::Upper> factor;
   factor.cholmod().print = 0;
   factor.setShift(1e-10 * meanDiag); // L is singular on the constants, which are deflated anyway
+  limitCholmodOpenMPThreads();
   factor.compute(L);
   if (factor.info() != Eigen::Success)
     return out.status = Status::fail(StatusCode::FactorizationFailed, "D*D could not be factorised"), out;

@@ -1,5 +1,6 @@
 #include "spin/rho_filters.h"
 
+#include "spin/cholmod_threads.h"
 #include "spin/geometry.h"
 
 #include <Eigen/CholmodSupport>
@@ -106,6 +107,7 @@ Status RhoFilter::lowPass(const Eigen::VectorXd& rho, double t, Eigen::VectorXd&
     }
     Eigen::SparseMatrix<double> A = d.L * t;
     for (int f = 0; f < A.rows(); ++f) A.coeffRef(f, f) += d.area[f];
+    limitCholmodOpenMPThreads();
     slot->factor->compute(A);
     ++d.factorizations;
     if (slot->factor->info() != Eigen::Success)

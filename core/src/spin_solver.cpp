@@ -49,6 +49,7 @@ bool parsePlacement(const std::string& name, Placement& out) {
 }
 
 Status SpinSolver::Internals::factorize(EigenVariant variant) {
+  limitCholmodOpenMPThreads();
   // Try without shift first (SpinXForm's exact matrix); a singular E (rho = 0 on a closed surface: constants in
   // the kernel) fails or loses accuracy, so retry with a tiny diagonal shift that keeps the eigenvectors.
   const double scale = meanDiagonal(E);
@@ -246,6 +247,7 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& c
   if (cancelled()) return;
 
   countFactorization();
+  limitCholmodOpenMPThreads();
   d.lap.factorize(pinned);
   if (d.lap.info() != Eigen::Success) {
     d.setup = Status::fail(StatusCode::FactorizationFailed,

@@ -267,6 +267,7 @@ Status SpinSolver::Internals::prepareBoundarySolves(const ComplexMatrix& Ecur, c
   for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
     boundaryFactor.setShift(relative * diag);
     countFactorization();
+    limitCholmodOpenMPThreads();
     boundaryFactor.factorize(reducedLayout.matrix);
     result.shift = relative * diag;
     if (boundaryFactor.info() == Eigen::Success) break;

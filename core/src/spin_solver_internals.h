@@ -4,6 +4,7 @@
 
 #include "spin/spin_solver.h"
 
+#include "spin/cholmod_threads.h"
 #include "spin/dirac.h"
 #include "spin/geometry.h"
 #include "spin/quaternion.h"

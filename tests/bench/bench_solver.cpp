@@ -3,6 +3,7 @@
 // numeric factorisation, iterations, Poisson), cold and warm (rho changed on 2 % of the faces), plus the
 // live-preview update and peak memory. Run: build/bin/spin_bench_solver  (README: "Benchmarks").
 
+#include "spin/cholmod_threads.h"
 #include "spin/dirac.h"
 #include "spin/geometry.h"
 #include "spin/primitives.h"
@@ -266,6 +267,83 @@ void BM_Ordering(benchmark::State& state) {
 // of "the affected subtree only" must redo their supernodes. This measures that share of the factorisation's
 // flops (sum over a supernode's columns of its rows squared) in the solver's ordering, for a brush region of
 // `radius` (on the unit sphere) at 16 places: the mean and largest share, and the region's share of the faces.
+// The supernodal factor's knobs, in the solver's ordering (NESDIS of the vertex graph in 2x2 blocks): CHOLMOD's
+// supernode relaxation (nrelax, zrelax) and nested dissection's leaf size (nd_small). Per variant: L's stored
+// complex entries (true entries plus the relaxation's zeros), the flops, the numeric factorisation (the best of
+// two, after one that faults L's pages in) and one solve. Run with OPENBLAS_NUM_THREADS=1 for SpinXForm's
+// conditions, 2 for the CLI's.
+struct FactorKnobs {
+  const char* name;
+  size_t nrelax[3];
+  double zrelax[3];
+  size_t ndSmall;
+  int openmpThreads; // limitCholmodOpenMPThreads's argument: 0 the solver's default, -1 CHOLMOD's own 4, or a count
+};
+constexpr FactorKnobs kKnobs[] = {
+    {"default 4/16/48", {4, 16, 48}, {0.8, 0.1, 0.05}, 200, 0},
+    {"nrelax 2/8/24", {2, 8, 24}, {0.8, 0.1, 0.05}, 200, 0},
+    {"zrelax 0.5/0.05/0.02", {4, 16, 48}, {0.5, 0.05, 0.02}, 200, 0},
+    {"nrelax 8/32/96", {8, 32, 96}, {0.8, 0.1, 0.05}, 200, 0},
+    {"zrelax 0.9/0.2/0.1", {4, 16, 48}, {0.9, 0.2, 0.1}, 200, 0},
+    {"nd_small 100", {4, 16, 48}, {0.8, 0.1, 0.05}, 100, 0},
+    {"nd_small 400", {4, 16, 48}, {0.8, 0.1, 0.05}, 400, 0},
+    {"nd_small 800", {4, 16, 48}, {0.8, 0.1, 0.05}, 800, 0},
+    {"CHOLMOD's 4 OpenMP threads", {4, 16, 48}, {0.8, 0.1, 0.05}, 200, -1},
+    {"2 OpenMP threads", {4, 16, 48}, {0.8, 0.1, 0.05}, 200, 2},
+};
+
+void BM_FactorKnobs(benchmark::State& state) {
+  auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
+  const FactorKnobs& k = kKnobs[state.range(1)];
+  state.SetLabel(k.name);
+  const int nV = mesh->nVertices(), n = nV - 1;
+  DiracAssembler assembler(*mesh);
+  ComplexMatrix E = assembler.pattern();
+  assembler.assemble(paintedRho(*mesh), Eigen::VectorXd::Ones(nV), DiracProduct::AhMA, E);
+  const Eigen::SparseMatrix<double> pinned = cotanLaplacian(*mesh).topLeftCorner(n, n);
+  cholmod_common c;
+  startSupernodal(c);
+  for (int i = 0; i < 3; ++i) c.nrelax[i] = k.nrelax[i], c.zrelax[i] = k.zrelax[i];
+  c.method[0].nd_small = k.ndSmall;
+  limitCholmodOpenMPThreads(k.openmpThreads);
+  std::map<std::string, double> t;
+  int runs = 0;
+  for (auto _ : state) {
+    std::vector<int> blocks = blockOrder(pinned, c, CHOLMOD_NESDIS);
+    const ComplexMatrix& Ec = E;
+    cholmod_sparse Ev = Eigen::viewAsCholmod(Ec.selfadjointView<Eigen::Upper>());
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    cholmod_factor* L = blocks.empty() ? nullptr : cholmod_analyze_p(&Ev, blocks.data(), nullptr, 0, &c);
+    if (!L || !cholmod_factorize(&Ev, L, &c) || L->minor != L->n) {
+      if (L) cholmod_free_factor(&L, &c);
+      state.SkipWithError("the analysis or the factorisation failed");
+      break;
+    }
+    t["stored_M"] += static_cast<double>(L->xsize) / 1e6;
+    t["nnzL_M"] += c.lnz / 1e6;
+    t["flops_G"] += c.fl / 1e9;
+    t["supernodes"] += static_cast<double>(L->nsuper);
+    double best = 1e30;
+    for (int r = 0; r < 2; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      cholmod_factorize(&Ev, L, &c);
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    t["factorization_s"] += best;
+    cholmod_dense* b = cholmod_ones(L->n, 1, CHOLMOD_COMPLEX, &c);
+    const auto t0 = std::chrono::steady_clock::now();
+    cholmod_dense* x = cholmod_solve(CHOLMOD_A, L, b, &c);
+    t["solve_s"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cholmod_free_dense(&x, &c);
+    cholmod_free_dense(&b, &c);
+    cholmod_free_factor(&L, &c);
+    ++runs;
+  }
+  cholmod_finish(&c);
+  state.counters["vertices"] = nV;
+  setCounters(state, t, runs);
+}
+
 void BM_PartialRefactorShare(benchmark::State& state) {
   auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
   const double radius = static_cast<double>(state.range(1)) / 100.0;
@@ -341,6 +419,12 @@ BENCHMARK(BM_Setup)->SPIN_SIZES->Iterations(2);
 BENCHMARK(BM_Ordering)
     ->ArgsProduct({{48, 96, 192, 288}, {0, 1, 2, 3}})
     ->ArgNames({"N", "order"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_FactorKnobs)
+    ->ArgsProduct({{96, 192, 288}, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}})
+    ->ArgNames({"N", "knobs"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);
