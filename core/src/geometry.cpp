@@ -60,7 +60,11 @@ Eigen::VectorXd cotanWeights(const TriMesh& mesh) {
 }
 
 Eigen::SparseMatrix<double> cotanLaplacian(const TriMesh& mesh) {
-  const Eigen::VectorXd w = cotanWeights(mesh);
+  return cotanLaplacian(mesh, cotanWeights(mesh));
+}
+
+Eigen::SparseMatrix<double> cotanLaplacian(const TriMesh& mesh, const Eigen::VectorXd& w) {
+  SPIN_ASSERT(w.size() == mesh.nEdges(), "one cotan weight per edge");
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(4 * mesh.nEdges());
   for (int e = 0; e < mesh.nEdges(); ++e) {

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <future>
 #include <mutex>
 #include <vector>
 #if defined(__GLIBC__)
@@ -195,16 +196,8 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& c
     return true;
   };
   Stopwatch sw;
-  d.faceArea = faceAreas(m.V, m.F);
-  d.vertexArea = vertexAreas(m.V, m.F);
-  d.standardScale = d.vertexArea.cwiseSqrt().cwiseInverse();
-  d.standardScale /= d.standardScale.mean();
-  d.ones = Eigen::VectorXd::Ones(m.nVertices());
-  d.assembler = std::make_unique<DiracAssembler>(m);
-  d.E = d.assembler->pattern();
-  d.Enew = d.E;
   d.cotW = cotanWeights(m);
-  d.laplacian = cotanLaplacian(m);
+  d.laplacian = cotanLaplacian(m, d.cotW);
   const int n = m.nVertices() - 1;
   const Eigen::SparseMatrix<double> pinned = d.laplacian.topLeftCorner(n, n);
   d.setupTimes.pattern = sw.lap();
@@ -215,17 +208,29 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& c
   // in blocks serves E as well as NESDIS of the 2|V|-node graph did, at a fraction of the cost (README,
   // "Benchmarks": set-up).
   // From the cache when it holds this connectivity's (the pinned Laplacian analysed in that order: the same
-  // fill, no nested dissection); else computed and stored there.
+  // fill, no nested dissection); else computed and stored there. The ordering is single-threaded, so it runs
+  // on a thread of its own while this one builds E's pattern and the areas, which it does not need.
   std::vector<int> order;
-  if (orderings && orderings->load(m, n, order) && d.lap.analyzeInOrder(pinned, order)) {
-    order = d.lap.permutation(); // as CHOLMOD postordered it
-    d.setupTimes.cachedOrderings = 1;
-  } else {
-    d.lap.analyzePattern(pinned);
-    order = d.lap.permutation();
-    if (d.lap.info() == Eigen::Success && static_cast<int>(order.size()) == n && orderings)
-      (void)orderings->store(m, order); // a cache: a failed write costs only the next set-up's time
-  }
+  auto ordered = std::async(std::launch::async, [&] {
+    if (orderings && orderings->load(m, n, order) && d.lap.analyzeInOrder(pinned, order)) {
+      order = d.lap.permutation(); // as CHOLMOD postordered it
+      d.setupTimes.cachedOrderings = 1;
+    } else {
+      d.lap.analyzePattern(pinned);
+      order = d.lap.permutation();
+      if (d.lap.info() == Eigen::Success && static_cast<int>(order.size()) == n && orderings)
+        (void)orderings->store(m, order); // a cache: a failed write costs only the next set-up's time
+    }
+  });
+  d.faceArea = faceAreas(m.V, m.F);
+  d.vertexArea = vertexAreas(m.V, m.F);
+  d.standardScale = d.vertexArea.cwiseSqrt().cwiseInverse();
+  d.standardScale /= d.standardScale.mean();
+  d.ones = Eigen::VectorXd::Ones(m.nVertices());
+  d.assembler = std::make_unique<DiracAssembler>(m);
+  d.E = d.assembler->pattern();
+  d.Enew = d.E;
+  ordered.get(); // rethrows what the ordering threw
   if (d.lap.info() != Eigen::Success || static_cast<int>(order.size()) != n) {
     d.setup = Status::fail(StatusCode::FactorizationFailed, "the ordering of the mesh's vertex graph failed");
     return;

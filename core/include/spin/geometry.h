@@ -22,6 +22,8 @@ Eigen::VectorXd cotanWeights(const TriMesh& mesh);
 /// #V by #V cotan Laplacian d0^T *1 d0 (paper Sec. 5.6): L_ii = sum_j w_ij, L_ij = -w_ij. Symmetric positive
 /// semi-definite, constants in its kernel.
 Eigen::SparseMatrix<double> cotanLaplacian(const TriMesh& mesh);
+/// The same from the mesh's cotanWeights(), already computed.
+Eigen::SparseMatrix<double> cotanLaplacian(const TriMesh& mesh, const Eigen::VectorXd& weights);
 
 /// #V by 3 area-weighted unit vertex normals of positions V on faces F.
 Eigen::MatrixX3d vertexNormals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);

@@ -110,9 +110,10 @@ private:
   SolveCounters* counters_ = nullptr;
 };
 
-/// Seconds spent per mesh, once: E's pattern and the Laplacian, the fill-reducing ordering of the vertex graph
-/// (nested dissection, with the Laplacian's symbolic analysis), E's symbolic analysis in that order expanded to
-/// 2x2 blocks, and the Laplacian's numeric factor; and the proxy for previews, when one was prepared
+/// Seconds spent per mesh, once (wall clock, consecutive): the cotan weights and the Laplacian (`pattern`), the
+/// fill-reducing ordering of the vertex graph (nested dissection, with the Laplacian's symbolic analysis; E's
+/// pattern and the areas are built beside it on the calling thread, and this is the longer of the two), E's
+/// symbolic analysis in that order expanded to 2x2 blocks, and the Laplacian's numeric factor; and the proxy for previews, when one was prepared
 /// (prepareProxyPreview).
 struct SetupTimes {
   double pattern = 0, ordering = 0, analysis = 0, laplacian = 0, proxy = 0;
