@@ -27,6 +27,7 @@ add_executable(spin_core_tests
   core/test_proxy_preview.cpp
   core/test_stand_in.cpp
   core/test_ordering_cache.cpp
+  core/test_lanczos.cpp
   core/test_cholmod_threads.cpp
 )
 find_package(ZLIB REQUIRED)
@@ -37,6 +38,9 @@ target_compile_definitions(spin_core_tests PRIVATE
   SPIN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_include_directories(spin_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
+# test_lanczos.cpp is a white-box test of the solver's internal header.
+target_include_directories(spin_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(spin_core_tests PRIVATE spin_cholmod)
 spin_warnings(spin_core_tests)
 include(GoogleTest)
 gtest_discover_tests(spin_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace spin {
@@ -106,11 +107,14 @@ inline double eigenResidual(const Eigen::VectorXcd& Ex, const Eigen::VectorXcd& 
 
 // Smallest eigenpair of the Hermitian E by Lanczos on the shift-inverted operator S = (E + s)^{-1} (applied by
 // `applyInverse`, one factor solve), with full reorthogonalisation and restarts every kMaxBasis vectors. Each
-// step extracts the Ritz vector of the largest Ritz value of S and checks the true residual with E, so the
-// stopping test is exactly the reported residual. Far fewer solves than plain inverse iteration for the same
+// step has the Ritz pair of the largest Ritz value of S; once S's residual of it is near what would be accepted,
+// the Ritz vector is formed and its true residual with E checked, so the stopping test is exactly the reported
+// residual. Far fewer solves than plain inverse iteration for the same
 // tolerance (the README has the measurements).
+// With `trace`, every step is checked and gets (S's residual estimate, E's residual) appended (for tests).
 inline EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& E, Eigen::VectorXcd x0, double tol,
-                                int maxSolves, double diagScale, const CancelToken& cancel) {
+                                int maxSolves, double diagScale, const CancelToken& cancel,
+                                std::vector<std::pair<double, double>>* trace = nullptr) {
   constexpr int kMaxBasis = 24;
   EigenRun run;
   const double normE = hermitianNorm1(E);
@@ -138,6 +142,26 @@ inline EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& 
     }
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> tri(T);
     const Eigen::VectorXd y = tri.eigenvectors().col(m - 1); // largest Ritz value of S: smallest of E
+    const double theta = tri.eigenvalues()[m - 1];
+    const bool invariant = beta.back() <= 1e-14 * std::abs(theta);
+
+    // Lanczos has the residual of S's Ritz pair for nothing: |S x - theta x| = beta_m |y_m| (x of unit length).
+    // In E's eigenbasis each other mode i adds (e_i - e_1) / e_1 to E's relative residual of that x and about
+    // (e_i - e_1) / e_i to S's, so E's is the larger (to first order in the modes left; 12-530x on a 55k-vertex
+    // sphere). While S's is above twice what would be accepted, the Ritz vector, its product with E and E's
+    // residual are not formed: passes over the basis and over E that cost a large share of a step on big
+    // meshes (README). The last step allowed is always checked.
+    const double estimate = beta.back() * std::abs(y[m - 1]) / std::abs(theta);
+    const double gammaEstimate = 1.0 / std::abs(theta); // the factor's shift is far below gamma
+    const bool farFromConverged =
+        gammaEstimate > 1e-9 * diagScale && estimate > 2.0 * std::max(tol, residualFloor(normE, gammaEstimate));
+    if (farFromConverged && !trace && !invariant && m < kMaxBasis && run.solves < maxSolves) {
+      run.residual = estimate;
+      cancel.report(run.solves, estimate);
+      Q.push_back(w / beta.back());
+      continue;
+    }
+
     Eigen::VectorXcd x = Eigen::VectorXcd::Zero(x0.size());
     for (int i = 0; i < m; ++i) x += y[i] * Q[i];
     x.normalize();
@@ -145,6 +169,7 @@ inline EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& 
     run.gamma = x.dot(Ex).real();
     run.residual = eigenResidual(Ex, x, run.gamma, diagScale);
     run.x = x;
+    if (trace) trace->emplace_back(estimate, run.residual);
     cancel.report(run.solves, run.residual);
     if (!std::isfinite(run.residual))
       return run.status = Status::fail(StatusCode::NotConverged, "the eigen iteration produced NaN"), run;
@@ -152,7 +177,6 @@ inline EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& 
     run.floor = nearZero ? 0.0 : residualFloor(normE, run.gamma);
     if (run.residual < std::max(tol, run.floor)) return run.converged = true, run;
 
-    const bool invariant = beta.back() <= 1e-14 * std::abs(tri.eigenvalues()[m - 1]);
     if (invariant || m == kMaxBasis) { // restart from the current Ritz vector
       Q.assign(1, x);
       alpha.clear();
