@@ -76,12 +76,13 @@ int cmdApply(int argc, char** argv) {
               << " boundary loop(s); with the free (natural) boundary the smallest eigenvalue is not isolated, so "
                  "the result may not be conformal near the boundary: try --boundary keep (README, \"Boundaries\")\n";
 
-  // Solve (rho = 0 asks for nothing: the input comes back without a set-up or a factorisation)
+  // Solve (rho = 0, or a constant on a closed surface, asks for nothing: the input comes back without a set-up or
+  // a factorisation; isIdentityRequest)
   const bool identity = isIdentityRequest(*mesh, rho, options);
   std::unique_ptr<SpinSolver> solver;
   SpinResult r;
   if (identity) {
-    r = identityResult(*mesh, options);
+    r = identityResult(*mesh, options, rho[0]);
   } else {
     // --ordering-cache FOLDER (or "default": $XDG_CACHE_HOME/spinpaint/orderings): the vertex graph's ordering
     // is read from there when a run on the same connectivity stored it (6-7 s of the set-up at 1.8M faces).

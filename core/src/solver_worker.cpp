@@ -260,8 +260,9 @@ SolveOutcome SolverWorker::execute(const Pending& pending) {
     if (!job.mesh) {
       outcome.result.status = Status::invalid("the solve request has no mesh");
     } else if (!job.lambda && !job.projectOnto && isIdentityRequest(*job.mesh, job.rho, job.options)) {
-      // Nothing to do (rho = 0): the input as it is, without a set-up or a factorisation.
-      outcome.result = identityResult(*job.mesh, job.options);
+      // Nothing to do (rho = 0, or a constant on a closed surface): the input as it is, without a set-up or a
+      // factorisation.
+      outcome.result = identityResult(*job.mesh, job.options, job.rho[0]);
       outcome.result.preview = job.preview;
       if (job.placeOnto && outcome.result.status.ok() && outcome.result.positions.rows() == job.placeOnto->rows())
         outcome.result.positions = placeOnto(*job.mesh, outcome.result.positions, *job.placeOnto);

@@ -557,13 +557,15 @@ std::uint64_t factorizationCount() {
 
 bool isIdentityRequest(const TriMesh& mesh, const Eigen::VectorXd& rho, const SpinOptions& options) {
   if (rho.size() != mesh.nFaces() || mesh.nFaces() == 0) return false;
-  if (options.boundary != BoundaryCondition::Free && options.boundary != BoundaryCondition::Keep) return false;
+  const double c = rho[0];
+  if (!std::isfinite(c)) return false;
   for (Eigen::Index f = 0; f < rho.size(); ++f)
-    if (rho[f] != 0.0) return false; // -0.0 is 0; NaN is not
-  return true;
+    if (rho[f] != c) return false; // -0.0 is 0
+  if (c == 0.0) return options.boundary == BoundaryCondition::Free || options.boundary == BoundaryCondition::Keep;
+  return mesh.closed() && options.variant == EigenVariant::Standard;
 }
 
-SpinResult identityResult(const TriMesh& mesh, const SpinOptions& options) {
+SpinResult identityResult(const TriMesh& mesh, const SpinOptions& options, double rho) {
   SpinResult r;
   if (mesh.nFaces() == 0 || mesh.nVertices() < 3) return r.status = Status::invalid("the mesh has no faces"), r;
   if (!mesh.problems.empty())
@@ -576,6 +578,10 @@ SpinResult identityResult(const TriMesh& mesh, const SpinOptions& options) {
   }
   r.lambda = Eigen::MatrixX4d::Zero(mesh.nVertices(), 4);
   r.lambda.col(0).setOnes();
+  if (rho != 0.0) { // E's eigenvalue of lambda = 1 in the standard scaling V = M_V^{-1/2} / mean(M_V^{-1/2})
+    const double k = vertexAreas(mesh.V, mesh.F).cwiseSqrt().cwiseInverse().mean();
+    r.eigenvalue = rho * rho / (k * k);
+  }
   r.converged = true;
   r.qcPerFace = Eigen::VectorXd::Ones(mesh.nFaces());
   r.boundaryEdgeWeight = options.boundary == BoundaryCondition::Free ? 0.0 : options.boundaryEdgeWeight;

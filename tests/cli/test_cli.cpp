@@ -66,6 +66,13 @@ TEST_F(Cli, ApplyWritesMeshAndStableJson) {
   EXPECT_EQ(j["vertices"], 12 * 24 - 24 + 2);
   EXPECT_NEAR(j["q_mean"].get<double>(), 1.0, 1e-9); // rho = 0: the identity
   EXPECT_TRUE(fs::exists(out("same.obj")));
+  // So is a constant on this closed sphere: no set-up, no solve, and its eigenvalue is lambda = 1's.
+  const CliRun c = cli("apply " + out("uv.obj") + " --rho-const 2.5 -o " + out("same2.obj") + " --json");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const nlohmann::json jc = nlohmann::json::parse(c.out);
+  EXPECT_EQ(jc["iterations"].get<int>(), 0);
+  EXPECT_GT(jc["eigenvalue"].get<double>(), 0.0);
+  EXPECT_EQ(jc["seconds"]["update"]["factorization"].get<double>(), 0.0);
   // ... returned as it is, bit for bit, with no set-up and no factorisation (issue 13).
   EXPECT_EQ(j["seconds"]["setup"]["analysis"].get<double>(), 0.0);
   EXPECT_EQ(j["seconds"]["update"]["factorization"].get<double>(), 0.0);
@@ -113,7 +120,12 @@ TEST_F(Cli, ApplyWithRhoFileDeforms) {
 // --ordering-cache: the first apply stores the ordering, the second reads it and writes the same mesh; a
 // folder that cannot be made is a warning, and the solve goes on.
 TEST_F(Cli, ApplyKeepsTheOrderingInTheGivenCache) {
-  const std::string base = "apply " + out("ico.obj") + " --rho-const 0.5 --json --ordering-cache ";
+  const int nF = nlohmann::json::parse(cli("info " + out("ico.obj") + " --json").out)["faces"];
+  {
+    std::ofstream f(out("rho7.txt")); // not a constant: a constant on the closed icosphere is not solved
+    for (int i = 0; i < nF; ++i) f << (i % 7 == 0 ? 1.0 : -0.2) << "\n";
+  }
+  const std::string base = "apply " + out("ico.obj") + " --rho-file " + out("rho7.txt") + " --json --ordering-cache ";
   const CliRun first = cli(base + out("orderings") + " -o " + out("a.obj"));
   ASSERT_EQ(first.code, 0) << first.err;
   EXPECT_FALSE(nlohmann::json::parse(first.out)["seconds"]["setup"]["ordering_cached"].get<bool>());

@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 #include <atomic>
+#include <cmath>
 
 namespace spin {
 namespace {
@@ -85,6 +86,48 @@ TEST(SpinSolver, ZeroRhoIsTheIdentityWithoutAFactorisation) {
   EXPECT_GT(factorizationCount(), before); // the Laplacian and E at least: the counter counts
   const SpinResult fast = identityResult(*sphere, unit);
   EXPECT_LT((fast.positions - solved.positions).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// A constant rho on a closed surface with the standard variant: lambda = 1 is an exact eigenvector of E for every
+// constant, and the solve from its start lambda = 1 ends there; the identity is that answer, eigenvalue included,
+// without a factorisation. Not for an open surface, the other variants, or a rho that is not one constant.
+TEST(SpinSolver, ConstantRhoOnAClosedSurfaceIsTheIdentity) {
+  auto sphere = test::sphereMesh(6);
+  SpinOptions o;
+  SpinSolver solver(sphere);
+  for (double c : {0.5, -3.0, 20.0}) {
+    SCOPED_TRACE(c);
+    const Eigen::VectorXd rho = Eigen::VectorXd::Constant(sphere->nFaces(), c);
+    ASSERT_TRUE(isIdentityRequest(*sphere, rho, o));
+    const std::uint64_t before = factorizationCount();
+    const SpinResult fast = identityResult(*sphere, o, c);
+    EXPECT_EQ(factorizationCount(), before);
+    ASSERT_TRUE(fast.status.ok());
+    EXPECT_EQ(fast.positions, sphere->V);
+    const SpinResult solved = solver.solve(rho, o);
+    ASSERT_TRUE(solved.status.ok()) << solved.status.message;
+    EXPECT_EQ(solved.iterations, 1);
+    EXPECT_NEAR(fast.eigenvalue, solved.eigenvalue, 1e-9 * solved.eigenvalue);
+    // The solve places its surface by the Poisson step: the same shape up to a similarity.
+    SpinOptions unit = o;
+    unit.placement = Placement::Unit;
+    const SpinResult placed = solver.solve(rho, unit);
+    EXPECT_LT((identityResult(*sphere, unit, c).positions - placed.positions).cwiseAbs().maxCoeff(), 1e-9);
+  }
+  const Eigen::VectorXd two = Eigen::VectorXd::Constant(sphere->nFaces(), 2.0);
+  SpinOptions generalized;
+  generalized.variant = EigenVariant::Generalized;
+  EXPECT_FALSE(isIdentityRequest(*sphere, two, generalized));
+  SpinOptions spinxform;
+  spinxform.variant = EigenVariant::SpinXForm;
+  EXPECT_FALSE(isIdentityRequest(*sphere, two, spinxform));
+  EXPECT_TRUE(isIdentityRequest(*sphere, Eigen::VectorXd::Zero(sphere->nFaces()), spinxform));
+  Eigen::VectorXd almost = two;
+  almost[7] = std::nextafter(2.0, 3.0);
+  EXPECT_FALSE(isIdentityRequest(*sphere, almost, o));
+  EXPECT_FALSE(isIdentityRequest(*sphere, Eigen::VectorXd::Constant(sphere->nFaces(), NAN), o));
+  auto disk = test::diskMesh(8);
+  EXPECT_FALSE(isIdentityRequest(*disk, Eigen::VectorXd::Constant(disk->nFaces(), 2.0), o));
 }
 
 TEST(SpinSolver, ResidualBelowToleranceAndMatchesDenseEigensolver) {

@@ -113,8 +113,8 @@ private:
 /// Seconds spent per mesh, once (wall clock, consecutive): the cotan weights and the Laplacian (`pattern`), the
 /// fill-reducing ordering of the vertex graph (nested dissection, with the Laplacian's symbolic analysis; E's
 /// pattern and the areas are built beside it on the calling thread, and this is the longer of the two), E's
-/// symbolic analysis in that order expanded to 2x2 blocks, and the Laplacian's numeric factor; and the proxy for previews, when one was prepared
-/// (prepareProxyPreview).
+/// symbolic analysis in that order expanded to 2x2 blocks, and the Laplacian's numeric factor; and the proxy for
+/// previews, when one was prepared (prepareProxyPreview).
 struct SetupTimes {
   double pattern = 0, ordering = 0, analysis = 0, laplacian = 0, proxy = 0;
   int cachedOrderings = 0; // orderings read from an OrderingCache (one per part) instead of computed
@@ -156,15 +156,22 @@ struct SpinResult {
   std::vector<PartStats> parts; // a mesh of several parts: each part's own (empty for one part)
 };
 
-/// Whether (rho, options) asks for nothing: rho exactly 0 everywhere with the free boundary or the kept one
-/// (T~ = T). The spin transformation is then the identity (lambda = 1, gamma = 0) and the input comes back as it
-/// is, so nothing is factorised or even set up (issue 13: opening an 800k-face mesh spent 83 s solving rho = 0).
-/// Other integrable rho (a constant on a closed surface, whose smallest eigenvector is lambda = 1 only while the
-/// constant is below half of D's first eigenvalue) are solved.
+/// Whether (rho, options) asks for nothing, so that the spin transformation is the identity (lambda = 1) and the
+/// input comes back as it is, nothing factorised or even set up (issue 13: opening an 800k-face mesh spent 83 s
+/// solving rho = 0):
+/// - rho exactly 0 everywhere with the free boundary or the kept one (T~ = T), any variant;
+/// - rho one constant c on a closed surface with the standard variant (Eq. 7). There A 1 = (D - c) 1 = -c on
+///   every face and A^H M_F 1 = 0 around every vertex of a closed surface, so lambda = 1 is an exact eigenvector
+///   of E for every c (eigenvalue c^2 / mean(M_V^-1/2)^2), and the solve, which starts from lambda = 1, stays
+///   there (1 solve). For a large |c| E can have a smaller eigenvalue elsewhere, which a solve started from
+///   another lambda might find; the identity, like the cold solve, is lambda = 1. Not for the generalized
+///   variant (from c ~ 2 on the unit sphere its iteration leaves lambda = 1) or SpinXForm's (identity on the
+///   right: lambda = 1 is an eigenvector only where all vertex areas are equal).
 bool isIdentityRequest(const TriMesh& mesh, const Eigen::VectorXd& rhoPerFace, const SpinOptions& options);
 /// The identity's result for a valid mesh: positions = mesh.V bit for bit (Placement::Original) or centred and
-/// scaled to radius 1 (Unit), lambda = 1, residuals 0, Q = 1, converged, no iterations.
-SpinResult identityResult(const TriMesh& mesh, const SpinOptions& options);
+/// scaled to radius 1 (Unit), lambda = 1, residuals 0, Q = 1, converged, no iterations; gamma the eigenvalue
+/// of lambda = 1 for the constant `rho` (0 for rho = 0).
+SpinResult identityResult(const TriMesh& mesh, const SpinOptions& options, double rho = 0.0);
 /// Numeric factorisations done in this process (E, the Laplacian, the boundary systems): for the tests that a
 /// request needing none does none.
 std::uint64_t factorizationCount();
