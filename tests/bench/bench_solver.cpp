@@ -200,14 +200,26 @@ std::vector<int> blockOrder(const Eigen::SparseMatrix<double>& pinned, cholmod_c
   return blocks;
 }
 
+// SpinXForm's E for the painted rho (upper triangle) and the pinned Laplacian whose pattern the solver orders.
+struct PaintedProblem {
+  ComplexMatrix E;
+  Eigen::SparseMatrix<double> pinned;
+};
+PaintedProblem paintedProblem(const TriMesh& mesh) {
+  PaintedProblem p;
+  const int nV = mesh.nVertices(), n = nV - 1;
+  DiracAssembler assembler(mesh);
+  p.E = assembler.pattern();
+  assembler.assemble(paintedRho(mesh), Eigen::VectorXd::Ones(nV), DiracProduct::AhMA, p.E);
+  p.pinned = cotanLaplacian(mesh).topLeftCorner(n, n);
+  return p;
+}
+
 void BM_Ordering(benchmark::State& state) {
   auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
   const int method = static_cast<int>(state.range(1)); // 0 NESDIS, 1 METIS, 2 AMD (vertex graph); 3 NESDIS on E
-  const int nV = mesh->nVertices(), n = nV - 1;
-  DiracAssembler assembler(*mesh);
-  ComplexMatrix E = assembler.pattern();
-  assembler.assemble(paintedRho(*mesh), Eigen::VectorXd::Ones(nV), DiracProduct::AhMA, E);
-  const Eigen::SparseMatrix<double> pinned = cotanLaplacian(*mesh).topLeftCorner(n, n);
+  const int nV = mesh->nVertices();
+  const auto [E, pinned] = paintedProblem(*mesh);
   cholmod_common c;
   startSupernodal(c);
   std::map<std::string, double> t;
@@ -296,11 +308,8 @@ void BM_FactorKnobs(benchmark::State& state) {
   auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
   const FactorKnobs& k = kKnobs[state.range(1)];
   state.SetLabel(k.name);
-  const int nV = mesh->nVertices(), n = nV - 1;
-  DiracAssembler assembler(*mesh);
-  ComplexMatrix E = assembler.pattern();
-  assembler.assemble(paintedRho(*mesh), Eigen::VectorXd::Ones(nV), DiracProduct::AhMA, E);
-  const Eigen::SparseMatrix<double> pinned = cotanLaplacian(*mesh).topLeftCorner(n, n);
+  const int nV = mesh->nVertices();
+  const auto [E, pinned] = paintedProblem(*mesh);
   cholmod_common c;
   startSupernodal(c);
   for (int i = 0; i < 3; ++i) c.nrelax[i] = k.nrelax[i], c.zrelax[i] = k.zrelax[i];
