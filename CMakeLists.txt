@@ -39,6 +39,7 @@ find_library(STB_LIBRARY stb REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+find_package(LAPACK REQUIRED) # zpotrf for the quaternion factorisation's diagonal blocks
 find_package(BLAS REQUIRED) # OpenBLAS through Debian's alternatives: CHOLMOD's and Eigen's (EIGEN_USE_BLAS) BLAS
 add_library(spin_cholmod INTERFACE)
 target_include_directories(spin_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
@@ -82,6 +83,7 @@ add_library(spin_core STATIC
   core/src/boundary_edit.cpp
   core/src/boundary_schur.cpp
   core/src/cholmod_threads.cpp
+  core/src/quaternion_cholesky.cpp
   core/src/demo_assets.cpp
 )
 add_library(spin::core ALIAS spin_core)
@@ -89,7 +91,7 @@ target_include_directories(spin_core PUBLIC core/include)
 target_compile_features(spin_core PUBLIC cxx_std_17)
 target_link_libraries(spin_core
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE Spectra::Spectra tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY} BLAS::BLAS PNG::PNG
+  PRIVATE Spectra::Spectra tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY} LAPACK::LAPACK BLAS::BLAS PNG::PNG
           nlohmann_json::nlohmann_json)
 target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 spin_warnings(spin_core)

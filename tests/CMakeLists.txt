@@ -28,6 +28,7 @@ add_executable(spin_core_tests
   core/test_stand_in.cpp
   core/test_ordering_cache.cpp
   core/test_lanczos.cpp
+  core/test_quaternion_cholesky.cpp
   core/test_cholmod_threads.cpp
 )
 find_package(ZLIB REQUIRED)

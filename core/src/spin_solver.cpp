@@ -55,10 +55,8 @@ Status SpinSolver::Internals::factorize(EigenVariant variant) {
   // the kernel) fails or loses accuracy, so retry with a tiny diagonal shift that keeps the eigenvectors.
   const double scale = meanDiagonal(E);
   for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
-    factor.setShift(relative * scale);
     countFactorization();
-    factor.factorize(E);
-    if (factor.info() == Eigen::Success) {
+    if (factor.factorize(E, relative * scale)) {
       factorValid = true;
       factorVariant = variant;
       factorShift = relative * scale;
@@ -238,14 +236,11 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& c
   d.setupTimes.ordering = sw.lap();
   if (cancelled()) return;
 
-  std::vector<int> blocks(2 * static_cast<size_t>(m.nVertices()));
-  for (int k = 0; k <= n; ++k) {
-    const int v = k < n ? order[k] : n; // the pinned vertex last
-    blocks[2 * k] = 2 * v;
-    blocks[2 * k + 1] = 2 * v + 1;
-  }
-  if (!d.factor.analyzeInOrder(d.E, blocks) || !d.factor.allocateNumeric(CHOLMOD_COMPLEX)) {
-    d.setup = Status::fail(StatusCode::FactorizationFailed, "the symbolic analysis of E failed");
+  // E's factor is the quaternion-structured one (quaternion_cholesky.h): its supernodes are those of this same
+  // vertex graph, and it stores and computes only the even rows of E's complex factor.
+  order.push_back(n); // the pinned vertex last
+  if (!d.factor.analyze(d.E, order)) {
+    d.setup = Status::fail(StatusCode::FactorizationFailed, "the symbolic analysis of E failed: " + d.factor.error());
     return;
   }
   d.setupTimes.analysis = sw.lap();

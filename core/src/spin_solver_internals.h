@@ -10,6 +10,7 @@
 #include "spin/quaternion.h"
 
 #include "boundary_schur.h"
+#include "quaternion_cholesky.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
@@ -235,6 +236,10 @@ public:
   }
   // Entries of the factor L as analysed (complex entries count once).
   double factorEntries() { return this->m_cholmodFactor ? this->cholmod().lnz : 0.0; }
+  // Complex (or real) entries L's supernodal storage holds: every supernode's columns as full rectangles.
+  double storedEntries() const {
+    return this->m_cholmodFactor ? static_cast<double>(this->m_cholmodFactor->xsize) : 0.0;
+  }
   // Turns the symbolic factor into numeric supernodal storage and writes zeros into it.
   bool allocateNumeric(int xtype) {
     cholmod_factor* L = this->m_cholmodFactor;
@@ -281,8 +286,8 @@ struct SpinSolver::Internals {
   Eigen::VectorXd cotW; // per edge
   std::unique_ptr<DiracAssembler> assembler;
 
-  ComplexMatrix E, Enew, R; // values of the factored matrix; preview scratch; right side of Eq. 6
-  SupernodalFactor<ComplexMatrix, Eigen::Upper> factor{true};
+  ComplexMatrix E, Enew, R;  // values of the factored matrix; preview scratch; right side of Eq. 6
+  QuaternionCholesky factor; // of E + factorShift, quaternion-structured (quaternion_cholesky.h)
   bool factorValid = false;
   EigenVariant factorVariant = EigenVariant::Standard;
   double factorShift = 0;

@@ -3,6 +3,8 @@
 // numeric factorisation, iterations, Poisson), cold and warm (rho changed on 2 % of the faces), plus the
 // live-preview update and peak memory. Run: build/bin/spin_bench_solver  (README: "Benchmarks").
 
+#include "quaternion_cholesky.h"
+
 #include "spin/cholmod_threads.h"
 #include "spin/dirac.h"
 #include "spin/geometry.h"
@@ -353,6 +355,51 @@ void BM_FactorKnobs(benchmark::State& state) {
   setCounters(state, t, runs);
 }
 
+// E's factorisation as the solver does it since issue 13's quaternion factor (core/src/quaternion_cholesky.h):
+// the same E and the same ordering as BM_FactorKnobs' first row (CHOLMOD on E's complex form), so the two rows
+// compare the kernels alone. Counters as there: stored complex entries, supernodes, the best of two numeric
+// factorisations, one solve.
+void BM_QuaternionFactor(benchmark::State& state) {
+  auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
+  const int nV = mesh->nVertices();
+  const auto [E, pinned] = paintedProblem(*mesh);
+  cholmod_common c;
+  startSupernodal(c);
+  limitCholmodOpenMPThreads();
+  std::map<std::string, double> t;
+  int runs = 0;
+  for (auto _ : state) {
+    const std::vector<int> blocks = blockOrder(pinned, c, CHOLMOD_NESDIS);
+    std::vector<int> order(blocks.size() / 2);
+    for (size_t k = 0; k < order.size(); ++k) order[k] = blocks[2 * k] / 2;
+    solver_detail::QuaternionCholesky q;
+    auto t0 = std::chrono::steady_clock::now();
+    if (blocks.empty() || !q.analyze(E, order) || !q.factorize(E, 0.0)) {
+      state.SkipWithError("the analysis or the factorisation failed");
+      break;
+    }
+    t["analysis_s"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t["stored_M"] += q.storedEntries() / 1e6;
+    t["supernodes"] += q.supernodes();
+    double best = 1e30;
+    for (int r = 0; r < 2; ++r) {
+      t0 = std::chrono::steady_clock::now();
+      q.factorize(E, 0.0);
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    t["factorization_s"] += best;
+    const Eigen::VectorXcd b = Eigen::VectorXcd::Ones(2 * nV);
+    t0 = std::chrono::steady_clock::now();
+    const Eigen::VectorXcd x = q.solve(b);
+    t["solve_s"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t["residual"] += (hermitianProduct(E, x) - b).norm() / b.norm();
+    ++runs;
+  }
+  cholmod_finish(&c);
+  state.counters["vertices"] = nV;
+  setCounters(state, t, runs);
+}
+
 void BM_PartialRefactorShare(benchmark::State& state) {
   auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
   const double radius = static_cast<double>(state.range(1)) / 100.0;
@@ -434,6 +481,13 @@ BENCHMARK(BM_Ordering)
 BENCHMARK(BM_FactorKnobs)
     ->ArgsProduct({{96, 192, 288}, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}})
     ->ArgNames({"N", "knobs"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_QuaternionFactor)
+    ->Arg(96)
+    ->Arg(192)
+    ->Arg(288)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);

@@ -1,0 +1,367 @@
+#include "quaternion_cholesky.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cholmod.h>
+
+extern "C" {
+// LAPACK and BLAS (OpenBLAS), Fortran calling convention.
+void zpotrf_(const char* uplo, const int* n, std::complex<double>* a, const int* lda, int* info);
+void ztrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
+            const std::complex<double>* alpha, const std::complex<double>* a, const int* lda, std::complex<double>* b,
+            const int* ldb);
+void zherk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
+            const std::complex<double>* a, const int* lda, const double* beta, std::complex<double>* c, const int* ldc);
+void zgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
+            const std::complex<double>* alpha, const std::complex<double>* a, const int* lda,
+            const std::complex<double>* b, const int* ldb, const std::complex<double>* beta, std::complex<double>* c,
+            const int* ldc);
+}
+
+namespace spin::solver_detail {
+
+namespace {
+using cd = std::complex<double>;
+using MapMatrix = Eigen::Map<Eigen::MatrixXcd>;
+using ConstMapMatrix = Eigen::Map<const Eigen::MatrixXcd>;
+
+// CHOLMOD's supernodal analysis of a pattern in a given order.
+struct Symbolic {
+  cholmod_common c;
+  cholmod_factor* L = nullptr;
+  Symbolic() {
+    cholmod_start(&c);
+    c.print = 0;
+  }
+  ~Symbolic() {
+    if (L) cholmod_free_factor(&L, &c);
+    cholmod_finish(&c);
+  }
+  Symbolic(const Symbolic&) = delete;
+  Symbolic& operator=(const Symbolic&) = delete;
+};
+} // namespace
+
+bool QuaternionCholesky::analyze(const ComplexMatrix& E, const std::vector<int>& vertexOrder) {
+  *this = QuaternionCholesky();
+  const int nV = static_cast<int>(E.cols() / 2);
+  if (E.cols() != 2 * nV || E.rows() != E.cols() || static_cast<int>(vertexOrder.size()) != nV || nV == 0 ||
+      !E.isCompressed()) {
+    error_ = "the quaternion factorisation needs a compressed 2|V| matrix and an order of all |V| vertices";
+    return false;
+  }
+  const int* outer = E.outerIndexPtr();
+  const int* inner = E.innerIndexPtr();
+
+  // The vertex graph (upper triangle): vertex j < v is a neighbour of v where column 2v or 2v+1 has a row of j.
+  std::vector<int> colPtr(nV + 1, 0), rowIdx;
+  rowIdx.reserve(E.nonZeros() / 2);
+  std::vector<int> mark(nV, -1);
+  for (int v = 0; v < nV; ++v) {
+    for (int c = 2 * v; c <= 2 * v + 1; ++c)
+      for (int p = outer[c]; p < outer[c + 1]; ++p) {
+        const int j = inner[p] / 2;
+        if (j <= v && mark[j] != v) mark[j] = v, rowIdx.push_back(j);
+      }
+    std::sort(rowIdx.begin() + colPtr[v], rowIdx.end());
+    colPtr[v + 1] = static_cast<int>(rowIdx.size());
+  }
+  cholmod_sparse A{};
+  A.nrow = A.ncol = nV;
+  A.nzmax = rowIdx.size();
+  A.p = colPtr.data();
+  A.i = rowIdx.data();
+  A.stype = 1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_PATTERN;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+
+  Symbolic sym;
+  sym.c.nmethods = 1;
+  sym.c.method[0].ordering = CHOLMOD_GIVEN;
+  sym.c.postorder = 1;
+  sym.c.supernodal = CHOLMOD_SUPERNODAL;
+  // CHOLMOD's relaxation counts columns; a vertex is two of E's complex columns, so its defaults (4, 16, 48)
+  // halved give the supernodes CHOLMOD chose for E's 2|V| form.
+  sym.c.nrelax[0] = 2;
+  sym.c.nrelax[1] = 8;
+  sym.c.nrelax[2] = 24;
+  std::vector<int> order = vertexOrder;
+  sym.L = cholmod_analyze_p(&A, order.data(), nullptr, 0, &sym.c);
+  if (!sym.L || !sym.L->is_super) {
+    error_ = "CHOLMOD's symbolic analysis of the vertex graph failed (out of memory?)";
+    return false;
+  }
+  const cholmod_factor& L = *sym.L;
+  nSuper_ = static_cast<int>(L.nsuper);
+  const int* Lsuper = static_cast<const int*>(L.super);
+  const int* Lpi = static_cast<const int*>(L.pi);
+  const int* Ls = static_cast<const int*>(L.s);
+  const int* Lperm = static_cast<const int*>(L.Perm);
+  perm_.assign(Lperm, Lperm + nV);
+  super_.assign(Lsuper, Lsuper + nSuper_ + 1);
+  rowPtr_.assign(Lpi, Lpi + nSuper_ + 1);
+  rows_.assign(Ls, Ls + Lpi[nSuper_]);
+  iperm_.assign(nV, -1);
+  for (int k = 0; k < nV; ++k) iperm_[perm_[k]] = k;
+
+  std::vector<int> superOf(nV);
+  for (int s = 0; s < nSuper_; ++s)
+    for (int k = super_[s]; k < super_[s + 1]; ++k) superOf[k] = s;
+  parent_.assign(nSuper_, -1);
+  lPtr_.assign(nSuper_ + 1, 0);
+  for (int s = 0; s < nSuper_; ++s) {
+    const int n = super_[s + 1] - super_[s], r = rowPtr_[s + 1] - rowPtr_[s], m = r - n;
+    for (int i = 0; i < n; ++i)
+      if (rows_[rowPtr_[s] + i] != super_[s] + i) return error_ = "unexpected supernode layout from CHOLMOD", false;
+    std::sort(rows_.begin() + rowPtr_[s] + n, rows_.begin() + rowPtr_[s + 1]);
+    if (m > 0) parent_[s] = superOf[rows_[rowPtr_[s] + n]];
+    if (m > 0 && parent_[s] <= s) return error_ = "CHOLMOD's supernodes are not postordered", false;
+    lPtr_[s + 1] = lPtr_[s] + 4 * static_cast<std::size_t>(n) * n + 2 * static_cast<std::size_t>(m) * n;
+    maxFront_ = std::max(maxFront_, static_cast<std::size_t>(r) * r);
+  }
+  // Each update's rows must be among its parent's (what extend-add needs); and the stack's deepest size.
+  std::vector<int> local(nV, -1);
+  std::size_t depth = 0, maxDepth = 0;
+  std::vector<std::pair<int, std::size_t>> pending; // (supernode, size)
+  for (int s = 0; s < nSuper_; ++s) {
+    for (int i = rowPtr_[s]; i < rowPtr_[s + 1]; ++i) local[rows_[i]] = s;
+    while (!pending.empty() && parent_[pending.back().first] == s) {
+      const int c = pending.back().first;
+      for (int i = rowPtr_[c] + super_[c + 1] - super_[c]; i < rowPtr_[c + 1]; ++i)
+        if (local[rows_[i]] != s) return error_ = "a supernode's update rows are not in its parent's", false;
+      depth -= pending.back().second;
+      pending.pop_back();
+    }
+    const std::size_t m = rowPtr_[s + 1] - rowPtr_[s] - (super_[s + 1] - super_[s]);
+    if (m > 0) {
+      pending.emplace_back(s, 2 * m * m);
+      depth += 2 * m * m;
+      maxDepth = std::max(maxDepth, depth);
+    }
+  }
+
+  // E's quaternions: the value indices of p1 = E(2j, 2v) and p2 = E(2j+1, 2v) for j < v, and the diagonal.
+  diagonal_.assign(nV, -1);
+  struct Placed {
+    Entry e;
+    int row, col; // steps
+  };
+  std::vector<std::vector<Placed>> bySuper(nSuper_);
+  for (int v = 0; v < nV; ++v) {
+    const int c = 2 * v;
+    for (int p = outer[c]; p < outer[c + 1]; ++p) {
+      const int row = inner[p], j = row / 2;
+      if (j == v) {
+        if (row == c) diagonal_[iperm_[v]] = p;
+        continue;
+      }
+      if (j > v) continue;
+      Entry e{-1, -1, 0, false};
+      if (row % 2 == 0) {
+        e.p1 = p;
+        if (p + 1 < outer[c + 1] && inner[p + 1] == row + 1) e.p2 = ++p;
+      } else {
+        e.p2 = p;
+      }
+      const int a = iperm_[j], b = iperm_[v];
+      e.conj = a < b; // the front's lower triangle holds Q(v, j), the conjugate of E's block Q(j, v)
+      const int colStep = std::min(a, b);
+      bySuper[superOf[colStep]].push_back({e, std::max(a, b), colStep});
+    }
+  }
+  for (int k = 0; k < nV; ++k)
+    if (diagonal_[k] < 0) return error_ = "E's pattern lacks a diagonal entry", false;
+  entryPtr_.assign(nSuper_ + 1, 0);
+  for (int s = 0; s < nSuper_; ++s) {
+    const int r = rowPtr_[s + 1] - rowPtr_[s];
+    for (int i = 0; i < r; ++i) local[rows_[rowPtr_[s] + i]] = i;
+    for (const Placed& q : bySuper[s]) {
+      Entry e = q.e;
+      e.front = local[q.row] + (q.col - super_[s]) * r;
+      entries_.push_back(e);
+    }
+    entryPtr_[s + 1] = static_cast<int>(entries_.size());
+    std::vector<Placed>().swap(bySuper[s]);
+  }
+  nV_ = nV;
+  // The factor's and the stack's pages, touched once here (first-touch faults made a first factorisation slow).
+  L_.assign(lPtr_[nSuper_], cd(0));
+  stack_.assign(maxDepth, cd(0));
+  stack_.clear();
+  frontA_.assign(maxFront_, cd(0));
+  frontB_.assign(maxFront_, cd(0));
+  return true;
+}
+
+bool QuaternionCholesky::factorize(const ComplexMatrix& E, double shift) {
+  factored_ = false;
+  if (!analysed() || E.cols() != 2 * nV_) return error_ = "the factorisation was not analysed for this matrix", false;
+  const cd* ev = E.valuePtr();
+  struct Update {
+    int super;
+    std::size_t offset;
+  };
+  std::vector<Update> updates;
+  std::vector<int> local(nV_, -1);
+  stack_.clear();
+  const cd one(1.0), zero(0.0);
+  const double minusOne = -1.0, plusOne = 1.0;
+  for (int s = 0; s < nSuper_; ++s) {
+    const int k1 = super_[s], n = super_[s + 1] - k1, r = rowPtr_[s + 1] - rowPtr_[s], m = r - n;
+    const int* rows = &rows_[rowPtr_[s]];
+    cd* Fa = frontA_.data(); // E's even rows and even columns of the front (lower triangle)
+    cd* Fb = frontB_.data(); // its even rows and odd columns (antisymmetric, strictly lower triangle)
+    std::fill(Fa, Fa + static_cast<std::size_t>(r) * r, zero);
+    std::fill(Fb, Fb + static_cast<std::size_t>(r) * r, zero);
+    for (int q = entryPtr_[s]; q < entryPtr_[s + 1]; ++q) {
+      const Entry& e = entries_[q];
+      cd p1 = e.p1 >= 0 ? ev[e.p1] : zero, p2 = e.p2 >= 0 ? ev[e.p2] : zero;
+      if (e.conj) p1 = std::conj(p1), p2 = -p2;
+      Fa[e.front] += p1;
+      Fb[e.front] -= std::conj(p2);
+    }
+    for (int c = 0; c < n; ++c) Fa[c + static_cast<std::size_t>(c) * r] += ev[diagonal_[k1 + c]].real() + shift;
+    for (int i = 0; i < r; ++i) local[rows[i]] = i;
+    while (!updates.empty() && parent_[updates.back().super] == s) { // extend-add the children's updates
+      const int c = updates.back().super;
+      const int nc = super_[c + 1] - super_[c], mc = rowPtr_[c + 1] - rowPtr_[c] - nc;
+      const int* crow = &rows_[rowPtr_[c] + nc];
+      const cd* Ua = &stack_[updates.back().offset];
+      const cd* Ub = Ua + static_cast<std::size_t>(mc) * mc;
+      for (int j = 0; j < mc; ++j) {
+        cd* colA = Fa + static_cast<std::size_t>(local[crow[j]]) * r;
+        cd* colB = Fb + static_cast<std::size_t>(local[crow[j]]) * r;
+        const cd* ua = Ua + static_cast<std::size_t>(j) * mc;
+        const cd* ub = Ub + static_cast<std::size_t>(j) * mc;
+        for (int i = j; i < mc; ++i) {
+          const int li = local[crow[i]];
+          colA[li] += ua[i];
+          colB[li] += ub[i];
+        }
+      }
+      stack_.resize(updates.back().offset);
+      updates.pop_back();
+    }
+
+    // The diagonal block in the complex form, pairs interleaved, factored whole.
+    const int n2 = 2 * n;
+    cd* L11 = &L_[lPtr_[s]];
+    for (int b = 0; b < n; ++b)
+      for (int a = b; a < n; ++a) {
+        const cd fa = Fa[a + static_cast<std::size_t>(b) * r], fb = Fb[a + static_cast<std::size_t>(b) * r];
+        L11[2 * a + static_cast<std::size_t>(2 * b) * n2] = fa;
+        L11[2 * a + 1 + static_cast<std::size_t>(2 * b) * n2] = -std::conj(fb);
+        if (a > b) L11[2 * a + static_cast<std::size_t>(2 * b + 1) * n2] = fb;
+        L11[2 * a + 1 + static_cast<std::size_t>(2 * b + 1) * n2] = std::conj(fa);
+      }
+    int info = 0;
+    zpotrf_("L", &n2, L11, &n2, &info);
+    // A pivot that kept less than kSingular of its column's diagonal is rounding noise: E is singular to working
+    // precision (rho = 0 on a closed surface: the constants). Refused like a negative one, so that the caller
+    // shifts; such a factor would amplify rounding by ~1e16 along the kernel.
+    constexpr double kSingular = 1e-13;
+    for (int c = 0; c < n2 && info == 0; ++c) {
+      const double pivot = L11[c + static_cast<std::size_t>(c) * n2].real();
+      if (!(pivot * pivot > kSingular * (ev[diagonal_[k1 + c / 2]].real() + shift))) info = c + 1;
+    }
+    if (info != 0) {
+      error_ = "E is not positive definite to working precision (pivot " + std::to_string(info) + " of supernode " +
+               std::to_string(s) + ")";
+      return false;
+    }
+    if (m == 0) continue;
+    // R: the even rows of the off-diagonal part, m x 2n, then R = R L11^-H.
+    cd* R = L11 + static_cast<std::size_t>(n2) * n2;
+    for (int b = 0; b < n; ++b)
+      for (int i = 0; i < m; ++i) {
+        R[i + static_cast<std::size_t>(2 * b) * m] = Fa[n + i + static_cast<std::size_t>(b) * r];
+        R[i + static_cast<std::size_t>(2 * b + 1) * m] = Fb[n + i + static_cast<std::size_t>(b) * r];
+      }
+    ztrsm_("R", "L", "C", "N", &m, &n2, &one, L11, &n2, R, &m);
+    // The update's even-even part: F22a - R R^H; its even-odd part: F22b - (Ro Re^T - Re Ro^T), Re and Ro the
+    // even and odd columns of R (the odd rows of L are the even ones conjugated, columns swapped in pairs).
+    cd* A22 = Fa + n + static_cast<std::size_t>(n) * r;
+    cd* B22 = Fb + n + static_cast<std::size_t>(n) * r;
+    zherk_("L", "N", &m, &n2, &minusOne, R, &m, &plusOne, A22, &r);
+    gram_.resize(static_cast<std::size_t>(m) * m);
+    const int ld2 = 2 * m;
+    zgemm_("N", "T", &m, &m, &n, &one, R + m, &ld2, R, &ld2, &zero, gram_.data(), &m);
+    const std::size_t offset = stack_.size();
+    stack_.resize(offset + 2 * static_cast<std::size_t>(m) * m);
+    cd* Ua = &stack_[offset];
+    cd* Ub = Ua + static_cast<std::size_t>(m) * m;
+    for (int j = 0; j < m; ++j) {
+      const cd* a = A22 + static_cast<std::size_t>(j) * r;
+      const cd* bcol = B22 + static_cast<std::size_t>(j) * r;
+      const cd* g = &gram_[static_cast<std::size_t>(j) * m];
+      for (int i = j; i < m; ++i) {
+        Ua[i + static_cast<std::size_t>(j) * m] = a[i];
+        Ub[i + static_cast<std::size_t>(j) * m] = bcol[i] - (g[i] - gram_[j + static_cast<std::size_t>(i) * m]);
+      }
+    }
+    updates.push_back({s, offset});
+  }
+  factored_ = true;
+  return true;
+}
+
+Eigen::VectorXcd QuaternionCholesky::solve(const Eigen::VectorXcd& b) const {
+  Eigen::VectorXcd y(2 * static_cast<Eigen::Index>(nV_));
+  for (int k = 0; k < nV_; ++k) {
+    y[2 * k] = b[2 * perm_[k]];
+    y[2 * k + 1] = b[2 * perm_[k] + 1];
+  }
+  Eigen::MatrixXcd rhs, prod;
+  for (int s = 0; s < nSuper_; ++s) { // L y = b
+    const int n = super_[s + 1] - super_[s], n2 = 2 * n, m = rowPtr_[s + 1] - rowPtr_[s] - n;
+    const ConstMapMatrix L11(&L_[lPtr_[s]], n2, n2);
+    auto ys = y.segment(2 * super_[s], n2);
+    L11.triangularView<Eigen::Lower>().solveInPlace(ys);
+    if (m == 0) continue;
+    const ConstMapMatrix R(&L_[lPtr_[s]] + static_cast<std::size_t>(n2) * n2, m, n2);
+    rhs.resize(n2, 2);
+    for (int c = 0; c < n; ++c) {
+      rhs(2 * c, 0) = ys[2 * c];
+      rhs(2 * c + 1, 0) = ys[2 * c + 1];
+      rhs(2 * c, 1) = std::conj(ys[2 * c + 1]);
+      rhs(2 * c + 1, 1) = -std::conj(ys[2 * c]);
+    }
+    prod.noalias() = R * rhs;
+    const int* rows = &rows_[rowPtr_[s] + n];
+    for (int i = 0; i < m; ++i) {
+      y[2 * rows[i]] -= prod(i, 0);
+      y[2 * rows[i] + 1] -= std::conj(prod(i, 1));
+    }
+  }
+  for (int s = nSuper_ - 1; s >= 0; --s) { // L^H x = y
+    const int n = super_[s + 1] - super_[s], n2 = 2 * n, m = rowPtr_[s + 1] - rowPtr_[s] - n;
+    const ConstMapMatrix L11(&L_[lPtr_[s]], n2, n2);
+    auto ys = y.segment(2 * super_[s], n2);
+    if (m > 0) {
+      const ConstMapMatrix R(&L_[lPtr_[s]] + static_cast<std::size_t>(n2) * n2, m, n2);
+      const int* rows = &rows_[rowPtr_[s] + n];
+      rhs.resize(m, 2);
+      for (int i = 0; i < m; ++i) {
+        rhs(i, 0) = y[2 * rows[i]];
+        rhs(i, 1) = std::conj(y[2 * rows[i] + 1]);
+      }
+      prod.noalias() = R.adjoint() * rhs; // v1 = R^H x_even; conj of the second: R^T x_odd
+      for (int c = 0; c < n; ++c) {
+        ys[2 * c] -= prod(2 * c, 0) - std::conj(prod(2 * c + 1, 1));
+        ys[2 * c + 1] -= prod(2 * c + 1, 0) + std::conj(prod(2 * c, 1));
+      }
+    }
+    L11.triangularView<Eigen::Lower>().adjoint().solveInPlace(ys);
+  }
+  Eigen::VectorXcd x(y.size());
+  for (int k = 0; k < nV_; ++k) {
+    x[2 * perm_[k]] = y[2 * k];
+    x[2 * perm_[k] + 1] = y[2 * k + 1];
+  }
+  return x;
+}
+
+} // namespace spin::solver_detail
