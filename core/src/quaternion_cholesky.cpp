@@ -3,6 +3,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cholmod.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 extern "C" {
 // LAPACK and BLAS (OpenBLAS), Fortran calling convention.
@@ -20,10 +23,34 @@ void zgemm_(const char* transa, const char* transb, const int* m, const int* n, 
 
 namespace spin::solver_detail {
 
+void* hugeBufferAllocate(std::size_t bytes, bool& mapped) {
+  mapped = false;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (bytes >= (std::size_t(8) << 20)) {
+    void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p != MAP_FAILED) {
+      (void)madvise(p, bytes, MADV_HUGEPAGE); // advice: ignored where THP is off
+      mapped = true;
+      return p;
+    }
+  }
+#endif
+  return ::operator new(bytes);
+}
+
+void hugeBufferDeallocate(void* p, std::size_t bytes, bool mapped) {
+#if defined(__linux__)
+  if (mapped) {
+    munmap(p, bytes);
+    return;
+  }
+#endif
+  (void)bytes;
+  ::operator delete(p);
+}
+
 namespace {
 using cd = std::complex<double>;
-using MapMatrix = Eigen::Map<Eigen::MatrixXcd>;
-using ConstMapMatrix = Eigen::Map<const Eigen::MatrixXcd>;
 
 // CHOLMOD's supernodal analysis of a pattern in a given order.
 struct Symbolic {
@@ -119,7 +146,8 @@ bool QuaternionCholesky::analyze(const ComplexMatrix& E, const std::vector<int>&
     std::sort(rows_.begin() + rowPtr_[s] + n, rows_.begin() + rowPtr_[s + 1]);
     if (m > 0) parent_[s] = superOf[rows_[rowPtr_[s] + n]];
     if (m > 0 && parent_[s] <= s) return error_ = "CHOLMOD's supernodes are not postordered", false;
-    lPtr_[s + 1] = lPtr_[s] + 4 * static_cast<std::size_t>(n) * n + 2 * static_cast<std::size_t>(m) * n;
+    lPtr_[s + 1] = lPtr_[s] + 2 * static_cast<std::size_t>(r) * n;
+    maxDiagonal_ = std::max(maxDiagonal_, 4 * static_cast<std::size_t>(n) * n);
     maxFront_ = std::max(maxFront_, static_cast<std::size_t>(r) * r);
   }
   // Each update's rows must be among its parent's (what extend-add needs); and the stack's deepest size.
@@ -188,11 +216,18 @@ bool QuaternionCholesky::analyze(const ComplexMatrix& E, const std::vector<int>&
   }
   nV_ = nV;
   // The factor's and the stack's pages, touched once here (first-touch faults made a first factorisation slow).
-  L_.assign(lPtr_[nSuper_], cd(0));
-  stack_.assign(maxDepth, cd(0));
-  stack_.clear();
-  frontA_.assign(maxFront_, cd(0));
-  frontB_.assign(maxFront_, cd(0));
+  try {
+    L_ = HugeBuffer<cd>(lPtr_[nSuper_]);
+    stack_ = HugeBuffer<cd>(maxDepth);
+    frontA_ = HugeBuffer<cd>(maxFront_);
+    frontB_ = HugeBuffer<cd>(maxFront_);
+    gram_ = HugeBuffer<cd>(maxFront_);
+    diagonalWork_ = HugeBuffer<cd>(maxDiagonal_);
+  } catch (const std::bad_alloc&) {
+    nV_ = 0;
+    error_ = "out of memory for the factor (" + std::to_string(lPtr_[nSuper_] * sizeof(cd) >> 20) + " MB)";
+    return false;
+  }
   return true;
 }
 
@@ -206,7 +241,7 @@ bool QuaternionCholesky::factorize(const ComplexMatrix& E, double shift) {
   };
   std::vector<Update> updates;
   std::vector<int> local(nV_, -1);
-  stack_.clear();
+  std::size_t top = 0; // of the update stack
   const cd one(1.0), zero(0.0);
   const double minusOne = -1.0, plusOne = 1.0;
   for (int s = 0; s < nSuper_; ++s) {
@@ -242,13 +277,13 @@ bool QuaternionCholesky::factorize(const ComplexMatrix& E, double shift) {
           colB[li] += ub[i];
         }
       }
-      stack_.resize(updates.back().offset);
+      top = updates.back().offset;
       updates.pop_back();
     }
 
     // The diagonal block in the complex form, pairs interleaved, factored whole.
     const int n2 = 2 * n;
-    cd* L11 = &L_[lPtr_[s]];
+    cd* L11 = diagonalWork_.data(); // 2n x 2n; its even rows are kept
     for (int b = 0; b < n; ++b)
       for (int a = b; a < n; ++a) {
         const cd fa = Fa[a + static_cast<std::size_t>(b) * r], fb = Fb[a + static_cast<std::size_t>(b) * r];
@@ -272,25 +307,29 @@ bool QuaternionCholesky::factorize(const ComplexMatrix& E, double shift) {
                std::to_string(s) + ")";
       return false;
     }
+    // The supernode's even rows, r x 2n (column-major, leading dimension r): L11's, then R's.
+    cd* Ls = &L_[lPtr_[s]];
+    for (int c = 0; c < n2; ++c)
+      for (int a = 0; a < n; ++a)
+        Ls[a + static_cast<std::size_t>(c) * r] = c <= 2 * a ? L11[2 * a + static_cast<std::size_t>(c) * n2] : zero;
     if (m == 0) continue;
     // R: the even rows of the off-diagonal part, m x 2n, then R = R L11^-H.
-    cd* R = L11 + static_cast<std::size_t>(n2) * n2;
+    cd* R = Ls + n;
     for (int b = 0; b < n; ++b)
       for (int i = 0; i < m; ++i) {
-        R[i + static_cast<std::size_t>(2 * b) * m] = Fa[n + i + static_cast<std::size_t>(b) * r];
-        R[i + static_cast<std::size_t>(2 * b + 1) * m] = Fb[n + i + static_cast<std::size_t>(b) * r];
+        R[i + static_cast<std::size_t>(2 * b) * r] = Fa[n + i + static_cast<std::size_t>(b) * r];
+        R[i + static_cast<std::size_t>(2 * b + 1) * r] = Fb[n + i + static_cast<std::size_t>(b) * r];
       }
-    ztrsm_("R", "L", "C", "N", &m, &n2, &one, L11, &n2, R, &m);
+    ztrsm_("R", "L", "C", "N", &m, &n2, &one, L11, &n2, R, &r);
     // The update's even-even part: F22a - R R^H; its even-odd part: F22b - (Ro Re^T - Re Ro^T), Re and Ro the
     // even and odd columns of R (the odd rows of L are the even ones conjugated, columns swapped in pairs).
     cd* A22 = Fa + n + static_cast<std::size_t>(n) * r;
     cd* B22 = Fb + n + static_cast<std::size_t>(n) * r;
-    zherk_("L", "N", &m, &n2, &minusOne, R, &m, &plusOne, A22, &r);
-    gram_.resize(static_cast<std::size_t>(m) * m);
-    const int ld2 = 2 * m;
-    zgemm_("N", "T", &m, &m, &n, &one, R + m, &ld2, R, &ld2, &zero, gram_.data(), &m);
-    const std::size_t offset = stack_.size();
-    stack_.resize(offset + 2 * static_cast<std::size_t>(m) * m);
+    zherk_("L", "N", &m, &n2, &minusOne, R, &r, &plusOne, A22, &r);
+    const int ld2 = 2 * r;
+    zgemm_("N", "T", &m, &m, &n, &one, R + r, &ld2, R, &ld2, &zero, gram_.data(), &m);
+    const std::size_t offset = top;
+    top += 2 * static_cast<std::size_t>(m) * m;
     cd* Ua = &stack_[offset];
     cd* Ub = Ua + static_cast<std::size_t>(m) * m;
     for (int j = 0; j < m; ++j) {
@@ -308,58 +347,76 @@ bool QuaternionCholesky::factorize(const ComplexMatrix& E, double shift) {
   return true;
 }
 
+// The solves read each supernode's even rows once. Row a's odd partner is the even row conjugated with its
+// columns swapped in pairs, L(2a+1, 2b) = -conj(L(2a, 2b+1)) and L(2a+1, 2b+1) = conj(L(2a, 2b)), and the
+// diagonal quaternions are real: L(2b, 2b) = L(2b+1, 2b+1) = d_b, L(2b, 2b+1) = 0. Complex products are
+// written out in real arithmetic (std::complex's operator* checks for NaN and does not vectorise).
 Eigen::VectorXcd QuaternionCholesky::solve(const Eigen::VectorXcd& b) const {
-  Eigen::VectorXcd y(2 * static_cast<Eigen::Index>(nV_));
-  for (int k = 0; k < nV_; ++k) {
-    y[2 * k] = b[2 * perm_[k]];
-    y[2 * k + 1] = b[2 * perm_[k] + 1];
+  const int nV = nV_;
+  std::vector<double> y(4 * static_cast<std::size_t>(nV)); // (re, im) of unknown 2k, then of 2k+1, per step k
+  for (int k = 0; k < nV; ++k) {
+    const cd u = b[2 * perm_[k]], v = b[2 * perm_[k] + 1];
+    y[4 * k] = u.real(), y[4 * k + 1] = u.imag(), y[4 * k + 2] = v.real(), y[4 * k + 3] = v.imag();
   }
-  Eigen::MatrixXcd rhs, prod;
-  for (int s = 0; s < nSuper_; ++s) { // L y = b
-    const int n = super_[s + 1] - super_[s], n2 = 2 * n, m = rowPtr_[s + 1] - rowPtr_[s] - n;
-    const ConstMapMatrix L11(&L_[lPtr_[s]], n2, n2);
-    auto ys = y.segment(2 * super_[s], n2);
-    L11.triangularView<Eigen::Lower>().solveInPlace(ys);
-    if (m == 0) continue;
-    const ConstMapMatrix R(&L_[lPtr_[s]] + static_cast<std::size_t>(n2) * n2, m, n2);
-    rhs.resize(n2, 2);
+  std::vector<double> w;
+  for (int s = 0; s < nSuper_; ++s) { // L y = b, by columns
+    const int k1 = super_[s], n = super_[s + 1] - k1, r = rowPtr_[s + 1] - rowPtr_[s];
+    const int* rows = &rows_[rowPtr_[s]];
+    const double* Ls = reinterpret_cast<const double*>(&L_[lPtr_[s]]);
+    w.resize(4 * static_cast<std::size_t>(r));
+    for (int a = 0; a < r; ++a)
+      for (int t = 0; t < 4; ++t) w[4 * a + t] = y[4 * static_cast<std::size_t>(rows[a]) + t];
     for (int c = 0; c < n; ++c) {
-      rhs(2 * c, 0) = ys[2 * c];
-      rhs(2 * c + 1, 0) = ys[2 * c + 1];
-      rhs(2 * c, 1) = std::conj(ys[2 * c + 1]);
-      rhs(2 * c + 1, 1) = -std::conj(ys[2 * c]);
-    }
-    prod.noalias() = R * rhs;
-    const int* rows = &rows_[rowPtr_[s] + n];
-    for (int i = 0; i < m; ++i) {
-      y[2 * rows[i]] -= prod(i, 0);
-      y[2 * rows[i] + 1] -= std::conj(prod(i, 1));
-    }
-  }
-  for (int s = nSuper_ - 1; s >= 0; --s) { // L^H x = y
-    const int n = super_[s + 1] - super_[s], n2 = 2 * n, m = rowPtr_[s + 1] - rowPtr_[s] - n;
-    const ConstMapMatrix L11(&L_[lPtr_[s]], n2, n2);
-    auto ys = y.segment(2 * super_[s], n2);
-    if (m > 0) {
-      const ConstMapMatrix R(&L_[lPtr_[s]] + static_cast<std::size_t>(n2) * n2, m, n2);
-      const int* rows = &rows_[rowPtr_[s] + n];
-      rhs.resize(m, 2);
-      for (int i = 0; i < m; ++i) {
-        rhs(i, 0) = y[2 * rows[i]];
-        rhs(i, 1) = std::conj(y[2 * rows[i] + 1]);
-      }
-      prod.noalias() = R.adjoint() * rhs; // v1 = R^H x_even; conj of the second: R^T x_odd
-      for (int c = 0; c < n; ++c) {
-        ys[2 * c] -= prod(2 * c, 0) - std::conj(prod(2 * c + 1, 1));
-        ys[2 * c + 1] -= prod(2 * c + 1, 0) + std::conj(prod(2 * c, 1));
+      const double* e = Ls + 2 * static_cast<std::size_t>(2 * c) * r; // column 2c: (re, im) per row
+      const double* o = e + 2 * static_cast<std::size_t>(r);          // column 2c+1
+      const double d = e[2 * c];
+      const double ur = w[4 * c] / d, ui = w[4 * c + 1] / d, vr = w[4 * c + 2] / d, vi = w[4 * c + 3] / d;
+      w[4 * c] = ur, w[4 * c + 1] = ui, w[4 * c + 2] = vr, w[4 * c + 3] = vi;
+      // even rows: -= e u + o v; odd rows: -= conj(e conj(v) - o conj(u))
+      for (int a = c + 1; a < r; ++a) {
+        const double er = e[2 * a], ei = e[2 * a + 1], or_ = o[2 * a], oi = o[2 * a + 1];
+        w[4 * a] -= er * ur - ei * ui + or_ * vr - oi * vi;
+        w[4 * a + 1] -= er * ui + ei * ur + or_ * vi + oi * vr;
+        w[4 * a + 2] -= er * vr + ei * vi - or_ * ur - oi * ui;
+        w[4 * a + 3] -= -(ei * vr - er * vi) + (oi * ur - or_ * ui);
       }
     }
-    L11.triangularView<Eigen::Lower>().adjoint().solveInPlace(ys);
+    for (int a = 0; a < r; ++a)
+      for (int t = 0; t < 4; ++t) y[4 * static_cast<std::size_t>(rows[a]) + t] = w[4 * a + t];
   }
-  Eigen::VectorXcd x(y.size());
-  for (int k = 0; k < nV_; ++k) {
-    x[2 * perm_[k]] = y[2 * k];
-    x[2 * perm_[k] + 1] = y[2 * k + 1];
+  for (int s = nSuper_ - 1; s >= 0; --s) { // L^H x = y, by columns from the last
+    const int k1 = super_[s], n = super_[s + 1] - k1, r = rowPtr_[s + 1] - rowPtr_[s];
+    const int* rows = &rows_[rowPtr_[s]];
+    const double* Ls = reinterpret_cast<const double*>(&L_[lPtr_[s]]);
+    w.resize(4 * static_cast<std::size_t>(r));
+    for (int a = 0; a < r; ++a)
+      for (int t = 0; t < 4; ++t) w[4 * a + t] = y[4 * static_cast<std::size_t>(rows[a]) + t];
+    for (int c = n - 1; c >= 0; --c) {
+      const double* e = Ls + 2 * static_cast<std::size_t>(2 * c) * r;
+      const double* o = e + 2 * static_cast<std::size_t>(r);
+      // x(2c) -= sum conj(e) x_even - o x_odd; x(2c+1) -= sum conj(o) x_even + e x_odd
+      double s0r = 0, s0i = 0, s1r = 0, s1i = 0;
+      for (int a = c + 1; a < r; ++a) {
+        const double er = e[2 * a], ei = e[2 * a + 1], or_ = o[2 * a], oi = o[2 * a + 1];
+        const double xr = w[4 * a], xi = w[4 * a + 1], zr = w[4 * a + 2], zi = w[4 * a + 3];
+        s0r += er * xr + ei * xi - (or_ * zr - oi * zi);
+        s0i += er * xi - ei * xr - (or_ * zi + oi * zr);
+        s1r += or_ * xr + oi * xi + (er * zr - ei * zi);
+        s1i += or_ * xi - oi * xr + (er * zi + ei * zr);
+      }
+      const double d = e[2 * c];
+      w[4 * c] = (w[4 * c] - s0r) / d;
+      w[4 * c + 1] = (w[4 * c + 1] - s0i) / d;
+      w[4 * c + 2] = (w[4 * c + 2] - s1r) / d;
+      w[4 * c + 3] = (w[4 * c + 3] - s1i) / d;
+    }
+    for (int a = 0; a < n; ++a)
+      for (int t = 0; t < 4; ++t) y[4 * static_cast<std::size_t>(rows[a]) + t] = w[4 * a + t];
+  }
+  Eigen::VectorXcd x(2 * static_cast<Eigen::Index>(nV));
+  for (int k = 0; k < nV; ++k) {
+    x[2 * perm_[k]] = {y[4 * k], y[4 * k + 1]};
+    x[2 * perm_[k] + 1] = {y[4 * k + 2], y[4 * k + 3]};
   }
   return x;
 }

@@ -15,6 +15,8 @@
 // (relaxed supernodes, postordered). The numeric work is a multifrontal sweep over the postordered supernodes
 // with a stack of update matrices, BLAS/LAPACK (OpenBLAS) for every dense step.
 
+#include "huge_buffer.h"
+
 #include "spin/dirac.h"
 
 #include <Eigen/Core>
@@ -42,7 +44,7 @@ public:
   bool analysed() const { return nV_ > 0; }
   bool factored() const { return factored_; }
   const std::string& error() const { return error_; }
-  /// Complex entries the factor stores (diagonal blocks whole, off-diagonal parts by their even rows).
+  /// Complex entries the factor stores: the even rows of every supernode.
   double storedEntries() const { return static_cast<double>(L_.size()); }
   /// The elimination order actually used (postordered): order()[k] is the vertex eliminated k-th.
   const std::vector<int>& order() const { return perm_; }
@@ -61,14 +63,15 @@ private:
   std::vector<int> super_;         // nSuper + 1: the first step of each supernode
   std::vector<int> rowPtr_, rows_; // each supernode's rows (steps), its own columns first
   std::vector<int> parent_;        // the supernode a supernode's update goes to (-1: a root)
-  std::vector<std::size_t> lPtr_;  // nSuper + 1: where a supernode's L11 (2n x 2n) and R (m x 2n) start in L_
+  std::vector<std::size_t> lPtr_;  // nSuper + 1: where a supernode's even rows (r x 2n: L11's, then R's) start
   std::vector<int> entryPtr_;      // nSuper + 1 into entries_
   std::vector<Entry> entries_;     // E's quaternions in each supernode's columns
   std::vector<int> diagonal_;      // per step: E's value index of the vertex's (2v, 2v) entry
   std::size_t maxFront_ = 0;       // the largest front, rows squared
-  std::vector<cd> L_;
+  std::size_t maxDiagonal_ = 0;    // the largest diagonal block's complex form, (2n)^2
+  HugeBuffer<cd> L_;
   // Scratch of factorize(), kept between calls.
-  std::vector<cd> frontA_, frontB_, gram_, stack_;
+  HugeBuffer<cd> frontA_, frontB_, gram_, stack_, diagonalWork_;
 };
 
 } // namespace spin::solver_detail

@@ -303,7 +303,7 @@ TEST(EditorWindow, QuittingDuringASolveDoesNotWaitForIt) {
   const std::string dir = kDir + "/quit";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  ASSERT_TRUE(spin::writeDemoAssets(dir, 100).ok()); // 120k faces: a set-up and solve of a few seconds
+  ASSERT_TRUE(spin::writeDemoAssets(dir, 140).ok()); // 235k faces: a set-up and solve of a few seconds
   const std::string args = "--no-autosave \"" + dir + "/demo.obj\" --rho-image \"" + dir + "/demo_rho.png\" --script ";
   const auto timed = [&](const std::string& name, const std::string& script) {
     std::ofstream(dir + "/" + name) << script;
