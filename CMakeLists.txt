@@ -155,7 +155,9 @@ add_executable(spinpaint-cli
   app/cli/cmd_spectrum.cpp
   app/cli/cmd_stats.cpp
   app/cli/cmd_validate.cpp
-  app/cli/validate_boundary.cpp)
+  app/cli/validate_boundary.cpp
+  app/common/huge_page_heap.cpp)
+target_include_directories(spinpaint-cli PRIVATE app/common)
 target_link_libraries(spinpaint-cli PRIVATE spin::core nlohmann_json::nlohmann_json)
 if(SPIN_BUILD_GUI)
   target_sources(spinpaint-cli PRIVATE app/cli/render_command.cpp app/cli/cmd_render.cpp)
@@ -212,7 +214,8 @@ if(SPIN_BUILD_GUI)
   target_include_directories(spin_editor PRIVATE ${GLFW_INCLUDE_DIRS})
   target_link_libraries(spin_editor PUBLIC spin::render PkgConfig::IMGUI PRIVATE nlohmann_json::nlohmann_json)
   spin_warnings(spin_editor)
-  add_executable(spinpaint app/src/main.cpp)
+  add_executable(spinpaint app/src/main.cpp app/common/huge_page_heap.cpp)
+  target_include_directories(spinpaint PRIVATE app/common)
   target_link_libraries(spinpaint PRIVATE spin_editor PkgConfig::GLFW OpenGL::GL)
   spin_warnings(spinpaint)
 endif()

@@ -1,6 +1,7 @@
 // spinpaint-cli apply: the spin transformation of a mesh for a given rho, written as an OBJ
 
 #include "cli.h"
+#include "huge_page_heap.h"
 
 #include "spin/ordering_cache.h"
 #include "spin/spin_solver.h"
@@ -142,6 +143,7 @@ int cmdApply(int argc, char** argv) {
             {"parts", partsJson(r.parts)},
             {"rho_min", rho.minCoeff()},
             {"rho_max", rho.maxCoeff()}};
+  j["huge_page_heap"] = spin::app::hugePageHeap();
   j["boundary_edge_weight"] = std::isinf(r.boundaryEdgeWeight) ? json(nullptr) : json(r.boundaryEdgeWeight);
   j.update(meshJson(*mesh));
   const double load = tRead + tBuild + tRho;

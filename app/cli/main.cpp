@@ -4,6 +4,7 @@
 // The command table: each command is one file (cmd_*.cpp) with its run function and its usage lines here.
 
 #include "cli.h"
+#include "huge_page_heap.h"
 
 #include <iostream>
 #include <new>
@@ -74,6 +75,7 @@ const std::string& usageText() {
 } // namespace spin::cli
 
 int main(int argc, char** argv) {
+  spin::app::rerunWithHugePageHeap(argv);
   using namespace spin::cli;
   if (argc < 2) return usageError("no command");
   const std::string name = argv[1];

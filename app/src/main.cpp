@@ -4,6 +4,7 @@
 
 #include "editor.h"
 #include "file_dialog.h"
+#include "huge_page_heap.h"
 #include "script.h"
 
 #include "spin/ordering_cache.h"
@@ -451,6 +452,7 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
 } // namespace spin::app
 
 int main(int argc, char** argv) {
+  spin::app::rerunWithHugePageHeap(argv);
   using namespace spin::app;
   CommandLine cl;
   const int parsed = parseCommandLine(argc, argv, cl);

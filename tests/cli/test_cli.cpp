@@ -25,9 +25,10 @@ struct CliRun {
 // Each test has its own folder: CTest runs the tests in parallel processes.
 std::string gDir;
 
-CliRun cli(const std::string& args) {
+// `env`: variable assignments for the shell to put before the command.
+CliRun cli(const std::string& args, const std::string& env = "") {
   const std::string errFile = gDir + "/stderr.txt";
-  const std::string cmd = std::string(SPIN_CLI) + " " + args + " 2>" + errFile;
+  const std::string cmd = env + " " + std::string(SPIN_CLI) + " " + args + " 2>" + errFile;
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -115,6 +116,36 @@ TEST_F(Cli, ApplyWithRhoFileDeforms) {
   const nlohmann::json js = nlohmann::json::parse(s.out);
   EXPECT_NEAR(js["q_mean"].get<double>(), j["q_mean"].get<double>(), 1e-6); // the file holds what was solved
   EXPECT_GT(std::abs(js["volume_change"].get<double>()), 1e-3);             // and it changed shape
+}
+
+// The CLI runs itself again with glibc's heap in transparent huge pages where the kernel's THP mode is
+// "madvise" (app/common/huge_page_heap.h), unless SPINPAINT_HEAP_PAGES is set; the result is the same.
+TEST_F(Cli, ApplyRunsWithItsHeapInHugePages) {
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string mode;
+  if (!std::getline(thp, mode) || mode.find("[madvise]") == std::string::npos)
+    GTEST_SKIP() << "the kernel's THP mode is not madvise: " << mode;
+  const int nF = nlohmann::json::parse(cli("info " + out("ico.obj") + " --json").out)["faces"];
+  {
+    std::ofstream f(out("rho5.txt"));
+    for (int i = 0; i < nF; ++i) f << (i % 5 == 0 ? 1.0 : -0.25) << "\n";
+  }
+  const std::string args = "apply " + out("ico.obj") + " --rho-file " + out("rho5.txt") + " --json -o ";
+  const CliRun on = cli(args + out("on.obj"), "env -u GLIBC_TUNABLES -u SPINPAINT_HEAP_PAGES");
+  ASSERT_EQ(on.code, 0) << on.err;
+  EXPECT_TRUE(nlohmann::json::parse(on.out)["huge_page_heap"].get<bool>());
+  const CliRun off = cli(args + out("off.obj"), "env -u GLIBC_TUNABLES SPINPAINT_HEAP_PAGES=0");
+  ASSERT_EQ(off.code, 0) << off.err;
+  EXPECT_FALSE(nlohmann::json::parse(off.out)["huge_page_heap"].get<bool>());
+  const CliRun own = cli(args + out("own.obj"), "env -u SPINPAINT_HEAP_PAGES GLIBC_TUNABLES=glibc.malloc.hugetlb=0");
+  ASSERT_EQ(own.code, 0) << own.err;
+  EXPECT_FALSE(nlohmann::json::parse(own.out)["huge_page_heap"].get<bool>()); // the user's tunable is kept
+  const auto body = [](const std::string& path) {
+    std::ifstream in(path);
+    std::string all((std::istreambuf_iterator<char>(in)), {});
+    return all.substr(all.find("\nv "));
+  };
+  EXPECT_EQ(body(out("on.obj")), body(out("off.obj")));
 }
 
 // --ordering-cache: the first apply stores the ordering, the second reads it and writes the same mesh; a
