@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cholmod.h>
+#include <memory>
+#include <thread>
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -70,7 +72,9 @@ struct Symbolic {
 } // namespace
 
 bool QuaternionCholesky::analyze(const ComplexMatrix& E, const std::vector<int>& vertexOrder) {
+  const double parallelFrom = parallelFrom_;
   *this = QuaternionCholesky();
+  parallelFrom_ = parallelFrom;
   const int nV = static_cast<int>(E.cols() / 2);
   if (E.cols() != 2 * nV || E.rows() != E.cols() || static_cast<int>(vertexOrder.size()) != nV || nV == 0 ||
       !E.isCompressed()) {
@@ -134,7 +138,8 @@ bool QuaternionCholesky::analyze(const ComplexMatrix& E, const std::vector<int>&
   iperm_.assign(nV, -1);
   for (int k = 0; k < nV; ++k) iperm_[perm_[k]] = k;
 
-  std::vector<int> superOf(nV);
+  superOf_.assign(nV, 0);
+  std::vector<int>& superOf = superOf_;
   for (int s = 0; s < nSuper_; ++s)
     for (int k = super_[s]; k < super_[s + 1]; ++k) superOf[k] = s;
   parent_.assign(nSuper_, -1);
@@ -214,6 +219,7 @@ bool QuaternionCholesky::analyze(const ComplexMatrix& E, const std::vector<int>&
     entryPtr_[s + 1] = static_cast<int>(entries_.size());
     std::vector<Placed>().swap(bySuper[s]);
   }
+  splitForSolves();
   nV_ = nV;
   // The factor's and the stack's pages, touched once here (first-touch faults made a first factorisation slow).
   try {
@@ -229,6 +235,64 @@ bool QuaternionCholesky::analyze(const ComplexMatrix& E, const std::vector<int>&
     return false;
   }
   return true;
+}
+
+// The solves' two threads: subtrees of about equal storage, found by opening the heaviest subtree into its
+// children (its root joins the serial part) until two bins balance within 10 %. Serial for small factors.
+void QuaternionCholesky::splitForSolves() {
+  for (auto& r : ranges_) r.clear();
+  serial_.clear();
+  owner_.assign(nSuper_, -1);
+  std::vector<double> weight(nSuper_, 0.0);
+  std::vector<int> first(nSuper_);
+  std::vector<std::vector<int>> children(nSuper_);
+  double total = 0;
+  for (int s = 0; s < nSuper_; ++s) {
+    weight[s] += static_cast<double>(lPtr_[s + 1] - lPtr_[s]);
+    total += static_cast<double>(lPtr_[s + 1] - lPtr_[s]);
+    if (parent_[s] >= 0) {
+      weight[parent_[s]] += weight[s];
+      children[parent_[s]].push_back(s);
+    }
+  }
+  for (int s = 0; s < nSuper_; ++s) first[s] = s; // the first supernode of each subtree (postorder)
+  for (int s = 0; s < nSuper_; ++s)
+    if (parent_[s] >= 0) first[parent_[s]] = std::min(first[parent_[s]], first[s]);
+  std::vector<int> open, top;
+  for (int s = 0; s < nSuper_; ++s)
+    if (parent_[s] < 0) open.push_back(s);
+  std::vector<int> bin[2];
+  for (int step = 0; total >= parallelFrom_ && step < 256 && !open.empty(); ++step) {
+    std::sort(open.begin(), open.end(), [&](int a, int b) { return weight[a] > weight[b]; });
+    double load[2] = {0, 0};
+    for (auto& b : bin) b.clear();
+    for (int s : open) { // the heaviest first, each into the lighter bin
+      const int t = load[0] <= load[1] ? 0 : 1;
+      load[t] += weight[s];
+      bin[t].push_back(s);
+    }
+    if (!bin[1].empty() && std::max(load[0], load[1]) <= 1.1 * 0.5 * (load[0] + load[1])) break;
+    const int heaviest = open.front();
+    if (children[heaviest].empty()) break;
+    top.push_back(heaviest);
+    open.erase(open.begin());
+    open.insert(open.end(), children[heaviest].begin(), children[heaviest].end());
+    for (auto& b : bin) b.clear();
+  }
+  if (bin[1].empty()) { // one thread: everything serial, in order
+    serial_.resize(nSuper_);
+    for (int s = 0; s < nSuper_; ++s) serial_[s] = s;
+    return;
+  }
+  for (int t = 0; t < 2; ++t) {
+    for (int s : bin[t]) {
+      ranges_[t].emplace_back(first[s], s);
+      for (int k = first[s]; k <= s; ++k) owner_[k] = t;
+    }
+    std::sort(ranges_[t].begin(), ranges_[t].end());
+  }
+  for (int s = 0; s < nSuper_; ++s)
+    if (owner_[s] < 0) serial_.push_back(s);
 }
 
 bool QuaternionCholesky::factorize(const ComplexMatrix& E, double shift) {
@@ -351,67 +415,112 @@ bool QuaternionCholesky::factorize(const ComplexMatrix& E, double shift) {
 // columns swapped in pairs, L(2a+1, 2b) = -conj(L(2a, 2b+1)) and L(2a+1, 2b+1) = conj(L(2a, 2b)), and the
 // diagonal quaternions are real: L(2b, 2b) = L(2b+1, 2b+1) = d_b, L(2b, 2b+1) = 0. Complex products are
 // written out in real arithmetic (std::complex's operator* checks for NaN and does not vectorise).
+// y holds (re, im) of unknown 2k, then of 2k+1, per step k.
+
+// L y = b for supernode s's columns. Updates to rows of supernodes this thread does not own (`me`: a subtree
+// thread, or -1 for the serial part) go to `delta` (the same layout), summed into y after the threads join.
+void QuaternionCholesky::forward(int s, int me, double* y, double* delta, std::vector<double>& w) const {
+  const int k1 = super_[s], n = super_[s + 1] - k1, r = rowPtr_[s + 1] - rowPtr_[s];
+  const int* rows = &rows_[rowPtr_[s]];
+  const double* Ls = reinterpret_cast<const double*>(&L_[lPtr_[s]]);
+  w.assign(4 * static_cast<std::size_t>(r), 0.0);
+  std::copy(y + 4 * static_cast<std::size_t>(k1), y + 4 * static_cast<std::size_t>(k1 + n), w.begin());
+  for (int c = 0; c < n; ++c) {
+    const double* e = Ls + 2 * static_cast<std::size_t>(2 * c) * r; // column 2c: (re, im) per row
+    const double* o = e + 2 * static_cast<std::size_t>(r);          // column 2c+1
+    const double d = e[2 * c];
+    const double ur = w[4 * c] / d, ui = w[4 * c + 1] / d, vr = w[4 * c + 2] / d, vi = w[4 * c + 3] / d;
+    w[4 * c] = ur, w[4 * c + 1] = ui, w[4 * c + 2] = vr, w[4 * c + 3] = vi;
+    // even rows: -= e u + o v; odd rows: -= conj(e conj(v) - o conj(u))
+    for (int a = c + 1; a < r; ++a) {
+      const double er = e[2 * a], ei = e[2 * a + 1], or_ = o[2 * a], oi = o[2 * a + 1];
+      w[4 * a] -= er * ur - ei * ui + or_ * vr - oi * vi;
+      w[4 * a + 1] -= er * ui + ei * ur + or_ * vi + oi * vr;
+      w[4 * a + 2] -= er * vr + ei * vi - or_ * ur - oi * ui;
+      w[4 * a + 3] -= -(ei * vr - er * vi) + (oi * ur - or_ * ui);
+    }
+  }
+  std::copy(w.begin(), w.begin() + 4 * static_cast<std::ptrdiff_t>(n), y + 4 * static_cast<std::size_t>(k1));
+  for (int a = n; a < r; ++a) {
+    double* t = (owner_[superOf_[rows[a]]] == me ? y : delta) + 4 * static_cast<std::size_t>(rows[a]);
+    for (int q = 0; q < 4; ++q) t[q] += w[4 * a + q];
+  }
+}
+
+// L^H x = y for supernode s's columns, the rows below them final. Writes only s's own steps.
+void QuaternionCholesky::backward(int s, double* y, std::vector<double>& w) const {
+  const int k1 = super_[s], n = super_[s + 1] - k1, r = rowPtr_[s + 1] - rowPtr_[s];
+  const int* rows = &rows_[rowPtr_[s]];
+  const double* Ls = reinterpret_cast<const double*>(&L_[lPtr_[s]]);
+  w.resize(4 * static_cast<std::size_t>(r));
+  for (int a = 0; a < r; ++a)
+    for (int t = 0; t < 4; ++t) w[4 * a + t] = y[4 * static_cast<std::size_t>(rows[a]) + t];
+  for (int c = n - 1; c >= 0; --c) {
+    const double* e = Ls + 2 * static_cast<std::size_t>(2 * c) * r;
+    const double* o = e + 2 * static_cast<std::size_t>(r);
+    // x(2c) -= sum conj(e) x_even - o x_odd; x(2c+1) -= sum conj(o) x_even + e x_odd
+    double s0r = 0, s0i = 0, s1r = 0, s1i = 0;
+    for (int a = c + 1; a < r; ++a) {
+      const double er = e[2 * a], ei = e[2 * a + 1], or_ = o[2 * a], oi = o[2 * a + 1];
+      const double xr = w[4 * a], xi = w[4 * a + 1], zr = w[4 * a + 2], zi = w[4 * a + 3];
+      s0r += er * xr + ei * xi - (or_ * zr - oi * zi);
+      s0i += er * xi - ei * xr - (or_ * zi + oi * zr);
+      s1r += or_ * xr + oi * xi + (er * zr - ei * zi);
+      s1i += or_ * xi - oi * xr + (er * zi + ei * zr);
+    }
+    const double d = e[2 * c];
+    w[4 * c] = (w[4 * c] - s0r) / d;
+    w[4 * c + 1] = (w[4 * c + 1] - s0i) / d;
+    w[4 * c + 2] = (w[4 * c + 2] - s1r) / d;
+    w[4 * c + 3] = (w[4 * c + 3] - s1i) / d;
+  }
+  std::copy(w.begin(), w.begin() + 4 * static_cast<std::ptrdiff_t>(n), y + 4 * static_cast<std::size_t>(k1));
+}
+
+// The two subtree threads each take their ranges of supernodes (postorder: a subtree is a contiguous range),
+// the serial part (their common ancestors) comes after them going down the factor and before them going up.
 Eigen::VectorXcd QuaternionCholesky::solve(const Eigen::VectorXcd& b) const {
   const int nV = nV_;
-  std::vector<double> y(4 * static_cast<std::size_t>(nV)); // (re, im) of unknown 2k, then of 2k+1, per step k
+  std::vector<double> y(4 * static_cast<std::size_t>(nV));
   for (int k = 0; k < nV; ++k) {
     const cd u = b[2 * perm_[k]], v = b[2 * perm_[k] + 1];
     y[4 * k] = u.real(), y[4 * k + 1] = u.imag(), y[4 * k + 2] = v.real(), y[4 * k + 3] = v.imag();
   }
+  const bool split = !ranges_[1].empty();
   std::vector<double> w;
-  for (int s = 0; s < nSuper_; ++s) { // L y = b, by columns
-    const int k1 = super_[s], n = super_[s + 1] - k1, r = rowPtr_[s + 1] - rowPtr_[s];
-    const int* rows = &rows_[rowPtr_[s]];
-    const double* Ls = reinterpret_cast<const double*>(&L_[lPtr_[s]]);
-    w.resize(4 * static_cast<std::size_t>(r));
-    for (int a = 0; a < r; ++a)
-      for (int t = 0; t < 4; ++t) w[4 * a + t] = y[4 * static_cast<std::size_t>(rows[a]) + t];
-    for (int c = 0; c < n; ++c) {
-      const double* e = Ls + 2 * static_cast<std::size_t>(2 * c) * r; // column 2c: (re, im) per row
-      const double* o = e + 2 * static_cast<std::size_t>(r);          // column 2c+1
-      const double d = e[2 * c];
-      const double ur = w[4 * c] / d, ui = w[4 * c + 1] / d, vr = w[4 * c + 2] / d, vi = w[4 * c + 3] / d;
-      w[4 * c] = ur, w[4 * c + 1] = ui, w[4 * c + 2] = vr, w[4 * c + 3] = vi;
-      // even rows: -= e u + o v; odd rows: -= conj(e conj(v) - o conj(u))
-      for (int a = c + 1; a < r; ++a) {
-        const double er = e[2 * a], ei = e[2 * a + 1], or_ = o[2 * a], oi = o[2 * a + 1];
-        w[4 * a] -= er * ur - ei * ui + or_ * vr - oi * vi;
-        w[4 * a + 1] -= er * ui + ei * ur + or_ * vi + oi * vr;
-        w[4 * a + 2] -= er * vr + ei * vi - or_ * ur - oi * ui;
-        w[4 * a + 3] -= -(ei * vr - er * vi) + (oi * ur - or_ * ui);
-      }
+  std::unique_ptr<double[]> delta[2];
+  const auto forwardRanges = [&](int t) {
+    std::vector<double> work;
+    double* d = delta[t].get();
+    for (const std::pair<int, int>& range : ranges_[t])
+      for (int s = range.first; s <= range.second; ++s) forward(s, t, y.data(), d, work);
+  };
+  const auto backwardRanges = [&](int t) {
+    std::vector<double> work;
+    for (auto range = ranges_[t].rbegin(); range != ranges_[t].rend(); ++range)
+      for (int s = range->second; s >= range->first; --s) backward(s, y.data(), work);
+  };
+  if (split) {
+    for (int t = 0; t < 2; ++t) {
+      delta[t].reset(new double[4 * static_cast<std::size_t>(nV)]); // only the serial part's steps are used
+      for (int s : serial_)
+        std::fill(delta[t].get() + 4 * static_cast<std::size_t>(super_[s]),
+                  delta[t].get() + 4 * static_cast<std::size_t>(super_[s + 1]), 0.0);
     }
-    for (int a = 0; a < r; ++a)
-      for (int t = 0; t < 4; ++t) y[4 * static_cast<std::size_t>(rows[a]) + t] = w[4 * a + t];
+    std::thread other(forwardRanges, 1);
+    forwardRanges(0);
+    other.join();
+    for (int s : serial_)
+      for (std::size_t i = 4 * static_cast<std::size_t>(super_[s]); i < 4 * static_cast<std::size_t>(super_[s + 1]);
+           ++i)
+        y[i] += delta[0][i] + delta[1][i];
   }
-  for (int s = nSuper_ - 1; s >= 0; --s) { // L^H x = y, by columns from the last
-    const int k1 = super_[s], n = super_[s + 1] - k1, r = rowPtr_[s + 1] - rowPtr_[s];
-    const int* rows = &rows_[rowPtr_[s]];
-    const double* Ls = reinterpret_cast<const double*>(&L_[lPtr_[s]]);
-    w.resize(4 * static_cast<std::size_t>(r));
-    for (int a = 0; a < r; ++a)
-      for (int t = 0; t < 4; ++t) w[4 * a + t] = y[4 * static_cast<std::size_t>(rows[a]) + t];
-    for (int c = n - 1; c >= 0; --c) {
-      const double* e = Ls + 2 * static_cast<std::size_t>(2 * c) * r;
-      const double* o = e + 2 * static_cast<std::size_t>(r);
-      // x(2c) -= sum conj(e) x_even - o x_odd; x(2c+1) -= sum conj(o) x_even + e x_odd
-      double s0r = 0, s0i = 0, s1r = 0, s1i = 0;
-      for (int a = c + 1; a < r; ++a) {
-        const double er = e[2 * a], ei = e[2 * a + 1], or_ = o[2 * a], oi = o[2 * a + 1];
-        const double xr = w[4 * a], xi = w[4 * a + 1], zr = w[4 * a + 2], zi = w[4 * a + 3];
-        s0r += er * xr + ei * xi - (or_ * zr - oi * zi);
-        s0i += er * xi - ei * xr - (or_ * zi + oi * zr);
-        s1r += or_ * xr + oi * xi + (er * zr - ei * zi);
-        s1i += or_ * xi - oi * xr + (er * zi + ei * zr);
-      }
-      const double d = e[2 * c];
-      w[4 * c] = (w[4 * c] - s0r) / d;
-      w[4 * c + 1] = (w[4 * c + 1] - s0i) / d;
-      w[4 * c + 2] = (w[4 * c + 2] - s1r) / d;
-      w[4 * c + 3] = (w[4 * c + 3] - s1i) / d;
-    }
-    for (int a = 0; a < n; ++a)
-      for (int t = 0; t < 4; ++t) y[4 * static_cast<std::size_t>(rows[a]) + t] = w[4 * a + t];
+  for (int s : serial_) forward(s, -1, y.data(), nullptr, w);
+  for (auto s = serial_.rbegin(); s != serial_.rend(); ++s) backward(*s, y.data(), w);
+  if (split) {
+    std::thread other(backwardRanges, 1);
+    backwardRanges(0);
+    other.join();
   }
   Eigen::VectorXcd x(2 * static_cast<Eigen::Index>(nV));
   for (int k = 0; k < nV; ++k) {

@@ -23,6 +23,7 @@
 #include <complex>
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace spin::solver_detail {
@@ -49,6 +50,11 @@ public:
   /// The elimination order actually used (postordered): order()[k] is the vertex eliminated k-th.
   const std::vector<int>& order() const { return perm_; }
   int supernodes() const { return nSuper_; }
+  /// The solves run on two threads (two sets of subtrees, then their common ancestors) from this many stored
+  /// entries of L on (default 2M, about 30k vertices); takes effect at the next analyze().
+  void setParallelSolvesFrom(double entries) { parallelFrom_ = entries; }
+  /// 2 where the last analyze() split the solves, else 1.
+  int solveThreads() const { return ranges_[1].empty() ? 1 : 2; }
 
 private:
   struct Entry { // one quaternion of E's pattern as it lands in a front
@@ -57,6 +63,7 @@ private:
     bool conj;   // the front holds the conjugate quaternion (E's block lies above the diagonal there)
   };
   int nV_ = 0, nSuper_ = 0;
+  double parallelFrom_ = 2e6;
   bool factored_ = false;
   std::string error_;
   std::vector<int> perm_, iperm_;  // perm_[k]: vertex eliminated k-th; iperm_[v]: its step
@@ -66,9 +73,17 @@ private:
   std::vector<std::size_t> lPtr_;  // nSuper + 1: where a supernode's even rows (r x 2n: L11's, then R's) start
   std::vector<int> entryPtr_;      // nSuper + 1 into entries_
   std::vector<Entry> entries_;     // E's quaternions in each supernode's columns
-  std::vector<int> diagonal_;      // per step: E's value index of the vertex's (2v, 2v) entry
-  std::size_t maxFront_ = 0;       // the largest front, rows squared
-  std::size_t maxDiagonal_ = 0;    // the largest diagonal block's complex form, (2n)^2
+  std::vector<int> superOf_;       // per step: its supernode
+  // The solves' split (splitForSolves): per thread, ranges [first, last] of supernodes (whole subtrees); the
+  // supernodes of neither, in order; per supernode its thread or -1.
+  std::vector<std::pair<int, int>> ranges_[2];
+  std::vector<int> serial_, owner_;
+  void splitForSolves();
+  void forward(int s, int me, double* y, double* delta, std::vector<double>& w) const;
+  void backward(int s, double* y, std::vector<double>& w) const;
+  std::vector<int> diagonal_;   // per step: E's value index of the vertex's (2v, 2v) entry
+  std::size_t maxFront_ = 0;    // the largest front, rows squared
+  std::size_t maxDiagonal_ = 0; // the largest diagonal block's complex form, (2n)^2
   HugeBuffer<cd> L_;
   // Scratch of factorize(), kept between calls.
   HugeBuffer<cd> frontA_, frontB_, gram_, stack_, diagonalWork_;

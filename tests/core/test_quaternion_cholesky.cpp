@@ -140,6 +140,23 @@ TEST(QuaternionCholesky, StoresHalfOfWhatCholmodStoresAndRefactorsInPlace) {
   EXPECT_LT((q.solve(b) - 0.5 * x).norm() / x.norm(), 1e-10);
 }
 
+TEST(QuaternionCholesky, TwoThreadSolvesMatchTheSerialOnes) {
+  const Problem p = painted(32); // 6,146 vertices
+  const std::vector<int> order = nestedDissection(p.mesh);
+  QuaternionCholesky serial, split;
+  split.setParallelSolvesFrom(0);
+  ASSERT_TRUE(serial.analyze(p.E, order) && split.analyze(p.E, order));
+  EXPECT_EQ(serial.solveThreads(), 1);
+  EXPECT_EQ(split.solveThreads(), 2);
+  ASSERT_TRUE(serial.factorize(p.E, 0.0) && split.factorize(p.E, 0.0));
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const Eigen::VectorXcd b = randomVector(p.E.rows(), seed);
+    const Eigen::VectorXcd x = serial.solve(b), y = split.solve(b);
+    EXPECT_LT((x - y).norm() / x.norm(), 1e-13);
+    EXPECT_LT(residual(p.E, 0.0, y, b), 1e-10);
+  }
+}
+
 TEST(QuaternionCholesky, RefusesAnIndefiniteMatrixAndBadInput) {
   const Problem p = painted(8);
   const int nV = p.mesh.nVertices();
