@@ -8,6 +8,7 @@
 #include "spin/geometry.h"
 #include "spin/primitives.h"
 #include "spin/tri_mesh.h"
+#include "test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -50,12 +51,7 @@ Problem painted(int N, bool open = false) {
     F = G;
   }
   EXPECT_TRUE(buildTriMesh(V, F, s.mesh).ok());
-  Eigen::VectorXd rho(s.mesh.nFaces());
-  for (int f = 0; f < s.mesh.nFaces(); ++f) {
-    const Eigen::Vector3d p = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0;
-    rho[f] = 3.0 * std::exp(-(p - Eigen::Vector3d(0, 0, 1)).squaredNorm() / 0.3) -
-             2.0 * std::exp(-(p - Eigen::Vector3d(1, 0, 0)).squaredNorm() / 0.2);
-  }
+  const Eigen::VectorXd rho = test::twoBumpRho(s.mesh);
   DiracAssembler assembler(s.mesh);
   s.E = assembler.pattern();
   Eigen::VectorXd scale = vertexAreas(V, F).cwiseSqrt().cwiseInverse();

@@ -92,6 +92,18 @@ inline Eigen::VectorXd bumpRho(const TriMesh& mesh, const Eigen::Vector3d& cente
   return rho;
 }
 
+/// Two smooth bumps of rho, one up at +z and one down at +x (the benchmarks' paintedRho): what a user paints.
+inline Eigen::VectorXd twoBumpRho(const TriMesh& mesh) {
+  Eigen::VectorXd rho(mesh.nFaces());
+  for (int f = 0; f < mesh.nFaces(); ++f) {
+    const Eigen::Vector3d p =
+        ((mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))) / 3.0).transpose();
+    rho[f] = 3.0 * std::exp(-(p - Eigen::Vector3d(0, 0, 1)).squaredNorm() / 0.3) -
+             2.0 * std::exp(-(p - Eigen::Vector3d(1, 0, 0)).squaredNorm() / 0.2);
+  }
+  return rho;
+}
+
 inline std::string tmpDir(const std::string& name) {
   const std::string dir = std::string(SPIN_TEST_TMP_DIR) + "/" + name;
   std::filesystem::remove_all(dir);
