@@ -84,6 +84,7 @@ add_library(spin_core STATIC
   core/src/boundary_schur.cpp
   core/src/cholmod_threads.cpp
   core/src/quaternion_cholesky.cpp
+  core/src/huge_buffer.cpp
   core/src/demo_assets.cpp
 )
 add_library(spin::core ALIAS spin_core)

@@ -15,6 +15,10 @@
 
 namespace spin::solver_detail {
 
+// Large blocks (>= 8 MB) are mapped whole and advised; small ones come from operator new.
+void* hugeBufferAllocate(std::size_t bytes, bool& mapped);
+void hugeBufferDeallocate(void* p, std::size_t bytes, bool mapped);
+
 template <typename T>
 class HugeBuffer {
   static_assert(std::is_trivially_copyable<T>::value, "HugeBuffer holds plain values");
@@ -24,7 +28,7 @@ public:
   /// n values, all bits zero, touched (faulted in) once here. Throws std::bad_alloc.
   explicit HugeBuffer(std::size_t n) : size_(n) {
     if (n == 0) return;
-    data_ = static_cast<T*>(allocate(n * sizeof(T), mapped_));
+    data_ = static_cast<T*>(hugeBufferAllocate(n * sizeof(T), mapped_));
     std::memset(static_cast<void*>(data_), 0, n * sizeof(T));
   }
   ~HugeBuffer() { release(); }
@@ -44,10 +48,8 @@ public:
   std::size_t size() const { return size_; }
 
 private:
-  static void* allocate(std::size_t bytes, bool& mapped);
-  static void deallocate(void* p, std::size_t bytes, bool mapped);
   void release() {
-    if (data_) deallocate(data_, size_ * sizeof(T), mapped_);
+    if (data_) hugeBufferDeallocate(data_, size_ * sizeof(T), mapped_);
     data_ = nullptr;
     size_ = 0;
   }
@@ -60,18 +62,5 @@ private:
   std::size_t size_ = 0;
   bool mapped_ = false;
 };
-
-// Large blocks (>= 8 MB) are mapped whole and advised; small ones come from operator new.
-void* hugeBufferAllocate(std::size_t bytes, bool& mapped);
-void hugeBufferDeallocate(void* p, std::size_t bytes, bool mapped);
-
-template <typename T>
-void* HugeBuffer<T>::allocate(std::size_t bytes, bool& mapped) {
-  return hugeBufferAllocate(bytes, mapped);
-}
-template <typename T>
-void HugeBuffer<T>::deallocate(void* p, std::size_t bytes, bool mapped) {
-  hugeBufferDeallocate(p, bytes, mapped);
-}
 
 } // namespace spin::solver_detail

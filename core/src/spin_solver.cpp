@@ -50,7 +50,6 @@ bool parsePlacement(const std::string& name, Placement& out) {
 }
 
 Status SpinSolver::Internals::factorize(EigenVariant variant) {
-  limitCholmodOpenMPThreads();
   // Try without shift first (SpinXForm's exact matrix); a singular E (rho = 0 on a closed surface: constants in
   // the kernel) fails or loses accuracy, so retry with a tiny diagonal shift that keeps the eigenvectors.
   const double scale = meanDiagonal(E);

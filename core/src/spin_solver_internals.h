@@ -192,8 +192,8 @@ inline EigenRun lanczosSmallest(const Apply& applyInverse, const ComplexMatrix& 
   return run;
 }
 
-// CHOLMOD's supernodal factor with access to its storage, so set-up can allocate and touch it once per mesh
-// (on this machine the first-touch page faults of L made the first numeric factorisation ~2x slower).
+// CHOLMOD's supernodal factor (the Laplacian's, the boundary's) with nested dissection, analysis in a given
+// order and access to its ordering and storage.
 template <typename Matrix, int UpLo>
 class SupernodalFactor : public Eigen::CholmodSupernodalLLT<Matrix, UpLo> {
 public:
@@ -234,20 +234,9 @@ public:
     const int* p = static_cast<const int*>(L->Perm);
     return std::vector<int>(p, p + L->n);
   }
-  // Entries of the factor L as analysed (complex entries count once).
-  double factorEntries() { return this->m_cholmodFactor ? this->cholmod().lnz : 0.0; }
   // Complex (or real) entries L's supernodal storage holds: every supernode's columns as full rectangles.
   double storedEntries() const {
     return this->m_cholmodFactor ? static_cast<double>(this->m_cholmodFactor->xsize) : 0.0;
-  }
-  // Turns the symbolic factor into numeric supernodal storage and writes zeros into it.
-  bool allocateNumeric(int xtype) {
-    cholmod_factor* L = this->m_cholmodFactor;
-    if (!L) return false;
-    if (!cholmod_change_factor(xtype, 1, 1, 1, 1, L, &this->cholmod())) return false;
-    const size_t doubles = L->xsize * (xtype == CHOLMOD_COMPLEX ? 2 : 1);
-    std::fill(static_cast<double*>(L->x), static_cast<double*>(L->x) + doubles, 0.0);
-    return true;
   }
 };
 
