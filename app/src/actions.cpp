@@ -1,9 +1,5 @@
 #include "actions.h"
 
-#include "keymap.h"
-
-#include <imgui.h>
-
 namespace spin::app {
 
 bool ActionTable::enabled(Action action) const {
@@ -27,13 +23,6 @@ const std::string& ActionTable::unavailable(Action action) const {
   static const std::string none;
   const auto it = specs_.find(action);
   return it == specs_.end() ? none : it->second.unavailable;
-}
-
-bool ActionTable::menuItem(Action action) const {
-  const std::string shortcut = shortcutOf(action);
-  if (!ImGui::MenuItem(label(action).c_str(), shortcut.empty() ? nullptr : shortcut.c_str(), false, enabled(action)))
-    return false;
-  return run(action);
 }
 
 } // namespace spin::app

@@ -1,7 +1,8 @@
 #pragma once
 // Actions: what menus, keys, scripts and buttons can ask the editor to do, each with a label, a test of whether
 // it is available now and what it does (Blender's operators, without the machinery). The keymap (keymap.h)
-// binds keys to them; menus draw them with their shortcut and grey them out when they are not available.
+// binds keys to them; menus draw them with their shortcut and grey them out when they are not available
+// (menuItem in keymap.h, which knows both).
 
 #include <functional>
 #include <map>
@@ -59,9 +60,6 @@ public:
   const std::string& label(Action action) const;
   /// What to say when the action was asked for while not enabled ("" for nothing).
   const std::string& unavailable(Action action) const;
-  /// An ImGui menu item for the action (its label, its shortcut from the keymap, greyed out when not enabled);
-  /// runs it when clicked. @return whether it ran
-  bool menuItem(Action action) const;
 
 private:
   std::map<Action, ActionSpec> specs_;

@@ -2,6 +2,7 @@
 // that holds every tool's panel, and the file dialogs of the File menu.
 
 #include "editor.h"
+#include "keymap.h"
 
 #include "panels/panels.h"
 #include "tools/display_panel.h"
@@ -110,7 +111,7 @@ void Editor::drawToolsPanel() {
 void Editor::drawMenuBar() {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
-    actions_.menuItem(Action::OpenMeshDialog);
+    menuItem(actions_, Action::OpenMeshDialog);
     if (ImGui::BeginMenu("Open Recent", !recent_.paths().empty())) {
       std::string chosen;
       for (const std::string& p : recent_.paths())
@@ -121,10 +122,10 @@ void Editor::drawMenuBar() {
       if (!chosen.empty()) requestOpen(chosen);
     }
     if (!demoMesh_.empty() && ImGui::MenuItem("Open demo")) openDemo();
-    actions_.menuItem(Action::OpenRhoDialog);
+    menuItem(actions_, Action::OpenRhoDialog);
     ImGui::Separator();
-    actions_.menuItem(Action::SaveSession);
-    actions_.menuItem(Action::SaveSessionAs);
+    menuItem(actions_, Action::SaveSession);
+    menuItem(actions_, Action::SaveSessionAs);
     if (!session_.offeredRecovery().empty() && !session_.recoveryOffered()) { // "Later" was chosen
       if (ImGui::MenuItem("Recover autosaved work")) session_.confirmThen([this] { shownToUser(session_.recover()); });
       if (ImGui::MenuItem("Discard autosaved work")) session_.discardRecovery();
@@ -135,15 +136,15 @@ void Editor::drawMenuBar() {
     if (ImGui::MenuItem("Export ρ image...", nullptr, false, doc_.loaded() && doc_.mesh->hasUV))
       rhoSource_->openExportImageDialog();
     for (const std::unique_ptr<Tool>& t : tools_) t->drawMenuItems("File");
-    actions_.menuItem(Action::ExportDialog);
-    actions_.menuItem(Action::ScreenshotDialog);
+    menuItem(actions_, Action::ExportDialog);
+    menuItem(actions_, Action::ScreenshotDialog);
     ImGui::Separator();
-    actions_.menuItem(Action::Quit);
+    menuItem(actions_, Action::Quit);
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Edit")) {
-    actions_.menuItem(Action::Undo);
-    actions_.menuItem(Action::Redo);
+    menuItem(actions_, Action::Undo);
+    menuItem(actions_, Action::Redo);
     ImGui::Separator();
     ImGui::MenuItem("Preferences...", nullptr, &showPreferences_);
     ImGui::EndMenu();
@@ -166,7 +167,7 @@ void Editor::drawMenuBar() {
         viewport_.surfaceMode = static_cast<SurfaceMode>(i);
     ImGui::Separator();
     ImGui::MenuItem("Orthographic", "5", &viewport_.camera.orthographic);
-    actions_.menuItem(Action::FrameAll);
+    menuItem(actions_, Action::FrameAll);
     ImGui::Separator();
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("UV scale", &draw.uvScale, 1.0f, 64.0f, "%.1f", ImGuiSliderFlags_Logarithmic);

@@ -1,5 +1,6 @@
 #include "keymap.h"
 
+#include <imgui.h>
 #include <string>
 
 #define GLFW_INCLUDE_NONE
@@ -126,6 +127,14 @@ const std::vector<HelpRow>& mouseHelp() {
                                                               {"Ctrl + middle drag", "zoom (up: closer)"},
                                                               {"Left drag", "orbit (with the brush on: paint)"}});
   return current == KeymapPreset::Blender ? blender : spinpaint;
+}
+
+bool menuItem(const ActionTable& actions, Action action) {
+  const std::string shortcut = shortcutOf(action);
+  if (!ImGui::MenuItem(actions.label(action).c_str(), shortcut.empty() ? nullptr : shortcut.c_str(), false,
+                       actions.enabled(action)))
+    return false;
+  return actions.run(action);
 }
 
 } // namespace spin::app

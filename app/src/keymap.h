@@ -36,6 +36,9 @@ const std::vector<KeyBinding>& keymap();
 std::optional<Action> actionForKey(int key, int mods);
 /// The keys of an action's bindings, joined ("Ctrl+Y, Ctrl+Shift+Z"); "" when unbound.
 std::string shortcutOf(Action action);
+/// An ImGui menu item for an action of `actions` (its label, its shortcut from the keymap, greyed out when not
+/// enabled); runs it when clicked. @return whether it ran
+bool menuItem(const ActionTable& actions, Action action);
 
 /// Mouse and drop rows of the Help window for the current preset: {keys, what}.
 struct HelpRow {

@@ -1,5 +1,7 @@
 #include "boundary_schur.h"
-#include "spin_solver_internals.h"
+
+#include "factorization_count.h"
+#include "spin/cholmod_threads.h"
 
 #include <Eigen/CholmodSupport>
 #include <algorithm>

@@ -5,8 +5,6 @@
 
 #include "obj_scan.h"
 
-#include "spin/obj_io.h"
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>

@@ -12,6 +12,10 @@
 
 namespace spin::objscan {
 
+/// The largest coordinate (v, vt) an OBJ may have: squares of lengths stay finite in double precision and
+/// positions fit a float for drawing. Beyond it the file is refused at load with the line (the pre-scan checks).
+constexpr double kMaxObjCoordinate = 1e30;
+
 enum : unsigned char { kHasVT = 1, kHasVN = 2 };
 
 struct ScanFace {

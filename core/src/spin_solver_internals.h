@@ -10,6 +10,7 @@
 #include "spin/quaternion.h"
 
 #include "boundary_schur.h"
+#include "factorization_count.h"
 #include "quaternion_cholesky.h"
 
 #include <Eigen/CholmodSupport>
@@ -23,9 +24,6 @@
 #include <vector>
 
 namespace spin {
-
-/// Counts one numeric factorisation (factorizationCount()).
-void countFactorization();
 namespace solver_detail {
 
 class Stopwatch {

@@ -13,10 +13,6 @@
 
 namespace spin {
 
-/// The largest coordinate (v, vt) an OBJ may have: squares of lengths stay finite in double precision and
-/// positions fit a float for drawing. Beyond it the file is refused at load with the line.
-constexpr double kMaxObjCoordinate = 1e30;
-
 /// Everything SpinPaint keeps of an OBJ file. Indices are 0-based; -1 means "absent".
 struct ObjModel {
   std::string sourcePath; // the file it was read from; empty for generated models
