@@ -59,6 +59,7 @@ add_library(spin_core STATIC
   core/src/obj_io.cpp
   core/src/obj_scan.cpp
   core/src/obj_write.cpp
+  core/src/obj_model.cpp
   core/src/tri_mesh.cpp
   core/src/polygon_triangulation.cpp
   core/src/memory.cpp
@@ -84,6 +85,7 @@ add_library(spin_core STATIC
   core/src/willmore.cpp
   core/src/brush.cpp
   core/src/bvh.cpp
+  core/src/raycast.cpp
   core/src/tangent_file.cpp
   core/src/boundary_edit.cpp
   core/src/boundary_schur.cpp

@@ -35,11 +35,6 @@ namespace fs = std::filesystem;
 using namespace objfiles;
 using namespace objscan;
 
-bool ObjModel::hasTexcoords() const {
-  if (cornerVT.empty()) return false;
-  return std::all_of(cornerVT.begin(), cornerVT.end(), [](int i) { return i >= 0; });
-}
-
 namespace {
 
 // tinyobj's material libraries, read through readWholeFile (a regular file of bounded size: never a FIFO or
@@ -297,6 +292,16 @@ Status readObj(const std::string& path, ObjModel& out) {
   } catch (const std::exception& e) {
     return Status::invalid(path + ": " + e.what());
   }
+}
+
+Status loadMesh(const std::string& path, ObjModel& model, TriMesh& mesh) {
+  ObjModel m;
+  if (Status st = readObj(path, m); !st.ok()) return st;
+  TriMesh t;
+  if (Status st = buildTriMesh(m, t); !st.ok()) return st;
+  model = std::move(m);
+  mesh = std::move(t);
+  return Status::success();
 }
 
 } // namespace spin

@@ -481,14 +481,4 @@ Status buildTriMeshReporting(const ObjModel& model, TriMesh& out) {
   return buildModel(model, out, &report);
 }
 
-Status loadMesh(const std::string& path, ObjModel& model, TriMesh& mesh) {
-  ObjModel m;
-  if (Status st = readObj(path, m); !st.ok()) return st;
-  TriMesh t;
-  if (Status st = buildTriMesh(m, t); !st.ok()) return st;
-  model = std::move(m);
-  mesh = std::move(t);
-  return Status::success();
-}
-
 } // namespace spin

@@ -1,13 +1,13 @@
 #pragma once
 // A bounding volume hierarchy over the triangles of a mesh for ray casts (the brush picks the surface under the
-// cursor every frame; at a million faces the O(F) cast of brush.h takes tens of milliseconds).
+// cursor every frame; at a million faces the O(F) cast of raycast.h takes tens of milliseconds).
 //
 // Built once per connectivity (median split of face centroids on the longest axis, leaves of up to 4
 // triangles); refit() updates the boxes for new positions of the same mesh in O(F) (the deformed surface after
 // every solve), without rebuilding. Queries give exactly the hit of spin::raycast (same triangle test, same
 // nearest-front-face rule).
 
-#include "spin/brush.h"
+#include "spin/raycast.h"
 
 #include <Eigen/Core>
 #include <vector>

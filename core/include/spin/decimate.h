@@ -13,7 +13,7 @@
 // Boundary vertices stay (the boundary keeps its shape); the result has at least targetFaces faces where
 // collapses can get there, more where none is allowed any longer.
 
-#include "spin/spin_solver.h"
+#include "spin/cancel.h"
 #include "spin/status.h"
 #include "spin/tri_mesh.h"
 

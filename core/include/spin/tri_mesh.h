@@ -3,7 +3,7 @@
 // built. Polygons of the file are split into triangles (PolygonTriangulator); the maps back to the file are kept.
 
 #include "spin/mesh_problems.h"
-#include "spin/obj_io.h"
+#include "spin/obj_model.h"
 #include "spin/status.h"
 
 #include <Eigen/Core>
@@ -70,8 +70,5 @@ Status buildTriMeshReporting(const ObjModel& model, TriMesh& out);
 
 /// Builds a mesh straight from arrays (generated meshes, tests): same checks as buildTriMesh.
 Status buildTriMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, TriMesh& out);
-
-/// Convenience: readObj + buildTriMesh.
-Status loadMesh(const std::string& path, ObjModel& model, TriMesh& mesh);
 
 } // namespace spin
