@@ -75,6 +75,7 @@ add_library(spin_core STATIC
   core/src/decimate.cpp
   core/src/stand_in.cpp
   core/src/ordering_cache.cpp
+  core/src/image.cpp
   core/src/rho_source.cpp
   core/src/primitives.cpp
   core/src/solver_worker.cpp

@@ -3,8 +3,8 @@
 #include "cli.h"
 
 #include "spin/demo_assets.h"
+#include "spin/image.h"
 #include "spin/primitives.h"
-#include "spin/rho_source.h"
 
 #include <iostream>
 

@@ -3,6 +3,7 @@
 #include "file_dialog.h"
 
 #include "spin/geometry.h"
+#include "spin/rho_source.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -1,9 +1,9 @@
 // Writing OBJ files (atomically, normals recomputed, mtllib relative to the output) and making an export
 // self-contained (its material libraries and their images copied beside it).
 
+#include "spin/image.h"
 #include "spin/obj_io.h"
 #include "spin/polygon_triangulation.h"
-#include "spin/rho_source.h"
 
 #include "obj_io_files.h"
 #include "spin/atomic_write.h"

@@ -2,7 +2,7 @@
 
 #include "renderer_internals.h"
 
-#include "spin/rho_source.h"
+#include "spin/image.h"
 
 #include "embedded_shaders.h"
 #include "spin/atomic_write.h"

@@ -3,7 +3,7 @@
 
 #include "renderer_internals.h"
 
-#include "spin/rho_source.h"
+#include "spin/image.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -3,7 +3,7 @@
 // next write of the same file; a PNG is written with every write checked (stbi_write_png ignored them).
 
 #include "spin/atomic_write.h"
-#include "spin/rho_source.h"
+#include "spin/image.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -6,6 +6,7 @@
 #include "ui_test_util.h"
 
 #include "spin/rho_filters.h"
+#include "spin/rho_source.h"
 
 #include <sstream>
 

@@ -2,8 +2,8 @@
 // change as they should. Skipped (with a message) where xvfb-run is missing.
 
 #include "spin/demo_assets.h"
+#include "spin/image.h"
 #include "spin/obj_io.h"
-#include "spin/rho_source.h"
 #include "window_test_util.h"
 
 #include <Eigen/Geometry>

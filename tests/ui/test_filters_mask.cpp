@@ -8,6 +8,7 @@
 
 #include "spin/geometry.h"
 #include "spin/rho_filters.h"
+#include "spin/rho_source.h"
 
 namespace spin::app {
 namespace {

@@ -5,9 +5,9 @@
 #include "editor.h"
 #include "script.h"
 
+#include "spin/image.h"
 #include "spin/obj_io.h"
 #include "spin/primitives.h"
-#include "spin/rho_source.h"
 
 #include <gtest/gtest.h>
 #include <imgui.h>

@@ -3,6 +3,7 @@
 #include "../ui_widgets.h"
 
 #include "spin/rho_filters.h"
+#include "spin/rho_source.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>

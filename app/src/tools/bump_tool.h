@@ -6,7 +6,7 @@
 
 #include "../tool.h"
 
-#include "spin/rho_source.h"
+#include "spin/image.h"
 
 namespace spin::app {
 

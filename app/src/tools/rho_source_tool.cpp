@@ -3,6 +3,8 @@
 #include "../actions.h"
 #include "../ui_widgets.h"
 
+#include "spin/rho_source.h"
+
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
