@@ -51,66 +51,8 @@ function(spin_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
 endfunction()
 
-# === core: numerics, mesh, I/O, solver thread. No GL, GLM, GLFW or ImGui.
-add_library(spin_core STATIC
-  core/src/status.cpp
-  core/src/atomic_write.cpp
-  core/src/file_read.cpp
-  core/src/obj_io.cpp
-  core/src/obj_scan.cpp
-  core/src/obj_write.cpp
-  core/src/obj_model.cpp
-  core/src/tri_mesh.cpp
-  core/src/polygon_triangulation.cpp
-  core/src/memory.cpp
-  core/src/geometry.cpp
-  core/src/mesh_problems.cpp
-  core/src/mesh_repair.cpp
-  core/src/dirac.cpp
-  core/src/spin_solver.cpp
-  core/src/spin_solver_boundary.cpp
-  core/src/spin_solver_parts.cpp
-  core/src/spin_solver_kernel.cpp
-  core/src/proxy_preview.cpp
-  core/src/decimate.cpp
-  core/src/stand_in.cpp
-  core/src/ordering_cache.cpp
-  core/src/image.cpp
-  core/src/rho_source.cpp
-  core/src/primitives.cpp
-  core/src/solver_worker.cpp
-  core/src/task_worker.cpp
-  core/src/rho_filters.cpp
-  core/src/dirac_spectrum.cpp
-  core/src/projection.cpp
-  core/src/willmore.cpp
-  core/src/brush.cpp
-  core/src/bvh.cpp
-  core/src/raycast.cpp
-  core/src/tangent_file.cpp
-  core/src/boundary_edit.cpp
-  core/src/boundary_schur.cpp
-  core/src/cholmod_threads.cpp
-  core/src/quaternion_cholesky.cpp
-  core/src/huge_buffer.cpp
-  core/src/demo_assets.cpp
-)
-add_library(spin::core ALIAS spin_core)
-add_library(SpinPaint::core ALIAS spin_core) # the installed package's name, the same in the build tree
-set_target_properties(spin_core PROPERTIES EXPORT_NAME core OUTPUT_NAME spinpaint_core)
-configure_file(core/include/spin/version.h.in ${CMAKE_BINARY_DIR}/generated/include/spin/version.h @ONLY)
-target_include_directories(spin_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core/include>
-                                            $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated/include>
-                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(spin_core PUBLIC cxx_std_17)
-# Header-only private dependencies stay out of the installed link interface; the libraries a static core needs
-# at link time are found again by SpinPaintConfig.cmake.
-target_link_libraries(spin_core
-  PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY}
-          LAPACK::LAPACK BLAS::BLAS PNG::PNG $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
-target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-spin_warnings(spin_core)
+# === core: numerics, meshes, files, the solver and its threads, in modules (core/CMakeLists.txt).
+add_subdirectory(core)
 
 # === render: OpenGL 3.3 core drawing into the current context. No GLFW, ImGui or OSMesa.
 if(SPIN_BUILD_GUI)
@@ -252,10 +194,9 @@ if(SPIN_BUILD_GUI)
   install(FILES assets/desktop/spinpaint.png DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/256x256/apps)
 endif()
 install(DIRECTORY assets/demo DESTINATION ${CMAKE_INSTALL_DATADIR}/spinpaint)
-install(TARGETS spin_core spin_cholmod EXPORT SpinPaintTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The core's modules and their headers are installed by core/CMakeLists.txt.
+install(TARGETS spin_cholmod EXPORT SpinPaintTargets)
 set_target_properties(spin_cholmod PROPERTIES EXPORT_NAME cholmod)
-install(DIRECTORY core/include/spin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
-install(FILES ${CMAKE_BINARY_DIR}/generated/include/spin/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/spin)
 set(SPIN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/SpinPaint)
 install(EXPORT SpinPaintTargets NAMESPACE SpinPaint:: DESTINATION ${SPIN_CMAKE_DIR})
 include(CMakePackageConfigHelpers)

@@ -3,10 +3,10 @@
 // loading of a mesh and its rho. One file per command (cmd_*.cpp); main.cpp holds the command table.
 // Exit codes: 0 ok, 2 usage, 3 bad input, 4 solve failed, 5 output could not be written.
 
+#include "spin/base/status.h"
 #include "spin/mesh_repair.h"
 #include "spin/obj_io.h"
 #include "spin/spin_solver.h"
-#include "spin/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

@@ -1,7 +1,7 @@
 // spinpaint-cli flow: the conformal Willmore flow rho(t) = -t H (Sec. 7.3), one OBJ per step
 
 #include "cli.h"
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 
 #include "spin/spin_solver.h"
 #include "spin/willmore.h"

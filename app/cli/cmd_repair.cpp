@@ -3,7 +3,7 @@
 
 #include "cli.h"
 
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 
 #include <cstdio>
 #include <iostream>

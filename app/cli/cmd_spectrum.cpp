@@ -2,7 +2,7 @@
 // 9)
 
 #include "cli.h"
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 
 #include "spin/dirac_spectrum.h"
 #include "spin/spin_solver.h"

@@ -8,7 +8,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 #include "spin/dirac_spectrum.h"
 #include "spin/primitives.h"
 #include "spin/spin_solver.h"

@@ -6,7 +6,7 @@
 #include "cli.h"
 #include "huge_page_heap.h"
 
-#include "spin/version.h"
+#include "spin/base/version.h"
 
 #include <iostream>
 #include <new>

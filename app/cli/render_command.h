@@ -1,8 +1,8 @@
 #pragma once
 // The GL side of `spinpaint-cli render`: an OSMesa context, the renderer, one picture written as PNG.
 
+#include "spin/base/status.h"
 #include "spin/render/renderer.h"
-#include "spin/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

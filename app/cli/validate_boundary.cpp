@@ -6,7 +6,7 @@
 
 #include "cli.h"
 
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 #include "spin/boundary_edit.h"
 #include "spin/geometry.h"
 #include "spin/primitives.h"

@@ -7,6 +7,7 @@
 // uploads what changed before it draws. An edit that the user can undo starts with beginEdit(), which saves
 // the state before it in the history.
 
+#include "spin/base/status.h"
 #include "spin/boundary_edit.h"
 #include "spin/brush.h"
 #include "spin/bvh.h"
@@ -14,7 +15,6 @@
 #include "spin/mesh_repair.h"
 #include "spin/obj_io.h"
 #include "spin/spin_solver.h"
-#include "spin/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

@@ -15,7 +15,7 @@
 #include "tools/spectrum_tool.h"
 #include "ui_widgets.h"
 
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 
 #include <imgui.h>
 

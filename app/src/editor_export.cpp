@@ -5,7 +5,7 @@
 
 #include "ui_widgets.h"
 
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 
 #include <filesystem>
 #include <memory>

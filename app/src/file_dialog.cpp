@@ -1,7 +1,7 @@
 #include "file_dialog.h"
 
-#include "spin/atomic_write.h"
-#include "spin/file_read.h"
+#include "spin/base/atomic_write.h"
+#include "spin/base/file_read.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>

@@ -3,7 +3,7 @@
 // The browser's state and its directory listing work without ImGui, so they can be tested headless; only
 // FileDialog::draw() issues ImGui calls.
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <cstdint>
 #include <functional>

@@ -8,10 +8,10 @@
 #include "huge_page_heap.h"
 #include "script.h"
 
+#include "spin/base/version.h"
 #include "spin/ordering_cache.h"
 #include "spin/render/renderer.h"
 #include "spin/spin_solver.h"
-#include "spin/version.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>

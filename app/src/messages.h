@@ -3,7 +3,7 @@
 // A message repeated in a row is counted, not stored again. A failed open is also an alert: a modal that shows
 // its text until the user dismisses it.
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <string>
 #include <vector>

@@ -1,7 +1,7 @@
 #include "preferences.h"
 
-#include "spin/atomic_write.h"
-#include "spin/file_read.h"
+#include "spin/base/atomic_write.h"
+#include "spin/base/file_read.h"
 
 #include <nlohmann/json.hpp>
 

@@ -4,7 +4,7 @@
 
 #include "keymap.h"
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <string>
 

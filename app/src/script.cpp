@@ -1,6 +1,6 @@
 #include "script.h"
 
-#include "spin/file_read.h"
+#include "spin/base/file_read.h"
 
 #include <cmath>
 #include <filesystem>

@@ -8,7 +8,7 @@
 // The table is filled by the editor and by each tool (Tool::addScriptCommands); `expect` reads quantities that
 // they register. docs/scripting.md lists the commands.
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <Eigen/Core>
 #include <chrono>

@@ -3,8 +3,8 @@
 #include "file_dialog.h"
 #include "tools/solver_panel.h"
 
-#include "spin/atomic_write.h"
-#include "spin/file_read.h"
+#include "spin/base/atomic_write.h"
+#include "spin/base/file_read.h"
 
 #include <nlohmann/json.hpp>
 

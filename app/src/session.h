@@ -12,12 +12,12 @@
 // Writing is atomic (temporary file, then rename). Reading validates every field before anything is used: a
 // malformed or hostile file gets a message naming the file and the field, never a partial session.
 
+#include "spin/base/status.h"
 #include "spin/brush.h"
 #include "spin/mesh_repair.h"
 #include "spin/render/camera.h"
 #include "spin/render/renderer.h"
 #include "spin/spin_solver.h"
-#include "spin/status.h"
 
 #include <Eigen/Core>
 #include <optional>

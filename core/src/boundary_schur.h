@@ -12,7 +12,7 @@
 // dissection order, the boundary's last), Z once per factorisation, and per set of targets S and its dense
 // Cholesky. A solve with Ered is one forward and one backward substitution with L and dense products with L22.
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

@@ -1,6 +1,6 @@
 #include "spin/demo_assets.h"
 
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 #include "spin/primitives.h"
 
 #include <array>

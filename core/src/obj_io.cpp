@@ -4,7 +4,7 @@
 
 #include "spin/obj_io.h"
 
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 
 #include <tiny_obj_loader.h>
 

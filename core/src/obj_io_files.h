@@ -1,7 +1,7 @@
 #pragma once
 // File helpers shared by the OBJ reader (obj_io.cpp) and writer (obj_write.cpp). Not a public header.
 
-#include "spin/file_read.h"
+#include "spin/base/file_read.h"
 
 #include <cerrno>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #pragma once
 // The OBJ reader's pre-scan and its checks (obj_scan.cpp), for obj_io.cpp. Not a public header.
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <Eigen/Core>
 #include <filesystem>

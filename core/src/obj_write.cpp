@@ -6,7 +6,7 @@
 #include "spin/polygon_triangulation.h"
 
 #include "obj_io_files.h"
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 
 #include <algorithm>
 #include <cerrno>

@@ -3,8 +3,8 @@
 
 #include "spin/ordering_cache.h"
 
-#include "spin/atomic_write.h"
-#include "spin/file_read.h"
+#include "spin/base/atomic_write.h"
+#include "spin/base/file_read.h"
 
 #include <algorithm>
 #include <cstdio>

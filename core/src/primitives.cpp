@@ -1,6 +1,6 @@
 #include "spin/primitives.h"
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <algorithm>
 #include <array>

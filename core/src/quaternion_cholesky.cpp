@@ -1,7 +1,7 @@
 #include "quaternion_cholesky.h"
 
-#include "spin/file_read.h"
-#include "spin/memory.h"
+#include "spin/base/file_read.h"
+#include "spin/base/memory.h"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -5,7 +5,7 @@
 #include "spin/image.h"
 
 #include "embedded_shaders.h"
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 #include "spin/geometry.h"
 
 #include <GL/gl.h>

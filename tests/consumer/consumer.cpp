@@ -1,10 +1,10 @@
 // Uses only the installed headers and SpinPaint::core: a bump painted on an icosahedral sphere, solved, and the
 // geometric facts that must hold checked. Exits 0 when they do, 1 with the reason otherwise.
 
+#include <spin/base/version.h>
 #include <spin/primitives.h>
 #include <spin/spin_solver.h>
 #include <spin/tri_mesh.h>
-#include <spin/version.h>
 
 #include <cmath>
 #include <cstdio>

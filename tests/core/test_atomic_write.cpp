@@ -2,7 +2,7 @@
 // its cause, leaves the file as it was and no temporary file; a killed writer's temporary file is removed by the
 // next write of the same file; a PNG is written with every write checked (stbi_write_png ignored them).
 
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 #include "spin/image.h"
 #include "test_util.h"
 

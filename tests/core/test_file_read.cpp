@@ -1,7 +1,7 @@
 // Every input file of the core goes through readFileBounded (or openFileBounded): a FIFO with no writer, a
 // device, a folder and a missing path each give a message naming the path, at once, and a size limit is kept.
 
-#include "spin/file_read.h"
+#include "spin/base/file_read.h"
 #include "spin/obj_io.h"
 #include "spin/ordering_cache.h"
 #include "spin/rho_source.h"

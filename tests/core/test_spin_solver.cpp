@@ -2,9 +2,9 @@
 // tolerance, Lanczos agrees with a dense eigensolver, warm starts and previews behave, cancellation works, and
 // the result converges to a conformal map under refinement (Sec. 6.3, Figure 12).
 
+#include "spin/base/memory.h"
 #include "spin/dirac.h"
 #include "spin/geometry.h"
-#include "spin/memory.h"
 #include "spin/spin_solver.h"
 #include "test_util.h"
 

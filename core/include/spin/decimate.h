@@ -13,8 +13,8 @@
 // Boundary vertices stay (the boundary keeps its shape); the result has at least targetFaces faces where
 // collapses can get there, more where none is allowed any longer.
 
-#include "spin/cancel.h"
-#include "spin/status.h"
+#include "spin/base/cancel.h"
+#include "spin/base/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

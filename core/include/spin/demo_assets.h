@@ -3,8 +3,8 @@
 // textured cube sphere with conformal texture coordinates (a stereographic atlas), its graticule texture and a
 // rho image of raised and lowered bumps, both painted on the sphere through the same atlas.
 
+#include "spin/base/status.h"
 #include "spin/image.h"
-#include "spin/status.h"
 
 #include <string>
 

@@ -7,8 +7,8 @@
 // largest |theta| = 1/|gamma| of (D*D)^{-1} B*D. Every quaternionic eigenvalue is 4 real ones (lambda q is an
 // eigenvector for every quaternion q); the block size covers the exact degeneracies a symmetric mesh keeps.
 
-#include "spin/cancel.h"
-#include "spin/status.h"
+#include "spin/base/cancel.h"
+#include "spin/base/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

@@ -3,7 +3,7 @@
 // decoded (a texture, a rho image), and PNG writing (rho images, screenshots and the renderer's pictures).
 // stb_image decodes; libpng writes 16 bits, stb_image_write 8.
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <cstdint>
 #include <cstdio>

@@ -16,8 +16,8 @@
 //   5. non-manifold vertices: every fan of faces around a vertex but the first gets its own copy of the vertex;
 //   6. parts (optional): only the largest, or none below minPartFaces triangles.
 
+#include "spin/base/status.h"
 #include "spin/obj_io.h"
-#include "spin/status.h"
 
 #include <string>
 #include <vector>

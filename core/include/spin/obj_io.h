@@ -3,8 +3,8 @@
 // which keeps the file's own structure (polygons, per-corner texture coordinates, materials) so that a deformed
 // mesh can be written back with the same vertex order, UVs, face indices and materials.
 
+#include "spin/base/status.h"
 #include "spin/obj_model.h"
-#include "spin/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

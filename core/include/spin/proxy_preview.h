@@ -21,9 +21,9 @@
 // The converged fine solve still follows when the stroke ends. Its distance to the converged surface and its
 // cost: docs/performance.md, "The multiresolution preview".
 
+#include "spin/base/status.h"
 #include "spin/spin_solver.h"
 #include "spin/stand_in.h"
-#include "spin/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

@@ -8,7 +8,7 @@
 // Heat diffusion for a time t solves (M_F + t L_F) rho_t = M_F rho: linear, preserves the area-weighted mean,
 // never increases the Dirichlet energy rho^T L_F rho, and is the identity at t = 0.
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

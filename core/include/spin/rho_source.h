@@ -2,8 +2,8 @@
 // Where the change of mean-curvature half-density rho (one value per face, paper Sec. 5.3) comes from: an image
 // through the texture coordinates (image.h reads and writes the images), a file of values, and back.
 
+#include "spin/base/status.h"
 #include "spin/image.h"
-#include "spin/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

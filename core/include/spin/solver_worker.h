@@ -16,10 +16,10 @@
 // - The destructor cancels the running job, wakes the thread and joins it, and joins abandoned set-ups (each
 //   stops at its next stage); nothing is detached.
 
+#include "spin/base/status.h"
 #include "spin/ordering_cache.h"
 #include "spin/proxy_preview.h"
 #include "spin/spin_solver.h"
-#include "spin/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

@@ -8,8 +8,8 @@
 // factor as a preconditioner for cheap live updates. Use it from one thread at a time; cancellation is polled
 // between stages and iterations.
 
-#include "spin/cancel.h"
-#include "spin/status.h"
+#include "spin/base/cancel.h"
+#include "spin/base/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

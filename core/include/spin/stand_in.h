@@ -14,8 +14,8 @@
 // around it nearest to the coarse face's centroid (the coarse face's side of a seam), and each coarse face the
 // material of the fine face under it nearest its centroid.
 
-#include "spin/cancel.h"
-#include "spin/status.h"
+#include "spin/base/cancel.h"
+#include "spin/base/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

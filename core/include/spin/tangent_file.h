@@ -2,7 +2,7 @@
 // Boundary tangent files (paper Sec. 7.4): one `vertex tx ty tz` line per prescribed boundary vertex, the vertex
 // numbered as in the OBJ file (1-based), '#' comments and blank lines skipped.
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

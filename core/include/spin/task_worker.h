@@ -10,7 +10,7 @@
 //   (but for an optional wake-up callback, e.g. glfwPostEmptyEvent).
 // - Nothing escapes the thread: an exception becomes the task's failure text. The destructor cancels and joins.
 
-#include "spin/cancel.h"
+#include "spin/base/cancel.h"
 
 #include <atomic>
 #include <condition_variable>

@@ -2,9 +2,9 @@
 // The triangle mesh the numerics work on: validated, compact (unused OBJ vertices dropped), immutable once
 // built. Polygons of the file are split into triangles (PolygonTriangulator); the maps back to the file are kept.
 
+#include "spin/base/status.h"
 #include "spin/mesh_problems.h"
 #include "spin/obj_model.h"
-#include "spin/status.h"
 
 #include <Eigen/Core>
 #include <memory>

@@ -6,9 +6,9 @@
 // scalars are exact). A new solution re-uploads only positions and normals (updatePositions); nothing is
 // rebuilt per frame.
 
+#include "spin/base/status.h"
 #include "spin/obj_io.h"
 #include "spin/stand_in.h"
-#include "spin/status.h"
 #include "spin/tri_mesh.h"
 
 #include <Eigen/Core>

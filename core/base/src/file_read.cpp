@@ -1,4 +1,4 @@
-#include "spin/file_read.h"
+#include "spin/base/file_read.h"
 
 #include <cerrno>
 #include <cstring>

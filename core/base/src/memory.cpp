@@ -1,4 +1,4 @@
-#include "spin/memory.h"
+#include "spin/base/memory.h"
 
 #include <sys/resource.h>
 

@@ -2,7 +2,7 @@
 // Writing files so that a failure never leaves a partial output: everything is written to a temporary file in
 // the destination's folder and renamed into place only when complete.
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <functional>
 #include <string>

@@ -3,7 +3,7 @@
 // Status naming the path. The file is opened without blocking (a FIFO with no writer returns at once) and checked
 // on the opened descriptor, so the file checked is the file read.
 
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <cstdint>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "spin/atomic_write.h"
+#include "spin/base/atomic_write.h"
 
 #include <atomic>
 #include <cerrno>

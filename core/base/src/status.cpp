@@ -1,4 +1,4 @@
-#include "spin/status.h"
+#include "spin/base/status.h"
 
 #include <cstdio>
 #include <cstdlib>

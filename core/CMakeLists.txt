@@ -1,0 +1,99 @@
+# === core: numerics, meshes, files, the solver and its threads, in modules. No GL, GLM, GLFW or ImGui.
+#
+# Each module is a static library spin_NAME (SpinPaint::NAME when installed) in a folder of its own: its public
+# headers in core/NAME/include/spin/NAME/ (included as "spin/NAME/header.h"), its sources and private headers in
+# core/NAME/src/. It links the modules it DEPENDS on, each declared before it, so it sees their headers and no
+# others (docs/architecture.md, "Modules").
+
+# spin_module(NAME SOURCES file.cpp... [DEPENDS module...] [PUBLIC lib...] [PRIVATE lib...])
+function(spin_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 M "" "" "SOURCES;DEPENDS;PUBLIC;PRIVATE")
+  get_property(declared GLOBAL PROPERTY SPIN_MODULES)
+  foreach(dep IN LISTS M_DEPENDS)
+    if(NOT dep IN_LIST declared)
+      message(FATAL_ERROR "core module ${name} depends on ${dep}, which is not a module declared before it")
+    endif()
+  endforeach()
+  list(TRANSFORM M_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/${name}/src/)
+  list(TRANSFORM M_DEPENDS PREPEND spin_ OUTPUT_VARIABLE deps)
+  add_library(spin_${name} STATIC ${M_SOURCES})
+  add_library(spin::${name} ALIAS spin_${name})
+  set_target_properties(spin_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME spinpaint_${name})
+  target_include_directories(spin_${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${name}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${name}/src)
+  target_compile_features(spin_${name} PUBLIC cxx_std_17)
+  target_link_libraries(spin_${name} PUBLIC ${deps} ${M_PUBLIC} PRIVATE ${M_PRIVATE})
+  spin_warnings(spin_${name})
+  install(TARGETS spin_${name} EXPORT SpinPaintTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${name}/include/spin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+  set_property(GLOBAL APPEND PROPERTY SPIN_MODULES ${name})
+  set_property(GLOBAL PROPERTY SPIN_MODULE_DEPENDS_${name} "${M_DEPENDS}")
+endfunction()
+
+# Header-only private dependencies stay out of the installed link interface; the libraries the static modules
+# need at link time are found again by SpinPaintConfig.cmake.
+
+# base: status, cancellation, memory, bounded reads, atomic writes, the version.
+spin_module(base
+  SOURCES status.cpp memory.cpp file_read.cpp atomic_write.cpp
+  PUBLIC Threads::Threads)
+configure_file(base/include/spin/base/version.h.in ${CMAKE_BINARY_DIR}/generated/include/spin/base/version.h @ONLY)
+target_include_directories(spin_base PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated/include>)
+install(FILES ${CMAKE_BINARY_DIR}/generated/include/spin/base/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/spin/base)
+
+# The part of the core not in a module yet.
+add_library(spin_core STATIC
+  src/obj_io.cpp
+  src/obj_scan.cpp
+  src/obj_write.cpp
+  src/obj_model.cpp
+  src/tri_mesh.cpp
+  src/polygon_triangulation.cpp
+  src/geometry.cpp
+  src/mesh_problems.cpp
+  src/mesh_repair.cpp
+  src/dirac.cpp
+  src/spin_solver.cpp
+  src/spin_solver_boundary.cpp
+  src/spin_solver_parts.cpp
+  src/spin_solver_kernel.cpp
+  src/proxy_preview.cpp
+  src/decimate.cpp
+  src/stand_in.cpp
+  src/ordering_cache.cpp
+  src/image.cpp
+  src/rho_source.cpp
+  src/primitives.cpp
+  src/solver_worker.cpp
+  src/task_worker.cpp
+  src/rho_filters.cpp
+  src/dirac_spectrum.cpp
+  src/projection.cpp
+  src/willmore.cpp
+  src/brush.cpp
+  src/bvh.cpp
+  src/raycast.cpp
+  src/tangent_file.cpp
+  src/boundary_edit.cpp
+  src/boundary_schur.cpp
+  src/cholmod_threads.cpp
+  src/quaternion_cholesky.cpp
+  src/huge_buffer.cpp
+  src/demo_assets.cpp
+)
+add_library(spin::core ALIAS spin_core)
+add_library(SpinPaint::core ALIAS spin_core) # the installed package's name, the same in the build tree
+set_target_properties(spin_core PROPERTIES EXPORT_NAME core OUTPUT_NAME spinpaint_core)
+target_include_directories(spin_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(spin_core PUBLIC cxx_std_17)
+target_link_libraries(spin_core
+  PUBLIC spin_base Eigen3::Eigen Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY}
+          LAPACK::LAPACK BLAS::BLAS PNG::PNG $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+spin_warnings(spin_core)
+install(TARGETS spin_core EXPORT SpinPaintTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/spin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
