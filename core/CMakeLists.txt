@@ -43,29 +43,29 @@ target_include_directories(spin_base PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR
 install(FILES ${CMAKE_BINARY_DIR}/generated/include/spin/base/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/spin/base)
 
+# mesh: the polygon model of an OBJ file, the triangle mesh built from it and its problems, repair, geometry
+# (cotan Laplacian, quasi-conformal error, similarity fitting), generated meshes, decimation, picking (ray casts,
+# the BVH) and the stand-in drawn while the view moves.
+spin_module(mesh
+  SOURCES obj_model.cpp mesh_problems.cpp tri_mesh.cpp polygon_triangulation.cpp geometry.cpp mesh_repair.cpp
+          primitives.cpp decimate.cpp raycast.cpp bvh.cpp stand_in.cpp
+  DEPENDS base
+  PUBLIC Eigen3::Eigen)
+
 # The part of the core not in a module yet.
 add_library(spin_core STATIC
   src/obj_io.cpp
   src/obj_scan.cpp
   src/obj_write.cpp
-  src/obj_model.cpp
-  src/tri_mesh.cpp
-  src/polygon_triangulation.cpp
-  src/geometry.cpp
-  src/mesh_problems.cpp
-  src/mesh_repair.cpp
   src/dirac.cpp
   src/spin_solver.cpp
   src/spin_solver_boundary.cpp
   src/spin_solver_parts.cpp
   src/spin_solver_kernel.cpp
   src/proxy_preview.cpp
-  src/decimate.cpp
-  src/stand_in.cpp
   src/ordering_cache.cpp
   src/image.cpp
   src/rho_source.cpp
-  src/primitives.cpp
   src/solver_worker.cpp
   src/task_worker.cpp
   src/rho_filters.cpp
@@ -73,8 +73,6 @@ add_library(spin_core STATIC
   src/projection.cpp
   src/willmore.cpp
   src/brush.cpp
-  src/bvh.cpp
-  src/raycast.cpp
   src/tangent_file.cpp
   src/boundary_edit.cpp
   src/boundary_schur.cpp
@@ -90,7 +88,7 @@ target_include_directories(spin_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(spin_core PUBLIC cxx_std_17)
 target_link_libraries(spin_core
-  PUBLIC spin_base Eigen3::Eigen Threads::Threads
+  PUBLIC spin_mesh spin_base Eigen3::Eigen Threads::Threads
   PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY}
           LAPACK::LAPACK BLAS::BLAS PNG::PNG $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})

@@ -4,7 +4,7 @@
 
 #include "spin/demo_assets.h"
 #include "spin/image.h"
-#include "spin/primitives.h"
+#include "spin/mesh/primitives.h"
 
 #include <iostream>
 

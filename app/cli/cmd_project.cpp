@@ -2,7 +2,7 @@
 
 #include "cli.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/projection.h"
 
 #include <cstdio>

@@ -10,7 +10,7 @@
 
 #include "spin/base/atomic_write.h"
 #include "spin/dirac_spectrum.h"
-#include "spin/primitives.h"
+#include "spin/mesh/primitives.h"
 #include "spin/spin_solver.h"
 
 #include <cmath>

@@ -2,8 +2,8 @@
 // The GL side of `spinpaint-cli render`: an OSMesa context, the renderer, one picture written as PNG.
 
 #include "spin/base/status.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/render/renderer.h"
-#include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <string>

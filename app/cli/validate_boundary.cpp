@@ -8,8 +8,8 @@
 
 #include "spin/base/atomic_write.h"
 #include "spin/boundary_edit.h"
-#include "spin/geometry.h"
-#include "spin/primitives.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/primitives.h"
 #include "spin/projection.h"
 #include "spin/rho_source.h"
 #include "spin/tangent_file.h"

@@ -2,7 +2,7 @@
 
 #include "file_dialog.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/rho_source.h"
 
 #include <algorithm>

@@ -14,7 +14,7 @@
 
 #include "spin/base/status.h"
 #include "spin/brush.h"
-#include "spin/mesh_repair.h"
+#include "spin/mesh/mesh_repair.h"
 #include "spin/render/camera.h"
 #include "spin/render/renderer.h"
 #include "spin/spin_solver.h"

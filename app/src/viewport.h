@@ -11,7 +11,7 @@
 #include "stand_in_display.h"
 
 #include "spin/brush.h"
-#include "spin/bvh.h"
+#include "spin/mesh/bvh.h"
 #include "spin/render/camera.h"
 #include "spin/render/renderer.h"
 

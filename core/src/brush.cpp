@@ -1,6 +1,6 @@
 #include "spin/brush.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>

@@ -1,7 +1,8 @@
 #include "spin/demo_assets.h"
 
 #include "spin/base/atomic_write.h"
-#include "spin/primitives.h"
+#include "spin/mesh/primitives.h"
+#include "spin/obj_io.h"
 
 #include <array>
 #include <cmath>

@@ -2,8 +2,8 @@
 // self-contained (its material libraries and their images copied beside it).
 
 #include "spin/image.h"
+#include "spin/mesh/polygon_triangulation.h"
 #include "spin/obj_io.h"
-#include "spin/polygon_triangulation.h"
 
 #include "obj_io_files.h"
 #include "spin/base/atomic_write.h"

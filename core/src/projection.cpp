@@ -1,6 +1,6 @@
 #include "spin/projection.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/quaternion.h"
 
 #include <Eigen/Dense>

@@ -1,10 +1,10 @@
 #include "spin/proxy_preview.h"
 
-#include "spin/bvh.h"
-#include "spin/decimate.h"
-#include "spin/geometry.h"
+#include "spin/mesh/bvh.h"
+#include "spin/mesh/decimate.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/stand_in.h"
 #include "spin/quaternion.h"
-#include "spin/stand_in.h"
 
 #include "spin_solver_internals.h"
 

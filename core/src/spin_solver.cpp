@@ -1,7 +1,7 @@
 #include "spin_solver_internals.h"
 
 #include "spin/dirac.h"
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/ordering_cache.h"
 #include "spin/proxy_preview.h"
 #include "spin/quaternion.h"

@@ -6,7 +6,7 @@
 
 #include "spin/cholmod_threads.h"
 #include "spin/dirac.h"
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/quaternion.h"
 
 #include "boundary_schur.h"

@@ -1,7 +1,7 @@
 // A mesh of several connected parts: one SpinSolver per part (each its own eigenproblem, factor and
 // placement), results assembled in the whole mesh's numbering. Parts below kMinPartFaces triangles are rigid.
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/spin_solver.h"
 
 #include "spin_solver_internals.h"

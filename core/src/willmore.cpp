@@ -1,6 +1,6 @@
 #include "spin/willmore.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 
 namespace spin {
 

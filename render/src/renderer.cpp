@@ -6,7 +6,7 @@
 
 #include "embedded_shaders.h"
 #include "spin/base/atomic_write.h"
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 
 #include <GL/gl.h>
 #include <GL/glext.h>

@@ -4,8 +4,8 @@
 
 #include "spin/render/renderer.h"
 
-#include "spin/geometry.h"
-#include "spin/stand_in.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/stand_in.h"
 
 #include <GL/gl.h>
 #include <GL/glext.h>

@@ -9,10 +9,10 @@
 // counter `error`: its largest distance from the converged surface over the drag (the cap's radius is 1).
 
 #include "spin/boundary_edit.h"
-#include "spin/geometry.h"
-#include "spin/primitives.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/primitives.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/spin_solver.h"
-#include "spin/tri_mesh.h"
 
 #include <benchmark/benchmark.h>
 

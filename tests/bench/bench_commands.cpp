@@ -2,11 +2,11 @@
 // projection of a deformation, one Willmore-flow step, boundary-constrained solves and the Dirac spectrum.
 
 #include "spin/dirac_spectrum.h"
-#include "spin/primitives.h"
+#include "spin/mesh/primitives.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/projection.h"
 #include "spin/rho_filters.h"
 #include "spin/spin_solver.h"
-#include "spin/tri_mesh.h"
 #include "spin/willmore.h"
 
 #include <benchmark/benchmark.h>

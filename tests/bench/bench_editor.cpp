@@ -17,8 +17,8 @@
 #include "tools/filters_tool.h"
 #include "tools/projection_tool.h"
 
+#include "spin/mesh/primitives.h"
 #include "spin/obj_io.h"
-#include "spin/primitives.h"
 #include "spin/rho_source.h"
 
 #include <GL/gl.h>

@@ -3,9 +3,9 @@
 // Run: build/bin/spin_bench_render  (docs/performance.md).
 
 #include "osmesa_context.h"
-#include "spin/primitives.h"
+#include "spin/mesh/primitives.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/render/renderer.h"
-#include "spin/tri_mesh.h"
 
 #include <GL/gl.h>
 #include <benchmark/benchmark.h>

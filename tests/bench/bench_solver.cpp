@@ -7,11 +7,11 @@
 
 #include "spin/cholmod_threads.h"
 #include "spin/dirac.h"
-#include "spin/geometry.h"
-#include "spin/primitives.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/primitives.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/proxy_preview.h"
 #include "spin/spin_solver.h"
-#include "spin/tri_mesh.h"
 
 #include <Eigen/CholmodSupport>
 #include <benchmark/benchmark.h>

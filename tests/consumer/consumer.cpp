@@ -2,9 +2,9 @@
 // geometric facts that must hold checked. Exits 0 when they do, 1 with the reason otherwise.
 
 #include <spin/base/version.h>
-#include <spin/primitives.h>
+#include <spin/mesh/primitives.h>
+#include <spin/mesh/tri_mesh.h>
 #include <spin/spin_solver.h>
-#include <spin/tri_mesh.h>
 
 #include <cmath>
 #include <cstdio>

@@ -1,7 +1,7 @@
 // Boundary conditions (Sec. 4.3, 5.7) and boundary prescription (Sec. 7.4).
 
-#include "spin/geometry.h"
-#include "spin/primitives.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/primitives.h"
 #include "spin/spin_solver.h"
 #include "test_util.h"
 

@@ -2,7 +2,7 @@
 // a second immersion, and the tangent file round trip.
 
 #include "spin/boundary_edit.h"
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/spin_solver.h"
 #include "spin/tangent_file.h"
 #include "test_util.h"

@@ -1,6 +1,6 @@
 // The BVH gives exactly the hits of the brute-force ray cast, before and after a refit to new positions.
 
-#include "spin/bvh.h"
+#include "spin/mesh/bvh.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

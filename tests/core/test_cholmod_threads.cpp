@@ -1,8 +1,8 @@
 // CHOLMOD's OpenMP threads: the solver bounds them on the thread that factorises (limitCholmodOpenMPThreads).
 #include "spin/cholmod_threads.h"
-#include "spin/primitives.h"
+#include "spin/mesh/primitives.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/spin_solver.h"
-#include "spin/tri_mesh.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // smallest eigenvector for rho = eps is any mix of them, and the part jumps by a large fraction of its size
 // however small eps is (measured before the fix: the 12-face cylinder moved 0.89 of its radius at eps = 1e-6).
 
-#include "spin/primitives.h"
+#include "spin/mesh/primitives.h"
 #include "spin/spin_solver.h"
 #include "test_util.h"
 

@@ -1,7 +1,7 @@
 // Geometric building blocks: the cotan Laplacian, quasi-conformal error, similarity fitting, generated meshes.
 
-#include "spin/geometry.h"
-#include "spin/primitives.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/primitives.h"
 #include "test_util.h"
 
 #include <Eigen/Dense>

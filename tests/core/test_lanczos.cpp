@@ -5,8 +5,8 @@
 #include "spin_solver_internals.h"
 
 #include "spin/dirac.h"
-#include "spin/primitives.h"
-#include "spin/tri_mesh.h"
+#include "spin/mesh/primitives.h"
+#include "spin/mesh/tri_mesh.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -3,11 +3,11 @@
 // with one constant per part in its kernel, and rho = 0 giving the input back.
 
 #include "spin/dirac.h"
-#include "spin/geometry.h"
-#include "spin/mesh_repair.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/mesh_repair.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/obj_io.h"
 #include "spin/spin_solver.h"
-#include "spin/tri_mesh.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Projection of an arbitrary deformation onto a spin transformation (Sec. 7.2, Figures 21 and 22).
 
-#include "spin/geometry.h"
-#include "spin/primitives.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/primitives.h"
 #include "spin/projection.h"
 #include "test_util.h"
 

@@ -4,7 +4,7 @@
 
 #include "spin/proxy_preview.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/spin_solver.h"
 
 #include "test_util.h"

@@ -5,9 +5,9 @@
 #include "spin_solver_internals.h"
 
 #include "spin/dirac.h"
-#include "spin/geometry.h"
-#include "spin/primitives.h"
-#include "spin/tri_mesh.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/primitives.h"
+#include "spin/mesh/tri_mesh.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

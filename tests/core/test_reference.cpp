@@ -2,11 +2,11 @@
 // spinxform variant reproduces its output to the file's rounding; the default variant is converged and no
 // less conformal.
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/obj_io.h"
 #include "spin/rho_source.h"
 #include "spin/spin_solver.h"
-#include "spin/tri_mesh.h"
 
 #include <gtest/gtest.h>
 

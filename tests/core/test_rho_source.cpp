@@ -1,6 +1,6 @@
 // rho from images (SpinXForm's mapping, 8 and 16 bit, bottom-row origin) and from per-face text files.
 
-#include "spin/primitives.h"
+#include "spin/mesh/primitives.h"
 #include "spin/rho_source.h"
 #include "test_util.h"
 

@@ -2,10 +2,10 @@
 // shape and topology in the mesh's own vertex numbers; per-face values carried by area (their integral kept);
 // each corner's UV the one its vertex has on the fine mesh, on the coarse face's side of a seam.
 
-#include "spin/stand_in.h"
+#include "spin/mesh/stand_in.h"
 
-#include "spin/geometry.h"
-#include "spin/primitives.h"
+#include "spin/mesh/geometry.h"
+#include "spin/mesh/primitives.h"
 
 #include "test_util.h"
 

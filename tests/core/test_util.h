@@ -1,8 +1,8 @@
 #pragma once
 // Shared fixtures for the core tests: generated meshes and smooth rho fields.
 
-#include "spin/primitives.h"
-#include "spin/tri_mesh.h"
+#include "spin/mesh/primitives.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <gtest/gtest.h>
 

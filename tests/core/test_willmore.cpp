@@ -1,6 +1,6 @@
 // Mean curvature and the conformal Willmore flow (Sec. 7.3).
 
-#include "spin/primitives.h"
+#include "spin/mesh/primitives.h"
 #include "spin/spin_solver.h"
 #include "spin/willmore.h"
 #include "test_util.h"

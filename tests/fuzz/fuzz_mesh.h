@@ -1,7 +1,7 @@
 #pragma once
 // The small open mesh the fuzzers of per-mesh files use: a square of 4 x 4 quads (25 vertices, 32 faces).
 
-#include "spin/tri_mesh.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <cstdlib>
 

@@ -4,9 +4,9 @@
 // OSMesa: the same pixels as the original, within the golden tolerance, and not a picture of flat colours.
 
 #include "osmesa_context.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/obj_io.h"
 #include "spin/render/renderer.h"
-#include "spin/tri_mesh.h"
 
 #include <GL/gl.h>
 #include <gtest/gtest.h>

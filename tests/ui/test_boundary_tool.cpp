@@ -5,7 +5,7 @@
 #include "tools/boundary_tool.h"
 #include "ui_test_util.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/spin_solver.h"
 #include "spin/tangent_file.h"
 

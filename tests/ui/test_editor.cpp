@@ -9,8 +9,8 @@
 #include <unistd.h>
 
 #include "spin/demo_assets.h"
+#include "spin/mesh/primitives.h"
 #include "spin/obj_io.h"
-#include "spin/primitives.h"
 #include "spin/rho_source.h"
 
 #include <gtest/gtest.h>

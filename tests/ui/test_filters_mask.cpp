@@ -6,7 +6,7 @@
 #include "tools/mask_tool.h"
 #include "ui_test_util.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/rho_filters.h"
 #include "spin/rho_source.h"
 

@@ -6,7 +6,7 @@
 #include "tools/spectrum_tool.h"
 #include "ui_test_util.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 
 #include <nlohmann/json.hpp>
 

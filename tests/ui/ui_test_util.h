@@ -6,8 +6,8 @@
 #include "script.h"
 
 #include "spin/image.h"
+#include "spin/mesh/primitives.h"
 #include "spin/obj_io.h"
-#include "spin/primitives.h"
 
 #include <gtest/gtest.h>
 #include <imgui.h>

@@ -3,7 +3,7 @@
 #include "../ui_widgets.h"
 #include "brush_tool.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 
 #include <imgui.h>
 

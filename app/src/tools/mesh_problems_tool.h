@@ -12,7 +12,7 @@
 
 #include "../tool.h"
 
-#include "spin/mesh_repair.h"
+#include "spin/mesh/mesh_repair.h"
 
 #include <functional>
 #include <memory>

@@ -2,7 +2,7 @@
 
 #include "../ui_widgets.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 #include "spin/projection.h"
 
 #include <imgui.h>

@@ -3,7 +3,7 @@
 #include "../file_dialog.h"
 #include "../ui_widgets.h"
 
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 
 #include <imgui.h>
 

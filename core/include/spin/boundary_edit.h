@@ -4,7 +4,7 @@
 // and a tilt about B = N x T (the boundary leaves the surface, the paper's saddle) — interpolated between the
 // handles along each loop by arc length, so one handle turns a whole stretch smoothly.
 
-#include "spin/tri_mesh.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <memory>

@@ -2,8 +2,8 @@
 // Painting rho (paper Sec. 7.1): brushing rho per face with a falloff over distance on the surface, at the point
 // picked under the cursor (raycast.h). Pure data: no GL, testable without a window.
 
-#include "spin/raycast.h"
-#include "spin/tri_mesh.h"
+#include "spin/mesh/raycast.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <cstdint>

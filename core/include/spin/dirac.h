@@ -11,8 +11,8 @@
 // of Eq. 6) straight into a fixed complex Hermitian pattern (see quaternion.h), upper triangle only. The real
 // 4|V| forms below exist to check it.
 
+#include "spin/mesh/tri_mesh.h"
 #include "spin/quaternion.h"
-#include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

@@ -4,8 +4,8 @@
 // mesh can be written back with the same vertex order, UVs, face indices and materials.
 
 #include "spin/base/status.h"
-#include "spin/obj_model.h"
-#include "spin/tri_mesh.h"
+#include "spin/mesh/obj_model.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <filesystem>

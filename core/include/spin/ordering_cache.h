@@ -5,7 +5,7 @@
 // rho file through `apply`) can read it back instead. A cache: every failure to read or write one is silent,
 // and a file that is not a permutation of the right size is ignored.
 
-#include "spin/tri_mesh.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <cstdint>
 #include <string>

@@ -6,8 +6,8 @@
 // then the usual solve. A blend t interpolates between the spin transformation (t = 0, conformal) and mu
 // itself (t = 1: the least-squares reconstruction from mu, closer to the target but not conformal).
 
+#include "spin/mesh/tri_mesh.h"
 #include "spin/spin_solver.h"
-#include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <memory>

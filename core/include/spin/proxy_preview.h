@@ -22,9 +22,9 @@
 // cost: docs/performance.md, "The multiresolution preview".
 
 #include "spin/base/status.h"
+#include "spin/mesh/stand_in.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/spin_solver.h"
-#include "spin/stand_in.h"
-#include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -9,7 +9,7 @@
 // never increases the Dirichlet energy rho^T L_F rho, and is the identity at t = 0.
 
 #include "spin/base/status.h"
-#include "spin/tri_mesh.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

@@ -4,7 +4,7 @@
 
 #include "spin/base/status.h"
 #include "spin/image.h"
-#include "spin/tri_mesh.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -17,10 +17,10 @@
 //   stops at its next stage); nothing is detached.
 
 #include "spin/base/status.h"
+#include "spin/mesh/tri_mesh.h"
 #include "spin/ordering_cache.h"
 #include "spin/proxy_preview.h"
 #include "spin/spin_solver.h"
-#include "spin/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <atomic>

@@ -3,7 +3,7 @@
 // numbered as in the OBJ file (1-based), '#' comments and blank lines skipped.
 
 #include "spin/base/status.h"
-#include "spin/tri_mesh.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <cstdint>

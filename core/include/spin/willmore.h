@@ -7,7 +7,7 @@
 // initial mean curvature (per face: the mean of its interior corners), and rho = -H removes all mean curvature
 // in one step (a minimal surface).
 
-#include "spin/tri_mesh.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
 

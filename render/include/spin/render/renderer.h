@@ -7,9 +7,9 @@
 // rebuilt per frame.
 
 #include "spin/base/status.h"
-#include "spin/obj_io.h"
-#include "spin/stand_in.h"
-#include "spin/tri_mesh.h"
+#include "spin/mesh/obj_model.h"
+#include "spin/mesh/stand_in.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -3,8 +3,8 @@
 // built. Polygons of the file are split into triangles (PolygonTriangulator); the maps back to the file are kept.
 
 #include "spin/base/status.h"
-#include "spin/mesh_problems.h"
-#include "spin/obj_model.h"
+#include "spin/mesh/mesh_problems.h"
+#include "spin/mesh/obj_model.h"
 
 #include <Eigen/Core>
 #include <memory>

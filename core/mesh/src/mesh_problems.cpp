@@ -1,4 +1,4 @@
-#include "spin/mesh_problems.h"
+#include "spin/mesh/mesh_problems.h"
 
 #include <algorithm>
 

@@ -1,8 +1,8 @@
-#include "spin/stand_in.h"
+#include "spin/mesh/stand_in.h"
 
-#include "spin/bvh.h"
-#include "spin/decimate.h"
-#include "spin/geometry.h"
+#include "spin/mesh/bvh.h"
+#include "spin/mesh/decimate.h"
+#include "spin/mesh/geometry.h"
 
 #include <algorithm>
 #include <limits>

@@ -2,7 +2,7 @@
 // Geometric quantities on a TriMesh: areas, mass matrices, the cotan Laplacian, normals, the quasi-conformal
 // error of a map between two immersions of the same mesh, and similarity alignment.
 
-#include "spin/tri_mesh.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

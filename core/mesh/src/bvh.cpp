@@ -1,4 +1,4 @@
-#include "spin/bvh.h"
+#include "spin/mesh/bvh.h"
 
 #include <algorithm>
 #include <cmath>

@@ -17,7 +17,7 @@
 //   6. parts (optional): only the largest, or none below minPartFaces triangles.
 
 #include "spin/base/status.h"
-#include "spin/obj_io.h"
+#include "spin/mesh/obj_model.h"
 
 #include <string>
 #include <vector>

@@ -15,7 +15,7 @@
 
 #include "spin/base/cancel.h"
 #include "spin/base/status.h"
-#include "spin/tri_mesh.h"
+#include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
 #include <vector>

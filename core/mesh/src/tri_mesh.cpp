@@ -9,9 +9,9 @@
 // the walking direction seen from the side its normals point to (an open disk in the xy plane with +z normals
 // has its outer loop counter-clockwise; a hole runs clockwise).
 
-#include "spin/tri_mesh.h"
+#include "spin/mesh/tri_mesh.h"
 
-#include "spin/polygon_triangulation.h"
+#include "spin/mesh/polygon_triangulation.h"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "spin/geometry.h"
+#include "spin/mesh/geometry.h"
 
 #include <Eigen/Dense>
 #include <Eigen/SVD>

@@ -1,7 +1,7 @@
 // Polygon triangulation: loops at repeated vertices, then a fan for convex loops and ear clipping in the
 // best-fit plane for the others (see polygon_triangulation.h).
 
-#include "spin/polygon_triangulation.h"
+#include "spin/mesh/polygon_triangulation.h"
 
 #include <Eigen/Geometry>
 

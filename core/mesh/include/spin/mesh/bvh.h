@@ -7,7 +7,7 @@
 // every solve), without rebuilding. Queries give exactly the hit of spin::raycast (same triangle test, same
 // nearest-front-face rule).
 
-#include "spin/raycast.h"
+#include "spin/mesh/raycast.h"
 
 #include <Eigen/Core>
 #include <vector>

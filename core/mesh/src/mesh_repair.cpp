@@ -1,9 +1,9 @@
 // Mesh repair on the OBJ model's polygons (see mesh_repair.h for the steps). Connectivity is rebuilt per step
 // from one sorted array of polygon half-edges, as in tri_mesh.cpp.
 
-#include "spin/mesh_repair.h"
+#include "spin/mesh/mesh_repair.h"
 
-#include "spin/polygon_triangulation.h"
+#include "spin/mesh/polygon_triangulation.h"
 
 #include <Eigen/Geometry>
 

@@ -1,4 +1,4 @@
-#include "spin/raycast.h"
+#include "spin/mesh/raycast.h"
 
 #include <Eigen/Geometry>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "spin/primitives.h"
+#include "spin/mesh/primitives.h"
 
 #include "spin/base/status.h"
 

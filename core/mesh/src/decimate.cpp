@@ -1,4 +1,4 @@
-#include "spin/decimate.h"
+#include "spin/mesh/decimate.h"
 
 #include <algorithm>
 #include <array>

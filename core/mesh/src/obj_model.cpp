@@ -1,4 +1,4 @@
-#include "spin/obj_model.h"
+#include "spin/mesh/obj_model.h"
 
 #include <algorithm>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Generated meshes: test and benchmark surfaces and the demo asset.
 
-#include "spin/obj_io.h"
+#include "spin/mesh/obj_model.h"
 
 #include <Eigen/Core>
 #include <string>
