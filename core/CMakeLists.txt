@@ -52,12 +52,18 @@ spin_module(mesh
   DEPENDS base
   PUBLIC Eigen3::Eigen)
 
+# numerics: quaternions, the Dirac operators and their assembly, E's quaternion Cholesky factor (on CHOLMOD's
+# analysis), huge-page buffers, and the bound on CHOLMOD's OpenMP threads.
+spin_module(numerics
+  SOURCES dirac.cpp cholmod_threads.cpp quaternion_cholesky.cpp huge_buffer.cpp
+  DEPENDS mesh base
+  PRIVATE spin_cholmod LAPACK::LAPACK BLAS::BLAS)
+
 # The part of the core not in a module yet.
 add_library(spin_core STATIC
   src/obj_io.cpp
   src/obj_scan.cpp
   src/obj_write.cpp
-  src/dirac.cpp
   src/spin_solver.cpp
   src/spin_solver_boundary.cpp
   src/spin_solver_parts.cpp
@@ -76,9 +82,6 @@ add_library(spin_core STATIC
   src/tangent_file.cpp
   src/boundary_edit.cpp
   src/boundary_schur.cpp
-  src/cholmod_threads.cpp
-  src/quaternion_cholesky.cpp
-  src/huge_buffer.cpp
   src/demo_assets.cpp
 )
 add_library(spin::core ALIAS spin_core)
@@ -88,7 +91,7 @@ target_include_directories(spin_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(spin_core PUBLIC cxx_std_17)
 target_link_libraries(spin_core
-  PUBLIC spin_mesh spin_base Eigen3::Eigen Threads::Threads
+  PUBLIC spin_numerics spin_mesh spin_base Eigen3::Eigen Threads::Threads
   PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY}
           LAPACK::LAPACK BLAS::BLAS PNG::PNG $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})

@@ -1,7 +1,7 @@
 #include "boundary_schur.h"
 
 #include "factorization_count.h"
-#include "spin/cholmod_threads.h"
+#include "spin/numerics/cholmod_threads.h"
 
 #include <Eigen/CholmodSupport>
 #include <algorithm>

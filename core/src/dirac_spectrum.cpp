@@ -2,8 +2,8 @@
 #define EIGEN_USE_BLAS
 #include "spin/dirac_spectrum.h"
 
-#include "spin/cholmod_threads.h"
-#include "spin/dirac.h"
+#include "spin/numerics/cholmod_threads.h"
+#include "spin/numerics/dirac.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>

@@ -1,7 +1,7 @@
 #include "spin/projection.h"
 
 #include "spin/mesh/geometry.h"
-#include "spin/quaternion.h"
+#include "spin/numerics/quaternion.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>

@@ -4,7 +4,7 @@
 #include "spin/mesh/decimate.h"
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/stand_in.h"
-#include "spin/quaternion.h"
+#include "spin/numerics/quaternion.h"
 
 #include "spin_solver_internals.h"
 

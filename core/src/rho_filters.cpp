@@ -1,7 +1,7 @@
 #include "spin/rho_filters.h"
 
-#include "spin/cholmod_threads.h"
 #include "spin/mesh/geometry.h"
+#include "spin/numerics/cholmod_threads.h"
 
 #include <Eigen/CholmodSupport>
 #include <algorithm>

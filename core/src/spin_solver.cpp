@@ -1,10 +1,10 @@
 #include "spin_solver_internals.h"
 
-#include "spin/dirac.h"
 #include "spin/mesh/geometry.h"
+#include "spin/numerics/dirac.h"
+#include "spin/numerics/quaternion.h"
 #include "spin/ordering_cache.h"
 #include "spin/proxy_preview.h"
-#include "spin/quaternion.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>

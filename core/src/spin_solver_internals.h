@@ -4,14 +4,14 @@
 
 #include "spin/spin_solver.h"
 
-#include "spin/cholmod_threads.h"
-#include "spin/dirac.h"
 #include "spin/mesh/geometry.h"
-#include "spin/quaternion.h"
+#include "spin/numerics/cholmod_threads.h"
+#include "spin/numerics/dirac.h"
+#include "spin/numerics/quaternion.h"
 
 #include "boundary_schur.h"
 #include "factorization_count.h"
-#include "quaternion_cholesky.h"
+#include "spin/numerics/quaternion_cholesky.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>

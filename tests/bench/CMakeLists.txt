@@ -1,8 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(spin_bench_solver bench_solver.cpp)
 target_link_libraries(spin_bench_solver PRIVATE spin::core spin_cholmod benchmark::benchmark)
-# The quaternion factor's benchmark reads its internal header.
-target_include_directories(spin_bench_solver PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 spin_warnings(spin_bench_solver)
 
 if(SPIN_BUILD_GUI)

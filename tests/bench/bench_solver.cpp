@@ -3,13 +3,13 @@
 // numeric factorisation, iterations, Poisson), cold and warm (rho changed on 2 % of the faces), plus the
 // live-preview update and peak memory. Run: build/bin/spin_bench_solver  (docs/performance.md).
 
-#include "quaternion_cholesky.h"
+#include "spin/numerics/quaternion_cholesky.h"
 
-#include "spin/cholmod_threads.h"
-#include "spin/dirac.h"
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/tri_mesh.h"
+#include "spin/numerics/cholmod_threads.h"
+#include "spin/numerics/dirac.h"
 #include "spin/proxy_preview.h"
 #include "spin/spin_solver.h"
 
@@ -357,7 +357,7 @@ void BM_FactorKnobs(benchmark::State& state) {
   setCounters(state, t, runs);
 }
 
-// E's factorisation as the solver does it, with the quaternion factor (core/src/quaternion_cholesky.h):
+// E's factorisation as the solver does it, with the quaternion factor (spin/numerics/quaternion_cholesky.h):
 // the same E and the same ordering as BM_FactorKnobs' first row (CHOLMOD on E's complex form), so the two rows
 // compare the kernels alone. Counters as there: stored complex entries, supernodes, the best of two numeric
 // factorisations, one solve.

@@ -1,7 +1,7 @@
 // CHOLMOD's OpenMP threads: the solver bounds them on the thread that factorises (limitCholmodOpenMPThreads).
-#include "spin/cholmod_threads.h"
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/tri_mesh.h"
+#include "spin/numerics/cholmod_threads.h"
 #include "spin/spin_solver.h"
 
 #include <gtest/gtest.h>

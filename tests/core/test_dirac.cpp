@@ -1,8 +1,8 @@
 // The quaternion conventions and the operators of Sec. 5: the complex form is exact, E = S A^H M_F A S is
 // Hermitian positive semi-definite, constants are in the kernel of D.
 
-#include "spin/dirac.h"
-#include "spin/quaternion.h"
+#include "spin/numerics/dirac.h"
+#include "spin/numerics/quaternion.h"
 #include "test_util.h"
 
 #include <Eigen/Dense>

@@ -4,9 +4,9 @@
 
 #include "spin_solver_internals.h"
 
-#include "spin/dirac.h"
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/tri_mesh.h"
+#include "spin/numerics/dirac.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,13 +1,13 @@
-// The quaternion-structured supernodal Cholesky factorisation (core/src/quaternion_cholesky.h) against
+// The quaternion-structured supernodal Cholesky factorisation (spin/numerics/quaternion_cholesky.h) against
 // CHOLMOD's factorisation of the same complex matrix, and against the truths it relies on.
 
-#include "quaternion_cholesky.h"
+#include "spin/numerics/quaternion_cholesky.h"
 #include "spin_solver_internals.h"
 
-#include "spin/dirac.h"
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/tri_mesh.h"
+#include "spin/numerics/dirac.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -3,8 +3,8 @@
 // the result converges to a conformal map under refinement (Sec. 6.3, Figure 12).
 
 #include "spin/base/memory.h"
-#include "spin/dirac.h"
 #include "spin/mesh/geometry.h"
+#include "spin/numerics/dirac.h"
 #include "spin/spin_solver.h"
 #include "test_util.h"
 

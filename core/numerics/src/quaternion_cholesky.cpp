@@ -1,4 +1,4 @@
-#include "quaternion_cholesky.h"
+#include "spin/numerics/quaternion_cholesky.h"
 
 #include "spin/base/file_read.h"
 #include "spin/base/memory.h"

@@ -1,4 +1,4 @@
-#include "huge_buffer.h"
+#include "spin/numerics/huge_buffer.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>

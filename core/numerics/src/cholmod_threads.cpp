@@ -1,4 +1,4 @@
-#include "spin/cholmod_threads.h"
+#include "spin/numerics/cholmod_threads.h"
 
 #include <dlfcn.h>
 

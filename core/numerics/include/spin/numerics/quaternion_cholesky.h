@@ -1,6 +1,7 @@
 #pragma once
 // A supernodal multifrontal Cholesky factorisation of a quaternion-Hermitian matrix given in its complex form
-// (quaternion.h: vertex v owns the complex unknowns 2v and 2v+1). Not a public header.
+// (quaternion.h: vertex v owns the complex unknowns 2v and 2v+1). For the solver and its tests (namespace
+// solver_detail), not an interface for programs.
 //
 // E's complex Cholesky factor in the vertices' order, pairs kept together, is itself quaternionic: every 2x2
 // block of L is a quaternion [p1 -conj(p2); p2 conj(p1)] and its diagonal blocks are real multiples of the
@@ -15,9 +16,9 @@
 // (relaxed supernodes, postordered). The numeric work is a multifrontal sweep over the postordered supernodes
 // with a stack of update matrices, BLAS/LAPACK (OpenBLAS) for every dense step.
 
-#include "huge_buffer.h"
+#include "spin/numerics/huge_buffer.h"
 
-#include "spin/dirac.h"
+#include "spin/numerics/dirac.h"
 
 #include <Eigen/Core>
 #include <complex>

@@ -1,6 +1,7 @@
 #pragma once
 // A fixed-size buffer of trivially copyable values whose large instances ask the kernel for transparent huge
-// pages (madvise MADV_HUGEPAGE; Linux with THP in "madvise" mode, Debian's default). Not a public header.
+// pages (madvise MADV_HUGEPAGE; Linux with THP in "madvise" mode, Debian's default). For the solver and its
+// tests (namespace solver_detail), not an interface for programs.
 //
 // Why: the solver's big work arrays (the quaternion factor's L, its fronts and update stack, 1.9 GB at 1.8M
 // faces) are written once per mesh before use, and on the VMs this project is measured on a 4 KB page fault

@@ -12,7 +12,7 @@
 // 4|V| forms below exist to check it.
 
 #include "spin/mesh/tri_mesh.h"
-#include "spin/quaternion.h"
+#include "spin/numerics/quaternion.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

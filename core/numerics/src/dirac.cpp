@@ -1,4 +1,4 @@
-#include "spin/dirac.h"
+#include "spin/numerics/dirac.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
