@@ -59,19 +59,22 @@ spin_module(numerics
   DEPENDS mesh base
   PRIVATE spin_cholmod LAPACK::LAPACK BLAS::BLAS)
 
+# io: OBJ files (read, with their materials, and written), images (checked before decoding, PNG written), rho
+# images and files, boundary tangent files, the demo assets.
+spin_module(io
+  SOURCES obj_io.cpp obj_scan.cpp obj_write.cpp image.cpp rho_source.cpp tangent_file.cpp demo_assets.cpp
+  DEPENDS mesh base
+  PRIVATE tinyobjloader::tinyobjloader_double ${STB_LIBRARY} PNG::PNG)
+target_include_directories(spin_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+
 # The part of the core not in a module yet.
 add_library(spin_core STATIC
-  src/obj_io.cpp
-  src/obj_scan.cpp
-  src/obj_write.cpp
   src/spin_solver.cpp
   src/spin_solver_boundary.cpp
   src/spin_solver_parts.cpp
   src/spin_solver_kernel.cpp
   src/proxy_preview.cpp
   src/ordering_cache.cpp
-  src/image.cpp
-  src/rho_source.cpp
   src/solver_worker.cpp
   src/task_worker.cpp
   src/rho_filters.cpp
@@ -79,10 +82,8 @@ add_library(spin_core STATIC
   src/projection.cpp
   src/willmore.cpp
   src/brush.cpp
-  src/tangent_file.cpp
   src/boundary_edit.cpp
   src/boundary_schur.cpp
-  src/demo_assets.cpp
 )
 add_library(spin::core ALIAS spin_core)
 add_library(SpinPaint::core ALIAS spin_core) # the installed package's name, the same in the build tree
@@ -91,10 +92,9 @@ target_include_directories(spin_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(spin_core PUBLIC cxx_std_17)
 target_link_libraries(spin_core
-  PUBLIC spin_numerics spin_mesh spin_base Eigen3::Eigen Threads::Threads
-  PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> tinyobjloader::tinyobjloader_double spin_cholmod ${STB_LIBRARY}
-          LAPACK::LAPACK BLAS::BLAS PNG::PNG $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
-target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+  PUBLIC spin_io spin_numerics spin_mesh spin_base Eigen3::Eigen Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> spin_cholmod LAPACK::LAPACK BLAS::BLAS
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 spin_warnings(spin_core)
 install(TARGETS spin_core EXPORT SpinPaintTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/spin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")

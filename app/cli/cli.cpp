@@ -4,8 +4,8 @@
 
 #include "spin/boundary_edit.h"
 #include "spin/dirac_spectrum.h"
-#include "spin/rho_source.h"
-#include "spin/tangent_file.h"
+#include "spin/io/rho_source.h"
+#include "spin/io/tangent_file.h"
 
 #include <chrono>
 #include <cmath>

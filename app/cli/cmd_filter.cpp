@@ -2,8 +2,8 @@
 
 #include "cli.h"
 
+#include "spin/io/rho_source.h"
 #include "spin/rho_filters.h"
-#include "spin/rho_source.h"
 
 #include <cmath>
 #include <cstdio>

@@ -2,8 +2,8 @@
 
 #include "cli.h"
 
-#include "spin/demo_assets.h"
-#include "spin/image.h"
+#include "spin/io/demo_assets.h"
+#include "spin/io/image.h"
 #include "spin/mesh/primitives.h"
 
 #include <iostream>

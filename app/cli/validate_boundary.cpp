@@ -8,11 +8,11 @@
 
 #include "spin/base/atomic_write.h"
 #include "spin/boundary_edit.h"
+#include "spin/io/rho_source.h"
+#include "spin/io/tangent_file.h"
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/primitives.h"
 #include "spin/projection.h"
-#include "spin/rho_source.h"
-#include "spin/tangent_file.h"
 #include "spin/willmore.h"
 
 #include <Eigen/Dense>

@@ -2,8 +2,8 @@
 
 #include "file_dialog.h"
 
+#include "spin/io/rho_source.h"
 #include "spin/mesh/geometry.h"
-#include "spin/rho_source.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -10,11 +10,11 @@
 #include "spin/base/status.h"
 #include "spin/boundary_edit.h"
 #include "spin/brush.h"
-#include "spin/image.h"
+#include "spin/io/image.h"
+#include "spin/io/obj_io.h"
 #include "spin/mesh/bvh.h"
 #include "spin/mesh/mesh_repair.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
 #include "spin/spin_solver.h"
 
 #include <Eigen/Core>

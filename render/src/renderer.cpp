@@ -2,7 +2,7 @@
 
 #include "renderer_internals.h"
 
-#include "spin/image.h"
+#include "spin/io/image.h"
 
 #include "embedded_shaders.h"
 #include "spin/base/atomic_write.h"

@@ -3,7 +3,7 @@
 
 #include "renderer_internals.h"
 
-#include "spin/image.h"
+#include "spin/io/image.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -17,9 +17,9 @@
 #include "tools/filters_tool.h"
 #include "tools/projection_tool.h"
 
+#include "spin/io/obj_io.h"
+#include "spin/io/rho_source.h"
 #include "spin/mesh/primitives.h"
-#include "spin/obj_io.h"
-#include "spin/rho_source.h"
 
 #include <GL/gl.h>
 #include <benchmark/benchmark.h>

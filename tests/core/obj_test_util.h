@@ -2,7 +2,7 @@
 // What the OBJ reader's and writer's tests share: a scratch folder, files written and read back, exact-number
 // checks and views of a model's polygons.
 
-#include "spin/obj_io.h"
+#include "spin/io/obj_io.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // next write of the same file; a PNG is written with every write checked (stbi_write_png ignored them).
 
 #include "spin/base/atomic_write.h"
-#include "spin/image.h"
+#include "spin/io/image.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -2,9 +2,9 @@
 // a second immersion, and the tangent file round trip.
 
 #include "spin/boundary_edit.h"
+#include "spin/io/tangent_file.h"
 #include "spin/mesh/geometry.h"
 #include "spin/spin_solver.h"
-#include "spin/tangent_file.h"
 #include "test_util.h"
 
 #include <filesystem>

@@ -2,10 +2,10 @@
 // device, a folder and a missing path each give a message naming the path, at once, and a size limit is kept.
 
 #include "spin/base/file_read.h"
-#include "spin/obj_io.h"
+#include "spin/io/obj_io.h"
+#include "spin/io/rho_source.h"
+#include "spin/io/tangent_file.h"
 #include "spin/ordering_cache.h"
-#include "spin/rho_source.h"
-#include "spin/tangent_file.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -2,9 +2,9 @@
 // draws (buildTriMeshReporting succeeds); those with problems report every one of them with its count, and
 // after the repair they build strictly (one part each, or several parts that the per-part solve takes).
 
+#include "spin/io/obj_io.h"
 #include "spin/mesh/mesh_repair.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // readObj: index forms, polygons, materials, file order, exact numbers, errors with line numbers.
 
 #include "obj_test_util.h"
+#include "spin/io/obj_io.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // materials that stay resolvable from another folder, self-contained exports, and no file on a failure.
 
 #include "obj_test_util.h"
+#include "spin/io/obj_io.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
 
 #include <gtest/gtest.h>
 #include <stb_image_write.h>

@@ -2,11 +2,11 @@
 // only on the generated regular spheres): E Hermitian and positive semi-definite, the cotan Laplacian symmetric
 // with one constant per part in its kernel, and rho = 0 giving the input back.
 
+#include "spin/io/obj_io.h"
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/mesh_repair.h"
 #include "spin/mesh/tri_mesh.h"
 #include "spin/numerics/dirac.h"
-#include "spin/obj_io.h"
 #include "spin/spin_solver.h"
 
 #include <gtest/gtest.h>

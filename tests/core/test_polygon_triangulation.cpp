@@ -1,10 +1,10 @@
 // Polygon triangulation: the triangles of concave, self-touching and non-planar polygons cover the polygon
 // once, none flipped; and the mesh, the repair and the OBJ loader cut polygons the same way.
 
+#include "spin/io/obj_io.h"
 #include "spin/mesh/mesh_repair.h"
 #include "spin/mesh/polygon_triangulation.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>

@@ -3,10 +3,10 @@
 // multiple of n plus what the mesh it describes needs. Its own executable, left out of sanitizer builds (their
 // allocators replace operator new). The multiples are in docs/testing.md, "Hostile inputs".
 
+#include "spin/io/obj_io.h"
+#include "spin/io/rho_source.h"
+#include "spin/io/tangent_file.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
-#include "spin/rho_source.h"
-#include "spin/tangent_file.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

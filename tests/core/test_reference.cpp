@@ -2,10 +2,10 @@
 // spinxform variant reproduces its output to the file's rounding; the default variant is converged and no
 // less conformal.
 
+#include "spin/io/obj_io.h"
+#include "spin/io/rho_source.h"
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
-#include "spin/rho_source.h"
 #include "spin/spin_solver.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // rho from images (SpinXForm's mapping, 8 and 16 bit, bottom-row origin) and from per-face text files.
 
+#include "spin/io/rho_source.h"
 #include "spin/mesh/primitives.h"
-#include "spin/rho_source.h"
 #include "test_util.h"
 
 #include <cstring>

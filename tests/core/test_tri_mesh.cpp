@@ -1,7 +1,7 @@
 // buildTriMesh: topology (edges, boundary loops, Euler characteristic, genus) and every refusal.
 
+#include "spin/io/obj_io.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
 
 #include <gtest/gtest.h>
 

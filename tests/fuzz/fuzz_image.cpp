@@ -3,7 +3,7 @@
 // size is checked from the header first); an accepted image has width x height values in [0, 1]
 // (scripts/fuzz.sh).
 
-#include "spin/image.h"
+#include "spin/io/image.h"
 
 #include <cstdio>
 #include <cstdlib>

@@ -2,9 +2,9 @@
 // beside it named "fuzz.mtl" that the input may reference): a Status, never a crash; an accepted mesh's faces
 // index its vertices; whatever the repair leaves has no problem left (scripts/fuzz.sh).
 
+#include "spin/io/obj_io.h"
 #include "spin/mesh/mesh_repair.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
 
 #include <cstdio>
 #include <cstdlib>

@@ -1,7 +1,7 @@
 // libFuzzer: rhoFromFile on any bytes (for a mesh of 4 faces): a Status, never a crash; an accepted file gives 4
 // finite values, and writing them back and reading again gives the same bits (scripts/fuzz.sh).
 
-#include "spin/rho_source.h"
+#include "spin/io/rho_source.h"
 
 #include <cstdio>
 #include <cstdlib>

@@ -2,7 +2,7 @@
 // crash, and on success every target is a finite unit vector (scripts/fuzz.sh).
 
 #include "fuzz_mesh.h"
-#include "spin/tangent_file.h"
+#include "spin/io/tangent_file.h"
 
 #include <cmath>
 #include <cstdio>

@@ -4,8 +4,8 @@
 // OSMesa: the same pixels as the original, within the golden tolerance, and not a picture of flat colours.
 
 #include "osmesa_context.h"
+#include "spin/io/obj_io.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
 #include "spin/render/renderer.h"
 
 #include <GL/gl.h>

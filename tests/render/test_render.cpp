@@ -3,10 +3,10 @@
 // NAME_diff.png next to the build's test folder. Regenerate the goldens with SPIN_UPDATE_GOLDENS=1 (docs/testing.md).
 
 #include "osmesa_context.h"
+#include "spin/io/obj_io.h"
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/stand_in.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/obj_io.h"
 #include "spin/render/renderer.h"
 #include "spin/spin_solver.h"
 

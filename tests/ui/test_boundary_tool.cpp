@@ -5,9 +5,9 @@
 #include "tools/boundary_tool.h"
 #include "ui_test_util.h"
 
+#include "spin/io/tangent_file.h"
 #include "spin/mesh/geometry.h"
 #include "spin/spin_solver.h"
-#include "spin/tangent_file.h"
 
 namespace spin::app {
 namespace {

@@ -5,8 +5,8 @@
 #include "tools/bump_tool.h"
 #include "ui_test_util.h"
 
+#include "spin/io/rho_source.h"
 #include "spin/rho_filters.h"
-#include "spin/rho_source.h"
 
 #include <sstream>
 

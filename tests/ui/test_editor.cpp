@@ -8,10 +8,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "spin/demo_assets.h"
+#include "spin/io/demo_assets.h"
+#include "spin/io/obj_io.h"
+#include "spin/io/rho_source.h"
 #include "spin/mesh/primitives.h"
-#include "spin/obj_io.h"
-#include "spin/rho_source.h"
 
 #include <gtest/gtest.h>
 #include <imgui.h>

@@ -1,9 +1,9 @@
 // The editor in a real window under Xvfb: open -> solve -> view switch -> screenshot, checking that the pixels
 // change as they should. Skipped (with a message) where xvfb-run is missing.
 
-#include "spin/demo_assets.h"
-#include "spin/image.h"
-#include "spin/obj_io.h"
+#include "spin/io/demo_assets.h"
+#include "spin/io/image.h"
+#include "spin/io/obj_io.h"
 #include "window_test_util.h"
 
 #include <Eigen/Geometry>

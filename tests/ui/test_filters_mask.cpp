@@ -6,9 +6,9 @@
 #include "tools/mask_tool.h"
 #include "ui_test_util.h"
 
+#include "spin/io/rho_source.h"
 #include "spin/mesh/geometry.h"
 #include "spin/rho_filters.h"
-#include "spin/rho_source.h"
 
 namespace spin::app {
 namespace {

@@ -4,8 +4,8 @@
 #include "script.h"
 #include "ui_test_util.h"
 
+#include "spin/io/obj_io.h"
 #include "spin/mesh/primitives.h"
-#include "spin/obj_io.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 
 #include "window_test_util.h"
 
-#include "spin/obj_io.h"
+#include "spin/io/obj_io.h"
 
 #include <gtest/gtest.h>
 #include <stb_image.h>

@@ -7,8 +7,8 @@
 #include "osmesa_context.h"
 #include "ui_test_util.h"
 
+#include "spin/io/obj_io.h"
 #include "spin/mesh/primitives.h"
-#include "spin/obj_io.h"
 
 #include <gtest/gtest.h>
 #include <imgui.h>

@@ -5,9 +5,9 @@
 #include "editor.h"
 #include "script.h"
 
-#include "spin/image.h"
+#include "spin/io/image.h"
+#include "spin/io/obj_io.h"
 #include "spin/mesh/primitives.h"
-#include "spin/obj_io.h"
 
 #include <gtest/gtest.h>
 #include <imgui.h>

@@ -3,7 +3,7 @@
 #include "../actions.h"
 #include "../ui_widgets.h"
 
-#include "spin/tangent_file.h"
+#include "spin/io/tangent_file.h"
 
 #include <imgui.h>
 

@@ -2,8 +2,8 @@
 
 #include "../ui_widgets.h"
 
+#include "spin/io/rho_source.h"
 #include "spin/rho_filters.h"
-#include "spin/rho_source.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>

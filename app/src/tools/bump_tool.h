@@ -6,7 +6,7 @@
 
 #include "../tool.h"
 
-#include "spin/image.h"
+#include "spin/io/image.h"
 
 namespace spin::app {
 

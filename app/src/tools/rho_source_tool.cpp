@@ -3,7 +3,7 @@
 #include "../actions.h"
 #include "../ui_widgets.h"
 
-#include "spin/rho_source.h"
+#include "spin/io/rho_source.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>

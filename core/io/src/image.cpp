@@ -1,4 +1,4 @@
-#include "spin/image.h"
+#include "spin/io/image.h"
 
 #include "spin/base/atomic_write.h"
 #include "spin/base/file_read.h"

@@ -1,9 +1,9 @@
 // Writing OBJ files (atomically, normals recomputed, mtllib relative to the output) and making an export
 // self-contained (its material libraries and their images copied beside it).
 
-#include "spin/image.h"
+#include "spin/io/image.h"
+#include "spin/io/obj_io.h"
 #include "spin/mesh/polygon_triangulation.h"
-#include "spin/obj_io.h"
 
 #include "obj_io_files.h"
 #include "spin/base/atomic_write.h"

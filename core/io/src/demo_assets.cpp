@@ -1,8 +1,8 @@
-#include "spin/demo_assets.h"
+#include "spin/io/demo_assets.h"
 
 #include "spin/base/atomic_write.h"
+#include "spin/io/obj_io.h"
 #include "spin/mesh/primitives.h"
-#include "spin/obj_io.h"
 
 #include <array>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "spin/tangent_file.h"
+#include "spin/io/tangent_file.h"
 
 #include "spin/base/atomic_write.h"
 #include "spin/base/file_read.h"

@@ -4,7 +4,7 @@
 // rho image of raised and lowered bumps, both painted on the sphere through the same atlas.
 
 #include "spin/base/status.h"
-#include "spin/image.h"
+#include "spin/io/image.h"
 
 #include <string>
 

@@ -2,7 +2,7 @@
 // tinyobj does not keep: the line of every `v` and `f`, the `mtllib` names as written, the `usemtl` name of every
 // face and which corners have a `vt`/`vn` field, and the `v` and `vt` numbers themselves.
 
-#include "spin/obj_io.h"
+#include "spin/io/obj_io.h"
 
 #include "spin/base/atomic_write.h"
 

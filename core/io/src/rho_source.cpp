@@ -1,4 +1,4 @@
-#include "spin/rho_source.h"
+#include "spin/io/rho_source.h"
 
 #include "spin/base/atomic_write.h"
 #include "spin/base/file_read.h"

@@ -3,7 +3,7 @@
 // through the texture coordinates (image.h reads and writes the images), a file of values, and back.
 
 #include "spin/base/status.h"
-#include "spin/image.h"
+#include "spin/io/image.h"
 #include "spin/mesh/tri_mesh.h"
 
 #include <Eigen/Core>
