@@ -67,23 +67,22 @@ spin_module(io
   PRIVATE tinyobjloader::tinyobjloader_double ${STB_LIBRARY} PNG::PNG)
 target_include_directories(spin_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 
+# solver: SpinSolver (its variants, boundary conditions, parts, the multiresolution preview, the ordering cache)
+# and the paper's applications around it, which the CLI and the editor share: projection, the Dirac spectrum,
+# Willmore flow, the rho filters and the boundary edits.
+spin_module(solver
+  SOURCES spin_solver.cpp spin_solver_boundary.cpp spin_solver_parts.cpp spin_solver_kernel.cpp boundary_schur.cpp
+          proxy_preview.cpp ordering_cache.cpp projection.cpp dirac_spectrum.cpp willmore.cpp rho_filters.cpp
+          boundary_edit.cpp
+  DEPENDS numerics mesh base
+  PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> spin_cholmod LAPACK::LAPACK BLAS::BLAS
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
 # The part of the core not in a module yet.
 add_library(spin_core STATIC
-  src/spin_solver.cpp
-  src/spin_solver_boundary.cpp
-  src/spin_solver_parts.cpp
-  src/spin_solver_kernel.cpp
-  src/proxy_preview.cpp
-  src/ordering_cache.cpp
   src/solver_worker.cpp
   src/task_worker.cpp
-  src/rho_filters.cpp
-  src/dirac_spectrum.cpp
-  src/projection.cpp
-  src/willmore.cpp
   src/brush.cpp
-  src/boundary_edit.cpp
-  src/boundary_schur.cpp
 )
 add_library(spin::core ALIAS spin_core)
 add_library(SpinPaint::core ALIAS spin_core) # the installed package's name, the same in the build tree
@@ -92,9 +91,7 @@ target_include_directories(spin_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(spin_core PUBLIC cxx_std_17)
 target_link_libraries(spin_core
-  PUBLIC spin_io spin_numerics spin_mesh spin_base Eigen3::Eigen Threads::Threads
-  PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> spin_cholmod LAPACK::LAPACK BLAS::BLAS
-          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PUBLIC spin_solver spin_io spin_numerics spin_mesh spin_base Eigen3::Eigen Threads::Threads)
 spin_warnings(spin_core)
 install(TARGETS spin_core EXPORT SpinPaintTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/spin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")

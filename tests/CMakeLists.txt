@@ -46,7 +46,7 @@ target_compile_definitions(spin_core_tests PRIVATE
   SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_include_directories(spin_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 # test_lanczos.cpp is a white-box test of the solver's internal header.
-target_include_directories(spin_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_include_directories(spin_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/solver/src)
 target_link_libraries(spin_core_tests PRIVATE spin_cholmod)
 spin_warnings(spin_core_tests)
 include(GoogleTest)

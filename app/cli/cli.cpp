@@ -2,10 +2,10 @@
 
 #include <filesystem>
 
-#include "spin/boundary_edit.h"
-#include "spin/dirac_spectrum.h"
 #include "spin/io/rho_source.h"
 #include "spin/io/tangent_file.h"
+#include "spin/solver/boundary_edit.h"
+#include "spin/solver/dirac_spectrum.h"
 
 #include <chrono>
 #include <cmath>

@@ -7,7 +7,7 @@
 #include "spin/io/obj_io.h"
 #include "spin/mesh/mesh_repair.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include <Eigen/Core>
 #include <map>

@@ -3,8 +3,8 @@
 #include "cli.h"
 #include "huge_page_heap.h"
 
-#include "spin/ordering_cache.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/ordering_cache.h"
+#include "spin/solver/spin_solver.h"
 
 #include <cmath>
 #include <cstdio>

@@ -3,7 +3,7 @@
 #include "cli.h"
 
 #include "spin/io/rho_source.h"
-#include "spin/rho_filters.h"
+#include "spin/solver/rho_filters.h"
 
 #include <cmath>
 #include <cstdio>

@@ -3,8 +3,8 @@
 #include "cli.h"
 #include "spin/base/atomic_write.h"
 
-#include "spin/spin_solver.h"
-#include "spin/willmore.h"
+#include "spin/solver/spin_solver.h"
+#include "spin/solver/willmore.h"
 
 #include <cstdio>
 #include <iostream>

@@ -3,7 +3,7 @@
 #include "cli.h"
 
 #include "spin/mesh/geometry.h"
-#include "spin/projection.h"
+#include "spin/solver/projection.h"
 
 #include <cstdio>
 #include <iostream>

@@ -3,7 +3,7 @@
 #include "cli.h"
 
 #include "render_command.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include <cstdio>
 #include <iostream>

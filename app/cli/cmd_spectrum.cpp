@@ -4,8 +4,8 @@
 #include "cli.h"
 #include "spin/base/atomic_write.h"
 
-#include "spin/dirac_spectrum.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/dirac_spectrum.h"
+#include "spin/solver/spin_solver.h"
 
 #include <cstdio>
 #include <iostream>

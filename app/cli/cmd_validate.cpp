@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "spin/base/atomic_write.h"
-#include "spin/dirac_spectrum.h"
 #include "spin/mesh/primitives.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/dirac_spectrum.h"
+#include "spin/solver/spin_solver.h"
 
 #include <cmath>
 #include <cstdio>

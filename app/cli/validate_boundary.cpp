@@ -7,13 +7,13 @@
 #include "cli.h"
 
 #include "spin/base/atomic_write.h"
-#include "spin/boundary_edit.h"
 #include "spin/io/rho_source.h"
 #include "spin/io/tangent_file.h"
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/primitives.h"
-#include "spin/projection.h"
-#include "spin/willmore.h"
+#include "spin/solver/boundary_edit.h"
+#include "spin/solver/projection.h"
+#include "spin/solver/willmore.h"
 
 #include <Eigen/Dense>
 #include <cmath>

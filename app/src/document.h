@@ -8,14 +8,14 @@
 // the state before it in the history.
 
 #include "spin/base/status.h"
-#include "spin/boundary_edit.h"
 #include "spin/brush.h"
 #include "spin/io/image.h"
 #include "spin/io/obj_io.h"
 #include "spin/mesh/bvh.h"
 #include "spin/mesh/mesh_repair.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/boundary_edit.h"
+#include "spin/solver/spin_solver.h"
 
 #include <Eigen/Core>
 #include <atomic>

@@ -9,9 +9,9 @@
 #include "script.h"
 
 #include "spin/base/version.h"
-#include "spin/ordering_cache.h"
 #include "spin/render/renderer.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/ordering_cache.h"
+#include "spin/solver/spin_solver.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>

@@ -17,7 +17,7 @@
 #include "spin/mesh/mesh_repair.h"
 #include "spin/render/camera.h"
 #include "spin/render/renderer.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include <Eigen/Core>
 #include <optional>

@@ -1,6 +1,6 @@
 #include "spin/solver_worker.h"
 
-#include "spin/projection.h"
+#include "spin/solver/projection.h"
 
 #include <chrono>
 #include <exception>

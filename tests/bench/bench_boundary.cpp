@@ -8,11 +8,11 @@
 // reduced matrix's own factor (the route beyond 1200 boundary vertices). A preview's
 // counter `error`: its largest distance from the converged surface over the drag (the cap's radius is 1).
 
-#include "spin/boundary_edit.h"
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/boundary_edit.h"
+#include "spin/solver/spin_solver.h"
 
 #include <benchmark/benchmark.h>
 

@@ -1,13 +1,13 @@
 // The time of each paper application at about 14k and 55k vertices (docs/performance.md): rho filters,
 // projection of a deformation, one Willmore-flow step, boundary-constrained solves and the Dirac spectrum.
 
-#include "spin/dirac_spectrum.h"
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/projection.h"
-#include "spin/rho_filters.h"
-#include "spin/spin_solver.h"
-#include "spin/willmore.h"
+#include "spin/solver/dirac_spectrum.h"
+#include "spin/solver/projection.h"
+#include "spin/solver/rho_filters.h"
+#include "spin/solver/spin_solver.h"
+#include "spin/solver/willmore.h"
 
 #include <benchmark/benchmark.h>
 

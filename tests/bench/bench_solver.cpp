@@ -10,8 +10,8 @@
 #include "spin/mesh/tri_mesh.h"
 #include "spin/numerics/cholmod_threads.h"
 #include "spin/numerics/dirac.h"
-#include "spin/proxy_preview.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/proxy_preview.h"
+#include "spin/solver/spin_solver.h"
 
 #include <Eigen/CholmodSupport>
 #include <benchmark/benchmark.h>

@@ -15,10 +15,10 @@ cmake --install "$BUILD" --prefix "$PREFIX" > "$SCRATCH/install.log"
 fail() { echo "check_install: $*" >&2; exit 1; }
 
 for f in bin/spinpaint-cli share/spinpaint/demo/demo.obj share/spinpaint/demo/demo_rho.png \
-  share/spinpaint/demo/demo.mtl share/spinpaint/demo/demo_texture.png include/spin/spin_solver.h \
+  share/spinpaint/demo/demo.mtl share/spinpaint/demo/demo_texture.png include/spin/solver/spin_solver.h \
   include/spin/base/version.h lib/cmake/SpinPaint/SpinPaintConfig.cmake lib/libspinpaint_core.a \
   lib/libspinpaint_base.a lib/libspinpaint_mesh.a lib/libspinpaint_numerics.a \
-  lib/libspinpaint_io.a; do
+  lib/libspinpaint_io.a lib/libspinpaint_solver.a; do
   [ -f "$PREFIX/$f" ] || fail "$f is not installed"
 done
 [ "$("$PREFIX/bin/spinpaint-cli" --version)" = "spinpaint-cli $VERSION" ] || fail "spinpaint-cli --version"

@@ -4,7 +4,7 @@
 #include <spin/base/version.h>
 #include <spin/mesh/primitives.h>
 #include <spin/mesh/tri_mesh.h>
-#include <spin/spin_solver.h>
+#include <spin/solver/spin_solver.h>
 
 #include <cmath>
 #include <cstdio>

@@ -2,7 +2,7 @@
 
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/primitives.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 #include "test_util.h"
 
 namespace spin {

@@ -1,10 +1,10 @@
 // Editing boundary tangents: handles interpolated along the loops, the twist/tilt frames, flattening, tangents of
 // a second immersion, and the tangent file round trip.
 
-#include "spin/boundary_edit.h"
 #include "spin/io/tangent_file.h"
 #include "spin/mesh/geometry.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/boundary_edit.h"
+#include "spin/solver/spin_solver.h"
 #include "test_util.h"
 
 #include <filesystem>

@@ -1,7 +1,7 @@
 // Picking and brushing rho: ray casts, falloffs, every brush mode, and regions that follow the surface.
 
 #include "spin/brush.h"
-#include "spin/rho_filters.h"
+#include "spin/solver/rho_filters.h"
 #include "test_util.h"
 
 #include <random>

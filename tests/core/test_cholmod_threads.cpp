@@ -2,7 +2,7 @@
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/tri_mesh.h"
 #include "spin/numerics/cholmod_threads.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 // however small eps is (measured before the fix: the 12-face cylinder moved 0.89 of its radius at eps = 1e-6).
 
 #include "spin/mesh/primitives.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // The Dirac spectrum on the unit sphere (Sec. 6.2, Figure 8): integers n with quaternionic multiplicity n + 1,
 // no -1, signs flipped by reversing the orientation.
 
-#include "spin/dirac_spectrum.h"
 #include "spin/numerics/dirac.h"
+#include "spin/solver/dirac_spectrum.h"
 #include "test_util.h"
 
 #include <chrono>

@@ -5,7 +5,7 @@
 #include "spin/io/obj_io.h"
 #include "spin/io/rho_source.h"
 #include "spin/io/tangent_file.h"
-#include "spin/ordering_cache.h"
+#include "spin/solver/ordering_cache.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
-// White-box tests of the eigen solver's Lanczos iteration (lanczosSmallest in core/src/spin_solver_internals.h):
-// the checks it leaves out far from convergence change nothing, and the estimate that decides them bounds E's
-// residual from below.
+// White-box tests of the eigen solver's Lanczos iteration (lanczosSmallest in
+// core/solver/src/spin_solver_internals.h): the checks it leaves out far from convergence change nothing, and the
+// estimate that decides them bounds E's residual from below.
 
 #include "spin_solver_internals.h"
 

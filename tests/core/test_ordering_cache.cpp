@@ -2,9 +2,9 @@
 // connectivity alone, ignores every file that is not a permutation of the right size, stays within its size,
 // and a set-up that reads it solves exactly as one that computes it.
 
-#include "spin/ordering_cache.h"
+#include "spin/solver/ordering_cache.h"
 
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include "test_util.h"
 

@@ -7,7 +7,7 @@
 #include "spin/mesh/mesh_repair.h"
 #include "spin/mesh/tri_mesh.h"
 #include "spin/numerics/dirac.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include <gtest/gtest.h>
 

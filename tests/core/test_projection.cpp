@@ -2,7 +2,7 @@
 
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/primitives.h"
-#include "spin/projection.h"
+#include "spin/solver/projection.h"
 #include "test_util.h"
 
 #include <Eigen/Geometry>

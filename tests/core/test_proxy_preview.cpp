@@ -2,10 +2,10 @@
 // surface; rho's transfer keeps its integral; lambda's lift reproduces what the proxy's vertices carry; and the
 // preview lands near the converged fine surface on a smooth bump.
 
-#include "spin/proxy_preview.h"
+#include "spin/solver/proxy_preview.h"
 
 #include "spin/mesh/geometry.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include "test_util.h"
 

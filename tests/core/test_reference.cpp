@@ -6,7 +6,7 @@
 #include "spin/io/rho_source.h"
 #include "spin/mesh/geometry.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include <gtest/gtest.h>
 

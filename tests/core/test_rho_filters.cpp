@@ -1,8 +1,8 @@
 // rho filters over the surface (Sec. 7.1, Figure 13) and conformal bumps (Figure 20).
 
 #include "spin/mesh/geometry.h"
-#include "spin/rho_filters.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/rho_filters.h"
+#include "spin/solver/spin_solver.h"
 #include "test_util.h"
 
 #include <Eigen/Dense>

@@ -5,7 +5,7 @@
 #include "spin/base/memory.h"
 #include "spin/mesh/geometry.h"
 #include "spin/numerics/dirac.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 #include "test_util.h"
 
 #include <Eigen/Dense>

@@ -1,8 +1,8 @@
 // Mean curvature and the conformal Willmore flow (Sec. 7.3).
 
 #include "spin/mesh/primitives.h"
-#include "spin/spin_solver.h"
-#include "spin/willmore.h"
+#include "spin/solver/spin_solver.h"
+#include "spin/solver/willmore.h"
 #include "test_util.h"
 
 namespace spin {

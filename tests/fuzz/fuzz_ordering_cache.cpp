@@ -4,7 +4,7 @@
 // entries' checks are reached.
 
 #include "fuzz_mesh.h"
-#include "spin/ordering_cache.h"
+#include "spin/solver/ordering_cache.h"
 
 #include <cstdio>
 #include <cstdlib>

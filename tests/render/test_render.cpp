@@ -8,7 +8,7 @@
 #include "spin/mesh/stand_in.h"
 #include "spin/mesh/tri_mesh.h"
 #include "spin/render/renderer.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include <GL/gl.h>
 #include <gtest/gtest.h>

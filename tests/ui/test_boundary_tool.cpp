@@ -7,7 +7,7 @@
 
 #include "spin/io/tangent_file.h"
 #include "spin/mesh/geometry.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 namespace spin::app {
 namespace {

@@ -6,7 +6,7 @@
 #include "ui_test_util.h"
 
 #include "spin/io/rho_source.h"
-#include "spin/rho_filters.h"
+#include "spin/solver/rho_filters.h"
 
 #include <sstream>
 

@@ -8,7 +8,7 @@
 
 #include "spin/io/rho_source.h"
 #include "spin/mesh/geometry.h"
-#include "spin/rho_filters.h"
+#include "spin/solver/rho_filters.h"
 
 namespace spin::app {
 namespace {

@@ -5,7 +5,7 @@
 #include "tools/flow_tool.h"
 #include "ui_test_util.h"
 
-#include "spin/willmore.h"
+#include "spin/solver/willmore.h"
 
 namespace spin::app {
 namespace {

@@ -15,7 +15,7 @@
 
 #include "../tool.h"
 
-#include "spin/boundary_edit.h"
+#include "spin/solver/boundary_edit.h"
 
 #include <functional>
 #include <memory>

@@ -3,7 +3,7 @@
 #include "../ui_widgets.h"
 
 #include "spin/io/rho_source.h"
-#include "spin/rho_filters.h"
+#include "spin/solver/rho_filters.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>

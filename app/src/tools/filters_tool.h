@@ -11,7 +11,7 @@
 
 #include "../tool.h"
 
-#include "spin/rho_filters.h"
+#include "spin/solver/rho_filters.h"
 #include "spin/task_worker.h"
 
 #include <map>

@@ -2,7 +2,7 @@
 
 #include "../ui_widgets.h"
 
-#include "spin/willmore.h"
+#include "spin/solver/willmore.h"
 
 #include <imgui.h>
 

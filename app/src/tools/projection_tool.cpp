@@ -3,7 +3,7 @@
 #include "../ui_widgets.h"
 
 #include "spin/mesh/geometry.h"
-#include "spin/projection.h"
+#include "spin/solver/projection.h"
 
 #include <imgui.h>
 

@@ -9,7 +9,7 @@
 #include "../solve_controller.h"
 #include "../tool.h"
 
-#include "spin/dirac_spectrum.h"
+#include "spin/solver/dirac_spectrum.h"
 #include "spin/task_worker.h"
 
 #include <memory>

@@ -18,9 +18,9 @@
 
 #include "spin/base/status.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/ordering_cache.h"
-#include "spin/proxy_preview.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/ordering_cache.h"
+#include "spin/solver/proxy_preview.h"
+#include "spin/solver/spin_solver.h"
 
 #include <Eigen/Core>
 #include <atomic>

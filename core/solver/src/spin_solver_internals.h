@@ -2,7 +2,7 @@
 // SpinSolver's insides, shared by its translation units: spin_solver.cpp (set-up, the solves, the preview, the
 // reconstruction) and spin_solver_boundary.cpp (the boundary conditions of Sec. 5.7). Not a public header.
 
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include "spin/mesh/geometry.h"
 #include "spin/numerics/cholmod_threads.h"

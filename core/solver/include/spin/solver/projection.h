@@ -7,7 +7,7 @@
 // itself (t = 1: the least-squares reconstruction from mu, closer to the target but not conformal).
 
 #include "spin/mesh/tri_mesh.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include <Eigen/Core>
 #include <memory>

@@ -1,4 +1,4 @@
-#include "spin/willmore.h"
+#include "spin/solver/willmore.h"
 
 #include "spin/mesh/geometry.h"
 

@@ -1,7 +1,7 @@
 // The on-disk ordering cache: one file per connectivity, "SPNORD01" (the solver's ordering: nested dissection
 // of the pinned vertex graph; a new ordering needs a new tag), the key, the count n, then n little-endian int32.
 
-#include "spin/ordering_cache.h"
+#include "spin/solver/ordering_cache.h"
 
 #include "spin/base/atomic_write.h"
 #include "spin/base/file_read.h"

@@ -1,4 +1,4 @@
-#include "spin/rho_filters.h"
+#include "spin/solver/rho_filters.h"
 
 #include "spin/mesh/geometry.h"
 #include "spin/numerics/cholmod_threads.h"

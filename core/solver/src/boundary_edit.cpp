@@ -1,4 +1,4 @@
-#include "spin/boundary_edit.h"
+#include "spin/solver/boundary_edit.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>

@@ -24,7 +24,7 @@
 #include "spin/base/status.h"
 #include "spin/mesh/stand_in.h"
 #include "spin/mesh/tri_mesh.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include <Eigen/Core>
 #include <cstdint>

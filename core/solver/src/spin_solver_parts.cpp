@@ -2,7 +2,7 @@
 // placement), results assembled in the whole mesh's numbering. Parts below kMinPartFaces triangles are rigid.
 
 #include "spin/mesh/geometry.h"
-#include "spin/spin_solver.h"
+#include "spin/solver/spin_solver.h"
 
 #include "spin_solver_internals.h"
 

@@ -1,4 +1,4 @@
-#include "spin/proxy_preview.h"
+#include "spin/solver/proxy_preview.h"
 
 #include "spin/mesh/bvh.h"
 #include "spin/mesh/decimate.h"

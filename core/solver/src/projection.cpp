@@ -1,4 +1,4 @@
-#include "spin/projection.h"
+#include "spin/solver/projection.h"
 
 #include "spin/mesh/geometry.h"
 #include "spin/numerics/quaternion.h"

@@ -3,8 +3,8 @@
 #include "spin/mesh/geometry.h"
 #include "spin/numerics/dirac.h"
 #include "spin/numerics/quaternion.h"
-#include "spin/ordering_cache.h"
-#include "spin/proxy_preview.h"
+#include "spin/solver/ordering_cache.h"
+#include "spin/solver/proxy_preview.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>

@@ -1,6 +1,6 @@
 // The dense block operations (basis products, Rayleigh-Ritz) run through the optimised BLAS.
 #define EIGEN_USE_BLAS
-#include "spin/dirac_spectrum.h"
+#include "spin/solver/dirac_spectrum.h"
 
 #include "spin/numerics/cholmod_threads.h"
 #include "spin/numerics/dirac.h"
