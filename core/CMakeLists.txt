@@ -78,11 +78,15 @@ spin_module(solver
   PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> spin_cholmod LAPACK::LAPACK BLAS::BLAS
           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
+# editing: the brush (dabs, falloffs, stroke spacing, the mask's painting). The editor's alone: only app/src links it.
+spin_module(editing
+  SOURCES brush.cpp
+  DEPENDS mesh base)
+
 # The part of the core not in a module yet.
 add_library(spin_core STATIC
   src/solver_worker.cpp
   src/task_worker.cpp
-  src/brush.cpp
 )
 add_library(spin::core ALIAS spin_core)
 add_library(SpinPaint::core ALIAS spin_core) # the installed package's name, the same in the build tree
@@ -91,7 +95,7 @@ target_include_directories(spin_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(spin_core PUBLIC cxx_std_17)
 target_link_libraries(spin_core
-  PUBLIC spin_solver spin_io spin_numerics spin_mesh spin_base Eigen3::Eigen Threads::Threads)
+  PUBLIC spin_editing spin_solver spin_io spin_numerics spin_mesh spin_base Eigen3::Eigen Threads::Threads)
 spin_warnings(spin_core)
 install(TARGETS spin_core EXPORT SpinPaintTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/spin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")

@@ -8,7 +8,7 @@
 // the state before it in the history.
 
 #include "spin/base/status.h"
-#include "spin/brush.h"
+#include "spin/editing/brush.h"
 #include "spin/io/image.h"
 #include "spin/io/obj_io.h"
 #include "spin/mesh/bvh.h"

@@ -13,7 +13,7 @@
 // malformed or hostile file gets a message naming the file and the field, never a partial session.
 
 #include "spin/base/status.h"
-#include "spin/brush.h"
+#include "spin/editing/brush.h"
 #include "spin/mesh/mesh_repair.h"
 #include "spin/render/camera.h"
 #include "spin/render/renderer.h"

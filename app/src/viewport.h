@@ -10,7 +10,7 @@
 #include "messages.h"
 #include "stand_in_display.h"
 
-#include "spin/brush.h"
+#include "spin/editing/brush.h"
 #include "spin/mesh/bvh.h"
 #include "spin/render/camera.h"
 #include "spin/render/renderer.h"

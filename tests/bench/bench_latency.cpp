@@ -6,7 +6,7 @@
 // Run: build/bin/spin_bench_latency  (docs/performance.md). Medians and 90th percentiles are counters.
 
 #include "osmesa_context.h"
-#include "spin/brush.h"
+#include "spin/editing/brush.h"
 #include "spin/mesh/bvh.h"
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/tri_mesh.h"

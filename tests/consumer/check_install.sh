@@ -18,7 +18,7 @@ for f in bin/spinpaint-cli share/spinpaint/demo/demo.obj share/spinpaint/demo/de
   share/spinpaint/demo/demo.mtl share/spinpaint/demo/demo_texture.png include/spin/solver/spin_solver.h \
   include/spin/base/version.h lib/cmake/SpinPaint/SpinPaintConfig.cmake lib/libspinpaint_core.a \
   lib/libspinpaint_base.a lib/libspinpaint_mesh.a lib/libspinpaint_numerics.a \
-  lib/libspinpaint_io.a lib/libspinpaint_solver.a; do
+  lib/libspinpaint_io.a lib/libspinpaint_solver.a lib/libspinpaint_editing.a; do
   [ -f "$PREFIX/$f" ] || fail "$f is not installed"
 done
 [ "$("$PREFIX/bin/spinpaint-cli" --version)" = "spinpaint-cli $VERSION" ] || fail "spinpaint-cli --version"

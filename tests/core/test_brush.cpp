@@ -1,6 +1,6 @@
 // Picking and brushing rho: ray casts, falloffs, every brush mode, and regions that follow the surface.
 
-#include "spin/brush.h"
+#include "spin/editing/brush.h"
 #include "spin/solver/rho_filters.h"
 #include "test_util.h"
 

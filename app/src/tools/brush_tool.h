@@ -11,7 +11,7 @@
 
 #include "../tool.h"
 
-#include "spin/brush.h"
+#include "spin/editing/brush.h"
 
 #include <optional>
 

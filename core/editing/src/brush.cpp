@@ -1,4 +1,4 @@
-#include "spin/brush.h"
+#include "spin/editing/brush.h"
 
 #include "spin/mesh/geometry.h"
 
