@@ -83,19 +83,19 @@ spin_module(editing
   SOURCES brush.cpp
   DEPENDS mesh base)
 
-# The part of the core not in a module yet.
-add_library(spin_core STATIC
-  src/solver_worker.cpp
-  src/task_worker.cpp
-)
+# jobs: the solver's thread (SolverWorker: solves, previews, reconstructions, projections) and the background
+# tasks (TaskWorker). The editor's alone: only app/src links it.
+spin_module(jobs
+  SOURCES solver_worker.cpp task_worker.cpp
+  DEPENDS solver mesh base)
+
+# core: every module, for a program that takes the whole core (the tests; SpinPaint::core of the installed
+# package).
+add_library(spin_core INTERFACE)
 add_library(spin::core ALIAS spin_core)
 add_library(SpinPaint::core ALIAS spin_core) # the installed package's name, the same in the build tree
-set_target_properties(spin_core PROPERTIES EXPORT_NAME core OUTPUT_NAME spinpaint_core)
-target_include_directories(spin_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(spin_core PUBLIC cxx_std_17)
-target_link_libraries(spin_core
-  PUBLIC spin_editing spin_solver spin_io spin_numerics spin_mesh spin_base Eigen3::Eigen Threads::Threads)
-spin_warnings(spin_core)
-install(TARGETS spin_core EXPORT SpinPaintTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/spin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+set_target_properties(spin_core PROPERTIES EXPORT_NAME core)
+get_property(spin_modules GLOBAL PROPERTY SPIN_MODULES)
+list(TRANSFORM spin_modules PREPEND spin_ OUTPUT_VARIABLE spin_module_targets)
+target_link_libraries(spin_core INTERFACE ${spin_module_targets})
+install(TARGETS spin_core EXPORT SpinPaintTargets)

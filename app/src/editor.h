@@ -27,9 +27,9 @@
 #include "tool.h"
 #include "viewport.h"
 
+#include "spin/jobs/task_worker.h"
 #include "spin/render/camera.h"
 #include "spin/render/renderer.h"
-#include "spin/task_worker.h"
 
 #include <Eigen/Core>
 #include <functional>

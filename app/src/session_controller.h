@@ -9,7 +9,7 @@
 #include "messages.h"
 #include "session.h"
 
-#include "spin/task_worker.h"
+#include "spin/jobs/task_worker.h"
 
 #include <chrono>
 #include <cstdint>

@@ -9,8 +9,8 @@
 #include "document.h"
 #include "messages.h"
 
+#include "spin/jobs/solver_worker.h"
 #include "spin/solver/spin_solver.h"
-#include "spin/solver_worker.h"
 
 #include <cstdint>
 #include <functional>

@@ -5,10 +5,10 @@
 // than the budget (50 ms: measured on the mesh's frames, glFinish included, so a GPU that draws the mesh fast
 // never sees the stand-in). Once the view rests, the next frame is the mesh's, with every upload that waited.
 
+#include "spin/jobs/task_worker.h"
 #include "spin/mesh/stand_in.h"
 #include "spin/mesh/tri_mesh.h"
 #include "spin/render/renderer.h"
-#include "spin/task_worker.h"
 
 #include <chrono>
 #include <cstdint>

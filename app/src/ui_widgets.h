@@ -2,7 +2,7 @@
 // Small ImGui helpers shared by the panels: two-column "label: value" tables, the message colours, number
 // formatting and the text of a running solve.
 
-#include "spin/solver_worker.h"
+#include "spin/jobs/solver_worker.h"
 
 #include <imgui.h>
 #include <string>

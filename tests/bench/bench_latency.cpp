@@ -7,11 +7,11 @@
 
 #include "osmesa_context.h"
 #include "spin/editing/brush.h"
+#include "spin/jobs/solver_worker.h"
 #include "spin/mesh/bvh.h"
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/tri_mesh.h"
 #include "spin/render/renderer.h"
-#include "spin/solver_worker.h"
 
 #include <GL/gl.h>
 #include <benchmark/benchmark.h>

@@ -16,10 +16,13 @@ fail() { echo "check_install: $*" >&2; exit 1; }
 
 for f in bin/spinpaint-cli share/spinpaint/demo/demo.obj share/spinpaint/demo/demo_rho.png \
   share/spinpaint/demo/demo.mtl share/spinpaint/demo/demo_texture.png include/spin/solver/spin_solver.h \
-  include/spin/base/version.h lib/cmake/SpinPaint/SpinPaintConfig.cmake lib/libspinpaint_core.a \
-  lib/libspinpaint_base.a lib/libspinpaint_mesh.a lib/libspinpaint_numerics.a \
-  lib/libspinpaint_io.a lib/libspinpaint_solver.a lib/libspinpaint_editing.a; do
+  include/spin/base/version.h lib/cmake/SpinPaint/SpinPaintConfig.cmake; do
   [ -f "$PREFIX/$f" ] || fail "$f is not installed"
+done
+# SpinPaint::core links every module of the core, each a static library with its headers in include/spin/NAME/.
+for m in base mesh numerics io solver editing jobs; do
+  [ -f "$PREFIX/lib/libspinpaint_$m.a" ] || fail "lib/libspinpaint_$m.a is not installed"
+  compgen -G "$PREFIX/include/spin/$m/*.h" > /dev/null || fail "include/spin/$m/ holds no header"
 done
 [ "$("$PREFIX/bin/spinpaint-cli" --version)" = "spinpaint-cli $VERSION" ] || fail "spinpaint-cli --version"
 # The CLI from the prefix on the installed demo (nothing of the source or build tree on its path).

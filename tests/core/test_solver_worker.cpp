@@ -1,7 +1,7 @@
 // The solver thread (STYLE 3.5): latest wins, stale and cancelled jobs never produce an outcome, the solver is
 // rebuilt only for a new meshVersion, failures come back as outcomes, and the destructor joins promptly.
 
-#include "spin/solver_worker.h"
+#include "spin/jobs/solver_worker.h"
 #include "test_util.h"
 
 #include <atomic>

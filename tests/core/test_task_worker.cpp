@@ -2,7 +2,7 @@
 // task sees its cancellation, failures and exceptions come back as text, progress is readable while it runs,
 // and the destructor joins a running task. Built into spin_worker_tests, so ThreadSanitizer checks it too.
 
-#include "spin/task_worker.h"
+#include "spin/jobs/task_worker.h"
 
 #include <gtest/gtest.h>
 

@@ -11,8 +11,8 @@
 
 #include "../tool.h"
 
+#include "spin/jobs/task_worker.h"
 #include "spin/solver/rho_filters.h"
-#include "spin/task_worker.h"
 
 #include <map>
 #include <memory>

@@ -9,8 +9,8 @@
 #include "../solve_controller.h"
 #include "../tool.h"
 
+#include "spin/jobs/task_worker.h"
 #include "spin/solver/dirac_spectrum.h"
-#include "spin/task_worker.h"
 
 #include <memory>
 

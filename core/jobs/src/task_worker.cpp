@@ -1,4 +1,4 @@
-#include "spin/task_worker.h"
+#include "spin/jobs/task_worker.h"
 
 #include <chrono>
 #include <exception>

@@ -1,4 +1,4 @@
-#include "spin/solver_worker.h"
+#include "spin/jobs/solver_worker.h"
 
 #include "spin/solver/projection.h"
 
