@@ -51,8 +51,24 @@ function(spin_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
 endfunction()
 
+# The layers' rules, checked include by include by the Layers test (tests/layers/check_layers.sh; the core's
+# modules record their own in core/CMakeLists.txt). spin_layer(FOLDER MODULE... [SEARCH DIR...]): the files under
+# FOLDER include the headers of these core modules (and spin/render/ where "render" is named) and no others, and
+# their quoted includes are beside them or in the SEARCH folders. spin_forbid(FOLDER REGEX): no file under FOLDER
+# includes a <header> that matches REGEX.
+function(spin_layer folder)
+  cmake_parse_arguments(PARSE_ARGV 1 L "" "" "SEARCH")
+  list(JOIN L_UNPARSED_ARGUMENTS " " modules)
+  list(JOIN L_SEARCH " " search)
+  set_property(GLOBAL APPEND PROPERTY SPIN_LAYER_RULES "layer ${folder} ${modules} -- ${search}")
+endfunction()
+function(spin_forbid folder regex)
+  set_property(GLOBAL APPEND PROPERTY SPIN_LAYER_RULES "forbid ${folder} ${regex}")
+endfunction()
+
 # === core: numerics, meshes, files, the solver and its threads, in modules (core/CMakeLists.txt).
 add_subdirectory(core)
+spin_forbid(core "^(GL/|GLFW/|glm/|imgui|osmesa)") # no OpenGL, GLFW, GLM, ImGui or OSMesa
 
 # === render: OpenGL 3.3 core drawing into the current context. No GLFW, ImGui or OSMesa.
 if(SPIN_BUILD_GUI)
@@ -88,9 +104,13 @@ if(SPIN_BUILD_GUI)
   target_include_directories(spin_render PUBLIC render/include PRIVATE render/src)
   # Each executable brings its own GL provider (libGL for the editor, libOSMesa headless); never both.
   target_compile_definitions(spin_render PRIVATE GL_GLEXT_PROTOTYPES)
-  target_link_libraries(spin_render PUBLIC spin::core glm::glm PRIVATE ${STB_LIBRARY})
+  # The meshes it draws (and their stand-ins), the images it reads and writes: nothing of the solver, the
+  # editing tools or the jobs.
+  target_link_libraries(spin_render PUBLIC spin::mesh glm::glm PRIVATE spin::io ${STB_LIBRARY})
   target_include_directories(spin_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
   spin_warnings(spin_render)
+  spin_layer(render render base mesh io SEARCH render/src)
+  spin_forbid(render "^(GLFW/|imgui|GL/osmesa)")
 
   # Headless OpenGL 3.3 core contexts through OSMesa: the CLI's render command and the picture tests.
   add_library(spin_headless STATIC app/headless/osmesa_context.cpp)
@@ -116,13 +136,18 @@ add_executable(spinpaint-cli
   app/cli/validate_boundary.cpp
   app/common/huge_page_heap.cpp)
 target_include_directories(spinpaint-cli PRIVATE app/common)
-target_link_libraries(spinpaint-cli PRIVATE spin::core nlohmann_json::nlohmann_json)
+# The solver and the files; never the editor's modules (editing, jobs).
+target_link_libraries(spinpaint-cli PRIVATE spin::solver spin::io nlohmann_json::nlohmann_json)
 if(SPIN_BUILD_GUI)
   target_sources(spinpaint-cli PRIVATE app/cli/render_command.cpp app/cli/cmd_render.cpp)
   target_link_libraries(spinpaint-cli PRIVATE spin::render spin_headless)
   target_compile_definitions(spinpaint-cli PRIVATE SPIN_HAVE_RENDER=1)
 endif()
 spin_warnings(spinpaint-cli)
+spin_layer(app/cli render base mesh io solver SEARCH app/common app/headless)
+spin_forbid(app/cli "^(GLFW/|imgui)")
+spin_layer(app/common)
+spin_layer(app/headless)
 
 # === The editor: GLFW + Dear ImGui glue around render and core.
 if(SPIN_BUILD_GUI)
@@ -173,7 +198,10 @@ if(SPIN_BUILD_GUI)
   target_include_directories(spin_editor PUBLIC app/src)
   # GLFW's header for its key codes only (keymap.cpp); nothing of GLFW is linked here.
   target_include_directories(spin_editor PRIVATE ${GLFW_INCLUDE_DIRS})
-  target_link_libraries(spin_editor PUBLIC spin::render PkgConfig::IMGUI PRIVATE nlohmann_json::nlohmann_json)
+  # The only target that links the editor's modules: editing (the brush) and jobs (the solver's and background
+  # threads).
+  target_link_libraries(spin_editor PUBLIC spin::render spin::editing spin::jobs spin::solver spin::io PkgConfig::IMGUI
+                                    PRIVATE nlohmann_json::nlohmann_json)
   spin_warnings(spin_editor)
   add_executable(spinpaint app/src/main.cpp app/common/huge_page_heap.cpp app/common/data_dir.cpp)
   target_include_directories(spinpaint PRIVATE app/common)

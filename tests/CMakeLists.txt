@@ -96,7 +96,7 @@ endif()
 # Picture tests through OSMesa (headless): golden images with tolerances.
 if(SPIN_BUILD_GUI)
   add_executable(spin_render_tests render/test_render.cpp render/test_export_roundtrip.cpp)
-  target_link_libraries(spin_render_tests PRIVATE spin::render spin_headless GTest::gtest_main ${STB_LIBRARY})
+  target_link_libraries(spin_render_tests PRIVATE spin::render spin::core spin_headless GTest::gtest_main ${STB_LIBRARY})
   target_include_directories(spin_render_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
   target_compile_definitions(spin_render_tests PRIVATE
     SPIN_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/golden"
@@ -143,6 +143,28 @@ add_test(NAME Install.ProgramsDemoAndAConsumerProject
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/tmp/install ${PROJECT_VERSION})
 set_tests_properties(Install.ProgramsDemoAndAConsumerProject PROPERTIES LABELS install TIMEOUT 300)
+
+# The layers and the core's modules, include by include: the rules of core/CMakeLists.txt (each module and the
+# modules it depends on) and of spin_layer() / spin_forbid() in the root CMakeLists.txt, written as a table for
+# tests/layers/check_layers.sh; and the check itself, on a made-up tree whose wrong includes it must name.
+get_property(spin_modules GLOBAL PROPERTY SPIN_MODULES)
+set(spin_layer_table "")
+foreach(module IN LISTS spin_modules)
+  get_property(depends GLOBAL PROPERTY SPIN_MODULE_DEPENDS_${module})
+  list(JOIN depends " " depends)
+  string(APPEND spin_layer_table "module ${module} ${depends}\n")
+endforeach()
+get_property(spin_layer_rules GLOBAL PROPERTY SPIN_LAYER_RULES)
+foreach(rule IN LISTS spin_layer_rules)
+  string(APPEND spin_layer_table "${rule}\n")
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/layers.txt "${spin_layer_table}")
+add_test(NAME Layers.EveryIncludeRunsDownward
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/layers.txt)
+add_test(NAME Layers.TheCheckNamesIncludesThatRunUp
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.sh --self-test ${CMAKE_CURRENT_BINARY_DIR}/tmp/layers)
+set_tests_properties(Layers.EveryIncludeRunsDownward Layers.TheCheckNamesIncludesThatRunUp PROPERTIES LABELS layers)
 
 # The documentation against the code (docs/cli.md, docs/scripting.md, the README's length and demo output).
 if(SPIN_BUILD_GUI)

@@ -11,7 +11,7 @@ if(SPIN_BUILD_GUI)
   target_link_libraries(spin_bench_editor PRIVATE spin_editor spin_headless benchmark::benchmark)
   spin_warnings(spin_bench_editor)
   add_executable(spin_bench_latency bench_latency.cpp)
-  target_link_libraries(spin_bench_latency PRIVATE spin::render spin_headless benchmark::benchmark)
+  target_link_libraries(spin_bench_latency PRIVATE spin::render spin::core spin_headless benchmark::benchmark)
   spin_warnings(spin_bench_latency)
 endif()
 
