@@ -6,7 +6,7 @@ in vec3 vBarycentric;
 in vec3 vReference;
 flat in float vRho;
 flat in float vQuality;
-flat in float vMask;
+flat in float vFaceTint;
 
 uniform int uMode; // 0 texture, 1 checker, 2 grid, 3 rho, 4 quasi-conformal, 5 smooth, 6 flat
 uniform sampler2D uTexture;
@@ -16,11 +16,15 @@ uniform vec3 uColor;
 uniform float uUVScale;
 uniform float uRhoRange;
 uniform bool uWireframe;
-uniform float uBrushRadius; // <= 0: no brush ring
-uniform vec3 uBrushCenter;
-uniform vec3 uBrushColor;
-uniform bool uMaskTint; // tint the masked faces
-uniform float uAlpha;   // < 1: a translucent ghost, coloured uTint
+// Circles on the surface (DrawOptions::circles): uCircleCount of them, each measured on the original surface.
+uniform int uCircleCount;
+uniform vec3 uCircleCenter[4];
+uniform float uCircleRadius[4]; // <= 0: not drawn
+uniform vec3 uCircleColor[4];
+uniform float uCircleFill[4];     // how much of the colour is mixed in inside
+uniform float uFaceTintStrength; // > 0: faces move towards uFaceTintColor by this times their weight
+uniform vec3 uFaceTintColor;
+uniform float uAlpha; // < 1: a translucent surface, coloured uTint
 uniform vec3 uTint;
 
 out vec4 fragColor;
@@ -71,14 +75,15 @@ void main() {
     float edge = 1.0 - min(min(a.x, a.y), a.z);
     color = mix(color, vec3(0.05, 0.05, 0.07), edge * 0.85);
   }
-  if (uMaskTint) color = mix(color, vec3(0.15, 0.45, 0.95), 0.45 * clamp(vMask, 0.0, 1.0));
-  if (uBrushRadius > 0.0) {
-    // The ring where the original surface is uBrushRadius from the centre (2 pixels wide), a light tint inside.
-    float d = length(vReference - uBrushCenter);
+  if (uFaceTintStrength > 0.0) color = mix(color, uFaceTintColor, uFaceTintStrength * clamp(vFaceTint, 0.0, 1.0));
+  for (int i = 0; i < uCircleCount; ++i) {
+    if (uCircleRadius[i] <= 0.0) continue;
+    // The ring where the original surface is the radius from the centre (2 pixels wide), a light tint inside.
+    float d = length(vReference - uCircleCenter[i]);
     float w = max(fwidth(d), 1e-7) * 2.0;
-    float ring = 1.0 - smoothstep(0.0, w, abs(d - uBrushRadius));
-    color = mix(color, uBrushColor, 0.10 * (1.0 - step(uBrushRadius, d)));
-    color = mix(color, uBrushColor, ring);
+    float ring = 1.0 - smoothstep(0.0, w, abs(d - uCircleRadius[i]));
+    color = mix(color, uCircleColor[i], uCircleFill[i] * (1.0 - step(uCircleRadius[i], d)));
+    color = mix(color, uCircleColor[i], ring);
   }
   if (uAlpha < 1.0) color = uTint * light + vec3(0.12) * specular;
   fragColor = vec4(color, uAlpha);

@@ -5,8 +5,8 @@ layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec2 aUV;
 layout(location = 3) in float aRho;
 layout(location = 4) in float aQuality;
-layout(location = 5) in vec3 aReference; // the original position (the brush ring is measured there)
-layout(location = 6) in float aMask;     // where filters act, in [0, 1]
+layout(location = 5) in vec3 aReference; // the original position (circles on the surface are measured there)
+layout(location = 6) in float aFaceTint; // the face's tint weight, in [0, 1]
 
 uniform mat4 uView;
 uniform mat4 uProjection;
@@ -18,7 +18,7 @@ out vec3 vBarycentric;
 out vec3 vReference;
 flat out float vRho;
 flat out float vQuality;
-flat out float vMask;
+flat out float vFaceTint;
 
 void main() {
   vec4 p = uView * vec4(aPosition, 1.0);
@@ -28,7 +28,7 @@ void main() {
   vReference = aReference;
   vRho = aRho;
   vQuality = aQuality;
-  vMask = aMask;
+  vFaceTint = aFaceTint;
   int corner = gl_VertexID % 3;
   vBarycentric = vec3(corner == 0, corner == 1, corner == 2);
   gl_Position = uProjection * p;

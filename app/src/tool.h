@@ -59,7 +59,8 @@ public:
   virtual bool handleSceneInput(const SceneInput&) { return false; }
   /// Esc: ends an interaction in progress (a radius drag, a preview). @return true when there was one
   virtual bool cancelInteraction() { return false; }
-  /// What the tool adds to the scene's drawing (rings, ghosts, tints).
+  /// What the tool adds to the scene's drawing: overlays (circles on the surface, translucent surfaces, the face
+  /// tint) and lines.
   virtual void decorate(render::DrawOptions&) const {}
   /// 2-D marks over the scene (ImGui's background draw list).
   virtual void drawSceneOverlay() {}

@@ -270,7 +270,8 @@ void Viewport::upload() {
     uploadedTarget_ = doc_.targetRevision;
   }
   if (uploadedMask_ != doc_.maskRevision) {
-    renderer_->setMask(doc_.mask.size() == doc_.mesh->nFaces() ? doc_.mask : Eigen::VectorXd());
+    // The mask, as the weights of the face tint the mask tool asks for (MaskTool::decorate).
+    renderer_->setFaceTint(doc_.mask.size() == doc_.mesh->nFaces() ? doc_.mask : Eigen::VectorXd());
     uploadedMask_ = doc_.maskRevision;
   }
 }

@@ -175,7 +175,7 @@ void Geometry::allocate(const Eigen::MatrixX3i& faces, const Eigen::MatrixXd* co
   glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), zeros.data(), GL_DYNAMIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, qualityBuffer);
   glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), ones.data(), GL_DYNAMIC_DRAW);
-  glBindBuffer(GL_ARRAY_BUFFER, maskBuffer);
+  glBindBuffer(GL_ARRAY_BUFFER, tintBuffer);
   glBufferData(GL_ARRAY_BUFFER, n * sizeof(float), zeros.data(), GL_DYNAMIC_DRAW);
   for (int s = 0; s < 3; ++s) {
     glBindVertexArray(vao[s]);
@@ -194,11 +194,11 @@ void Geometry::allocate(const Eigen::MatrixX3i& faces, const Eigen::MatrixXd* co
     glBindBuffer(GL_ARRAY_BUFFER, qualityBuffer);
     glEnableVertexAttribArray(4);
     glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
-    // The original position under every corner (the brush ring measures on the original surface).
+    // The original position under every corner (circles on the surface are measured on the original surface).
     glBindBuffer(GL_ARRAY_BUFFER, positionNormal[0]);
     glEnableVertexAttribArray(5);
     glVertexAttribPointer(5, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-    glBindBuffer(GL_ARRAY_BUFFER, maskBuffer);
+    glBindBuffer(GL_ARRAY_BUFFER, tintBuffer);
     glEnableVertexAttribArray(6);
     glVertexAttribPointer(6, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indexBuffer);
@@ -211,9 +211,9 @@ void Renderer::setMesh(const TriMesh& mesh) {
   d.standIn.reset();
   d.coarse.allocate(Eigen::MatrixX3i(), nullptr);
   d.full.allocate(mesh.F, mesh.hasUV ? &mesh.cornerUV : nullptr);
-  d.rho.resize(0), d.quality.resize(0), d.mask.resize(0);
-  d.staleRho = d.staleQuality = d.staleMask = false;
-  d.hasMask = false;
+  d.rho.resize(0), d.quality.resize(0), d.tint.resize(0);
+  d.staleRho = d.staleQuality = d.staleTint = false;
+  d.hasTint = false;
   d.hasTarget = false;
   for (int s = 0; s < 3; ++s) d.uploadPositions(s, mesh.V);
   d.rhoMaxAbs = 0;
@@ -256,7 +256,7 @@ void Renderer::setStandIn(std::shared_ptr<const StandIn> standIn) {
   for (int k = 0; k < 3; ++k) d.coarse.uploadPositions(k, d.positions[k]);
   if (d.rho.size()) d.coarse.uploadFaceScalar(d.coarse.rhoBuffer, s.transfer.apply(d.rho));
   if (d.quality.size()) d.coarse.uploadFaceScalar(d.coarse.qualityBuffer, s.transfer.apply(d.quality));
-  if (d.mask.size()) d.coarse.uploadFaceScalar(d.coarse.maskBuffer, s.transfer.apply(d.mask));
+  if (d.tint.size()) d.coarse.uploadFaceScalar(d.coarse.tintBuffer, s.transfer.apply(d.tint));
   d.standInRanges();
 }
 
@@ -291,9 +291,9 @@ void Renderer::setRho(const Eigen::VectorXd& rho) {
   d_->rhoMaxAbs = rho.size() ? static_cast<float>(rho.cwiseAbs().maxCoeff()) : 0.0f;
 }
 
-void Renderer::setMask(const Eigen::VectorXd& mask) {
-  d_->setFaceScalar(d_->mask, d_->staleMask, &Geometry::maskBuffer, mask); // zeros where it has no entry
-  d_->hasMask = mask.size() > 0;
+void Renderer::setFaceTint(const Eigen::VectorXd& weight) {
+  d_->setFaceScalar(d_->tint, d_->staleTint, &Geometry::tintBuffer, weight); // zeros where it has no entry
+  d_->hasTint = weight.size() > 0;
 }
 
 void Renderer::setQuality(const Eigen::VectorXd& q, double, double) {
@@ -336,10 +336,9 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
   const float range = o.rhoRange > 0 ? o.rhoRange : d.rhoMaxAbs;
   glUniform1f(glGetUniformLocation(d.meshProgram, "uRhoRange"), range);
   glUniform1i(glGetUniformLocation(d.meshProgram, "uWireframe"), o.wireframe && !coarse ? 1 : 0);
-  glUniform1f(glGetUniformLocation(d.meshProgram, "uBrushRadius"), o.brushRadius);
-  glUniform3fv(glGetUniformLocation(d.meshProgram, "uBrushCenter"), 1, o.brushCenter);
-  glUniform3fv(glGetUniformLocation(d.meshProgram, "uBrushColor"), 1, o.brushColor);
-  glUniform1i(glGetUniformLocation(d.meshProgram, "uMaskTint"), o.maskTint && d.hasMask ? 1 : 0);
+  d.setCircles(o.circles);
+  glUniform1f(glGetUniformLocation(d.meshProgram, "uFaceTintStrength"), d.hasTint ? o.faceTint.strength : 0.0f);
+  glUniform3fv(glGetUniformLocation(d.meshProgram, "uFaceTintColor"), 1, o.faceTint.color);
   glUniform1f(glGetUniformLocation(d.meshProgram, "uAlpha"), 1.0f);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, d.texture);
@@ -370,18 +369,19 @@ void Renderer::draw(const OrbitCamera& camera, const DrawOptions& o, const Viewp
     glDrawArrays(GL_TRIANGLES, 0, g.nCorners);
   }
   glBindVertexArray(0);
-  if (o.ghost && d.hasTarget && o.surface != Surface::Target) {
-    // The target over the surface, translucent and flat-coloured: depth-tested, not written, blended.
+  for (const TranslucentSurface& t : o.translucent) {
+    if (t.surface == o.surface || (t.surface == Surface::Target && !d.hasTarget)) continue;
+    // Another surface over this one, translucent and flat-coloured: depth-tested, not written, blended.
     glUniform1i(glGetUniformLocation(d.meshProgram, "uMode"), static_cast<int>(View::Smooth));
     glUniform1i(glGetUniformLocation(d.meshProgram, "uWireframe"), 0);
-    glUniform1f(glGetUniformLocation(d.meshProgram, "uBrushRadius"), 0.0f);
-    glUniform1i(glGetUniformLocation(d.meshProgram, "uMaskTint"), 0);
-    glUniform1f(glGetUniformLocation(d.meshProgram, "uAlpha"), o.ghostAlpha);
-    glUniform3fv(glGetUniformLocation(d.meshProgram, "uTint"), 1, o.ghostColor);
+    d.setCircles({});
+    glUniform1f(glGetUniformLocation(d.meshProgram, "uFaceTintStrength"), 0.0f);
+    glUniform1f(glGetUniformLocation(d.meshProgram, "uAlpha"), t.alpha);
+    glUniform3fv(glGetUniformLocation(d.meshProgram, "uTint"), 1, t.color);
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
-    glBindVertexArray(g.vao[2]);
+    glBindVertexArray(g.vao[static_cast<int>(t.surface)]);
     glDrawArrays(GL_TRIANGLES, 0, g.nCorners);
     glBindVertexArray(0);
     glDepthMask(GL_TRUE);

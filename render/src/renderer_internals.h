@@ -10,7 +10,9 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <glm/gtc/type_ptr.hpp>
+#include <string>
 #include <vector>
 
 namespace spin::render {
@@ -20,7 +22,7 @@ namespace spin::render {
 struct Geometry {
   GLuint vao[3] = {0, 0, 0};            // per surface: original, deformed, target
   GLuint positionNormal[3] = {0, 0, 0}; // per surface: 6 floats per corner
-  GLuint uvBuffer = 0, rhoBuffer = 0, qualityBuffer = 0, maskBuffer = 0;
+  GLuint uvBuffer = 0, rhoBuffer = 0, qualityBuffer = 0, tintBuffer = 0;
   GLuint indexBuffer = 0; // the corners grouped by material (ranges)
   // Materials (setMaterials): one range of the index buffer per material.
   struct Range {
@@ -43,7 +45,7 @@ struct Geometry {
     glGenBuffers(1, &uvBuffer);
     glGenBuffers(1, &rhoBuffer);
     glGenBuffers(1, &qualityBuffer);
-    glGenBuffers(1, &maskBuffer);
+    glGenBuffers(1, &tintBuffer);
     glGenBuffers(1, &indexBuffer);
   }
   void destroy() {
@@ -52,11 +54,11 @@ struct Geometry {
     glDeleteBuffers(1, &uvBuffer);
     glDeleteBuffers(1, &rhoBuffer);
     glDeleteBuffers(1, &qualityBuffer);
-    glDeleteBuffers(1, &maskBuffer);
+    glDeleteBuffers(1, &tintBuffer);
     glDeleteBuffers(1, &indexBuffer);
   }
   /// Sizes the buffers for triangles F (cornerUV: #F x 6, or null for zeros), binds the attributes, clears
-  /// rho, quality and mask; positions are left for uploadPositions.
+  /// rho, quality and tint; positions are left for uploadPositions.
   void allocate(const Eigen::MatrixX3i& faces, const Eigen::MatrixXd* cornerUV);
   void uploadPositions(int s, const Eigen::MatrixX3d& positions) {
     const bool compact = !used.empty();
@@ -95,16 +97,16 @@ struct Renderer::Internals {
   Geometry full;   // the mesh
   Geometry coarse; // its stand-in (setStandIn), when it has one
   std::shared_ptr<const StandIn> standIn;
-  // What the surfaces, rho, quality and mask are now, as last given (the stand-in takes them when it comes),
+  // What the surfaces, rho, quality and tint are now, as last given (the stand-in takes them when it comes),
   // and which of them the full mesh's buffers have not taken yet: with a stand-in, the mesh's uploads wait
   // for a draw of the mesh itself, so a frame of the stand-in never pays for them.
   Eigen::MatrixX3d positions[3];
-  Eigen::VectorXd rho, quality, mask;
+  Eigen::VectorXd rho, quality, tint;
   bool stalePositions[3] = {false, false, false};
-  bool staleRho = false, staleQuality = false, staleMask = false;
+  bool staleRho = false, staleQuality = false, staleTint = false;
   std::vector<int> faceSlot;                  // per face of the mesh: its material range (setMaterials)
   std::vector<Geometry::Range> slotTemplates; // per slot: its texture and colour
-  bool hasMask = false;
+  bool hasTint = false;
   GLuint overlayVao = 0, overlayBuffer = 0;
   GLuint linesProgram = 0, linesVao = 0, linesBuffer = 0;
   const LineSet* uploadedLines = nullptr; // the set linesBuffer holds
@@ -172,13 +174,26 @@ struct Renderer::Internals {
     }
     coarse.setRanges(slot, slotTemplates);
   }
+  /// The mesh program's circles on the surface (DrawOptions::circles; the first kMaxSurfaceCircles).
+  void setCircles(const std::vector<SurfaceCircle>& circles) {
+    const int n = static_cast<int>(std::min<std::size_t>(circles.size(), kMaxSurfaceCircles));
+    glUniform1i(glGetUniformLocation(meshProgram, "uCircleCount"), n);
+    for (int i = 0; i < n; ++i) {
+      const SurfaceCircle& c = circles[static_cast<std::size_t>(i)];
+      const std::string at = "[" + std::to_string(i) + "]";
+      glUniform3fv(glGetUniformLocation(meshProgram, ("uCircleCenter" + at).c_str()), 1, c.center);
+      glUniform1f(glGetUniformLocation(meshProgram, ("uCircleRadius" + at).c_str()), c.radius);
+      glUniform3fv(glGetUniformLocation(meshProgram, ("uCircleColor" + at).c_str()), 1, c.color);
+      glUniform1f(glGetUniformLocation(meshProgram, ("uCircleFill" + at).c_str()), c.fill);
+    }
+  }
   /// Before a draw of the mesh itself: what it has not taken yet.
   void flushFull() {
     for (int s = 0; s < 3; ++s)
       if (stalePositions[s]) full.uploadPositions(s, positions[s]), stalePositions[s] = false;
     if (staleRho) full.uploadFaceScalar(full.rhoBuffer, rho), staleRho = false;
     if (staleQuality) full.uploadFaceScalar(full.qualityBuffer, quality), staleQuality = false;
-    if (staleMask) full.uploadFaceScalar(full.maskBuffer, mask), staleMask = false;
+    if (staleTint) full.uploadFaceScalar(full.tintBuffer, tint), staleTint = false;
   }
 
   void drawLines(const OrbitCamera& camera, const LineSet& lines, const std::shared_ptr<const LineSet>& owner,

@@ -29,6 +29,21 @@ constexpr int kSize = 128;
 const std::string kGolden = SPIN_GOLDEN_DIR;
 const std::string kOut = std::string(SPIN_TEST_TMP_DIR) + "/render";
 
+// The overlays the editor's tools hand the renderer: the mask tool's tint and the projection tool's ghost.
+FaceTint maskTint() {
+  FaceTint t;
+  t.color[0] = 0.15f, t.color[1] = 0.45f, t.color[2] = 0.95f;
+  t.strength = 0.45f;
+  return t;
+}
+TranslucentSurface ghostOfTheTarget() {
+  TranslucentSurface g;
+  g.surface = Surface::Target;
+  g.color[0] = 0.45f, g.color[1] = 0.95f, g.color[2] = 0.75f;
+  g.alpha = 0.35f;
+  return g;
+}
+
 struct Image {
   int w = 0, h = 0;
   std::vector<std::uint8_t> rgba;
@@ -227,8 +242,8 @@ TEST_F(RenderTest, TextureIsSampledWithTheImageOriginAtTheBottom) {
   EXPECT_LT(redness(3 * kSize / 4), -50); // right: south, blue
 }
 
-// The brush ring: drawn where the original surface is brushRadius from the centre, on the deformed surface too
-// (measured on the original), nowhere when the radius is 0; matches its golden.
+// The brush ring (a circle on the surface): drawn where the original surface is its radius from the centre, on the
+// deformed surface too (measured on the original), nowhere when the radius is 0; matches its golden.
 TEST_F(RenderTest, BrushRingSitsOnTheSurface) {
   DrawOptions o;
   o.view = View::Smooth;
@@ -236,9 +251,11 @@ TEST_F(RenderTest, BrushRingSitsOnTheSurface) {
   const Image plain = draw(o);
   // The centre: the sphere point facing the camera.
   const glm::vec3 toEye = glm::normalize(camera_.eye() - camera_.target);
-  o.brushRadius = 0.5f;
-  for (int k = 0; k < 3; ++k) o.brushCenter[k] = toEye[k];
-  o.brushColor[0] = 0.1f, o.brushColor[1] = 0.9f, o.brushColor[2] = 0.2f;
+  SurfaceCircle circle;
+  circle.radius = 0.5f;
+  for (int k = 0; k < 3; ++k) circle.center[k] = toEye[k];
+  circle.color[0] = 0.1f, circle.color[1] = 0.9f, circle.color[2] = 0.2f;
+  o.circles = {circle};
   const Image ring = draw(o);
   const auto green = [](const std::uint8_t* p) { return p[1] > p[0] + 60 && p[1] > p[2] + 60; };
   EXPECT_EQ(countPixels(plain, green), 0);
@@ -258,7 +275,7 @@ TEST_F(RenderTest, BrushRingSitsOnTheSurface) {
   renderer_->updatePositions(Surface::Deformed, moved);
   o.surface = Surface::Deformed;
   EXPECT_GT(countPixels(draw(o), green), ringPixels / 2);
-  o.brushRadius = 0;
+  o.circles[0].radius = 0;
   EXPECT_EQ(countPixels(draw(o), green), 0);
 }
 
@@ -285,11 +302,12 @@ TEST_F(RenderTest, TheMaskTintsTheMaskedFacesOnly) {
   DrawOptions o;
   o.view = View::Smooth;
   o.surface = Surface::Original;
+  o.faceTint = maskTint();
   const Image plain = draw(o);
   Eigen::VectorXd mask(mesh_.nFaces());
   for (int f = 0; f < mesh_.nFaces(); ++f)
     mask[f] = mesh_.V(mesh_.F(f, 0), 0) + mesh_.V(mesh_.F(f, 1), 0) + mesh_.V(mesh_.F(f, 2), 0) > 0 ? 1.0 : 0.0;
-  renderer_->setMask(mask);
+  renderer_->setFaceTint(mask);
   const Image tinted = draw(o);
   const auto blue = [](const std::uint8_t* p) { return p[2] > p[0] + 40; };
   int left = 0, right = 0;
@@ -300,10 +318,10 @@ TEST_F(RenderTest, TheMaskTintsTheMaskedFacesOnly) {
   EXPECT_GT(right, kSize * kSize / 8);
   EXPECT_EQ(left, 0);
   compareWithGolden("mask", tinted);
-  o.maskTint = false;
+  o.faceTint.strength = 0;
   EXPECT_EQ(draw(o).rgba, plain.rgba);
-  o.maskTint = true;
-  renderer_->setMask(Eigen::VectorXd());
+  o.faceTint = maskTint();
+  renderer_->setFaceTint(Eigen::VectorXd());
   EXPECT_EQ(draw(o).rgba, plain.rgba);
 }
 
@@ -316,7 +334,7 @@ TEST_F(RenderTest, TheGhostShowsTheTargetOverTheSurface) {
   o.view = View::Smooth;
   o.surface = Surface::Deformed;
   const Image plain = draw(o);
-  o.ghost = true;
+  o.translucent = {ghostOfTheTarget()};
   EXPECT_EQ(draw(o).rgba, plain.rgba); // no target yet
   Eigen::MatrixX3d moved = mesh_.V;
   moved.col(0).array() += 0.6;
@@ -329,7 +347,7 @@ TEST_F(RenderTest, TheGhostShowsTheTargetOverTheSurface) {
     for (int x = 0; x < kSize; ++x) changed += background(plain.at(x, y)) && !background(ghost.at(x, y));
   EXPECT_GT(changed, 200);
   compareWithGolden("ghost", ghost);
-  o.ghost = false;
+  o.translucent.clear();
   EXPECT_EQ(draw(o).rgba, plain.rgba);
 }
 
@@ -485,13 +503,14 @@ TEST_F(RenderTest, TheStandInDrawsTheSameSurfaceCoarserAndTheMeshCatchesUp) {
   target.col(0).array() += 0.3;
   lifted.col(1).array() += 0.2;
   for (Renderer* r : {renderer_.get(), reference.get()}) {
-    r->setMask(mask);
+    r->setFaceTint(mask);
     r->setQuality(quality, 0, 0);
     r->updatePositions(Surface::Target, target);
     r->updatePositions(Surface::Original, lifted);
   }
   o.view = View::QuasiConformal;
-  o.ghost = true;
+  o.faceTint = maskTint();
+  o.translucent = {ghostOfTheTarget()};
   for (Surface surface : {Surface::Deformed, Surface::Original}) {
     o.surface = surface;
     o.standIn = true;
@@ -502,7 +521,7 @@ TEST_F(RenderTest, TheStandInDrawsTheSameSurfaceCoarserAndTheMeshCatchesUp) {
     glFinish();
     EXPECT_EQ(Renderer::readPixels({0, 0, kSize, kSize}), caughtUp.rgba) << static_cast<int>(surface);
   }
-  o.ghost = false;
+  o.translucent.clear();
 
   // A stand-in of another mesh is refused; a new mesh drops the stand-in.
   renderer_->setStandIn(nullptr);

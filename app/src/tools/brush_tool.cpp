@@ -228,8 +228,10 @@ void BrushTool::decorate(render::DrawOptions& o) const {
                    : mode == BrushMode::Mask || mode == BrushMode::Unmask ? mask
                                                                           : other;
   if (mode == BrushMode::Set) c = brush_.value > 0 ? raise : brush_.value < 0 ? lower : other;
-  o.brushRadius = static_cast<float>(brush_.radius * modelRadius());
-  for (int k = 0; k < 3; ++k) o.brushCenter[k] = static_cast<float>((*hover_)[k]), o.brushColor[k] = c[k];
+  render::SurfaceCircle ring; // on the original surface, with a light tint inside
+  ring.radius = static_cast<float>(brush_.radius * modelRadius());
+  for (int k = 0; k < 3; ++k) ring.center[k] = static_cast<float>((*hover_)[k]), ring.color[k] = c[k];
+  o.circles.push_back(ring);
 }
 
 void BrushTool::drawSceneOverlay() {

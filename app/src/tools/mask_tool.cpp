@@ -48,6 +48,13 @@ int MaskTool::maskedFaces() const {
   return static_cast<int>((doc.mask.array() > 0.0).count());
 }
 
+void MaskTool::decorate(render::DrawOptions& o) const {
+  if (!show_) return;
+  const float blue[3] = {0.15f, 0.45f, 0.95f};
+  for (int k = 0; k < 3; ++k) o.faceTint.color[k] = blue[k];
+  o.faceTint.strength = 0.45f;
+}
+
 void MaskTool::drawPanel() {
   Document& doc = parts_.document;
   if (!doc.loaded()) {
@@ -68,7 +75,7 @@ void MaskTool::drawPanel() {
   ImGui::BeginDisabled(doc.mask.size() == 0);
   if (ImGui::Button("Clear")) clear();
   ImGui::EndDisabled();
-  ImGui::Checkbox("show the mask (blue tint)", &parts_.viewport.draw.maskTint);
+  ImGui::Checkbox("show the mask (blue tint)", &show_);
   if (doc.mask.size() == 0) {
     ImGui::TextDisabled("no mask: filters and Reset act everywhere");
   } else {

@@ -14,6 +14,8 @@ public:
   MaskTool(EditorParts parts, BrushTool& brush);
   const char* title() const override { return "Mask"; }
   void drawPanel() override;
+  /// The blue tint of the masked faces (the viewport gives the renderer the mask as the tint's weights).
+  void decorate(render::DrawOptions& options) const override;
   void addScriptCommands(ScriptTable& table) override;
 
   void clear();  // no mask: everything is acted on
@@ -26,6 +28,7 @@ public:
 
 private:
   BrushTool& brush_;
+  bool show_ = true; // the tint
 };
 
 } // namespace spin::app

@@ -99,7 +99,13 @@ void ProjectionTool::update() {
 }
 
 void ProjectionTool::decorate(render::DrawOptions& o) const {
-  if (ghost_ == Ghost::Over && parts_.document.target) o.ghost = true;
+  if (ghost_ != Ghost::Over || !parts_.document.target) return;
+  render::TranslucentSurface ghost; // the target over the surface
+  ghost.surface = render::Surface::Target;
+  const float color[3] = {0.45f, 0.95f, 0.75f};
+  for (int k = 0; k < 3; ++k) ghost.color[k] = color[k];
+  ghost.alpha = 0.35f;
+  o.translucent.push_back(ghost);
 }
 
 void ProjectionTool::openTargetDialog() {

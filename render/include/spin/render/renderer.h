@@ -53,6 +53,33 @@ struct LineSet {
   std::size_t size() const { return colors.size() / 4; }
 };
 
+/// A circle on the surface: the points of the Original surface at distance `radius` from `center` (original
+/// coordinates), drawn on whichever surface is drawn as a ring 2 pixels wide in `color`, with `fill` of that colour
+/// mixed in inside it.
+struct SurfaceCircle {
+  float center[3] = {0.0f, 0.0f, 0.0f};
+  float radius = 0.0f; // <= 0: not drawn
+  float color[3] = {1.0f, 1.0f, 1.0f};
+  float fill = 0.10f;
+};
+/// The circles a draw shows at most (DrawOptions::circles beyond them are left out).
+constexpr int kMaxSurfaceCircles = 4;
+
+/// Another of the renderer's surfaces drawn over the one drawn, flat-coloured and translucent: depth-tested against
+/// it, not written. Not drawn over itself, nor as the Target before a target was uploaded (updatePositions).
+struct TranslucentSurface {
+  Surface surface = Surface::Target;
+  float color[3] = {1.0f, 1.0f, 1.0f};
+  float alpha = 0.35f;
+};
+
+/// The weights per face of Renderer::setFaceTint, shown in every view: each face's colour is moved towards
+/// `color` by strength x its weight.
+struct FaceTint {
+  float color[3] = {1.0f, 1.0f, 1.0f};
+  float strength = 0.0f; // 0: not shown
+};
+
 struct DrawOptions {
   View view = View::Texture;
   Surface surface = Surface::Deformed;
@@ -63,16 +90,10 @@ struct DrawOptions {
   bool transparentBackground = false;
   float background[3] = {0.18f, 0.19f, 0.21f};
   bool colorBar = true; // the rho / quasi-conformal colour bar at the right edge
-  // The brush ring on the surface: points of the original surface at distance brushRadius from brushCenter
-  // (original coordinates), drawn on either surface; brushRadius <= 0: none.
-  float brushRadius = 0.0f;
-  float brushCenter[3] = {0.0f, 0.0f, 0.0f};
-  float brushColor[3] = {1.0f, 1.0f, 1.0f};
-  bool maskTint = true; // tint the masked faces (Renderer::setMask)
-  // The Target surface drawn over this one, translucent (when a target was uploaded with updatePositions).
-  bool ghost = false;
-  float ghostColor[3] = {0.45f, 0.95f, 0.75f};
-  float ghostAlpha = 0.35f;
+  // Overlays, from whoever draws (the editor's tools): the renderer knows nothing of what they stand for.
+  std::vector<SurfaceCircle> circles;          // on the surface (at most kMaxSurfaceCircles)
+  FaceTint faceTint;                           // the weights of Renderer::setFaceTint
+  std::vector<TranslucentSurface> translucent; // drawn over the surface, in order
   // Draw the mesh's stand-in (Renderer::setStandIn), when it has one, instead of the mesh: a frame that costs
   // the stand-in's triangles, for while the view moves. No wireframe on it.
   bool standIn = false;
@@ -103,7 +124,7 @@ public:
   ~Renderer();
 
   /// Uploads a new mesh (every surface starts at the original positions; no target). Clears rho, quality,
-  /// mask and texture.
+  /// face tint and texture.
   void setMesh(const TriMesh& mesh);
   /// Loads the diffuse texture (stb_image; flipped so v = 0 is the image's bottom row). Keeps the previous one
   /// and returns InvalidInput when the file cannot be read.
@@ -121,7 +142,7 @@ public:
   int materialRangeCount() const;
 
   /// A coarse copy of the mesh drawn instead of it where DrawOptions::standIn asks (stand_in.h; null: none;
-  /// setMesh drops it; one of another mesh is refused). It takes the surfaces, rho, quality, mask and materials
+  /// setMesh drops it; one of another mesh is refused). It takes the surfaces, rho, quality, face tint and materials
   /// the mesh has now and every later one. While there is one, the mesh's own uploads wait for its next draw,
   /// so a frame of the stand-in never pays for them (a frame of the mesh pays for all that waited).
   void setStandIn(std::shared_ptr<const StandIn> standIn);
@@ -138,8 +159,8 @@ public:
   /// New positions of one surface (#V by 3, TriMesh order): re-uploads positions and normals only.
   void updatePositions(Surface surface, const Eigen::MatrixX3d& positions);
   void setRho(const Eigen::VectorXd& rhoPerFace);
-  /// The mask per face in [0, 1] (empty: none), drawn as a blue tint in every view (DrawOptions::maskTint).
-  void setMask(const Eigen::VectorXd& maskPerFace);
+  /// A weight per face in [0, 1] (empty: none) by which DrawOptions::faceTint tints the faces in every view.
+  void setFaceTint(const Eigen::VectorXd& weightPerFace);
   void setQuality(const Eigen::VectorXd& qPerFace, double qMean, double qMax);
 
   /// Clears the viewport and draws. The caller owns the camera; the aspect comes from the viewport.
