@@ -42,21 +42,55 @@ bool ObjModel::hasTexcoords() const {
 
 namespace {
 
+// What is kept of a tinyobj material: a material_t is 2.7 kB (every map and option of the format), so 10^6
+// materials held as material_t cost 2.7 GB for a 28 MB library.
+struct MaterialSummary {
+  std::string name, diffuseTexture;
+  double diffuse[3] = {0, 0, 0};
+  int library = 0; // into MaterialLibraryReader::libraries
+};
+
 // tinyobj's material libraries, read through readWholeFile (a regular file of bounded size: never a FIFO or
-// a device) from the OBJ's folder; a library that cannot be read is left out (the pre-scan warns).
+// a device) from the OBJ's folder; a library that cannot be read is left out (the pre-scan warns). The library
+// is parsed by tinyobj in pieces of kMaterialsPerPiece `newmtl` statements (a material's statements all follow
+// its `newmtl`, so the pieces parse as the whole would), each kept as MaterialSummary: the peak is one piece of
+// material_t, not the library. tinyobj's own list stays empty; its name map holds indices into `summaries`.
 class MaterialLibraryReader : public tinyobj::MaterialReader {
 public:
+  static constexpr int kMaterialsPerPiece = 1024;
+  std::vector<MaterialSummary> summaries;
+  std::vector<fs::path> libraries; // the .mtl files read, in order
+
   explicit MaterialLibraryReader(fs::path folder) : folder_(std::move(folder)) {}
-  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
-                  std::map<std::string, int>* matMap, std::string* warn, std::string* err) override {
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>*, std::map<std::string, int>* matMap,
+                  std::string* warn, std::string* err) override {
     std::string text, reason;
-    if (!readWholeFile((folder_ / name).string(), text, reason)) {
+    const fs::path library = folder_ / name;
+    if (!readWholeFile(library.string(), text, reason)) {
       if (warn) *warn += "material library '" + cutForMessage(name) + "' cannot be read (" + reason + ")\n";
       return false;
     }
-    std::istringstream in(text);
+    libraries.push_back(library);
     std::string w, e;
-    tinyobj::LoadMtl(matMap, materials, &in, &w, &e);
+    const std::vector<size_t> starts = objscan::materialPieces(text, kMaterialsPerPiece);
+    for (size_t k = 0; k < starts.size(); ++k) {
+      const size_t end = k + 1 < starts.size() ? starts[k + 1] : text.size();
+      std::istringstream in(text.substr(starts[k], end - starts[k]));
+      std::vector<tinyobj::material_t> piece;
+      std::map<std::string, int> pieceMap;
+      std::string pieceWarning, pieceError; // LoadMtl replaces what they held
+      tinyobj::LoadMtl(&pieceMap, &piece, &in, &pieceWarning, &pieceError);
+      w += pieceWarning;
+      e += pieceError;
+      for (const tinyobj::material_t& mat : piece) {
+        matMap->emplace(mat.name, static_cast<int>(summaries.size())); // the first of a name wins, as in tinyobj
+        MaterialSummary& s = summaries.emplace_back();
+        s.name = mat.name;
+        s.diffuseTexture = mat.diffuse_texname;
+        for (int c = 0; c < 3; ++c) s.diffuse[c] = mat.diffuse[c];
+        s.library = static_cast<int>(libraries.size()) - 1;
+      }
+    }
     if (warn) *warn += w;
     if (err) *err += e;
     return true;
@@ -79,12 +113,12 @@ Status readObjImpl(const std::string& path, ObjModel& out) {
   // tinyobj parses the text as read (so a file that changes meanwhile cannot disagree with the pre-scan).
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
-  std::vector<tinyobj::material_t> materials;
+  std::vector<tinyobj::material_t> unused; // the libraries' materials are in `libraries.summaries`
   std::string tinyWarning, tinyError;
+  MaterialLibraryReader libraries(objFolder);
   {
     std::istringstream in(text);
-    MaterialLibraryReader libraries(objFolder);
-    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &tinyWarning, &tinyError, &in, &libraries,
+    if (!tinyobj::LoadObj(&attrib, &shapes, &unused, &tinyWarning, &tinyError, &in, &libraries,
                           /*triangulate=*/false, /*default_vcols_fallback=*/false)) {
       std::string err = tinyError;
       while (!err.empty() && (err.back() == '\n' || err.back() == '.')) err.pop_back();
@@ -110,6 +144,7 @@ Status readObjImpl(const std::string& path, ObjModel& out) {
   std::vector<tinyobj::real_t>().swap(attrib.texcoords);
   std::vector<tinyobj::real_t>().swap(attrib.texcoord_ws);
   std::vector<tinyobj::real_t>().swap(attrib.colors);
+  const std::vector<MaterialSummary>& materials = libraries.summaries;
 
   ObjModel m;
   m.sourcePath = path;
@@ -121,21 +156,18 @@ Status readObjImpl(const std::string& path, ObjModel& out) {
     m.normals[i] = Eigen::Vector3d(attrib.normals[3 * i], attrib.normals[3 * i + 1], attrib.normals[3 * i + 2]);
 
   // Material libraries as written; a missing one is a warning.
-  std::unordered_map<std::string, fs::path> libraryOf; // material name -> .mtl defining it
-  std::unordered_set<std::string> seenLibraries;       // a name given again is read once (in linear time)
+  std::unordered_set<std::string> seenLibraries; // a name given again is read once (in linear time)
   for (const auto& [line, name] : scan.mtllibs) {
     if (!seenLibraries.insert(name).second) continue;
     m.mtllibs.push_back(name);
     const fs::path mtlPath = objFolder / name;
-    if (fileExists(mtlPath))
-      scanMaterialLibrary(mtlPath, libraryOf);
-    else
+    if (!fileExists(mtlPath))
       m.warnings.push_back(at(path, line) + "material library '" + cutForMessage(name) + "' not found (looked for " +
                            cutForMessage(mtlPath.lexically_normal().string(), kMaxPathInMessage) + ")");
   }
 
   // Materials: tinyobj's, then `usemtl` names no library defines (kept so that writing keeps them).
-  for (const tinyobj::material_t& mat : materials) m.materialNames.push_back(mat.name);
+  for (const MaterialSummary& mat : materials) m.materialNames.push_back(mat.name);
   std::vector<int> extraMaterial(scan.usemtlNames.size(), -1);
 
   const int nV = static_cast<int>(m.positions.size());
@@ -227,11 +259,11 @@ Status readObjImpl(const std::string& path, ObjModel& out) {
   };
   std::unordered_map<std::string, Resolved> resolvedNames;
   for (size_t i = 0; i < materials.size(); ++i) {
-    const std::string& tex = materials[i].diffuse_texname;
+    const std::string& tex = materials[i].diffuseTexture;
     if (tex.empty()) continue;
-    const auto it = libraryOf.find(materials[i].name);
-    const fs::path library = it != libraryOf.end() ? it->second.lexically_normal() : fs::path(path);
-    const fs::path folder = it != libraryOf.end() ? it->second.parent_path() : objFolder;
+    const fs::path& definedIn = libraries.libraries[materials[i].library];
+    const fs::path library = definedIn.lexically_normal();
+    const fs::path folder = definedIn.parent_path();
     m.diffuseTextureNames[i] = tex;
     const auto [known, isNew] = resolvedNames.try_emplace(library.string() + '\n' + tex);
     Resolved& r = known->second;

@@ -312,18 +312,18 @@ std::string indexMessage(const std::string& raw, int resolved, int count, const 
 }
 
 // "newmtl" name -> the .mtl that defines it (first definition wins, like tinyobj's map).
-void scanMaterialLibrary(const fs::path& mtlPath, std::unordered_map<std::string, fs::path>& libraryOf) {
-  std::string text, reason;
-  if (!readWholeFile(mtlPath.string(), text, reason)) return;
-  forEachLine(text, [&](int, const char* b, const char* e, size_t) {
+std::vector<size_t> materialPieces(const std::string& text, int perPiece) {
+  std::vector<size_t> starts{0};
+  int inPiece = 0;
+  forEachLine(text, [&](int, const char* b, const char* e, size_t offset) {
     const char* p = skipBlanks(b, e);
-    if (e - p >= 7 && std::strncmp(p, "newmtl", 6) == 0 && isBlank(p[6])) {
-      std::string name(p + 7, e);
-      name.erase(name.find_last_not_of(" \t") + 1);
-      libraryOf.emplace(name, mtlPath);
+    if (e - p >= 7 && std::strncmp(p, "newmtl", 6) == 0 && isBlank(p[6]) && ++inPiece > perPiece) {
+      starts.push_back(offset);
+      inPiece = 1;
     }
     return true;
   });
+  return starts;
 }
 
 // What a file that is not a UTF-8 (or ASCII) text is: UTF-16 (a byte-order mark, or NUL bytes between ASCII

@@ -47,9 +47,10 @@ Status scanObj(const std::string& path, const std::string& text, Scan& s);
 std::string rawIndex(const std::string& text, size_t offset, int k, int component);
 /// "face refers to vertex 120 but the file defines 100 vertices" (relative indices explained).
 std::string indexMessage(const std::string& raw, int resolved, int count, const char* what, const char* whats);
-/// "newmtl" name -> the .mtl that defines it (first definition wins, like tinyobj's map).
-void scanMaterialLibrary(const std::filesystem::path& mtlPath,
-                         std::unordered_map<std::string, std::filesystem::path>& libraryOf);
+/// Where a material library's text is cut into pieces of `perPiece` materials: the offsets of every
+/// perPiece-th `newmtl` line after the first piece (which also holds what comes before the first `newmtl`),
+/// starting with 0.
+std::vector<size_t> materialPieces(const std::string& text, int perPiece);
 /// What a file that is not a UTF-8 (or ASCII) text is ("" for a text); a UTF-8 byte-order mark is blanked.
 std::string checkText(std::string& text);
 /// Whether any line is a face statement ("f" then a blank).

@@ -45,6 +45,39 @@ TEST(ObjRead, ManyMaterialsNamingOneTextureResolveItOnce) {
   EXPECT_NE(m.warnings[0].find("and of 999 other materials"), std::string::npos) << m.warnings[0];
 }
 
+// A library is parsed in pieces of 1024 materials (a tinyobj material costs 2.7 kB): the pieces read as the
+// whole does. Statements before the first newmtl, a name defined twice in different pieces (the first wins for
+// usemtl), colours and textures on both sides of each cut.
+TEST(ObjRead, ALibraryOfThousandsOfMaterialsReadsAsItsPiecesWould) {
+  const fs::path dir = testDir() / "material_pieces";
+  fs::create_directories(dir);
+  const int n = 2600;
+  std::string mtl = "# a library\nKd 0.5 0.5 0.5\n";
+  std::string obj = "mtllib pieces.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (int k = 0; k < n; ++k) {
+    const std::string name = k == 2100 ? "m5" : "m" + std::to_string(k); // m5 again, two pieces later
+    mtl += "newmtl " + name + "\nKd " + std::to_string(k / double(n)) + " 0.25 0\nmap_Kd t" + std::to_string(k % 7) +
+           ".ppm\n";
+  }
+  for (int k : {0, 5, 1023, 1024, 1025, 2047, 2048, 2599}) obj += "usemtl m" + std::to_string(k) + "\nf 1 2 3\n";
+  writeFile(dir / "pieces.mtl", mtl);
+  for (int t = 0; t < 7; ++t) writeFile(dir / ("t" + std::to_string(t) + ".ppm"), "P3\n1 1\n255\n255 0 0\n");
+  ObjModel m;
+  const Status st = readObj(writeFile(dir / "pieces.obj", obj), m);
+  ASSERT_TRUE(st.ok()) << st.message;
+  ASSERT_EQ(m.materialNames.size(), static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    EXPECT_EQ(m.materialNames[k], k == 2100 ? "m5" : "m" + std::to_string(k)) << k;
+    EXPECT_NEAR(m.diffuseColors[k].x(), k / double(n), 1e-6) << k;
+    EXPECT_EQ(m.diffuseColors[k].y(), 0.25) << k;
+    EXPECT_EQ(fs::path(m.diffuseTextures[k]).filename(), "t" + std::to_string(k % 7) + ".ppm") << k;
+  }
+  const std::vector<int> used = {0, 5, 1023, 1024, 1025, 2047, 2048, 2599};
+  ASSERT_EQ(m.polyMaterial.size(), used.size());
+  for (size_t f = 0; f < used.size(); ++f) EXPECT_EQ(m.polyMaterial[f], used[f]) << f; // m5 is the first m5
+  EXPECT_TRUE(m.warnings.empty()) << m.warnings[0];
+}
+
 TEST(ObjRead, EveryIndexForm) {
   const fs::path dir = testDir();
   const std::string path = writeFile(dir / "forms.obj", "v 0 0 0\n"
