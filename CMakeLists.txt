@@ -198,6 +198,7 @@ if(SPIN_BUILD_GUI)
     app/src/script.cpp
     app/src/script_commands.cpp
     app/src/session.cpp
+    app/src/session_json.cpp
     app/src/session_controller.cpp
     app/src/solve_controller.cpp
     app/src/ui_widgets.cpp

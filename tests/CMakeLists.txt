@@ -64,7 +64,7 @@ gtest_discover_tests(spin_worker_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS co
 # What each reader costs in memory, counted by the executable's own operator new: not in sanitizer builds, whose
 # allocators own operator new.
 if(NOT SPIN_SANITIZE)
-  add_executable(spin_reader_cost_tests core/test_main.cpp core/test_reader_cost.cpp)
+  add_executable(spin_reader_cost_tests core/test_main.cpp core/heap_counter.cpp core/test_reader_cost.cpp)
   target_link_libraries(spin_reader_cost_tests PRIVATE spin::core GTest::gtest)
   target_compile_definitions(spin_reader_cost_tests PRIVATE SPIN_SHARED_DIR="${SPIN_SHARED_DIR}"
     SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
@@ -115,6 +115,15 @@ if(SPIN_BUILD_GUI)
     SPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   spin_warnings(spin_ui_tests)
   gtest_discover_tests(spin_ui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ui)
+endif()
+# The editor's readers (sessions, scripts) measured the same way: not in sanitizer builds.
+if(SPIN_BUILD_GUI AND NOT SPIN_SANITIZE)
+  add_executable(spin_app_reader_cost_tests core/test_main.cpp core/heap_counter.cpp ui/test_reader_cost_app.cpp)
+  target_link_libraries(spin_app_reader_cost_tests PRIVATE spin_editor spin_headless GTest::gtest)
+  target_compile_definitions(spin_app_reader_cost_tests PRIVATE SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  target_include_directories(spin_app_reader_cost_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
+  spin_warnings(spin_app_reader_cost_tests)
+  gtest_discover_tests(spin_app_reader_cost_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ui)
 endif()
 if(SPIN_BUILD_GUI)
   add_executable(spin_window_tests ui/test_editor_window.cpp)

@@ -1,4 +1,5 @@
 #include "session.h"
+#include "session_json.h"
 
 #include "file_dialog.h"
 #include "tools/solver_panel.h"
@@ -22,95 +23,6 @@ namespace spin::app {
 namespace {
 
 constexpr int kVersion = 1;
-constexpr std::uint64_t kMaxSessionBytes = std::uint64_t(1) << 30; // 1 GB: about 20M faces of rho and mask
-// What a session can hold, checked on the text before any of it is kept (a JSON tree costs 16 to 48 bytes for
-// each byte of some texts): nothing a session writes nests deeper than 4, and its values are rho and mask (one
-// number per face each), the boundary's base tangents (five values per vertex at most) and a fixed allowance
-// for everything else (the brush, the solver, the camera, up to 100000 boundary handles of seven values).
-constexpr int kMaxSessionDepth = 64;
-constexpr std::uint64_t kSessionFixedValues = 1u << 20;
-
-// A pass over the text that keeps nothing: the nesting depth, the number of values, and the mesh_faces and
-// mesh_vertices the session claims (the budget follows from them). Stops at the first nesting too deep.
-class SessionShape {
-public:
-  int depth = 0;
-  std::uint64_t values = 0;              // every scalar, container and key
-  std::uint64_t faces = 0, vertices = 0; // as claimed (0 when missing or not a count)
-  bool tooDeep = false;
-  std::size_t tooDeepAt = 0; // the byte where nesting passed kMaxSessionDepth
-  std::string syntaxError;
-
-  explicit SessionShape(const std::string& text) : text_(text) {}
-
-  bool null() { return value(); }
-  bool boolean(bool) { return value(); }
-  bool number_integer(json::number_integer_t v) { return count(v < 0 ? 0 : static_cast<std::uint64_t>(v)); }
-  bool number_unsigned(json::number_unsigned_t v) { return count(v); }
-  bool number_float(json::number_float_t, const json::string_t&) { return value(); }
-  bool string(json::string_t&) { return value(); }
-  bool binary(json::binary_t&) { return value(); }
-  bool start_object(std::size_t) { return open(); }
-  bool end_object() { return close(); }
-  bool start_array(std::size_t) { return open(); }
-  bool end_array() { return close(); }
-  bool key(json::string_t& k) {
-    claim_ = depth == 1 && k == "mesh_faces" ? &faces : depth == 1 && k == "mesh_vertices" ? &vertices : nullptr;
-    ++values;
-    return true;
-  }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
-    syntaxError = e.what();
-    return false;
-  }
-
-private:
-  bool value() {
-    claim_ = nullptr;
-    ++values;
-    return true;
-  }
-  bool count(std::uint64_t v) {
-    if (claim_) *claim_ = v;
-    return value();
-  }
-  bool open() {
-    value();
-    if (++depth <= kMaxSessionDepth) return true;
-    tooDeep = true;
-    // The SAX interface gives no position here: the bracket is found again in the text.
-    tooDeepAt = findDeepBracket();
-    return false;
-  }
-  bool close() {
-    claim_ = nullptr;
-    --depth;
-    return true;
-  }
-  std::size_t findDeepBracket() const {
-    int level = 0;
-    bool inString = false;
-    for (std::size_t i = 0; i < text_.size(); ++i) {
-      const char c = text_[i];
-      if (inString) {
-        if (c == '\\')
-          ++i;
-        else if (c == '"')
-          inString = false;
-      } else if (c == '"') {
-        inString = true;
-      } else if (c == '[' || c == '{') {
-        if (++level > kMaxSessionDepth) return i;
-      } else if (c == ']' || c == '}') {
-        --level;
-      }
-    }
-    return text_.size();
-  }
-  const std::string& text_;
-  std::uint64_t* claim_ = nullptr;
-};
-
 const char* const kFalloffs[] = {"smooth", "linear", "constant", "sharp"};
 const char* const kBoundaries[] = {"free", "keep", "rotate"};
 
@@ -311,28 +223,9 @@ Status readSessionFields(const std::string& path, SessionData& out) {
   std::error_code ec;
   std::string text;
   if (Status st = readFileBounded(path, kMaxSessionBytes, text, "session"); !st.ok()) return st;
-  {
-    SessionShape shape(text);
-    const bool parsed = json::sax_parse(text, &shape, json::input_format_t::json, true, /*ignore_comments=*/false);
-    if (shape.tooDeep)
-      return Status::invalid(path + ": not a valid session (nested deeper than " + std::to_string(kMaxSessionDepth) +
-                             " levels at byte " + std::to_string(shape.tooDeepAt) + ")");
-    if (!parsed) return Status::invalid(path + ": not a valid session (JSON: " + shape.syntaxError + ")");
-    const std::uint64_t faces = std::min<std::uint64_t>(shape.faces, 1u << 30);
-    const std::uint64_t vertices = std::min<std::uint64_t>(shape.vertices, 1u << 30);
-    const std::uint64_t budget = 2 * faces + 5 * vertices + kSessionFixedValues;
-    if (shape.values > budget)
-      return Status::invalid(path + ": not a valid session (" + std::to_string(shape.values) +
-                             " JSON values, more than a session of a mesh of " + std::to_string(faces) + " faces and " +
-                             std::to_string(vertices) + " vertices holds: " + std::to_string(budget) + ")");
-  }
   json j;
-  try {
-    j = json::parse(text, nullptr, true, /*ignore_comments=*/false);
-  } catch (const json::exception& e) { // a number outside double range (406)
-    return Status::invalid(path + ": not a valid session (JSON: " + e.what() + ")");
-  }
-  text = std::string(); // the tree holds it now
+  SessionArrays arrays;
+  if (Status st = parseSessionJson(path, text, j, arrays); !st.ok()) return st;
   const auto format = j.is_object() ? j.find("format") : j.end();
   if (!j.is_object() || format == j.end() || !format->is_string() || *format != "spinpaint-session")
     return Status::invalid(path + ": not a SpinPaint session (no \"format\": \"spinpaint-session\")");
@@ -352,34 +245,19 @@ Status readSessionFields(const std::string& path, SessionData& out) {
   r.number("rho_gain", s.rhoGain, -1e6, 1e6);
   r.string("rho_image", s.rhoImagePath);
   r.number("rho_scale", s.rhoScale, -1e12, 1e12);
-  if (const json* rho = r.find("rho", true)) {
-    if (!rho->is_array() || static_cast<long long>(rho->size()) != s.nFaces)
-      r.fail("rho", "does not hold mesh_faces (" + std::to_string(s.nFaces) + ") numbers");
-    else {
-      s.rho.resize(s.nFaces);
-      for (int f = 0; f < s.nFaces && r.ok(); ++f) {
-        const json& v = (*rho)[static_cast<std::size_t>(f)];
-        if (!v.is_number() || !std::isfinite(v.get<double>()))
-          r.fail("rho[" + std::to_string(f) + "]", "is not a finite number");
-        else
-          s.rho[f] = v.get<double>();
-      }
-    }
-  }
-  if (const json* mask = r.find("mask", false)) {
-    if (!mask->is_array() || static_cast<long long>(mask->size()) != s.nFaces)
-      r.fail("mask", "does not hold mesh_faces (" + std::to_string(s.nFaces) + ") numbers");
-    else {
-      s.mask.resize(s.nFaces);
-      for (int f = 0; f < s.nFaces && r.ok(); ++f) {
-        const json& v = (*mask)[static_cast<std::size_t>(f)];
-        if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() <= 1))
-          r.fail("mask[" + std::to_string(f) + "]", "is not a number in [0, 1]");
-        else
-          s.mask[f] = v.get<double>();
-      }
-    }
-  }
+  // rho and mask: their numbers are in `arrays` (session_json.h), their keys hold empty arrays in the tree.
+  const auto perFace = [&](const char* key, const SessionNumbers& n, bool required, Eigen::VectorXd& out,
+                           const char* what, auto good) {
+    const json* field = r.find(key, required);
+    if (!field) return;
+    if (!n.present || static_cast<long long>(n.values.size()) != s.nFaces)
+      return r.fail(key, "does not hold mesh_faces (" + std::to_string(s.nFaces) + ") numbers");
+    for (long f = 0; f < s.nFaces; ++f)
+      if (f == n.firstBad || !good(n.values[f])) return r.fail(std::string(key) + "[" + std::to_string(f) + "]", what);
+    out = Eigen::Map<const Eigen::VectorXd>(n.values.data(), s.nFaces);
+  };
+  perFace("rho", arrays.rho, true, s.rho, "is not a finite number", [](double v) { return std::isfinite(v); });
+  perFace("mask", arrays.mask, false, s.mask, "is not a number in [0, 1]", [](double v) { return v >= 0 && v <= 1; });
   if (!r.ok()) return Status::invalid(r.error());
 
   if (const json* rp = r.find("repair", false)) {
@@ -482,23 +360,19 @@ Status readSessionFields(const std::string& path, SessionData& out) {
         sb.handles.push_back(h);
       }
     }
-    if (const json* base = br.find("base", false)) {
-      if (!base->is_array() || base->size() > static_cast<std::size_t>(s.nVertices))
+    if (br.find("base", false)) { // its entries are in `arrays` (session_json.h)
+      if (!arrays.basePresent || arrays.base.size() > static_cast<std::size_t>(s.nVertices))
         br.fail("boundary.base", "is not an array of at most mesh_vertices [vertex, tx, ty, tz]");
-      for (std::size_t i = 0; br.ok() && i < base->size(); ++i) {
-        const json& e = (*base)[i];
-        long vertex = 0;
-        Eigen::Vector3d t;
-        bool good = e.is_array() && e.size() == 4 && vertexNumber(e[0], vertex);
-        for (int k = 0; good && k < 3; ++k) {
-          good = e[static_cast<std::size_t>(k + 1)].is_number() &&
-                 std::isfinite(e[static_cast<std::size_t>(k + 1)].get<double>());
-          if (good) t[k] = e[static_cast<std::size_t>(k + 1)].get<double>();
-        }
-        if (!good || t.stableNorm() < 1e-12)
+      for (std::size_t i = 0; br.ok() && i < arrays.base.size(); ++i) {
+        const SessionBaseEntry& e = arrays.base[i];
+        const double vertex = e.v[0];
+        const Eigen::Vector3d t(e.v[1], e.v[2], e.v[3]);
+        const bool good = e.count == 4 && e.numbers && e.integerVertex && vertex >= 1 &&
+                          vertex <= s.nVertices * 16.0 + (1 << 20) && t.allFinite() && t.stableNorm() >= 1e-12;
+        if (!good)
           br.fail("boundary.base[" + std::to_string(i) + "]", "is not [vertex, tx, ty, tz] with a non-zero tangent");
         else
-          sb.base.emplace_back(vertex, t);
+          sb.base.emplace_back(static_cast<long>(vertex), t);
       }
     }
     if (!br.ok()) return Status::invalid(br.error());

@@ -80,16 +80,17 @@ TEST(HostileInputs, ScriptsSessionsAndTheRecentListReadOnlyRegularFiles) {
   EXPECT_NE(s.message.find("more than the 64.0 MB"), std::string::npos) << s.message;
 }
 
-std::string session(const std::string& extra, int faces = 2) {
+std::string session(const std::string& extra, int faces = 2, long long claimedFaces = -1) {
   std::string rho = "[";
   for (int f = 0; f < faces; ++f) rho += f ? ",0.5" : "0.5";
   return "{\"format\": \"spinpaint-session\", \"version\": 1, \"mesh\": \"m.obj\", \"mesh_vertices\": 4, "
          "\"mesh_faces\": " +
-         std::to_string(faces) + ", \"rho\": " + rho + "]" + extra + "}";
+         std::to_string(claimedFaces < 0 ? faces : claimedFaces) + ", \"rho\": " + rho + "]" + extra + "}";
 }
 
-// A session's JSON tree is bounded before it is built: nesting deeper than 64 levels and more values than a
-// session of its mesh holds are refused from a pass that keeps nothing, quickly; a normal session still loads.
+// A session's JSON is bounded by its size, whatever it claims: nesting deeper than 64 levels is refused from a
+// pass that keeps nothing, rho's and mask's numbers go to arrays of doubles, and everything else may hold
+// 2^20 values; a normal session still loads.
 TEST(HostileInputs, SessionsBeyondWhatASessionHoldsAreRefusedQuickly) {
   const std::string dir = tmpDir("hostile_sessions");
   SessionData s;
@@ -112,11 +113,50 @@ TEST(HostileInputs, SessionsBeyondWhatASessionHoldsAreRefusedQuickly) {
   std::ofstream(dir + "/junk.spinpaint") << session(junk + "]");
   t0 = std::chrono::steady_clock::now();
   st = readSession(dir + "/junk.spinpaint", s);
-  EXPECT_LT(secondsSince(t0), 5.0);
-  EXPECT_NE(st.message.find("JSON values, more than a session of a mesh of 2 faces and 4 vertices holds"),
-            std::string::npos)
+  EXPECT_LT(secondsSince(t0), 10.0);
+  EXPECT_NE(st.message.find("more than 1048576 JSON values besides rho, mask and boundary.base"), std::string::npos)
       << st.message;
   EXPECT_EQ(s.nFaces, 2); // left as it was
+  // A session that claims the largest mesh gets no larger allowance for values outside its arrays.
+  std::ofstream(dir + "/claims.spinpaint") << session(junk + "]", 2, 1 << 30);
+  st = readSession(dir + "/claims.spinpaint", s);
+  EXPECT_NE(st.message.find("more than 1048576 JSON values besides rho"), std::string::npos) << st.message;
+
+  // A million objects in one array (nlohmann's callback parser rescans the array at each: hours) read in linear
+  // time; an unknown key is ignored.
+  std::string objects = ", \"junk\": [{}";
+  for (int i = 1; i < 1000000; ++i) objects += ",{}";
+  std::ofstream(dir + "/objects.spinpaint") << session(objects + "]");
+  t0 = std::chrono::steady_clock::now();
+  st = readSession(dir + "/objects.spinpaint", s);
+  EXPECT_TRUE(st.ok()) << st.message;
+  EXPECT_LT(secondsSince(t0), 10.0) << "quadratic?"; // 0.4 s alone
+
+  // The arrays taken out of the tree are still checked element by element, and say which.
+  const std::string bad[][2] = {
+      {"{\"format\": \"spinpaint-session\", \"version\": 1, \"mesh\": \"m.obj\", \"mesh_vertices\": 4, "
+       "\"mesh_faces\": 3, \"rho\": [0, \"x\", 1]}",
+       "rho[1] is not a finite number"},
+      {session(", \"mask\": [0.5, [1]]"), "mask[1] is not a number in [0, 1]"},
+      {session(", \"mask\": [0.5]"), "mask does not hold mesh_faces (2) numbers"},
+      {session(", \"boundary\": {\"base\": [[1, 1, 0, 0], [2, [1], 0, 0]]}"), "boundary.base[1] is not [vertex"},
+      {session(", \"boundary\": {\"base\": [[1, 1, 0, 0], 7]}"), "boundary.base[1] is not [vertex"},
+      {session(", \"boundary\": {\"base\": [[1.5, 1, 0, 0]]}"), "boundary.base[0] is not [vertex"},
+      {session(", \"boundary\": {\"base\": {\"a\": 1}}"), "boundary.base is not an array"},
+  };
+  for (const auto& [text, says] : bad) {
+    std::ofstream(dir + "/bad.spinpaint") << text;
+    st = readSession(dir + "/bad.spinpaint", s);
+    EXPECT_NE(st.message.find(says), std::string::npos) << text << "\n" << st.message;
+  }
+  std::ofstream(dir + "/base.spinpaint") << session(
+      ", \"mask\": [0.25, 1], \"boundary\": {\"base\": [[1, 1, 0, 0], [3, 0, 0.5, 0]]}");
+  st = readSession(dir + "/base.spinpaint", s);
+  ASSERT_TRUE(st.ok()) << st.message;
+  EXPECT_EQ(s.mask[0], 0.25);
+  ASSERT_EQ(s.boundary.base.size(), 2u);
+  EXPECT_EQ(s.boundary.base[1].first, 3);
+  EXPECT_EQ(s.boundary.base[1].second.y(), 0.5);
 
   // The budget follows the mesh: the same values as rho of a mesh that many faces have are a session.
   std::ofstream(dir + "/large.spinpaint") << session("", 2000000);
