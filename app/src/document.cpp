@@ -75,7 +75,7 @@ MeshInfo describe(const ObjModel& model, const TriMesh& m, std::vector<std::stri
 Status prepareMesh(const std::string& path, PreparedMesh& out, const std::function<bool(const char*)>& progress,
                    const std::optional<RepairOptions>& repair) {
   const auto goOn = [&](const char* stage) { return !progress || progress(stage); };
-  const auto cancelled = [] { return Status::fail(StatusCode::Cancelled, "opening the mesh was cancelled"); };
+  const auto cancelled = [] { return Status::cancelled("opening the mesh was cancelled"); };
   PreparedMesh p;
   p.path = absoluteOrSame(path);
   if (!goOn("reading")) return cancelled();

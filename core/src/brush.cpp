@@ -1,4 +1,5 @@
 #include "spin/brush.h"
+#include "spin/tolerances.h"
 
 #include "spin/geometry.h"
 
@@ -110,7 +111,7 @@ BrushPainter::BrushPainter(const TriMesh& mesh) : mesh_(mesh) {
       const int f = half[k].second, g = half[k + 1].second;
       const long long key = half[k].first;
       const double length = (mesh.V.row(static_cast<int>(key / n)) - mesh.V.row(static_cast<int>(key % n))).norm();
-      const double w = length / std::max((centroid_.row(f) - centroid_.row(g)).norm(), 1e-300);
+      const double w = safeRatio(length, (centroid_.row(f) - centroid_.row(g)).norm());
       adjacent_[f].push_back(g);
       adjacent_[g].push_back(f);
       adjacentWeight_[f].push_back(w);

@@ -189,8 +189,7 @@ Status decimate(const TriMesh& mesh, int targetFaces, Decimation& out, const Can
     const int before = c.facesLeft();
     long pops = 0;
     while (c.facesLeft() > targetFaces && !heap.empty()) {
-      if ((++pops & 65535) == 0 && cancel.cancelled())
-        return Status::fail(StatusCode::Cancelled, "the decimation was cancelled");
+      if ((++pops & 65535) == 0 && cancel.cancelled()) return Status::cancelled("the decimation was cancelled");
       const Candidate e = heap.top();
       heap.pop();
       if (c.gone(e.a) || c.gone(e.b) || !c.adjacent(e.a, e.b)) continue;

@@ -198,8 +198,7 @@ DiracSpectrum diracSpectrum(const TriMesh& mesh, int K, double tolerance, const 
   Eigen::VectorXd theta;
   Eigen::MatrixXcd Y;
   for (int blocks = 0;; ++blocks) {
-    if (cancel.cancelled())
-      return out.status = Status::fail(StatusCode::Cancelled, "the Dirac spectrum was cancelled"), out;
+    if (cancel.cancelled()) return out.status = Status::cancelled("the Dirac spectrum was cancelled"), out;
     // Append X to the basis; extend T = Q^H R Q by the new columns and rows.
     const int m0 = static_cast<int>(basisSize);
     const Block RX = productPairs(R, X);

@@ -2,6 +2,7 @@
 // from one sorted array of polygon half-edges, as in tri_mesh.cpp.
 
 #include "spin/mesh_repair.h"
+#include "spin/tolerances.h"
 
 #include "spin/polygon_triangulation.h"
 
@@ -153,7 +154,7 @@ std::vector<int> parts(const std::vector<Poly>& polys, int& count) {
 bool degenerate(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double minArea) {
   const double area = 0.5 * (b - a).cross(c - a).norm();
   const double longest2 = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (c - b).squaredNorm()});
-  return !(area > 1e-12 * longest2) || area < minArea;
+  return isDegenerateTriangle(area, longest2) || area < minArea;
 }
 
 void weld(std::vector<Eigen::Vector3d>& positions, std::vector<Poly>& polys, double tolerance, RepairReport& r) {

@@ -1,4 +1,5 @@
 #include "spin/projection.h"
+#include "spin/tolerances.h"
 
 #include "spin/geometry.h"
 #include "spin/quaternion.h"
@@ -94,7 +95,7 @@ Eigen::VectorXd fittedRho(const TriMesh& m, const Eigen::MatrixX4d& mu) {
       Dmu += Quaternion::imaginary(-e / (2 * area)) * q;
       Bmu += q * (1.0 / 3.0);
     }
-    rho[f] = (Bmu.conj() * Dmu).w / std::max(Bmu.norm2(), 1e-300);
+    rho[f] = safeRatio((Bmu.conj() * Dmu).w, Bmu.norm2());
   }
   return rho;
 }

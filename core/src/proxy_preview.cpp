@@ -17,7 +17,7 @@ namespace spin {
 namespace {
 
 Status cancelledSetup() {
-  return Status::fail(StatusCode::Cancelled, "the proxy's set-up was cancelled");
+  return Status::cancelled("the proxy's set-up was cancelled");
 }
 
 } // namespace
@@ -195,7 +195,7 @@ SpinResult ProxyPreview::preview(SpinSolver& fine, const Eigen::VectorXd& fineRh
   const SpinResult solved = solver_->preview(rho, proxyOptions(options), cancel);
   if (!solved.status.ok()) return result.status = solved.status, result;
   result.times.iterations = sw.lap(); // the proxy's whole preview (its reconstruction included)
-  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+  if (cancel.cancelled()) return result.status = Status::cancelled(), result;
   if (!based) {
     // No base: the whole deformation is the proxy's. Its displacement, lifted, would show the proxy's edges as
     // creases (the kinks of a piecewise linear field), so its lambda is lifted and integrated on the fine mesh

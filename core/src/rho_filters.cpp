@@ -1,4 +1,5 @@
 #include "spin/rho_filters.h"
+#include "spin/tolerances.h"
 
 #include "spin/cholmod_threads.h"
 #include "spin/geometry.h"
@@ -38,7 +39,7 @@ Eigen::SparseMatrix<double> faceLaplacian(const TriMesh& mesh) {
     const long long key = half[k].first;
     const int a = static_cast<int>(key / n), b = static_cast<int>(key % n);
     const double length = (mesh.V.row(a) - mesh.V.row(b)).norm();
-    const double w = length / std::max((centroid(mesh, i) - centroid(mesh, j)).norm(), 1e-300);
+    const double w = safeRatio(length, (centroid(mesh, i) - centroid(mesh, j)).norm());
     t.emplace_back(i, i, w);
     t.emplace_back(j, j, w);
     t.emplace_back(i, j, -w);

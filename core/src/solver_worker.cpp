@@ -1,4 +1,5 @@
 #include "spin/solver_worker.h"
+#include "steady_clock.h"
 
 #include "spin/projection.h"
 
@@ -14,15 +15,6 @@ namespace {
 
 SolveStage stageOf(const SolveJob& job) {
   return job.lambda ? SolveStage::Reconstructing : job.preview ? SolveStage::Previewing : SolveStage::Solving;
-}
-
-Status solverCancelled() {
-  return Status::fail(StatusCode::Cancelled, "cancelled");
-}
-
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
 }
 
 } // namespace
@@ -99,7 +91,7 @@ SolveProgress SolverWorker::progress() const {
   p.stage = static_cast<SolveStage>(stage_.load(std::memory_order_acquire));
   p.generation = running_.load(std::memory_order_acquire);
   if (p.generation == 0) return p;
-  p.elapsedSeconds = 1e-9 * static_cast<double>(nowNs() - startedNs_.load(std::memory_order_acquire));
+  p.elapsedSeconds = secondsBetweenNs(startedNs_.load(std::memory_order_acquire), steadyNowNs());
   if (p.elapsedSeconds < 0) p.elapsedSeconds = 0;
   p.solves = counters_.solves.load(std::memory_order_relaxed);
   p.residual = counters_.residual.load(std::memory_order_relaxed);
@@ -116,7 +108,7 @@ void SolverWorker::run() {
       pending = std::move(*pending_);
       pending_.reset();
       // The start time first: a progress() that sees the generation also sees when the job started.
-      startedNs_.store(nowNs(), std::memory_order_release);
+      startedNs_.store(steadyNowNs(), std::memory_order_release);
       running_.store(pending.generation, std::memory_order_release);
       setStage(stageOf(pending.job));
     }
@@ -193,13 +185,13 @@ Status SolverWorker::awaitSetup(const SolveJob& job, const CancelToken& cancel) 
         keep = !stopping_ && pending_ && pending_->job.meshVersion == setup_->meshVersion;
       }
       if (!keep) abandonSetup();
-      return solverCancelled();
+      return Status::cancelled();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   setup_->thread.join();
   std::unique_ptr<SetupTask> task = std::move(setup_);
-  if (!task->solver) return task->failure.ok() ? solverCancelled() : task->failure;
+  if (!task->solver) return task->failure.ok() ? Status::cancelled() : task->failure;
   solver_ = std::move(task->solver);
   solverMeshVersion_ = task->meshVersion;
   return Status::success(); // a set-up that failed on its own (setupStatus()) is reported by the caller
@@ -250,7 +242,7 @@ SolveOutcome SolverWorker::execute(const Pending& pending) {
   const SolveJob& job = pending.job;
   counters_.reset();
   const CancelToken cancel(&latest_, pending.generation, &counters_);
-  const std::int64_t t0 = nowNs();
+  const std::int64_t t0 = steadyNowNs();
   SolveOutcome outcome;
   outcome.generation = pending.generation;
   outcome.meshVersion = job.meshVersion;
@@ -273,7 +265,7 @@ SolveOutcome SolverWorker::execute(const Pending& pending) {
         const Status set = awaitSetup(job, cancel);
         if (!set.ok()) {
           outcome.result.status = set;
-          outcome.seconds = 1e-9 * static_cast<double>(nowNs() - t0);
+          outcome.seconds = secondsBetweenNs(t0, steadyNowNs());
           return outcome;
         }
         outcome.solverRebuilt = true;
@@ -281,7 +273,7 @@ SolveOutcome SolverWorker::execute(const Pending& pending) {
       }
       outcome.setupTimes = solver_->setupTimes();
       if (cancel.cancelled()) {
-        outcome.result.status = solverCancelled();
+        outcome.result.status = Status::cancelled();
       } else if (!solver_->setupStatus().ok()) {
         outcome.result.status = solver_->setupStatus();
       } else if (job.lambda) {
@@ -309,7 +301,7 @@ SolveOutcome SolverWorker::execute(const Pending& pending) {
     outcome.result = SpinResult{};
     outcome.result.status = Status::fail(StatusCode::InternalError, "the solve failed with an unknown exception");
   }
-  outcome.seconds = 1e-9 * static_cast<double>(nowNs() - t0);
+  outcome.seconds = secondsBetweenNs(t0, steadyNowNs());
   return outcome;
 }
 

@@ -5,6 +5,7 @@
 #include "spin/ordering_cache.h"
 #include "spin/proxy_preview.h"
 #include "spin/quaternion.h"
+#include "spin/tolerances.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
@@ -53,7 +54,7 @@ Status SpinSolver::Internals::factorize(EigenVariant variant) {
   // Try without shift first (SpinXForm's exact matrix); a singular E (rho = 0 on a closed surface: constants in
   // the kernel) fails or loses accuracy, so retry with a tiny diagonal shift that keeps the eigenvectors.
   const double scale = meanDiagonal(E);
-  for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
+  for (double relative : kShiftLadder) {
     countFactorization();
     if (factor.factorize(E, relative * scale)) {
       factorValid = true;
@@ -103,13 +104,13 @@ Status SpinSolver::Internals::reconstruct(const Eigen::VectorXcd& lambdaComplex,
     if (!c.ok()) return c;
     result.boundaryEdgeWeight = boundaryEdgeWeightUsed;
   }
-  result.poissonResidual = (laplacian * f + multiplierTerm - b).norm() / std::max(b.norm(), 1e-300);
+  result.poissonResidual = safeRatio((laplacian * f + multiplierTerm - b).norm(), b.norm());
   double misfit = 0, norm = 0;
   for (int e = 0; e < m.nEdges(); ++e) {
     misfit += (f.row(m.edges(e, 1)) - f.row(m.edges(e, 0)) - target.row(e)).squaredNorm();
     norm += target.row(e).squaredNorm();
   }
-  result.integrabilityResidual = misfit / std::max(norm, 1e-300);
+  result.integrabilityResidual = safeRatio(misfit, norm);
 
   if (options.placement == Placement::Original) {
     Similarity s = bestSimilarity(f, m.V, vertexArea, true, totalArea(f, m.F), faceArea.sum());
@@ -189,7 +190,7 @@ SpinSolver::SpinSolver(std::shared_ptr<const TriMesh> mesh, const CancelToken& c
   }
   const auto cancelled = [&] {
     if (!cancel.cancelled()) return false;
-    d.setup = Status::fail(StatusCode::Cancelled, "the set-up was cancelled");
+    d.setup = Status::cancelled("the set-up was cancelled");
     return true;
   };
   Stopwatch sw;
@@ -316,7 +317,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
     d.assembler->assemble(rho, d.ones, DiracProduct::BhMASym, d.R);
   }
   result.times.assembly = sw.lap();
-  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+  if (cancel.cancelled()) return result.status = Status::cancelled(), result;
   if (!m.closed() && options.boundary != BoundaryCondition::Free) {
     if (variant != EigenVariant::Standard)
       return result.status = Status::invalid("boundary conditions are implemented for the standard variant"), result;
@@ -328,7 +329,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
   result.shift = d.factorShift;
   result.times.factorization = sw.lap();
   if (!result.status.ok()) return result;
-  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+  if (cancel.cancelled()) return result.status = Status::cancelled(), result;
 
   const double diagScale = meanDiagonal(d.E);
   const Apply applyInverse = [&](const Eigen::VectorXcd& in, Eigen::VectorXcd& out) { out = d.factor.solve(in); };
@@ -393,7 +394,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
     result.residualFloor = run.floor;
     result.converged = run.converged;
 
-    if (variant == EigenVariant::Generalized && run.converged && std::abs(run.gamma) > 1e-9 * diagScale) {
+    if (variant == EigenVariant::Generalized && run.converged && !isNearZeroEigenvalue(run.gamma, diagScale)) {
       // Eq. 6: A*A l = gamma B*A l. The first stage found the near-kernel of A*A; now inverse iteration on the
       // pencil, x <- (A*A)^{-1} B*A x, converges to the gamma of smallest |gamma|. (When A*A is singular rho is
       // already integrable: gamma = 0 and the first stage's lambda is the answer.)
@@ -402,7 +403,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
       const int cap = options.maxIterations;
       const double normL = hermitianNorm1(d.E), normR = hermitianNorm1(d.R);
       for (int it = 0; it < cap; ++it) {
-        if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+        if (cancel.cancelled()) return result.status = Status::cancelled(), result;
         const Eigen::VectorXcd Rx = hermitianProduct(d.R, x);
         const Eigen::VectorXcd Lx = hermitianProduct(d.E, x);
         const double gamma = x.dot(Lx).real() / x.dot(Rx).real();
@@ -431,7 +432,7 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
     }
   }
   result.times.iterations = sw.lap();
-  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+  if (cancel.cancelled()) return result.status = Status::cancelled(), result;
 
   const Status keep = result.status;
   d.finish(lambda, options, result, sw);
@@ -515,10 +516,10 @@ SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& op
   P.resize(x.size(), 4);
   Eigen::VectorXcd Ex = hermitianProduct(d.Enew, x);
   for (int it = 0; it < options.previewIterations; ++it) {
-    if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+    if (cancel.cancelled()) return result.status = Status::cancelled(), result;
     const double mu = x.dot(Ex).real();
     Eigen::VectorXcd w = Ex - mu * x;
-    cancel.report(result.iterations, w.norm() / std::max(std::abs(mu), 1e-300)); // of the step's start
+    cancel.report(result.iterations, safeRatio(w.norm(), std::abs(mu))); // of the step's start
     w = d.factor.solve(w);
     ++result.iterations;
     if (deflate) {
@@ -559,7 +560,7 @@ SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& op
   result.converged = result.eigenResidual < options.tolerance;
   result.shift = d.factorShift;
   result.times.iterations = sw.lap();
-  if (cancel.cancelled()) return result.status = Status::fail(StatusCode::Cancelled, "cancelled"), result;
+  if (cancel.cancelled()) return result.status = Status::cancelled(), result;
   d.finish(scalePerVertex(x, S, false), options, result, sw);
   return result;
 }

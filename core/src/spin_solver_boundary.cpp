@@ -1,6 +1,7 @@
 // Boundary conditions (paper Sec. 4.3, 5.7): the eigenproblem on the reduced unknowns of U and the Poisson
 // reconstruction with every boundary edge parallel to its prescribed tangent.
 
+#include "spin/tolerances.h"
 #include "spin_solver_internals.h"
 
 #include <algorithm>
@@ -238,7 +239,7 @@ Status SpinSolver::Internals::prepareBoundarySolves(const ComplexMatrix& Ecur, c
       fullLayout.assemble(Ecur, boundaryU);
       const double diag = meanDiagonalOf(fullLayout.matrix);
       Status s;
-      for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
+      for (double relative : kShiftLadder) {
         s = schur->factorize(fullLayout.matrix, relative * diag);
         result.shift = relative * diag;
         if (s.ok()) break;
@@ -264,7 +265,7 @@ Status SpinSolver::Internals::prepareBoundarySolves(const ComplexMatrix& Ecur, c
                           "the symbolic analysis of the boundary-constrained E failed");
   }
   const double diag = meanDiagonalOf(reducedLayout.matrix);
-  for (double relative : {0.0, 1e-12, 1e-9, 1e-6}) {
+  for (double relative : kShiftLadder) {
     boundaryFactor.setShift(relative * diag);
     countFactorization();
     limitCholmodOpenMPThreads();
@@ -296,7 +297,7 @@ void SpinSolver::Internals::solveWithBoundary(const Eigen::VectorXd& rho, const 
   }
   reducedLayout.assemble(E, boundaryU);
   result.times.assembly += sw.lap();
-  if (cancel.cancelled()) return void(result.status = Status::fail(StatusCode::Cancelled, "cancelled"));
+  if (cancel.cancelled()) return void(result.status = Status::cancelled());
   bool exact = false;
   s = prepareBoundarySolves(E, &rho, result, exact);
   result.times.factorization = sw.lap();
@@ -370,10 +371,10 @@ void SpinSolver::Internals::previewWithBoundary(const Eigen::VectorXd& rho, cons
   const Eigen::VectorXd& k0 = boundaryFactorVector;
   const bool deflate = !exact && k0.size() == x.size();
   for (int it = 0; it < options.previewIterations; ++it) {
-    if (cancel.cancelled()) return void(result.status = Status::fail(StatusCode::Cancelled, "cancelled"));
+    if (cancel.cancelled()) return void(result.status = Status::cancelled());
     const double mu = x.dot(Ex);
     const Eigen::VectorXd r = Ex - mu * x;
-    cancel.report(result.iterations, r.norm() / std::max(std::abs(mu), 1e-300));
+    cancel.report(result.iterations, safeRatio(r.norm(), std::abs(mu)));
     boundarySolve(r, w);
     ++result.iterations;
     if (deflate) w -= k0.dot(w) * k0;
@@ -405,10 +406,11 @@ void SpinSolver::Internals::previewWithBoundary(const Eigen::VectorXd& rho, cons
   }
   Ex = product(x); // afresh, for the reported residual
   result.eigenvalue = x.dot(Ex);
-  result.eigenResidual = (Ex - result.eigenvalue * x).norm() / std::max(std::abs(result.eigenvalue), 1e-9 * diag);
+  result.eigenResidual =
+      (Ex - result.eigenvalue * x).norm() / std::max(std::abs(result.eigenvalue), kNearZeroEigenvalue * diag);
   result.converged = result.eigenResidual < options.tolerance;
   result.times.iterations = sw.lap();
-  if (cancel.cancelled()) return void(result.status = Status::fail(StatusCode::Cancelled, "cancelled"));
+  if (cancel.cancelled()) return void(result.status = Status::cancelled());
   finish(fromReduced(x), options, result, sw);
 }
 
@@ -558,7 +560,7 @@ Status SpinSolver::Internals::constrainBoundaryEdges(Eigen::MatrixX3d& f, Eigen:
   for (const Edge& e : edges) {
     const Eigen::Vector3d d = (f.row(e.b) - f.row(e.a)).transpose();
     const Eigen::Vector3d target = e.n[0].cross(e.n[1]); // the edge's target direction
-    worst = std::max(worst, d.cross(target).norm() / std::max(d.norm(), 1e-300));
+    worst = std::max(worst, safeRatio(d.cross(target).norm(), d.norm()));
   }
   constraintResidual = worst;
   return Status::success();

@@ -3,6 +3,7 @@
 // reconstruction) and spin_solver_boundary.cpp (the boundary conditions of Sec. 5.7). Not a public header.
 
 #include "spin/spin_solver.h"
+#include "spin/tolerances.h"
 
 #include "spin/cholmod_threads.h"
 #include "spin/dirac.h"
@@ -102,7 +103,7 @@ using Apply = std::function<void(const Eigen::VectorXcd&, Eigen::VectorXcd&)>;
 // Relative residual |E x - gamma x| / (|gamma| |x|); for gamma ~ 0 (E singular: rho already integrable) the
 // backward error |E x| / (mean diag(E) |x|) instead, which is the only meaningful measure there.
 inline double eigenResidual(const Eigen::VectorXcd& Ex, const Eigen::VectorXcd& x, double gamma, double diagScale) {
-  const double denom = std::abs(gamma) > 1e-9 * diagScale ? std::abs(gamma) : diagScale;
+  const double denom = !isNearZeroEigenvalue(gamma, diagScale) ? std::abs(gamma) : diagScale;
   return (Ex - gamma * x).norm() / (denom * x.norm());
 }
 
@@ -125,7 +126,7 @@ inline EigenRun lanczosSmallest(const Apply& applyInverse, const Apply& applyE, 
   Q.push_back(x0);
   run.x = x0;
   while (run.solves < maxSolves) {
-    if (cancel.cancelled()) return run.status = Status::fail(StatusCode::Cancelled, "cancelled"), run;
+    if (cancel.cancelled()) return run.status = Status::cancelled(), run;
     const int k = static_cast<int>(Q.size()) - 1;
     applyInverse(Q[k], w);
     ++run.solves;
@@ -153,8 +154,8 @@ inline EigenRun lanczosSmallest(const Apply& applyInverse, const Apply& applyE, 
     // meshes (docs/method.md). The last step allowed is always checked.
     const double estimate = beta.back() * std::abs(y[m - 1]) / std::abs(theta);
     const double gammaEstimate = 1.0 / std::abs(theta); // the factor's shift is far below gamma
-    const bool farFromConverged =
-        gammaEstimate > 1e-9 * diagScale && estimate > 2.0 * std::max(tol, residualFloor(normE, gammaEstimate));
+    const bool farFromConverged = !isNearZeroEigenvalue(gammaEstimate, diagScale) &&
+                                  estimate > 2.0 * std::max(tol, residualFloor(normE, gammaEstimate));
     if (farFromConverged && !trace && !invariant && m < kMaxBasis && run.solves < maxSolves) {
       run.residual = estimate;
       cancel.report(run.solves, estimate);
@@ -174,7 +175,7 @@ inline EigenRun lanczosSmallest(const Apply& applyInverse, const Apply& applyE, 
     cancel.report(run.solves, run.residual);
     if (!std::isfinite(run.residual))
       return run.status = Status::fail(StatusCode::NotConverged, "the eigen iteration produced NaN"), run;
-    const bool nearZero = std::abs(run.gamma) <= 1e-9 * diagScale; // the backward error is measured then
+    const bool nearZero = isNearZeroEigenvalue(run.gamma, diagScale); // the backward error is measured then
     run.floor = nearZero ? 0.0 : residualFloor(normE, run.gamma);
     if (run.residual < std::max(tol, run.floor)) return run.converged = true, run;
 

@@ -80,7 +80,7 @@ void SpinSolver::setUpParts(const CancelToken& cancel, const std::shared_ptr<con
         return;
       }
       if (cancel.cancelled()) {
-        d_->setup = Status::fail(StatusCode::Cancelled, "the set-up was cancelled");
+        d_->setup = Status::cancelled("the set-up was cancelled");
         return;
       }
       part.solver = std::make_unique<SpinSolver>(part.mesh, cancel, orderings);

@@ -48,7 +48,7 @@ bool buildFaceTransfer(const TriMesh& fine, const Eigen::MatrixX3i& coarseF, con
 
 Status buildStandIn(const TriMesh& fine, int targetFaces, StandIn& out, const CancelToken& cancel,
                     const std::vector<int>* faceLabel) {
-  const auto cancelled = [] { return Status::fail(StatusCode::Cancelled, "the stand-in's build was cancelled"); };
+  const auto cancelled = [] { return Status::cancelled("the stand-in's build was cancelled"); };
   if (faceLabel && faceLabel->size() != static_cast<size_t>(fine.nFaces()))
     return Status::invalid("the face labels do not match the mesh");
   if (!fine.solvable()) return Status::invalid("a stand-in needs a surface that decimates (a manifold)");

@@ -1,4 +1,5 @@
 #include "spin/task_worker.h"
+#include "steady_clock.h"
 
 #include <chrono>
 #include <exception>
@@ -9,12 +10,7 @@
 
 namespace spin {
 
-namespace {
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-} // namespace
+namespace {} // namespace
 
 TaskWorker::TaskWorker(bool background) : background_(background), thread_([this] { run(); }) {}
 
@@ -60,7 +56,7 @@ std::optional<TaskWorker::Finished> TaskWorker::takeFinished() {
 
 double TaskWorker::elapsedSeconds() const {
   if (!running_.load(std::memory_order_acquire)) return 0.0;
-  return 1e-9 * static_cast<double>(nowNs() - startedNs_.load(std::memory_order_acquire));
+  return secondsBetweenNs(startedNs_.load(std::memory_order_acquire), steadyNowNs());
 }
 
 void TaskWorker::setOnFinished(std::function<void()> callback) {
@@ -79,7 +75,7 @@ void TaskWorker::run() {
       job = std::move(*pending_);
       pending_.reset();
       running_.store(true, std::memory_order_release);
-      startedNs_.store(nowNs(), std::memory_order_release);
+      startedNs_.store(steadyNowNs(), std::memory_order_release);
       progress_.reset();
     }
     const CancelToken token(&latest_, job.second);

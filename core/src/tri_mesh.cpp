@@ -10,6 +10,7 @@
 // has its outer loop counter-clockwise; a hole runs clockwise).
 
 #include "spin/tri_mesh.h"
+#include "spin/tolerances.h"
 
 #include "spin/polygon_triangulation.h"
 
@@ -202,7 +203,7 @@ Status build(const ObjModel& model, const Namer& name, TriMesh& out, MeshReport*
                             d = model.positions[model.cornerV[corner[t][2]]];
       const double area = 0.5 * (b - a).cross(d - a).norm();
       const double longest2 = std::max({(b - a).squaredNorm(), (d - a).squaredNorm(), (d - b).squaredNorm()});
-      if (!(area > 1e-12 * longest2)) {
+      if (isDegenerateTriangle(area, longest2)) {
         const int o[3] = {model.cornerV[corner[t][0]] + 1, model.cornerV[corner[t][1]] + 1,
                           model.cornerV[corner[t][2]] + 1};
         if (!problems.add(ProblemKind::ZeroArea, name.face(p), local.face(p),

@@ -27,6 +27,8 @@ struct [[nodiscard]] Status {
   static Status success() { return {}; }
   static Status fail(StatusCode c, std::string msg) { return {c, std::move(msg)}; }
   static Status invalid(std::string msg) { return {StatusCode::InvalidInput, std::move(msg)}; }
+  /// What a cancelled job returns (the UI says nothing for it).
+  static Status cancelled(std::string msg = "cancelled") { return {StatusCode::Cancelled, std::move(msg)}; }
 };
 
 namespace detail {
