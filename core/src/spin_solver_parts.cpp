@@ -158,6 +158,40 @@ std::string partPrefix(size_t k, size_t n) {
   return "part " + std::to_string(k + 1) + " of " + std::to_string(n) + ": ";
 }
 
+// The per-part loop of solveParts and reconstructParts: `each(part, partOptions)` gives a part's result (the
+// options placed in the part's own frame, for `each` to fill per part); a part of too few faces stays as it is.
+// A part that did not converge is said (its number first) and the others go on; another failure ends the loop,
+// named by its part, a cancellation as it is.
+template <class PartList, class Each>
+SpinResult acrossParts(const TriMesh& m, PartList& parts, const SpinOptions& options, Each&& each) {
+  SpinOptions partOptions = options;
+  if (partOptions.placement == Placement::Unit) partOptions.placement = Placement::Original;
+  Assembly all(m);
+  Status worst = Status::success();
+  const size_t n = parts.size();
+  for (size_t k = 0; k < n; ++k) {
+    auto& part = parts[k];
+    if (!part.solver) {
+      all.add(part.vertices, part.faces, part.area, nullptr);
+      continue;
+    }
+    const SpinResult res = each(part, partOptions);
+    if (res.status.code == StatusCode::NotConverged) {
+      worst = Status::fail(res.status.code, partPrefix(k, n) + res.status.message);
+    } else if (!res.status.ok()) {
+      SpinResult out;
+      out.status = res.status.code == StatusCode::Cancelled
+                       ? res.status
+                       : Status::fail(res.status.code, partPrefix(k, n) + res.status.message);
+      return out;
+    }
+    all.add(part.vertices, part.faces, part.area, &res);
+  }
+  SpinResult out = all.finish(options);
+  out.status = worst;
+  return out;
+}
+
 } // namespace
 
 SpinResult SpinSolver::solveParts(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel,
@@ -172,17 +206,7 @@ SpinResult SpinSolver::solveParts(const Eigen::VectorXd& rho, const SpinOptions&
   const bool given = options.boundary == BoundaryCondition::Given;
   if (given && options.targetTangents.size() != static_cast<size_t>(m.nVertices()))
     return failed.status = Status::invalid("the target tangents need one entry per vertex"), failed;
-  SpinOptions partOptions = options;
-  if (partOptions.placement == Placement::Unit) partOptions.placement = Placement::Original;
-  Assembly all(m);
-  Status worst = Status::success();
-  const size_t n = parts_->parts.size();
-  for (size_t k = 0; k < n; ++k) {
-    Parts::Part& part = parts_->parts[k];
-    if (!part.solver) {
-      all.add(part.vertices, part.faces, part.area, nullptr);
-      continue;
-    }
+  return acrossParts(m, parts_->parts, options, [&](auto& part, SpinOptions& partOptions) {
     Eigen::VectorXd r(part.faces.size());
     for (size_t i = 0; i < part.faces.size(); ++i) r[i] = rho[part.faces[i]];
     if (given) {
@@ -191,22 +215,9 @@ SpinResult SpinSolver::solveParts(const Eigen::VectorXd& rho, const SpinOptions&
         partOptions.targetTangents[i] = options.targetTangents[part.vertices[i]];
     }
     // A closed part ignores a boundary condition, an open one follows it.
-    const SpinResult res = call == PartCall::Preview ? part.solver->preview(r, partOptions, cancel)
-                                                     : part.solver->solve(r, partOptions, cancel);
-    if (res.status.code == StatusCode::NotConverged) {
-      worst = Status::fail(res.status.code, partPrefix(k, n) + res.status.message);
-    } else if (!res.status.ok()) {
-      SpinResult out;
-      out.status = Status::fail(res.status.code, res.status.code == StatusCode::Cancelled
-                                                     ? res.status.message
-                                                     : partPrefix(k, n) + res.status.message);
-      return out;
-    }
-    all.add(part.vertices, part.faces, part.area, &res);
-  }
-  SpinResult out = all.finish(options);
-  out.status = worst;
-  return out;
+    return call == PartCall::Preview ? part.solver->preview(r, partOptions, cancel)
+                                     : part.solver->solve(r, partOptions, cancel);
+  });
 }
 
 SpinResult SpinSolver::reconstructParts(const Eigen::MatrixX4d& lambda, const SpinOptions& options) {
@@ -215,27 +226,11 @@ SpinResult SpinSolver::reconstructParts(const Eigen::MatrixX4d& lambda, const Sp
   if (!d_->setup.ok()) return failed.status = d_->setup, failed;
   if (lambda.rows() != m.nVertices() || !lambda.allFinite())
     return failed.status = Status::invalid("lambda needs one finite quaternion per vertex"), failed;
-  SpinOptions partOptions = options;
-  if (partOptions.placement == Placement::Unit) partOptions.placement = Placement::Original;
-  Assembly all(m);
-  const size_t n = parts_->parts.size();
-  for (size_t k = 0; k < n; ++k) {
-    Parts::Part& part = parts_->parts[k];
-    if (!part.solver) {
-      all.add(part.vertices, part.faces, part.area, nullptr);
-      continue;
-    }
+  return acrossParts(m, parts_->parts, options, [&](auto& part, SpinOptions& partOptions) {
     Eigen::MatrixX4d l(part.vertices.size(), 4);
     for (size_t i = 0; i < part.vertices.size(); ++i) l.row(i) = lambda.row(part.vertices[i]);
-    const SpinResult res = part.solver->reconstruct(l, partOptions);
-    if (!res.status.ok()) {
-      SpinResult out;
-      out.status = Status::fail(res.status.code, partPrefix(k, n) + res.status.message);
-      return out;
-    }
-    all.add(part.vertices, part.faces, part.area, &res);
-  }
-  return all.finish(options);
+    return part.solver->reconstruct(l, partOptions);
+  });
 }
 
 } // namespace spin
