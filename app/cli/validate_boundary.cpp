@@ -52,24 +52,11 @@ std::shared_ptr<TriMesh> sphereCut(int n, const std::function<bool(const Eigen::
   return mesh;
 }
 
-// The square [0,1]^2 in z = 0, n x n quads split alternately.
+// The square [0,1]^2 in z = 0 (squareGrid: n x n quads split alternately).
 std::shared_ptr<TriMesh> square(int n, ObjModel& model) {
-  Eigen::MatrixX3d V((n + 1) * (n + 1), 3);
-  Eigen::MatrixX3i F(2 * n * n, 3);
-  for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= n; ++j) V.row(i * (n + 1) + j) << double(j) / n, double(i) / n, 0.0;
-  int f = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const int a = i * (n + 1) + j, b = a + 1, c = a + n + 2, d = a + n + 1;
-      if ((i + j) % 2) {
-        F.row(f++) << a, b, c;
-        F.row(f++) << a, c, d;
-      } else {
-        F.row(f++) << a, b, d;
-        F.row(f++) << b, c, d;
-      }
-    }
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  squareGrid(n, V, F);
   model = modelFromArrays(V, F);
   auto mesh = std::make_shared<TriMesh>();
   if (!buildTriMesh(model, *mesh).ok()) return nullptr;

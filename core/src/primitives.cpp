@@ -115,6 +115,26 @@ void cubeSphere(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
   for (size_t i = 0; i < tris.size(); ++i) F.row(i) = tris[i].transpose();
 }
 
+void squareGrid(int n, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
+  SPIN_ASSERT(n >= 1, "n must be positive");
+  V.resize((n + 1) * (n + 1), 3);
+  F.resize(2 * n * n, 3);
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) V.row(i * (n + 1) + j) << double(j) / n, double(i) / n, 0.0;
+  int f = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int a = i * (n + 1) + j, b = a + 1, c = a + n + 2, d = a + n + 1;
+      if ((i + j) % 2) {
+        F.row(f++) << a, b, c;
+        F.row(f++) << a, c, d;
+      } else {
+        F.row(f++) << a, b, d;
+        F.row(f++) << b, c, d;
+      }
+    }
+}
+
 // The stereographic atlas: two discs in the lower half of [0, 1]^2, centred at (0.25, 0.25) (north, y >= 0)
 // and (0.75, 0.25) (south), radius 0.24 at the equator.
 namespace {

@@ -131,6 +131,33 @@ TEST(Primitives, SpheresAreClosedOutwardAndSized) {
   EXPECT_GT(enclosedVolume(m.V, m.F), 3.5);
 }
 
+TEST(Primitives, SquareGridIsTheUnitSquareFacingUpWithAlternatingDiagonals) {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  squareGrid(6, V, F);
+  EXPECT_EQ(V.rows(), 49);
+  EXPECT_EQ(F.rows(), 72);
+  EXPECT_EQ(V.colwise().minCoeff(), Eigen::RowVector3d(0, 0, 0));
+  EXPECT_EQ(V.colwise().maxCoeff(), Eigen::RowVector3d(1, 1, 0));
+  TriMesh m;
+  ASSERT_TRUE(buildTriMesh(V, F, m).ok());
+  ASSERT_EQ(m.nBoundaryLoops(), 1);
+  EXPECT_EQ(m.boundaryLoops[0].size(), 24u);
+  EXPECT_EQ(m.genus, 0);
+  EXPECT_NEAR(totalArea(V, F), 1.0, 1e-14);
+  int rising = 0, falling = 0; // the quads' diagonals, by direction
+  for (int f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    EXPECT_GT((b - a).cross(c - a).z(), 0) << f; // counter-clockwise seen from +z
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d e = V.row(F(f, (k + 1) % 3)) - V.row(F(f, k));
+      if (std::abs(e.x()) > 1e-12 && std::abs(e.y()) > 1e-12) (e.x() * e.y() > 0 ? rising : falling)++;
+    }
+  }
+  EXPECT_EQ(rising, 36); // each of the 36 diagonals is in two faces: half the quads split each way
+  EXPECT_EQ(falling, 36);
+}
+
 } // namespace
 } // namespace spin
 

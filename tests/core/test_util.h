@@ -37,28 +37,9 @@ inline std::shared_ptr<TriMesh> cubeSphereMesh(int n) {
   return generatedMesh(n, cubeSphere);
 }
 
-/// An open square grid in the z = 0 plane, [0,1]^2, n x n quads split alternately.
+/// An open square grid in the z = 0 plane, [0,1]^2, n x n quads split alternately (squareGrid).
 inline std::shared_ptr<TriMesh> diskMesh(int n) {
-  Eigen::MatrixX3d V((n + 1) * (n + 1), 3);
-  Eigen::MatrixX3i F(2 * n * n, 3);
-  for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= n; ++j) V.row(i * (n + 1) + j) << double(j) / n, double(i) / n, 0.0;
-  int f = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const int a = i * (n + 1) + j, b = a + 1, c = a + n + 2, d = a + n + 1;
-      if ((i + j) % 2) {
-        F.row(f++) << a, b, c;
-        F.row(f++) << a, c, d;
-      } else {
-        F.row(f++) << a, b, d;
-        F.row(f++) << b, c, d;
-      }
-    }
-  auto mesh = std::make_shared<TriMesh>();
-  const Status s = buildTriMesh(V, F, *mesh);
-  EXPECT_TRUE(s.ok()) << s.message;
-  return mesh;
+  return generatedMesh(n, squareGrid);
 }
 
 /// The part of the icosahedral unit sphere (edges split into n) whose faces' centroids lie above z = zMin: an

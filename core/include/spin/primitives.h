@@ -16,6 +16,12 @@ void icosahedralSphere(int n, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F);
 /// to the sphere: 6 N^2 + 2 vertices, 12 N^2 faces.
 void cubeSphere(int N, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F);
 
+/// The unit square [0,1]^2 in the plane z = 0, an open flat disk with one boundary loop: (n + 1)^2 vertices on a
+/// grid (row i, column j at (j / n, i / n, 0), index i (n + 1) + j) and n x n quads, each split into two triangles
+/// along alternating diagonals (a checkerboard, so no direction is preferred): 2 n^2 faces, counter-clockwise seen
+/// from +z.
+void squareGrid(int n, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F);
+
 /// The cube sphere (N even) with conformal texture coordinates: each hemisphere is mapped by stereographic
 /// projection onto a disc of the atlas (north y >= 0 centred at (0.25, 0.25), south at (0.75, 0.25), radius
 /// 0.24; the top half of the atlas is unused), with the seam on the equator, an edge loop of the mesh. A
