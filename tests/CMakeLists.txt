@@ -1,5 +1,8 @@
 find_package(GTest REQUIRED)
 
+# The meshes and rho fields the tests and benchmarks share (no GoogleTest).
+add_subdirectory(support)
+
 # Reference data of the paper's research code (SpinXForm) lives beside the project, never inside it.
 get_filename_component(SPIN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
@@ -35,7 +38,7 @@ add_executable(spin_core_tests
   core/test_polygon_triangulation.cpp
 )
 find_package(ZLIB REQUIRED)
-target_link_libraries(spin_core_tests PRIVATE spin::core GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)
+target_link_libraries(spin_core_tests PRIVATE spin::core spin_test_support GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)
 if(SPIN_SANITIZE)
   target_compile_definitions(spin_core_tests PRIVATE SPIN_SANITIZED=1)
 endif()
@@ -54,7 +57,7 @@ gtest_discover_tests(spin_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core
 
 # The solver thread's tests on their own, so scripts/tsan.sh can build just them under ThreadSanitizer.
 add_executable(spin_worker_tests core/test_main.cpp core/test_solver_worker.cpp core/test_task_worker.cpp)
-target_link_libraries(spin_worker_tests PRIVATE spin::core GTest::gtest)
+target_link_libraries(spin_worker_tests PRIVATE spin::core spin_test_support GTest::gtest)
 target_compile_definitions(spin_worker_tests PRIVATE SPIN_SHARED_DIR="${SPIN_SHARED_DIR}"
   SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_include_directories(spin_worker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
@@ -65,7 +68,7 @@ gtest_discover_tests(spin_worker_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS co
 # allocators own operator new.
 if(NOT SPIN_SANITIZE)
   add_executable(spin_reader_cost_tests core/test_main.cpp core/heap_counter.cpp core/test_reader_cost.cpp)
-  target_link_libraries(spin_reader_cost_tests PRIVATE spin::core GTest::gtest)
+  target_link_libraries(spin_reader_cost_tests PRIVATE spin::core spin_test_support GTest::gtest)
   target_compile_definitions(spin_reader_cost_tests PRIVATE SPIN_SHARED_DIR="${SPIN_SHARED_DIR}"
     SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   target_include_directories(spin_reader_cost_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
@@ -110,7 +113,8 @@ endif()
 if(SPIN_BUILD_GUI)
   add_executable(spin_ui_tests ui/test_editor.cpp ui/test_script_files.cpp ui/test_filters_mask.cpp ui/test_bump_tool.cpp ui/test_projection_tool.cpp ui/test_flow_tool.cpp ui/test_spectrum_tool.cpp ui/test_boundary_tool.cpp ui/test_mesh_problems_tool.cpp ui/test_stand_in_view.cpp ui/test_model_scale.cpp ui/test_keymap.cpp ui/test_papercuts.cpp ui/test_hostile_inputs.cpp)
   # The editor brings no GL library: OSMesa provides the GL entry points (most of these tests draw nothing).
-  target_link_libraries(spin_ui_tests PRIVATE spin_editor spin_headless GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(spin_ui_tests PRIVATE spin_editor spin_headless spin_test_support GTest::gtest_main
+    nlohmann_json::nlohmann_json)
   target_compile_definitions(spin_ui_tests PRIVATE SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
     SPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   spin_warnings(spin_ui_tests)

@@ -3,6 +3,7 @@
 #include "spin/primitives.h"
 #include "spin/spin_solver.h"
 #include "spin/tri_mesh.h"
+#include "test_meshes.h"
 
 #include <gtest/gtest.h>
 
@@ -27,11 +28,7 @@ TEST(CholmodThreads, TheSolverBoundsOpenMPOnTheThreadThatFactorises) {
   const int expected = std::clamp(static_cast<int>(std::thread::hardware_concurrency()) / 2, 1, 4);
   std::thread([&] {
     EXPECT_EQ(omp.dynamic(), 0); // a fresh thread: OpenMP's defaults, CHOLMOD's num_threads(4) unbounded
-    Eigen::MatrixX3d V;
-    Eigen::MatrixX3i F;
-    cubeSphere(8, V, F);
-    auto mesh = std::make_shared<TriMesh>();
-    ASSERT_TRUE(buildTriMesh(V, F, *mesh).ok());
+    const auto mesh = test_support::cubeSphereMesh(8);
     SpinSolver solver(mesh); // the Laplacian's factorisation
     ASSERT_TRUE(solver.setupStatus().ok());
     EXPECT_EQ(omp.dynamic(), 1);

@@ -27,10 +27,7 @@ struct PaintedSphere {
 
 PaintedSphere paintedSphere(int N) {
   PaintedSphere s;
-  Eigen::MatrixX3d V;
-  Eigen::MatrixX3i F;
-  cubeSphere(N, V, F);
-  EXPECT_TRUE(buildTriMesh(V, F, s.mesh).ok());
+  s.mesh = *test_support::cubeSphereMesh(N);
   const Eigen::VectorXd rho = test::twoBumpRho(s.mesh);
   DiracAssembler assembler(s.mesh);
   s.E = assembler.pattern();

@@ -30,31 +30,12 @@ struct Problem {
 
 Problem painted(int N, bool open = false) {
   Problem s;
-  Eigen::MatrixX3d V;
-  Eigen::MatrixX3i F;
-  cubeSphere(N, V, F);
-  if (open) { // the faces of the upper half only: a disk-like cap with a boundary
-    std::vector<int> keep;
-    for (int f = 0; f < F.rows(); ++f)
-      if ((V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2)))(2) > 0) keep.push_back(f);
-    Eigen::MatrixX3i G(keep.size(), 3);
-    for (size_t i = 0; i < keep.size(); ++i) G.row(i) = F.row(keep[i]);
-    std::vector<int> used(V.rows(), -1);
-    int n = 0;
-    for (int i = 0; i < G.size(); ++i)
-      if (used[G.data()[i]] < 0) used[G.data()[i]] = n++;
-    Eigen::MatrixX3d W(n, 3);
-    for (int v = 0; v < V.rows(); ++v)
-      if (used[v] >= 0) W.row(used[v]) = V.row(v);
-    for (int i = 0; i < G.size(); ++i) G.data()[i] = used[G.data()[i]];
-    V = W;
-    F = G;
-  }
-  EXPECT_TRUE(buildTriMesh(V, F, s.mesh).ok());
+  // open: the faces of the upper half only, a disk-like cap with a boundary
+  s.mesh = open ? *test_support::cubeSphereCapMesh(N) : *test_support::cubeSphereMesh(N);
   const Eigen::VectorXd rho = test::twoBumpRho(s.mesh);
   DiracAssembler assembler(s.mesh);
   s.E = assembler.pattern();
-  Eigen::VectorXd scale = vertexAreas(V, F).cwiseSqrt().cwiseInverse();
+  Eigen::VectorXd scale = vertexAreas(s.mesh.V, s.mesh.F).cwiseSqrt().cwiseInverse();
   scale /= scale.mean();
   assembler.assemble(rho, scale, DiracProduct::AhMA, s.E);
   return s;

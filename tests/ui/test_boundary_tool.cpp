@@ -14,29 +14,15 @@ namespace {
 
 using namespace spin::app::testing;
 
-/// The part z > 0.2 of the icosahedral sphere (edges split in n): an open cap with one boundary loop.
+/// The part z > 0.2 of the icosahedral sphere (edges split in n): an open cap with one boundary loop, and only
+/// the vertices it uses, so the OBJ has no unused ones.
 void writeCap(const std::string& path, int n = 12) {
   Eigen::MatrixX3d V;
   Eigen::MatrixX3i F;
   icosahedralSphere(n, V, F);
-  std::vector<Eigen::Vector3i> kept;
-  for (int f = 0; f < F.rows(); ++f)
-    if ((V(F(f, 0), 2) + V(F(f, 1), 2) + V(F(f, 2), 2)) / 3 > 0.2) kept.push_back(F.row(f).transpose());
-  Eigen::MatrixX3i Fc(static_cast<Eigen::Index>(kept.size()), 3);
-  for (std::size_t i = 0; i < kept.size(); ++i) Fc.row(static_cast<Eigen::Index>(i)) = kept[i].transpose();
-  // Only the vertices the cap uses, so the OBJ has no unused ones.
-  std::vector<int> index(V.rows(), -1);
-  std::vector<Eigen::Vector3d> used;
-  for (int f = 0; f < Fc.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      int& i = index[Fc(f, k)];
-      if (i < 0) i = static_cast<int>(used.size()), used.push_back(V.row(Fc(f, k)).transpose());
-      Fc(f, k) = i;
-    }
-  Eigen::MatrixX3d Vc(static_cast<Eigen::Index>(used.size()), 3);
-  for (std::size_t i = 0; i < used.size(); ++i) Vc.row(static_cast<Eigen::Index>(i)) = used[i].transpose();
-  ObjModel model = modelFromArrays(Vc, Fc);
-  ASSERT_TRUE(writeObj(path, model, model.positions).ok());
+  F = test_support::facesAbove(V, F, 0.2);
+  test_support::dropUnusedVertices(V, F);
+  ASSERT_TRUE(test_support::writeTrianglesObj(path, V, F).ok());
 }
 
 double degreesBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {

@@ -12,18 +12,12 @@ namespace {
 
 using namespace spin::app::testing;
 
-/// The part z > zMin of the icosahedral unit sphere, as an OBJ.
+/// The part z > zMin of the icosahedral unit sphere, as an OBJ (with the sphere's other vertices, unused).
 void writeCap(const std::string& path, int n, double zMin) {
   Eigen::MatrixX3d V;
   Eigen::MatrixX3i F;
   icosahedralSphere(n, V, F);
-  std::vector<int> keep;
-  for (int f = 0; f < F.rows(); ++f)
-    if ((V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).z() / 3 > zMin) keep.push_back(f);
-  Eigen::MatrixX3i capF(static_cast<int>(keep.size()), 3);
-  for (std::size_t k = 0; k < keep.size(); ++k) capF.row(static_cast<int>(k)) = F.row(keep[k]);
-  const ObjModel model = modelFromArrays(V, capF);
-  ASSERT_TRUE(writeObj(path, model, model.positions).ok());
+  ASSERT_TRUE(test_support::writeTrianglesObj(path, V, test_support::facesAbove(V, F, zMin)).ok());
 }
 
 TEST(FlowTool, EachStepLowersTheWillmoreEnergyToAMinimalSurface) {

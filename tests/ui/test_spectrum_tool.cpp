@@ -19,8 +19,7 @@ void writeIcosphere(const std::string& path, int n) {
   Eigen::MatrixX3d V;
   Eigen::MatrixX3i F;
   icosahedralSphere(n, V, F);
-  const ObjModel model = modelFromArrays(V, F);
-  ASSERT_TRUE(writeObj(path, model, model.positions).ok());
+  ASSERT_TRUE(test_support::writeTrianglesObj(path, V, F).ok());
 }
 
 TEST(SpectrumTool, EigenvaluesSitAtTheIntegersAndTheSpheresAreReconstructions) {

@@ -1,9 +1,11 @@
 #pragma once
 // What the editor's headless tests share: scratch folders, a textured sphere with a rho image, editor settings
-// without autosave, a bare ImGui context (ImGui's example_null) and frames of the editor's loop on it.
+// without autosave, a bare ImGui context (ImGui's example_null) and frames of the editor's loop on it; the
+// generated meshes of tests/support (test_meshes.h).
 
 #include "editor.h"
 #include "script.h"
+#include "test_meshes.h"
 
 #include "spin/obj_io.h"
 #include "spin/primitives.h"
