@@ -1,28 +1,29 @@
+# The generated meshes and rho fields come from tests/support (spin_test_support), as the tests' do.
 find_package(benchmark REQUIRED)
 add_executable(spin_bench_solver bench_solver.cpp)
-target_link_libraries(spin_bench_solver PRIVATE spin::core spin_cholmod benchmark::benchmark)
+target_link_libraries(spin_bench_solver PRIVATE spin::core spin_cholmod spin_test_support benchmark::benchmark)
 # The quaternion factor's benchmark reads its internal header.
 target_include_directories(spin_bench_solver PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 spin_warnings(spin_bench_solver)
 
 if(SPIN_BUILD_GUI)
   add_executable(spin_bench_render bench_render.cpp)
-  target_link_libraries(spin_bench_render PRIVATE spin::render spin_headless benchmark::benchmark)
+  target_link_libraries(spin_bench_render PRIVATE spin::render spin_headless spin_test_support benchmark::benchmark)
   spin_warnings(spin_bench_render)
   add_executable(spin_bench_editor bench_editor.cpp)
   target_link_libraries(spin_bench_editor PRIVATE spin_editor spin_headless benchmark::benchmark)
   spin_warnings(spin_bench_editor)
   add_executable(spin_bench_latency bench_latency.cpp)
-  target_link_libraries(spin_bench_latency PRIVATE spin::render spin_headless benchmark::benchmark)
+  target_link_libraries(spin_bench_latency PRIVATE spin::render spin_headless spin_test_support benchmark::benchmark)
   spin_warnings(spin_bench_latency)
 endif()
 
 add_executable(spin_bench_commands bench_commands.cpp)
-target_link_libraries(spin_bench_commands PRIVATE spin::core benchmark::benchmark)
+target_link_libraries(spin_bench_commands PRIVATE spin::core spin_test_support benchmark::benchmark)
 spin_warnings(spin_bench_commands)
 
 add_executable(spin_bench_boundary bench_boundary.cpp)
-target_link_libraries(spin_bench_boundary PRIVATE spin::core benchmark::benchmark)
+target_link_libraries(spin_bench_boundary PRIVATE spin::core spin_test_support benchmark::benchmark)
 spin_warnings(spin_bench_boundary)
 
 set(SPIN_BENCHMARKS spin_bench_solver spin_bench_commands spin_bench_boundary)

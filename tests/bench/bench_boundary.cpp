@@ -13,41 +13,24 @@
 #include "spin/primitives.h"
 #include "spin/spin_solver.h"
 #include "spin/tri_mesh.h"
+#include "test_meshes.h"
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <memory>
 
 namespace {
 
 using namespace spin;
 
-std::shared_ptr<TriMesh> cap(int N) { // the cube sphere (12 N^2 faces) above z = 0: 6 N^2 faces
-  static std::map<int, std::shared_ptr<TriMesh>> cache;
-  auto& m = cache[N];
-  if (!m) {
-    Eigen::MatrixX3d V;
-    Eigen::MatrixX3i F;
-    cubeSphere(N, V, F);
-    std::vector<Eigen::Vector3i> kept;
-    for (int f = 0; f < F.rows(); ++f)
-      if (V(F(f, 0), 2) + V(F(f, 1), 2) + V(F(f, 2), 2) > 0) kept.push_back(F.row(f).transpose());
-    Eigen::MatrixX3i Fc(static_cast<Eigen::Index>(kept.size()), 3);
-    for (size_t i = 0; i < kept.size(); ++i) Fc.row(static_cast<Eigen::Index>(i)) = kept[i].transpose();
-    m = std::make_shared<TriMesh>();
-    if (!buildTriMesh(V, Fc, *m).ok()) std::abort();
-  }
-  return m;
+std::shared_ptr<const TriMesh> cap(int N) { // the cube sphere (12 N^2 faces) above z = 0: 6 N^2 faces
+  return test_support::cubeSphereCapMesh(N);
 }
 
 Eigen::VectorXd bump(const TriMesh& m, double amplitude) {
-  Eigen::VectorXd rho(m.nFaces());
-  for (int f = 0; f < m.nFaces(); ++f)
-    rho[f] = amplitude * std::exp(-(m.V.row(m.F(f, 0)) - Eigen::RowVector3d(0.3, 0, 0.95)).squaredNorm() / 0.1);
-  return rho;
+  return test_support::cornerBumpRho(m, amplitude);
 }
 
 // The targets of three handles on the rim, the first turned by `degrees` (twist) and half of it (tilt).

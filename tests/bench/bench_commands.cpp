@@ -8,51 +8,27 @@
 #include "spin/spin_solver.h"
 #include "spin/tri_mesh.h"
 #include "spin/willmore.h"
+#include "test_meshes.h"
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <map>
 #include <memory>
 
 namespace {
 
 using namespace spin;
 
-std::shared_ptr<TriMesh> sphere(int N) { // cube sphere, 6 N^2 + 2 vertices
-  static std::map<int, std::shared_ptr<TriMesh>> cache;
-  auto& m = cache[N];
-  if (!m) {
-    Eigen::MatrixX3d V;
-    Eigen::MatrixX3i F;
-    cubeSphere(N, V, F);
-    m = std::make_shared<TriMesh>();
-    if (!buildTriMesh(V, F, *m).ok()) std::abort();
-  }
-  return m;
+std::shared_ptr<const TriMesh> sphere(int N) { // cube sphere, 6 N^2 + 2 vertices
+  return test_support::cubeSphereMesh(N);
 }
 
-std::shared_ptr<TriMesh> cap(int N) { // the cube sphere above z = 0: about half its vertices
-  static std::map<int, std::shared_ptr<TriMesh>> cache;
-  auto& m = cache[N];
-  if (!m) {
-    const auto s = sphere(N);
-    std::vector<Eigen::Vector3i> kept;
-    for (int f = 0; f < s->nFaces(); ++f)
-      if (s->V(s->F(f, 0), 2) + s->V(s->F(f, 1), 2) + s->V(s->F(f, 2), 2) > 0) kept.push_back(s->F.row(f).transpose());
-    Eigen::MatrixX3i F(kept.size(), 3);
-    for (size_t i = 0; i < kept.size(); ++i) F.row(i) = kept[i].transpose();
-    m = std::make_shared<TriMesh>();
-    if (!buildTriMesh(s->V, F, *m).ok()) std::abort();
-  }
-  return m;
+std::shared_ptr<const TriMesh> cap(int N) { // the cube sphere above z = 0: about half its vertices
+  return test_support::cubeSphereCapMesh(N);
 }
 
 Eigen::VectorXd bump(const TriMesh& m) {
-  Eigen::VectorXd rho(m.nFaces());
-  for (int f = 0; f < m.nFaces(); ++f)
-    rho[f] = 3.0 * std::exp(-(m.V.row(m.F(f, 0)) - Eigen::RowVector3d(0.3, 0, 0.95)).squaredNorm() / 0.1);
-  return rho;
+  return test_support::cornerBumpRho(m, 3.0);
 }
 
 void BM_LowPass(benchmark::State& state) { // factorisation of M_F + t L_F and one solve
@@ -97,11 +73,7 @@ void BM_BoundaryKeep(benchmark::State& state) { // the real-form boundary-constr
 }
 
 void BM_Spectrum20(benchmark::State& state) { // the 20 smallest |gamma| on an icosahedral sphere
-  Eigen::MatrixX3d V;
-  Eigen::MatrixX3i F;
-  icosahedralSphere(static_cast<int>(state.range(0)), V, F); // 10 n^2 + 2 vertices
-  auto m = std::make_shared<TriMesh>();
-  if (!buildTriMesh(V, F, *m).ok()) std::abort();
+  const auto m = test_support::icosahedralSphereMesh(static_cast<int>(state.range(0))); // 10 n^2 + 2 vertices
   for (auto _ : state)
     if (!diracSpectrum(*m, 20).status.ok()) state.SkipWithError("spectrum failed");
   state.counters["vertices"] = m->nVertices();

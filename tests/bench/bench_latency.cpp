@@ -12,6 +12,7 @@
 #include "spin/render/renderer.h"
 #include "spin/solver_worker.h"
 #include "spin/tri_mesh.h"
+#include "test_meshes.h"
 
 #include <GL/gl.h>
 #include <benchmark/benchmark.h>
@@ -90,11 +91,7 @@ Studio& studio(int N) {
   auto& s = studios[N];
   if (!s) {
     s = std::make_unique<Studio>();
-    Eigen::MatrixX3d V;
-    Eigen::MatrixX3i F;
-    cubeSphere(N, V, F);
-    auto mesh = std::make_shared<TriMesh>();
-    if (!buildTriMesh(V, F, *mesh).ok()) std::abort();
+    const auto mesh = test_support::cubeSphereMesh(N);
     s->mesh = mesh;
     s->painter = std::make_unique<BrushPainter>(*mesh);
     s->rho = Eigen::VectorXd::Zero(mesh->nFaces());
@@ -296,14 +293,13 @@ void BM_StandInBuild(benchmark::State& state) {
   Eigen::MatrixX3d V;
   Eigen::MatrixX3i F;
   cubeSphere(static_cast<int>(state.range(0)), V, F);
-  TriMesh mesh;
-  if (!buildTriMesh(V, F, mesh).ok()) std::abort();
+  const auto mesh = test_support::buildMesh(V, F); // not cached: freed when the benchmark ends
   for (auto _ : state) {
     StandIn s;
-    if (!buildStandIn(mesh, kStandInFaces, s).ok()) state.SkipWithError("no stand-in");
+    if (!buildStandIn(*mesh, kStandInFaces, s).ok()) state.SkipWithError("no stand-in");
     state.counters["stand_in_faces"] = s.nFaces();
   }
-  state.counters["faces"] = mesh.nFaces();
+  state.counters["faces"] = mesh->nFaces();
 }
 
 // Picking the surface under the cursor (every frame with the brush on): the O(F) cast and the BVH, with the

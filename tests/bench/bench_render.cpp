@@ -6,6 +6,7 @@
 #include "spin/primitives.h"
 #include "spin/render/renderer.h"
 #include "spin/tri_mesh.h"
+#include "test_meshes.h"
 
 #include <GL/gl.h>
 #include <benchmark/benchmark.h>
@@ -34,7 +35,7 @@ Scene& scene(int N) {
     Eigen::MatrixX3d V;
     Eigen::MatrixX3i F;
     cubeSphere(N, V, F);
-    if (!buildTriMesh(V, F, s->mesh).ok()) std::abort();
+    s->mesh = *test_support::buildMesh(V, F);
     s->mesh.hasUV = true;
     s->mesh.cornerUV.resize(F.rows(), 6);
     for (int f = 0; f < F.rows(); ++f)

@@ -12,6 +12,7 @@
 #include "spin/proxy_preview.h"
 #include "spin/spin_solver.h"
 #include "spin/tri_mesh.h"
+#include "test_meshes.h"
 
 #include <Eigen/CholmodSupport>
 #include <benchmark/benchmark.h>
@@ -27,31 +28,8 @@ namespace {
 
 using namespace spin;
 
-std::shared_ptr<const TriMesh> cubeSphereMesh(int N) {
-  static std::map<int, std::shared_ptr<const TriMesh>> cache;
-  auto& m = cache[N];
-  if (!m) {
-    Eigen::MatrixX3d V;
-    Eigen::MatrixX3i F;
-    cubeSphere(N, V, F);
-    auto mesh = std::make_shared<TriMesh>();
-    if (!buildTriMesh(V, F, *mesh).ok()) std::abort();
-    m = mesh;
-  }
-  return m;
-}
-
-// Two smooth bumps of rho: what a user paints.
-Eigen::VectorXd paintedRho(const TriMesh& mesh) {
-  Eigen::VectorXd rho(mesh.nFaces());
-  for (int f = 0; f < mesh.nFaces(); ++f) {
-    const Eigen::Vector3d p =
-        ((mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))) / 3.0).transpose();
-    rho[f] = 3.0 * std::exp(-(p - Eigen::Vector3d(0, 0, 1)).squaredNorm() / 0.3) -
-             2.0 * std::exp(-(p - Eigen::Vector3d(1, 0, 0)).squaredNorm() / 0.2);
-  }
-  return rho;
-}
+using test_support::cubeSphereMesh; // built once per size
+using test_support::twoBumpRho;     // two smooth bumps of rho: what a user paints
 
 // A brush dab: rho raised on the 2 % of the faces nearest to a point.
 Eigen::VectorXd dab(const TriMesh& mesh, Eigen::VectorXd rho, double amount) {
@@ -107,7 +85,7 @@ double relativeDistance(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
 void runUpdate(benchmark::State& state, int mode) {
   auto mesh = cubeSphereMesh(static_cast<int>(state.range(0)));
   SpinSolver solver(mesh);
-  const Eigen::VectorXd rho = paintedRho(*mesh);
+  const Eigen::VectorXd rho = twoBumpRho(*mesh);
   SpinOptions o;
   o.variant = mode == 0 ? EigenVariant::SpinXForm : EigenVariant::Standard;
   o.computeQuality = false;
@@ -213,7 +191,7 @@ PaintedProblem paintedProblem(const TriMesh& mesh) {
   const int nV = mesh.nVertices(), n = nV - 1;
   DiracAssembler assembler(mesh);
   p.E = assembler.pattern();
-  assembler.assemble(paintedRho(mesh), Eigen::VectorXd::Ones(nV), DiracProduct::AhMA, p.E);
+  assembler.assemble(twoBumpRho(mesh), Eigen::VectorXd::Ones(nV), DiracProduct::AhMA, p.E);
   p.pinned = cotanLaplacian(mesh).topLeftCorner(n, n);
   return p;
 }
