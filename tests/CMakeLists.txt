@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 
-# The meshes and rho fields the tests and benchmarks share (no GoogleTest).
+# The meshes and rho fields the tests and benchmarks share (no GoogleTest), and the editor tests' headless ImGui.
 add_subdirectory(support)
 
 # Reference data of the paper's research code (SpinXForm) lives beside the project, never inside it.
@@ -113,8 +113,8 @@ endif()
 if(SPIN_BUILD_GUI)
   add_executable(spin_ui_tests ui/test_editor.cpp ui/test_script_files.cpp ui/test_filters_mask.cpp ui/test_bump_tool.cpp ui/test_projection_tool.cpp ui/test_flow_tool.cpp ui/test_spectrum_tool.cpp ui/test_boundary_tool.cpp ui/test_mesh_problems_tool.cpp ui/test_stand_in_view.cpp ui/test_model_scale.cpp ui/test_keymap.cpp ui/test_papercuts.cpp ui/test_hostile_inputs.cpp)
   # The editor brings no GL library: OSMesa provides the GL entry points (most of these tests draw nothing).
-  target_link_libraries(spin_ui_tests PRIVATE spin_editor spin_headless spin_test_support GTest::gtest_main
-    nlohmann_json::nlohmann_json)
+  target_link_libraries(spin_ui_tests PRIVATE spin_editor spin_headless spin_test_support spin_test_imgui
+    GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(spin_ui_tests PRIVATE SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
     SPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   spin_warnings(spin_ui_tests)

@@ -1,4 +1,5 @@
-# The generated meshes and rho fields come from tests/support (spin_test_support), as the tests' do.
+# The generated meshes and rho fields come from tests/support (spin_test_support), as the tests' do, and
+# bench_editor's ImGui context (spin_test_imgui).
 find_package(benchmark REQUIRED)
 add_executable(spin_bench_solver bench_solver.cpp)
 target_link_libraries(spin_bench_solver PRIVATE spin::core spin_cholmod spin_test_support benchmark::benchmark)
@@ -11,7 +12,7 @@ if(SPIN_BUILD_GUI)
   target_link_libraries(spin_bench_render PRIVATE spin::render spin_headless spin_test_support benchmark::benchmark)
   spin_warnings(spin_bench_render)
   add_executable(spin_bench_editor bench_editor.cpp)
-  target_link_libraries(spin_bench_editor PRIVATE spin_editor spin_headless benchmark::benchmark)
+  target_link_libraries(spin_bench_editor PRIVATE spin_editor spin_headless spin_test_imgui benchmark::benchmark)
   spin_warnings(spin_bench_editor)
   add_executable(spin_bench_latency bench_latency.cpp)
   target_link_libraries(spin_bench_latency PRIVATE spin::render spin_headless spin_test_support benchmark::benchmark)

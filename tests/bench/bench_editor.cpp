@@ -13,6 +13,7 @@
 // N is the cube sphere's resolution: 48 -> 27,648 faces, 96 -> 110,592, 288 -> 995,328.
 
 #include "editor.h"
+#include "headless_imgui.h"
 #include "osmesa_context.h"
 #include "tools/filters_tool.h"
 #include "tools/projection_tool.h"
@@ -63,14 +64,7 @@ struct Rig {
     std::string error;
     context = headless::OsMesaContext::create(1280, 800, &error);
     if (!context) std::abort();
-    imgui = ImGui::CreateContext();
-    ImGuiIO& io = ImGui::GetIO();
-    io.IniFilename = nullptr;
-    io.DisplaySize = ImVec2(1280, 800);
-    io.DeltaTime = 1.0f / 60.0f;
-    unsigned char* pixels = nullptr;
-    int w = 0, h = 0;
-    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+    imgui = std::make_unique<test_support::HeadlessImGui>();
     EditorSettings settings;
     settings.autoSolve = autoSolve;
     editor = std::make_unique<Editor>(settings);
@@ -80,7 +74,7 @@ struct Rig {
   ~Rig() {
     editor->releaseRenderer();
     editor.reset();
-    ImGui::DestroyContext(imgui);
+    imgui.reset();
   }
   void frame() {
     editor->pollSolver();
@@ -101,7 +95,7 @@ struct Rig {
     frame();
   }
   std::unique_ptr<headless::OsMesaContext> context;
-  ImGuiContext* imgui = nullptr;
+  std::unique_ptr<test_support::HeadlessImGui> imgui;
   std::unique_ptr<Editor> editor;
 };
 

@@ -1,9 +1,10 @@
 #pragma once
 // What the editor's headless tests share: scratch folders, a textured sphere with a rho image, editor settings
-// without autosave, a bare ImGui context (ImGui's example_null) and frames of the editor's loop on it; the
-// generated meshes of tests/support (test_meshes.h).
+// without autosave, a bare ImGui context (ImGui's example_null, tests/support) and frames of the editor's loop on it;
+// the generated meshes of tests/support (test_meshes.h).
 
 #include "editor.h"
+#include "headless_imgui.h"
 #include "script.h"
 #include "test_meshes.h"
 
@@ -61,21 +62,7 @@ inline EditorSettings testSettings(const std::string& recent = "", bool autoSolv
 }
 
 /// An ImGui context with no backend (ImGui's example_null): display size, a built font atlas, no ini file.
-struct HeadlessImGui {
-  HeadlessImGui() {
-    IMGUI_CHECKVERSION();
-    context = ImGui::CreateContext();
-    ImGuiIO& io = ImGui::GetIO();
-    io.IniFilename = nullptr;
-    io.DisplaySize = ImVec2(1280, 800);
-    io.DeltaTime = 1.0f / 60.0f;
-    unsigned char* pixels = nullptr;
-    int w = 0, h = 0;
-    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
-  }
-  ~HeadlessImGui() { ImGui::DestroyContext(context); }
-  ImGuiContext* context = nullptr;
-};
+using test_support::HeadlessImGui;
 
 /// One frame of the editor's loop on a bare ImGui context: panels, scene input, the scene's layout (no renderer
 /// draws), and with `poll` the solver's outcome.
