@@ -53,12 +53,9 @@ int drawnPixels(const Image& img) {
   return n;
 }
 
-class BoundaryWindow : public ::testing::Test {
+class BoundaryWindow : public spin::test::WindowTest {
 protected:
-  void SetUp() override {
-    if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
-    fs::create_directories(kDir);
-  }
+  BoundaryWindow() : WindowTest(kDir) {}
 };
 
 TEST_F(BoundaryWindow, AScriptedDragShowsPreviewsThenTheConvergedSurface) {

@@ -1,5 +1,5 @@
 // The editor in a real window under Xvfb: open -> solve -> view switch -> screenshot, checking that the pixels
-// change as they should. Skipped (with a message) where xvfb-run is missing.
+// change as they should. Skipped (with a message) where xvfb-run is missing (WindowTest).
 
 #include "spin/demo_assets.h"
 #include "spin/obj_io.h"
@@ -35,6 +35,8 @@ struct Shot {
 
 using spin::test::readText;
 
+class EditorWindow : public spin::test::WindowTest {};
+
 int runEditor(const std::string& args, const std::string& env = "") {
   return spin::test::runInXvfb("env LIBGL_ALWAYS_SOFTWARE=1 " + env + " " + std::string(SPIN_EDITOR) +
                                    " --no-recent --size 1000x600 " + args,
@@ -68,8 +70,7 @@ int orangePixels(const Shot& s) {
   return n;
 }
 
-TEST(EditorWindow, OpenSolveSwitchViewScreenshot) {
-  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+TEST_F(EditorWindow, OpenSolveSwitchViewScreenshot) {
   fs::remove_all(kDir);
   fs::create_directories(kDir);
   const std::string mesh = kDemo + "/demo.obj", rho = kDemo + "/demo_rho.png";
@@ -115,8 +116,7 @@ Eigen::MatrixX3d positionsOf(const std::string& path) {
 // `spinpaint --script`: a stroke along the surface of the demo, the solve, exports, undo, and a session that
 // reopens to the same surface. The exported mesh changes where painted and, up to a similarity, stays put far
 // away; undo restores rho exactly.
-TEST(EditorWindow, ScriptedStrokesOnTheDemo) {
-  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+TEST_F(EditorWindow, ScriptedStrokesOnTheDemo) {
   const std::string dir = kDir + "/script";
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -196,8 +196,7 @@ TEST(EditorWindow, ScriptedStrokesOnTheDemo) {
 
 // The command line applies to what it opens: a rho image given with a mesh is part of opening it (no undo step,
 // nothing unsaved), and --view and --side-by-side win over a session's own display.
-TEST(EditorWindow, TheCommandLineAppliesToWhatItOpens) {
-  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+TEST_F(EditorWindow, TheCommandLineAppliesToWhatItOpens) {
   const std::string dir = kDir + "/command_line";
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -220,8 +219,7 @@ TEST(EditorWindow, TheCommandLineAppliesToWhatItOpens) {
 
 // A bad script fails before the window opens (exit 2, FILE:LINE); a failing command or expectation exits 1 with
 // its line.
-TEST(EditorWindow, ScriptErrorsNameTheirLine) {
-  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+TEST_F(EditorWindow, ScriptErrorsNameTheirLine) {
   const std::string dir = kDir + "/script_errors";
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -242,8 +240,7 @@ TEST(EditorWindow, ScriptErrorsNameTheirLine) {
 
 // Autosave survives a killed process: the editor paints, autosaves and is killed with SIGKILL; the next start
 // with --recover brings back the same rho as unsaved work.
-TEST(EditorWindow, AutosaveRecoveryAfterAKilledProcess) {
-  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+TEST_F(EditorWindow, AutosaveRecoveryAfterAKilledProcess) {
   const std::string dir = kDir + "/recovery";
   fs::remove_all(dir);
   fs::create_directories(dir + "/config");
@@ -293,8 +290,7 @@ TEST(EditorWindow, AutosaveRecoveryAfterAKilledProcess) {
 // quitting finishes every file and ends the process without waiting for the solver, so a quit during the solve
 // takes a small part of what waiting for the solve takes. Each run's own open is measured too (a run that only
 // opens and quits) and taken off.
-TEST(EditorWindow, QuittingDuringASolveDoesNotWaitForIt) {
-  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+TEST_F(EditorWindow, QuittingDuringASolveDoesNotWaitForIt) {
   const std::string dir = kDir + "/quit";
   fs::remove_all(dir);
   fs::create_directories(dir);

@@ -80,12 +80,7 @@ struct Family {
   const char* stroke; // a polyline near the surface, in the model's coordinates (snapped onto it)
 };
 
-class ModelFamilies : public ::testing::TestWithParam<Family> {
-protected:
-  void SetUp() override {
-    if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
-  }
-};
+class ModelFamilies : public spin::test::WindowTest, public ::testing::WithParamInterface<Family> {};
 
 TEST_P(ModelFamilies, OpensPaintsSolvesAndExportsWithItsTextures) {
   const Family f = GetParam();

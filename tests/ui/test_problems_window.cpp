@@ -30,12 +30,9 @@ int runEditor(const std::string& script) {
 
 using spin::test::readText;
 
-class ProblemsWindow : public ::testing::Test {
+class ProblemsWindow : public spin::test::WindowTest {
 protected:
-  void SetUp() override {
-    if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
-    fs::create_directories(kDir);
-  }
+  ProblemsWindow() : WindowTest(kDir) {}
 };
 
 TEST_F(ProblemsWindow, TwoMaterialsDrawSolveAndExport) {

@@ -45,12 +45,9 @@ std::vector<double> readNumbers(const std::string& path) {
   return v;
 }
 
-class ToolsWindow : public ::testing::Test {
+class ToolsWindow : public spin::test::WindowTest {
 protected:
-  void SetUp() override {
-    if (run("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
-    fs::create_directories(kDir);
-  }
+  ToolsWindow() : WindowTest(kDir) {}
 };
 
 TEST_F(ToolsWindow, TheLowPassIsTheCliFilterAndUndoGivesTheFileBack) {

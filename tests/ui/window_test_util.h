@@ -1,12 +1,17 @@
 #pragma once
-// Running a command in a virtual X display for the window tests.
+// The window tests' fixture (WindowTest: skipped with a message where xvfb-run is missing, failed instead where
+// SPIN_REQUIRE_WINDOW_TESTS=1) and running a command in a virtual X display.
+
+#include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <utility>
 
 namespace spin::test {
 
@@ -31,5 +36,26 @@ inline int runInXvfb(const std::string& command, const std::string& log) {
   if (std::ifstream in(rcFile); in >> rc) return rc;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1; // the display never started: xvfb-run's own error
 }
+
+/// The fixture of every test that opens a real window, which needs xvfb-run. Where it is missing the test is
+/// skipped with a message in the test log, or fails where SPIN_REQUIRE_WINDOW_TESTS=1 (scripts/test.sh sets it:
+/// its set-up installs Xvfb, so a run that lost it must not pass without its window tests).
+class WindowTest : public ::testing::Test {
+protected:
+  /// `folder` (if any) is created when the test runs, not when it is skipped.
+  explicit WindowTest(std::string folder = "") : folder_(std::move(folder)) {}
+  void SetUp() override {
+    if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) {
+      const char* require = std::getenv("SPIN_REQUIRE_WINDOW_TESTS");
+      if (require && std::string(require) == "1")
+        FAIL() << "xvfb-run is not installed, and SPIN_REQUIRE_WINDOW_TESTS=1 asks for the window tests to run";
+      GTEST_SKIP() << "xvfb-run is not installed: window test skipped (install xvfb and xauth to run it)";
+    }
+    if (!folder_.empty()) std::filesystem::create_directories(folder_);
+  }
+
+private:
+  std::string folder_;
+};
 
 } // namespace spin::test
