@@ -39,8 +39,17 @@ namespace {
 
 /// Eigenvalues (ascending) of the Hermitian A, and with `vectors` the eigenvectors of the 1-based index range
 /// [il, iu] (all values are returned only without vectors). A is overwritten. @return false when LAPACK fails.
+// Debian 12's OpenBLAS 0.3.21 zgemv_n Haswell kernel (called by zheevr's reduction, zlatrd) reads up to a column
+// past the end of its matrix (OpenBLAS issue 4013): harmless while the next bytes are mapped, a segfault when the
+// matrix or the workspace ends a thread's malloc arena (the spectrum on a worker thread, as the Python module
+// runs it). So the matrix and the workspace each get kOverread spare columns of n after their end.
+constexpr int kOverread = 4;
+
 bool hermitianEigen(Eigen::MatrixXcd& A, bool vectors, int il, int iu, Eigen::VectorXd& values, Eigen::MatrixXcd& Z) {
   const int n = static_cast<int>(A.rows());
+  Eigen::MatrixXcd padded(n, n + kOverread);
+  padded.leftCols(n) = A;
+  padded.rightCols(kOverread).setZero();
   const char jobz = vectors ? 'V' : 'N', range = vectors ? 'I' : 'A', uplo = 'U';
   const double vl = 0, vu = 0, abstol = 0; // 0: LAPACK's default (eps times the norm)
   int found = 0, info = 0;
@@ -52,15 +61,16 @@ bool hermitianEigen(Eigen::MatrixXcd& A, bool vectors, int il, int iu, Eigen::Ve
   std::complex<double> workSize;
   double rworkSize = 0;
   int iworkSize = 0, query = -1;
-  zheevr_(&jobz, &range, &uplo, &n, A.data(), &n, &vl, &vu, &il, &iu, &abstol, &found, values.data(), Z.data(), &ldz,
-          isuppz.data(), &workSize, &query, &rworkSize, &query, &iworkSize, &query, &info, 1, 1, 1);
+  zheevr_(&jobz, &range, &uplo, &n, padded.data(), &n, &vl, &vu, &il, &iu, &abstol, &found, values.data(), Z.data(),
+          &ldz, isuppz.data(), &workSize, &query, &rworkSize, &query, &iworkSize, &query, &info, 1, 1, 1);
   if (info != 0) return false;
   const int lwork = static_cast<int>(workSize.real()), lrwork = static_cast<int>(rworkSize), liwork = iworkSize;
-  std::vector<std::complex<double>> work(std::max(1, lwork));
+  std::vector<std::complex<double>> work(std::max(1, lwork) + static_cast<std::size_t>(kOverread) * (n + 1));
   std::vector<double> rwork(std::max(1, lrwork));
   std::vector<int> iwork(std::max(1, liwork));
-  zheevr_(&jobz, &range, &uplo, &n, A.data(), &n, &vl, &vu, &il, &iu, &abstol, &found, values.data(), Z.data(), &ldz,
-          isuppz.data(), work.data(), &lwork, rwork.data(), &lrwork, iwork.data(), &liwork, &info, 1, 1, 1);
+  zheevr_(&jobz, &range, &uplo, &n, padded.data(), &n, &vl, &vu, &il, &iu, &abstol, &found, values.data(), Z.data(),
+          &ldz, isuppz.data(), work.data(), &lwork, rwork.data(), &lrwork, iwork.data(), &liwork, &info, 1, 1, 1);
+  A = padded.leftCols(n); // overwritten, as zheevr leaves it
   if (info != 0) return false;
   values.conservativeResize(found);
   return true;
