@@ -24,6 +24,15 @@ option(SPIN_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 if(SPIN_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+# The Python module (app/python/): on by default, off in the sanitizer and fuzzing builds (an uninstrumented
+# interpreter cannot load an instrumented module without preloading the runtime).
+if(SPIN_SANITIZE OR SPIN_FUZZ)
+  set(SPIN_BUILD_PYTHON_DEFAULT OFF)
+else()
+  set(SPIN_BUILD_PYTHON_DEFAULT ON)
+endif()
+option(SPIN_BUILD_PYTHON "Build the spinpaint Python module into build/python (pybind11, docs/python.md)"
+       ${SPIN_BUILD_PYTHON_DEFAULT})
 
 # === Dependencies: Debian packages only, found, never downloaded
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -108,6 +117,10 @@ target_link_libraries(spin_core
           LAPACK::LAPACK BLAS::BLAS PNG::PNG $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_include_directories(spin_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 spin_warnings(spin_core)
+if(SPIN_BUILD_PYTHON)
+  # Linked into the Python extension, a shared object.
+  set_target_properties(spin_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # === render: OpenGL 3.3 core drawing into the current context. No GLFW, ImGui or OSMesa.
 if(SPIN_BUILD_GUI)
@@ -178,6 +191,11 @@ if(SPIN_BUILD_GUI)
   target_compile_definitions(spinpaint-cli PRIVATE SPIN_HAVE_RENDER=1)
 endif()
 spin_warnings(spinpaint-cli)
+
+# === The Python module `spinpaint` (app/python/): build/python/spinpaint, importable with PYTHONPATH=build/python
+if(SPIN_BUILD_PYTHON)
+  add_subdirectory(app/python)
+endif()
 
 # === The editor: GLFW + Dear ImGui glue around render and core.
 if(SPIN_BUILD_GUI)

@@ -15,6 +15,7 @@ PACKAGES=(
   libsuitesparse-dev libopenblas0-pthread libopenblas-dev
   libgtest-dev libbenchmark-dev
   libglfw3-dev libimgui-dev libglm-dev libgl-dev libosmesa6-dev xvfb xauth
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 source scripts/lib/install_missing.sh
