@@ -164,3 +164,16 @@ if(SPIN_BUILD_GUI)
   spin_warnings(spin_docs_tests)
   gtest_discover_tests(spin_docs_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS docs)
 endif()
+
+# The Python module's tests (pytest, tests/python; docs/python.md): one CTest test per file, with the interpreter
+# the module is built for, the build tree's package and the CLI they compare with. The timed ones run alone.
+if(SPIN_BUILD_PYTHON)
+  foreach(name arrays cli_equality cancel solver mesh_io tools examples docstrings)
+    add_test(NAME Python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py)
+    set_tests_properties(Python.${name} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${SPIN_PYTHON_DIR};SPINPAINT_CLI=$<TARGET_FILE:spinpaint-cli>;SPINPAINT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+  set_tests_properties(Python.cancel Python.solver PROPERTIES RUN_SERIAL TRUE)
+endif()

@@ -3,6 +3,7 @@
 #  - the installed programs answer --version with the project's version and run from the prefix (the CLI on the
 #    installed demo; the editor opens the installed demo with --demo under Xvfb when xvfb-run is there);
 #  - the desktop entry, the MIME package and the icon are installed;
+#  - the Python package imports from PREFIX/lib/python3.X/site-packages alone and solves the installed demo;
 #  - a separate project (tests/consumer) finds the package with find_package(SpinPaint), links SpinPaint::core,
 #    builds, and its solve passes its geometric checks.
 # Usage: check_install.sh BUILD_DIR SOURCE_DIR SCRATCH_DIR VERSION
@@ -43,6 +44,23 @@ if [ -f "$BUILD/bin/spinpaint" ]; then
   else
     echo "check_install: xvfb-run is not installed: the installed editor's --demo run is skipped"
   fi
+fi
+
+# The Python package (built unless -DSPIN_BUILD_PYTHON=OFF): a scratch prefix is none of the interpreter's, so
+# under PREFIX/lib/python3.X/site-packages, importable from there alone, by the interpreter it was built for.
+if [ -d "$BUILD/python/spinpaint" ]; then
+  PY=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' "$BUILD/CMakeCache.txt")
+  SITE=$(echo "$PREFIX"/lib/python3*/site-packages)
+  [ -f "$SITE/spinpaint/__init__.py" ] && ls "$SITE"/spinpaint/_core.*.so > /dev/null ||
+    fail "the spinpaint Python package is not installed in PREFIX/lib/python3.X/site-packages"
+  (cd "$SCRATCH" && PYTHONPATH=$SITE PYTHONDONTWRITEBYTECODE=1 "$PY" -c "
+import sys, spinpaint as sp
+assert sp.__file__.startswith(sys.argv[1]), sp.__file__
+assert sp.__version__ == sys.argv[3], sp.__version__
+mesh = sp.read_mesh(sys.argv[2])
+r = sp.apply(mesh.V, mesh.F, sp.rho_from_image(mesh, sys.argv[2].replace('demo.obj', 'demo_rho.png'), 5))
+assert r.converged and abs(r.q_mean - 1.0097) < 1e-3, r
+" "$SITE" "$PREFIX/share/spinpaint/demo/demo.obj" "$VERSION") || fail "the installed Python package"
 fi
 
 cmake -S "$SRC/tests/consumer" -B "$SCRATCH/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
