@@ -84,9 +84,10 @@ def test_a_tangent_file_and_the_same_targets_as_an_array_equal_the_cli(cli, tmp_
             f.write(f"{v + 1} {t[0]!r} {t[1]!r} {t[2]!r}\n")
     rho = np.full(len(cap.F), 0.5)
     np.savetxt(tmp_path / "rho.txt", rho, fmt="%.17g")
-    j = cli("apply", DEMO / "demo_cap.obj", "--rho-file", tmp_path / "rho.txt", "--boundary", f"file:{tmp_path / 't.txt'}",
-            "-o", tmp_path / "out.obj", "--json")
-    same_result(j, tmp_path / "out.obj", sp.apply(cap.V, cap.F, rho, boundary=f"file:{tmp_path / 't.txt'}"))
+    tangents = f"file:{tmp_path / 't.txt'}"
+    j = cli("apply", DEMO / "demo_cap.obj", "--rho-file", tmp_path / "rho.txt", "--boundary", tangents, "-o",
+            tmp_path / "out.obj", "--json")
+    same_result(j, tmp_path / "out.obj", sp.apply(cap.V, cap.F, rho, boundary=tangents))
     same_result(j, tmp_path / "out.obj", sp.Solver(cap.V, cap.F).solve(rho, boundary=targets))
 
 
@@ -107,7 +108,7 @@ def test_filter_equals_the_cli(cli, tmp_path, demo):
 
 
 def test_project_flow_and_stats_equal_the_cli(cli, tmp_path, cap):
-    target = cap.V * [1.3, 0.8, 1.0] + [0.0, 0.1 * 0, 0.0]
+    target = cap.V * [1.3, 0.8, 1.0]
     target[:, 1] += 0.2 * target[:, 0] ** 2
     sp.write_mesh(tmp_path / "target.obj", sp.Mesh(target, cap.F))
     j = cli("project", DEMO / "demo_cap.obj", tmp_path / "target.obj", "--blend", 0.25, "-o", tmp_path / "p.obj",

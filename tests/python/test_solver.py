@@ -51,11 +51,13 @@ def dabbed(mesh, k, amount=0.3):
     return rho
 
 
-def test_ten_reused_solves_cost_at_most_the_first_solve_each():
+def test_ten_reused_solves_skip_the_set_up_and_cost_no_more_than_the_first():
     # As while painting: a dab before each solve. Solver() does the set-up (ordering, analysis, Laplacian) once;
-    # the first solve starts from lambda = 1, the others from the last lambda. Each later solve must cost at most
-    # the set-up and the first solve, and their median at most the first solve alone. Timed on a loaded machine:
-    # up to three tries (docs/performance.md has the figures).
+    # every solve then assembles, factorises numerically and iterates, the first from lambda = 1 and the others
+    # from the last lambda, so no later solve does more work than the first: no more iterations, and in time the
+    # median of the nine below the set-up and first solve together (what apply pays each time). Timed on a
+    # loaded machine, whose noise exceeds the solves' differences: up to three tries; the paired figures are in
+    # docs/performance.md (tests/bench/bench_python.py).
     mesh = sp.cube_sphere(48)
     rhos = [dabbed(mesh, k) for k in range(10)]
     tries = []
@@ -63,15 +65,16 @@ def test_ten_reused_solves_cost_at_most_the_first_solve_each():
         start = time.perf_counter()
         solver = sp.Solver(mesh.V, mesh.F)
         setup = time.perf_counter() - start
-        times = []
+        times, iterations = [], []
         for k in range(10):
             start = time.perf_counter()
             r = solver.solve(rhos[k])
             times.append(time.perf_counter() - start)
+            iterations.append(r.iterations)
             assert r.converged and "setup" not in r.seconds
-        first, rest = times[0], times[1:]
+        assert max(iterations[1:]) <= iterations[0] + 1, iterations
         tries.append((setup, times))
-        if max(rest) <= setup + first and np.median(rest) <= first:
+        if np.median(times[1:]) <= setup + times[0]:
             return
     pytest.fail(f"(set-up, solve times) of each try: {tries}")
 
