@@ -222,5 +222,6 @@ def uv_sphere(n_longitude=64, n_latitude=32):
 
 def textured_sphere(n=32):
     """The demo's sphere: the cube sphere (n even) with conformal texture coordinates, each hemisphere mapped by
-    stereographic projection onto a disc of the atlas (``assets/demo/demo.obj`` is ``textured_sphere(32)``)."""
+    stereographic projection onto a disc of the atlas (the demo, ``assets/demo/demo.obj``, is this sphere at
+    n = 32 with a material)."""
     return Mesh._from_core(_core.textured_sphere(int(n)))

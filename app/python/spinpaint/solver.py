@@ -129,7 +129,8 @@ class Solver:
 
     solve.__doc__ = """Solves the eigenproblem for lambda and the Poisson problem for the new surface.
 
-    Args:""" + _OPTIONS_DOC + """        warm_start: start from the last solve's lambda (default True; False: from lambda = 1, as a fresh
+    Args:""" + _OPTIONS_DOC + \
+        """        warm_start: start from the last solve's lambda (default True; False: from lambda = 1, as a fresh
             Solver, which is what ``spinpaint-cli apply`` does).
 
     Returns:
@@ -149,8 +150,8 @@ class Solver:
 
     def boundary_tangents(self, kind="central"):
         """(k, 3) float64 the unit tangents T at ``boundary_vertices`` (``"central"``: the difference of the
-        neighbours along the loop; ``"outgoing"``: the boundary edge leaving the vertex). ``boundary=`` these is
-        the same as ``boundary="keep"``."""
+        neighbours along the loop; ``"outgoing"``: the boundary edge leaving the vertex). ``boundary=`` these
+        keeps the tangents, as ``boundary="keep"`` does (to the solve's tolerance)."""
         return self._solver.boundary_tangents(kind)
 
     @property
@@ -189,7 +190,8 @@ apply.__doc__ = """The spin transformation in one call: ``Solver(V, F).solve(rho
     bit for bit without a set-up. For many rho on one mesh, a ``Solver`` saves the set-up each time.
 
     Args:
-        V: (n, 3) float64 positions. F: (m, 3) int32 or int64 triangles.""" + _OPTIONS_DOC + """        ordering_cache: as for ``Solver``.
+        V: (n, 3) float64 positions. F: (m, 3) int32 or int64 triangles.""" + _OPTIONS_DOC + \
+    """        ordering_cache: as for ``Solver``.
 
     Returns:
         A ``Result`` whose ``seconds`` also has the set-up's stages.
