@@ -3,6 +3,7 @@
 #   scripts/bench.sh [build-dir]            every benchmark of every program (long: the large-mesh rows take
 #                                           minutes and several GB; docs/performance.md has the figures)
 #   scripts/bench.sh --smoke [build-dir]    each program once on its smallest case (CI: they build and run)
+# and then the Python module's benchmark (tests/bench/bench_python.py) where the module is built.
 # A single program or row: build/bin/spin_bench_solver --benchmark_filter='BM_Setup/48'.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,3 +29,13 @@ for program in "${!SMALLEST[@]}"; do
     "$exe"
   fi
 done
+# The Python module's Solver reused (tests/bench/bench_python.py), where the module is built.
+if [ -d "$BUILD_DIR/python/spinpaint" ]; then
+  PY=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' "$BUILD_DIR/CMakeCache.txt")
+  echo "== bench_python.py"
+  if [ $SMOKE = 1 ]; then
+    PYTHONPATH="$BUILD_DIR/python" "$PY" tests/bench/bench_python.py --smoke
+  else
+    PYTHONPATH="$BUILD_DIR/python" "$PY" tests/bench/bench_python.py
+  fi
+fi
