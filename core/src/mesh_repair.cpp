@@ -215,6 +215,15 @@ bool degenerateTriangle(const std::vector<Eigen::Vector3d>& x, const Poly& p, co
   return degenerate(x[p.v[t[0]]], x[p.v[t[1]]], x[p.v[t[2]]], minArea);
 }
 
+// The polygon of some of a polygon's corners, in the given order, with its material and line.
+template <class Corners>
+Poly corners(const Poly& from, const Corners& c) {
+  Poly q;
+  q.material = from.material, q.line = from.line;
+  for (int k : c) q.v.push_back(from.v[k]), q.vt.push_back(from.vt[k]), q.vn.push_back(from.vn[k]);
+  return q;
+}
+
 void dropDegenerate(const std::vector<Eigen::Vector3d>& x, std::vector<Poly>& polys, double threshold,
                     RepairReport& r) {
   double total = 0;
@@ -228,12 +237,6 @@ void dropDegenerate(const std::vector<Eigen::Vector3d>& x, std::vector<Poly>& po
   std::vector<Poly> out;
   out.reserve(polys.size());
   PolygonTriangulator triangulator;
-  auto corners = [](const Poly& from, const std::vector<int>& c) {
-    Poly q;
-    q.material = from.material, q.line = from.line;
-    for (int k : c) q.v.push_back(from.v[k]), q.vt.push_back(from.vt[k]), q.vn.push_back(from.vn[k]);
-    return q;
-  };
   for (Poly& p : polys) {
     // Consecutive repeats (cyclically) go.
     std::vector<int> keep;
@@ -271,7 +274,7 @@ void dropDegenerate(const std::vector<Eigen::Vector3d>& x, std::vector<Poly>& po
       r.droppedZeroAreaTriangles += bad;
       for (const auto& t : piece.tri) {
         if (degenerateTriangle(x, piece, t, minArea)) continue;
-        Poly tri = corners(piece, {t[0], t[1], t[2]});
+        Poly tri = corners(piece, t);
         tri.tri = {{0, 1, 2}};
         out.push_back(std::move(tri));
       }
@@ -437,6 +440,34 @@ void filterParts(std::vector<Poly>& polys, const RepairOptions& o, RepairReport&
   polys = keep(polys, alive);
 }
 
+// The triangles every step checked are the ones the reader will make of the written polygon: a flipped polygon's
+// mirrored triangles are not always what ear clipping makes of the reversed corners (a fold can then come out as
+// a zero-area triangle or a diagonal on an edge of another face, as the OBJ fuzzer found). Such a polygon is
+// written as its checked triangles.
+void keepCheckedTriangles(const std::vector<Eigen::Vector3d>& x, std::vector<Poly>& polys) {
+  PolygonTriangulator triangulator;
+  auto canonical = [](std::vector<std::array<int, 3>> tris) {
+    for (auto& t : tris) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    std::sort(tris.begin(), tris.end());
+    return tris;
+  };
+  std::vector<Poly> out;
+  out.reserve(polys.size());
+  for (Poly& p : polys) {
+    if (p.v.size() <= 3 ||
+        canonical(triangulator.triangulate(x, p.v.data(), static_cast<int>(p.v.size()))) == canonical(p.tri)) {
+      out.push_back(std::move(p));
+      continue;
+    }
+    for (const auto& t : p.tri) {
+      Poly q = corners(p, t);
+      q.tri = {{0, 1, 2}};
+      out.push_back(std::move(q));
+    }
+  }
+  polys = std::move(out);
+}
+
 } // namespace
 
 Status repairModel(const ObjModel& in, const RepairOptions& o, ObjModel& out, RepairReport& report) {
@@ -471,6 +502,7 @@ Status repairModel(const ObjModel& in, const RepairOptions& o, ObjModel& out, Re
   if (o.orient) orient(positions, polys, r);
   if (o.splitNonManifoldVertices) splitVertices(positions, positionLine, polys, r);
   if (o.keepLargestPart || o.minPartFaces > 0) filterParts(polys, o, r);
+  keepCheckedTriangles(positions, polys);
   report = r;
   if (polys.empty()) return Status::invalid(in.sourcePath + ": nothing is left after the repair");
 

@@ -208,6 +208,34 @@ TEST(MeshRepair, WeldingHugeCoordinatesIsLeftOut) {
   EXPECT_EQ(r.weldedVertices, 0);
 }
 
+// A polygon that touches itself (1 5 4 1 2 7 5 4) splits into two loops, and the repair flips one of them. Ear
+// clipping the reversed corners of the loop that folds along the x axis gives other triangles than the checked
+// ones mirrored, one of them of no area (the OBJ fuzzer found it): the repair writes such a polygon as its checked
+// triangles, so what it leaves has no problem and keeps every bit of area.
+TEST(MeshRepair, AFlippedFoldedPolygonKeepsTheTrianglesTheRepairChecked) {
+  ObjModel m;
+  m.positions = {{0, 0, 0}, {0.5, 0, 0}, {5, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 1, 1}};
+  m.cornerV = {0, 4, 3, 0, 1, 6, 4, 3};
+  m.cornerVT.assign(8, -1), m.cornerVN.assign(8, -1);
+  m.polyStart = {0, 8};
+  m.polyMaterial = {-1}, m.polyLine = {7};
+  ObjModel fixed;
+  RepairReport r;
+  ASSERT_TRUE(repairModel(m, RepairOptions(), fixed, r).ok());
+  EXPECT_EQ(r.splitRepeatedFaces, 1);
+  EXPECT_EQ(r.flippedFaces, 1);
+  const TriMesh before = reporting(m), after = reporting(fixed);
+  EXPECT_TRUE(after.problems.empty()) << after.problems.summary();
+  EXPECT_EQ(after.nFaces(), 4);
+  auto area = [](const TriMesh& t) {
+    double a = 0;
+    for (int f = 0; f < t.nFaces(); ++f)
+      a += 0.5 * (t.V.row(t.F(f, 1)) - t.V.row(t.F(f, 0))).cross(t.V.row(t.F(f, 2)) - t.V.row(t.F(f, 0))).norm();
+    return a;
+  };
+  EXPECT_NEAR(area(after), area(before), 1e-12);
+}
+
 TEST(MeshRepair, ACleanMeshComesBackUnchanged) {
   const ObjModel m = read("torus.obj");
   RepairReport r;

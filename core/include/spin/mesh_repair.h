@@ -15,6 +15,8 @@
 //      a part that cannot be oriented (a Möbius strip) is reported and left out;
 //   5. non-manifold vertices: every fan of faces around a vertex but the first gets its own copy of the vertex;
 //   6. parts (optional): only the largest, or none below minPartFaces triangles.
+// A polygon is written with the triangles the steps checked: one that ear clipping would cut otherwise once its
+// corners are reversed (a flipped concave or folded polygon) is written as those triangles.
 
 #include "spin/obj_io.h"
 #include "spin/status.h"
