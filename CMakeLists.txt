@@ -24,6 +24,15 @@ option(SPIN_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 if(SPIN_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+# The Python module (app/python/): on by default, off in the sanitizer and fuzzing builds (an uninstrumented
+# interpreter cannot load an instrumented module without preloading the runtime).
+if(SPIN_SANITIZE OR SPIN_FUZZ)
+  set(SPIN_BUILD_PYTHON_DEFAULT OFF)
+else()
+  set(SPIN_BUILD_PYTHON_DEFAULT ON)
+endif()
+option(SPIN_BUILD_PYTHON "Build the spinpaint Python module into build/python (pybind11, docs/python.md)"
+       ${SPIN_BUILD_PYTHON_DEFAULT})
 
 # === Dependencies: Debian packages only, found, never downloaded
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -149,6 +158,14 @@ spin_forbid(app/cli "^(GLFW/|imgui)")
 spin_layer(app/common)
 spin_layer(app/headless)
 
+# === The Python module `spinpaint` (app/python/): build/python/spinpaint, importable with PYTHONPATH=build/python
+if(SPIN_BUILD_PYTHON)
+  add_subdirectory(app/python)
+endif()
+# It links spin_core, so it may include any core module (all in core_api.h), but nothing of render/ or app/.
+spin_layer(app/python base mesh numerics io solver editing jobs)
+spin_forbid(app/python "^(GL/|GLFW/|glm/|imgui|osmesa)")
+
 # === The editor: GLFW + Dear ImGui glue around render and core.
 if(SPIN_BUILD_GUI)
   # The editor's document and panels, without a window: shared by the executable and the UI tests.
@@ -168,6 +185,7 @@ if(SPIN_BUILD_GUI)
     app/src/script.cpp
     app/src/script_commands.cpp
     app/src/session.cpp
+    app/src/session_json.cpp
     app/src/session_controller.cpp
     app/src/solve_controller.cpp
     app/src/ui_widgets.cpp

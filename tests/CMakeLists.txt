@@ -1,5 +1,8 @@
 find_package(GTest REQUIRED)
 
+# The meshes and rho fields the tests and benchmarks share (no GoogleTest), and the editor tests' headless ImGui.
+add_subdirectory(support)
+
 # Reference data of the paper's research code (SpinXForm) lives beside the project, never inside it.
 get_filename_component(SPIN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
@@ -35,7 +38,7 @@ add_executable(spin_core_tests
   core/test_polygon_triangulation.cpp
 )
 find_package(ZLIB REQUIRED)
-target_link_libraries(spin_core_tests PRIVATE spin::core GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)
+target_link_libraries(spin_core_tests PRIVATE spin::core spin_test_support GTest::gtest ${STB_LIBRARY} ZLIB::ZLIB)
 if(SPIN_SANITIZE)
   target_compile_definitions(spin_core_tests PRIVATE SPIN_SANITIZED=1)
 endif()
@@ -54,7 +57,7 @@ gtest_discover_tests(spin_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core
 
 # The solver thread's tests on their own, so scripts/tsan.sh can build just them under ThreadSanitizer.
 add_executable(spin_worker_tests core/test_main.cpp core/test_solver_worker.cpp core/test_task_worker.cpp)
-target_link_libraries(spin_worker_tests PRIVATE spin::core GTest::gtest)
+target_link_libraries(spin_worker_tests PRIVATE spin::core spin_test_support GTest::gtest)
 target_compile_definitions(spin_worker_tests PRIVATE SPIN_SHARED_DIR="${SPIN_SHARED_DIR}"
   SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_include_directories(spin_worker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
@@ -64,8 +67,8 @@ gtest_discover_tests(spin_worker_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS co
 # What each reader costs in memory, counted by the executable's own operator new: not in sanitizer builds, whose
 # allocators own operator new.
 if(NOT SPIN_SANITIZE)
-  add_executable(spin_reader_cost_tests core/test_main.cpp core/test_reader_cost.cpp)
-  target_link_libraries(spin_reader_cost_tests PRIVATE spin::core GTest::gtest)
+  add_executable(spin_reader_cost_tests core/test_main.cpp core/heap_counter.cpp core/test_reader_cost.cpp)
+  target_link_libraries(spin_reader_cost_tests PRIVATE spin::core spin_test_support GTest::gtest)
   target_compile_definitions(spin_reader_cost_tests PRIVATE SPIN_SHARED_DIR="${SPIN_SHARED_DIR}"
     SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   target_include_directories(spin_reader_cost_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
@@ -74,7 +77,7 @@ if(NOT SPIN_SANITIZE)
 endif()
 
 # CLI end-to-end tests: exit codes, no partial outputs, JSON keys.
-add_executable(spin_cli_tests cli/test_cli.cpp)
+add_executable(spin_cli_tests cli/test_cli.cpp cli/test_cli_errors.cpp)
 target_link_libraries(spin_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(spin_cli_tests PRIVATE
   SPIN_CLI="$<TARGET_FILE:spinpaint-cli>"
@@ -108,13 +111,23 @@ endif()
 
 # The editor driven headless: ImGui frames with synthetic input, no window and no GL context.
 if(SPIN_BUILD_GUI)
-  add_executable(spin_ui_tests ui/test_editor.cpp ui/test_script_files.cpp ui/test_filters_mask.cpp ui/test_bump_tool.cpp ui/test_projection_tool.cpp ui/test_flow_tool.cpp ui/test_spectrum_tool.cpp ui/test_boundary_tool.cpp ui/test_mesh_problems_tool.cpp ui/test_stand_in_view.cpp ui/test_model_scale.cpp ui/test_keymap.cpp ui/test_papercuts.cpp ui/test_hostile_inputs.cpp)
+  add_executable(spin_ui_tests ui/test_editor.cpp ui/test_editor_sessions.cpp ui/test_script_files.cpp ui/test_filters_mask.cpp ui/test_bump_tool.cpp ui/test_projection_tool.cpp ui/test_flow_tool.cpp ui/test_spectrum_tool.cpp ui/test_boundary_tool.cpp ui/test_mesh_problems_tool.cpp ui/test_stand_in_view.cpp ui/test_model_scale.cpp ui/test_keymap.cpp ui/test_papercuts.cpp ui/test_hostile_inputs.cpp)
   # The editor brings no GL library: OSMesa provides the GL entry points (most of these tests draw nothing).
-  target_link_libraries(spin_ui_tests PRIVATE spin_editor spin_headless GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(spin_ui_tests PRIVATE spin_editor spin_headless spin_test_support spin_test_imgui
+    GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(spin_ui_tests PRIVATE SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
     SPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   spin_warnings(spin_ui_tests)
   gtest_discover_tests(spin_ui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ui)
+endif()
+# The editor's readers (sessions, scripts) measured the same way: not in sanitizer builds.
+if(SPIN_BUILD_GUI AND NOT SPIN_SANITIZE)
+  add_executable(spin_app_reader_cost_tests core/test_main.cpp core/heap_counter.cpp ui/test_reader_cost_app.cpp)
+  target_link_libraries(spin_app_reader_cost_tests PRIVATE spin_editor spin_headless GTest::gtest)
+  target_compile_definitions(spin_app_reader_cost_tests PRIVATE SPIN_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  target_include_directories(spin_app_reader_cost_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
+  spin_warnings(spin_app_reader_cost_tests)
+  gtest_discover_tests(spin_app_reader_cost_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ui)
 endif()
 if(SPIN_BUILD_GUI)
   add_executable(spin_window_tests ui/test_editor_window.cpp)
@@ -176,4 +189,17 @@ if(SPIN_BUILD_GUI)
   add_dependencies(spin_docs_tests spinpaint-cli spinpaint)
   spin_warnings(spin_docs_tests)
   gtest_discover_tests(spin_docs_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS docs)
+endif()
+
+# The Python module's tests (pytest, tests/python; docs/python.md): one CTest test per file, with the interpreter
+# the module is built for, the build tree's package and the CLI they compare with. The timed ones run alone.
+if(SPIN_BUILD_PYTHON)
+  foreach(name arrays cli_equality cancel solver mesh_io tools examples docstrings)
+    add_test(NAME Python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py)
+    set_tests_properties(Python.${name} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${SPIN_PYTHON_DIR};SPINPAINT_CLI=$<TARGET_FILE:spinpaint-cli>;SPINPAINT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+  set_tests_properties(Python.cancel Python.solver PROPERTIES RUN_SERIAL TRUE)
 endif()

@@ -1,5 +1,6 @@
 #include "spin/editing/brush.h"
 
+#include "spin/base/tolerances.h"
 #include "spin/mesh/geometry.h"
 
 #include <Eigen/Geometry>
@@ -77,7 +78,7 @@ BrushPainter::BrushPainter(const TriMesh& mesh) : mesh_(mesh) {
       const int f = half[k].second, g = half[k + 1].second;
       const long long key = half[k].first;
       const double length = (mesh.V.row(static_cast<int>(key / n)) - mesh.V.row(static_cast<int>(key % n))).norm();
-      const double w = length / std::max((centroid_.row(f) - centroid_.row(g)).norm(), 1e-300);
+      const double w = safeRatio(length, (centroid_.row(f) - centroid_.row(g)).norm());
       adjacent_[f].push_back(g);
       adjacent_[g].push_back(f);
       adjacentWeight_[f].push_back(w);

@@ -14,6 +14,11 @@
 
 namespace spin {
 
+/// The largest coordinate (v, vt) an OBJ may have: squares of lengths stay finite in double precision and
+/// positions fit a float for drawing. Beyond it the file is refused at load with the line (the pre-scan checks);
+/// the Python module holds its arrays to it too.
+constexpr double kMaxObjCoordinate = 1e30;
+
 /// Reads an OBJ file. `v`, `vt`, `vn` and `f` in every index form (v, v/vt, v//vn, v/vt/vn) and negative
 /// (relative) indices; polygons are kept as polygons; `mtllib`/`usemtl` are kept and the .mtl is parsed for
 /// `map_Kd`. A missing .mtl or texture is a warning, not an error.
