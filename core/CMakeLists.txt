@@ -59,7 +59,7 @@ spin_module(mesh
 # numerics: quaternions, the Dirac operators and their assembly, E's quaternion Cholesky factor (on CHOLMOD's
 # analysis), huge-page buffers, and the bound on CHOLMOD's OpenMP threads.
 spin_module(numerics
-  SOURCES dirac.cpp cholmod_threads.cpp quaternion_cholesky.cpp huge_buffer.cpp
+  SOURCES dirac.cpp cholmod_threads.cpp quaternion_cholesky.cpp huge_buffer.cpp lanczos.cpp
   DEPENDS mesh base
   PRIVATE spin_cholmod LAPACK::LAPACK BLAS::BLAS)
 

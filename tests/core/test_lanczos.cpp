@@ -1,14 +1,14 @@
-// White-box tests of the eigen solver's Lanczos iteration (lanczosSmallest in
-// core/solver/src/spin_solver_internals.h): the checks it leaves out far from convergence change nothing, and the
-// estimate that decides them bounds E's residual from below.
-
-#include "spin_solver_internals.h"
+// White-box tests of the eigen solver's Lanczos iteration (lanczosSmallest in spin/numerics/lanczos.h): the
+// checks it leaves out far from convergence change nothing, and the estimate that decides them bounds E's
+// residual from below.
 
 #include "spin/mesh/primitives.h"
 #include "spin/mesh/tri_mesh.h"
 #include "spin/numerics/dirac.h"
+#include "spin/numerics/lanczos.h"
 #include "test_util.h"
 
+#include <Eigen/CholmodSupport>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,7 +18,6 @@
 namespace {
 
 using namespace spin;
-using namespace spin::solver_detail;
 
 struct PaintedSphere {
   TriMesh mesh;
