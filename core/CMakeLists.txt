@@ -75,7 +75,8 @@ target_include_directories(spin_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 # and the paper's applications around it, which the CLI and the editor share: projection, the Dirac spectrum,
 # Willmore flow, the rho filters and the boundary edits.
 spin_module(solver
-  SOURCES spin_solver.cpp spin_solver_boundary.cpp spin_solver_parts.cpp spin_solver_kernel.cpp boundary_schur.cpp
+  SOURCES spin_solver.cpp variants.cpp variant_standard.cpp variant_generalized.cpp variant_spinxform.cpp
+          spin_solver_boundary.cpp spin_solver_parts.cpp spin_solver_kernel.cpp boundary_schur.cpp
           proxy_preview.cpp ordering_cache.cpp projection.cpp dirac_spectrum.cpp willmore.cpp rho_filters.cpp
           boundary_edit.cpp
   DEPENDS numerics mesh base

@@ -18,6 +18,7 @@ add_executable(spin_core_tests
   core/test_geometry.cpp
   core/test_dirac.cpp
   core/test_spin_solver.cpp
+  core/test_variants.cpp
   core/test_rho_source.cpp
   core/test_reference.cpp
   core/test_rho_filters.cpp

@@ -91,7 +91,7 @@ const std::set<std::string> kSolveOptions = {"--rho-image", "--scale",          
 std::string parseSolveOptions(const Args& a, SpinOptions& options, double& scale, double& rhoConst) {
   if (a.has("--scale") && !a.has("--rho-image")) return "--scale applies to --rho-image only";
   if (a.has("--variant") && !parseVariant(a.get("--variant"), options.variant))
-    return "unknown variant '" + a.get("--variant") + "' (standard, generalized, spinxform)";
+    return unknownVariantMessage(a.get("--variant"));
   if (a.has("--place") && !parsePlacement(a.get("--place"), options.placement))
     return "unknown placement '" + a.get("--place") + "' (original, unit)";
   if (a.has("--tolerance") && (!parseNumber(a.get("--tolerance"), options.tolerance) || options.tolerance <= 0))

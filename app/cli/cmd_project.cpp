@@ -24,7 +24,7 @@ int cmdProject(int argc, char** argv) {
   if (a.has("--blend") && (!parseNumber(a.get("--blend"), blend) || blend < 0 || blend > 1))
     return usageError("--blend needs a number in [0, 1]");
   if (a.has("--variant") && !parseVariant(a.get("--variant"), options.variant))
-    return usageError("unknown variant '" + a.get("--variant") + "'");
+    return usageError(unknownVariantMessage(a.get("--variant")));
   if (a.has("--tolerance") && (!parseNumber(a.get("--tolerance"), options.tolerance) || options.tolerance <= 0))
     return usageError("--tolerance needs a positive number");
   if (a.has("--max-iterations") && !parseInt(a.get("--max-iterations"), options.maxIterations))

@@ -7,6 +7,7 @@
 #include "huge_page_heap.h"
 
 #include "spin/base/version.h"
+#include "spin/solver/variants.h"
 
 #include <iostream>
 #include <new>
@@ -18,13 +19,14 @@ namespace {
 struct Command {
   const char* name;
   int (*run)(int argc, char** argv);
-  const char* usage; // lines after "usage:", each starting with "  spinpaint-cli NAME"
+  const char* usage; // lines after "usage:", each starting with "  spinpaint-cli NAME"; @VARIANTS@: the
+                     // solver variants from their table
 };
 
 const Command kCommands[] = {
     {"apply", cmdApply,
      "  spinpaint-cli apply IN.obj -o OUT.obj (--rho-image IMG [--scale S] | --rho-file F | --rho-const C)\n"
-     "                [--variant standard|generalized|spinxform] [--place original|unit] [--tolerance T]\n"
+     "                [--variant @VARIANTS@] [--place original|unit] [--tolerance T]\n"
      "                [--max-iterations N] [--boundary free|keep|rotate:DEGREES|flatten|file:PATH|mesh:PATH]\n"
      "                [--boundary-edges soft|exact|weighted:K] [--boundary-tangent central|outgoing]\n"
      "                [--repair [the repair options]] [--largest-part] [--ordering-cache FOLDER|default] [--json]\n"},
@@ -63,12 +65,21 @@ const Command kCommands[] = {
      "demo_rho.png, demo_cap.obj)\n"},
 };
 
+// A command's usage lines with the variants' names filled in.
+std::string usageOf(const Command& c) {
+  std::string u = c.usage;
+  const std::string mark = "@VARIANTS@";
+  for (size_t at = u.find(mark); at != std::string::npos; at = u.find(mark, at))
+    u.replace(at, mark.size(), variantChoices());
+  return u;
+}
+
 } // namespace
 
 const std::string& usageText() {
   static const std::string text = [] {
     std::string t = "usage:\n";
-    for (const Command& c : kCommands) t += c.usage;
+    for (const Command& c : kCommands) t += usageOf(c);
     t += "  spinpaint-cli --help | --version   (COMMAND --help: that command's usage)\n\nexit codes: 0 ok, 2 usage, 3 "
          "bad input, 4 solve failed, 5 output could not be "
          "written\n";
@@ -90,7 +101,7 @@ int main(int argc, char** argv) {
     if (name != c.name) continue;
     for (int i = 2; i < argc; ++i) // every command answers --help with its usage
       if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h")
-        return std::cout << "usage:\n" << c.usage, kExitOk;
+        return std::cout << "usage:\n" << usageOf(c), kExitOk;
     try {
       return c.run(argc, argv);
     } catch (const std::bad_alloc&) {

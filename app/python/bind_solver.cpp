@@ -39,8 +39,7 @@ Request parseRequest(const std::string& variant, const py::object& boundary, con
                      bool warmStart) {
   Request r;
   SpinOptions& o = r.options;
-  if (!parseVariant(variant, o.variant))
-    throw py::value_error("unknown variant '" + variant + "' (standard, generalized, spinxform)");
+  if (!parseVariant(variant, o.variant)) throw py::value_error(unknownVariantMessage(variant));
   if (!parsePlacement(place, o.placement)) throw py::value_error("unknown place '" + place + "' (original, unit)");
   if (!(tolerance > 0) || !std::isfinite(tolerance))
     throw py::value_error("tolerance must be a positive number, not " + std::to_string(tolerance));

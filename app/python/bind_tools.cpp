@@ -133,8 +133,7 @@ py::dict project(const py::handle& Vobj, const py::handle& Fobj, const py::handl
                  const std::string& variant, double tolerance, int maxIterations) {
   if (!(blend >= 0 && blend <= 1)) throw py::value_error("blend must be in [0, 1]");
   SpinOptions options;
-  if (!parseVariant(variant, options.variant))
-    throw py::value_error("unknown variant '" + variant + "' (standard, generalized, spinxform)");
+  if (!parseVariant(variant, options.variant)) throw py::value_error(unknownVariantMessage(variant));
   if (!(tolerance > 0) || !std::isfinite(tolerance)) throw py::value_error("tolerance must be a positive number");
   if (maxIterations < 1) throw py::value_error("max_iterations must be a positive integer");
   options.tolerance = tolerance;

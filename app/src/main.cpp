@@ -66,7 +66,7 @@ struct CommandLine {
 void printUsage(std::FILE* out) {
   std::fprintf(out,
                "usage: spinpaint [MESH.obj | SESSION.spinpaint | --demo] [--rho-image IMG] [--rho-scale S]\n"
-               "                 [--variant standard|generalized|spinxform]\n"
+               "                 [--variant %s]\n"
                "                 [--tolerance T] [--max-iterations N]\n"
                "                 [--view texture|checker|grid|rho|qc|shaded|flat] [--side-by-side] [--wireframe]\n"
                "                 [--orthographic] [--size WxH] [--solve] [--no-recent]\n"
@@ -86,7 +86,8 @@ void printUsage(std::FILE* out) {
                "                   window as a PNG and exit: 0 when everything worked, 1 when anything failed\n"
                "  --no-recent      neither read nor write the recent-files list and the preferences\n"
                "  --no-ordering-cache  compute every mesh's fill-reducing ordering afresh (default: kept in\n"
-               "                   $XDG_CACHE_HOME/spinpaint/orderings, read back for the same connectivity)\n");
+               "                   $XDG_CACHE_HOME/spinpaint/orderings, read back for the same connectivity)\n",
+               variantChoices().c_str());
 }
 
 int usageError(const char* message) {
@@ -130,7 +131,7 @@ int parseCommandLine(int argc, char** argv, CommandLine& cl) {
     } else if (a == "--variant") {
       const char* v = value("--variant");
       EigenVariant variant;
-      if (!v || !parseVariant(v, variant)) return usageError("--variant is standard, generalized or spinxform");
+      if (!v || !parseVariant(v, variant)) return usageError(("--variant is " + variantList()).c_str());
       cl.variant = v;
     } else if (a == "--tolerance") {
       const char* v = value("--tolerance");

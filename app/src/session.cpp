@@ -302,7 +302,7 @@ Status readSessionFields(const std::string& path, SessionData& out) {
     std::string variant, placement;
     sr.string("variant", variant);
     if (!variant.empty() && !parseVariant(variant, s.solver.variant))
-      sr.fail("solver.variant", "is \"" + variant + "\", not standard, generalized or spinxform");
+      sr.fail("solver.variant", "is \"" + variant + "\", not " + variantList());
     sr.string("placement", placement);
     if (!placement.empty() && !parsePlacement(placement, s.solver.placement))
       sr.fail("solver.placement", "is \"" + placement + "\", not a known placement");

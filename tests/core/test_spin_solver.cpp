@@ -24,7 +24,8 @@ TEST(SpinSolver, ZeroRhoGivesBackTheInputForEveryVariant) {
   for (auto mesh : {test::sphereMesh(6), test::diskMesh(12)}) {
     SpinSolver solver(mesh);
     ASSERT_TRUE(solver.setupStatus().ok()) << solver.setupStatus().message;
-    for (EigenVariant v : {EigenVariant::Standard, EigenVariant::Generalized, EigenVariant::SpinXForm}) {
+    for (const VariantInfo& info : variantTable()) {
+      const EigenVariant v = info.id;
       // SpinXForm's fixed three steps are for closed meshes (as SpinXForm itself): on a free-boundary disk the
       // near-kernel of E (discrete holomorphic functions) leaves them short of the constant solution.
       if (v == EigenVariant::SpinXForm && !mesh->closed()) continue;

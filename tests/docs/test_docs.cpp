@@ -3,6 +3,7 @@
 // (at most 200 lines, the two commands first), and the demo output it quotes is what the CLI prints now.
 
 #include "editor.h"
+#include "spin/solver/variants.h"
 
 #include <gtest/gtest.h>
 
@@ -78,6 +79,48 @@ TEST(Docs, EveryCliCommandAndOptionIsInCliMd) {
   }
   EXPECT_GE(options.size(), 40u);
   for (const std::string& o : options) EXPECT_TRUE(documentsCode(doc, o)) << o << " is not in docs/cli.md";
+}
+
+// The recipe "Adding a solver variant" (docs/architecture.md) against the code: every variant of the table has
+// its own file core/solver/src/variant_NAME.cpp defining its entry, one line of the list in variants.cpp, and no
+// other file of the solver names it; the recipe has the three steps it says, and the user docs name every
+// variant.
+TEST(Docs, TheVariantRecipeIsWhatAVariantTouches) {
+  const fs::path src = kSource / "core" / "solver" / "src";
+  const std::string list = readFile(src / "variants.cpp");
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(src))
+    files += entry.path().filename().string().rfind("variant_", 0) == 0;
+  EXPECT_EQ(files, static_cast<int>(spin::variantTable().size())) << "one variant_NAME.cpp per variant";
+  for (const spin::VariantInfo& v : spin::variantTable()) {
+    const std::string name = v.name;
+    const std::string own = readFile(src / ("variant_" + name + ".cpp"));
+    EXPECT_NE(own.find("const Variant& " + name + "Variant()"), std::string::npos) << name << ": no own file";
+    EXPECT_NE(list.find("&" + name + "Variant()"), std::string::npos) << name << " is not in variants.cpp";
+    // The solver's other sources reach the variant through the table, never by its enum value.
+    for (const auto& entry : fs::directory_iterator(src)) {
+      const std::string file = entry.path().filename().string();
+      if (file.rfind("variant", 0) == 0) continue;
+      const std::string text = readFile(entry.path());
+      for (const char* id : {"EigenVariant::Generalized", "EigenVariant::SpinXForm"})
+        EXPECT_EQ(text.find(id), std::string::npos) << file << " names " << id;
+    }
+    for (const char* doc : {"cli.md", "editor.md", "python.md", "method.md"})
+      EXPECT_NE(readFile(kSource / "docs" / doc).find(name), std::string::npos) << doc << " does not name " << name;
+  }
+  const std::string arch = readFile(kSource / "docs" / "architecture.md");
+  const std::size_t at = arch.find("## Adding a solver variant"), end = arch.find("\n## ", at + 1);
+  ASSERT_NE(at, std::string::npos);
+  const std::string recipe = arch.substr(at, end - at);
+  int steps = 0;
+  std::istringstream lines(recipe);
+  for (std::string line; std::getline(lines, line);) steps += std::regex_search(line, std::regex(R"(^[0-9]+\. )"));
+  EXPECT_EQ(steps, 3) << recipe;
+  for (const char* path : {"core/solver/include/spin/solver/variants.h", "core/solver/src/variants.cpp",
+                           "core/solver/src/eigenproblem.h", "core/CMakeLists.txt"}) {
+    EXPECT_TRUE(fs::exists(kSource / path)) << path;
+    EXPECT_NE(recipe.find(path), std::string::npos) << "the recipe does not name " << path;
+  }
 }
 
 // What a user of a command-line tool expects: --help and --version answer and exit 0, for both programs and for

@@ -26,13 +26,19 @@ void SolverPanel::restoreSession(const SessionData& d) {
 void SolverPanel::drawPanel() {
   SolveController& solve = parts_.solve;
   SpinOptions& o = solve.options();
-  const EigenVariant variants[] = {EigenVariant::Standard, EigenVariant::Generalized, EigenVariant::SpinXForm};
   if (ImGui::BeginCombo("variant", variantName(o.variant))) {
-    for (EigenVariant v : variants)
-      if (ImGui::Selectable(variantName(v), o.variant == v)) o.variant = v;
+    for (const VariantInfo& v : variantTable()) {
+      if (ImGui::Selectable(v.name, o.variant == v.id)) o.variant = v.id;
+      tooltip(v.eigenproblem);
+    }
     ImGui::EndCombo();
   }
-  tooltip("standard: Eq. 7, converged\ngeneralized: Eq. 6, converged\nspinxform: SpinXForm v0.1, 3 inverse iterations");
+  static const std::string help = [] {
+    std::string h;
+    for (const VariantInfo& v : variantTable()) h += (h.empty() ? "" : "\n") + std::string(v.name) + ": " + v.summary;
+    return h;
+  }();
+  tooltip(help.c_str());
   if (ImGui::BeginCombo("placement", placementName(o.placement))) {
     for (Placement p : {Placement::Original, Placement::Unit})
       if (ImGui::Selectable(placementName(p), o.placement == p)) o.placement = p;
@@ -79,8 +85,7 @@ void SolverPanel::addScriptCommands(ScriptTable& table) {
   SolveController& solve = parts_.solve;
   table.add("variant", {1, 1, nullptr, [&solve](const ScriptArgs& a, ScriptContext& ctx) {
                           EigenVariant v;
-                          if (!parseVariant(a[0], v))
-                            return ctx.fail("the variant is standard, generalized or spinxform");
+                          if (!parseVariant(a[0], v)) return ctx.fail("the variant is " + variantList());
                           solve.options().variant = v;
                           return true;
                         }});

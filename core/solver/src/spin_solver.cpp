@@ -1,3 +1,4 @@
+#include "eigenproblem.h"
 #include "spin_solver_internals.h"
 
 #include "spin/base/tolerances.h"
@@ -25,24 +26,8 @@ namespace spin {
 
 using cd = std::complex<double>;
 
-const char* variantName(EigenVariant v) {
-  switch (v) {
-  case EigenVariant::Standard:
-    return "standard";
-  case EigenVariant::Generalized:
-    return "generalized";
-  case EigenVariant::SpinXForm:
-    return "spinxform";
-  }
-  return "?";
-}
 const char* placementName(Placement p) {
   return p == Placement::Original ? "original" : "unit";
-}
-bool parseVariant(const std::string& name, EigenVariant& out) {
-  for (EigenVariant v : {EigenVariant::Standard, EigenVariant::Generalized, EigenVariant::SpinXForm})
-    if (name == variantName(v)) return out = v, true;
-  return false;
 }
 bool parsePlacement(const std::string& name, Placement& out) {
   for (Placement p : {Placement::Original, Placement::Unit})
@@ -309,129 +294,31 @@ SpinResult SpinSolver::solve(const Eigen::VectorXd& rho, const SpinOptions& opti
     return result.status = Status::invalid("the tolerance must be positive and the iteration cap at least 1"), result;
 
   Stopwatch sw;
-  const EigenVariant variant = options.variant;
-  const Eigen::VectorXd& S = d.scaleFor(variant);
-  d.assembler->assemble(rho, S, DiracProduct::AhMA, d.E);
-  if (variant == EigenVariant::Generalized) {
-    if (d.R.nonZeros() == 0) d.R = d.assembler->pattern();
-    d.assembler->assemble(rho, d.ones, DiracProduct::BhMASym, d.R);
-  }
+  const Variant& v = variant(options.variant);
+  v.problem.assemble(d, rho);
   result.times.assembly = sw.lap();
   if (cancel.cancelled()) return result.status = Status::cancelled(), result;
   if (!m.closed() && options.boundary != BoundaryCondition::Free) {
-    if (variant != EigenVariant::Standard)
-      return result.status = Status::invalid("boundary conditions are implemented for the standard variant"), result;
+    if (!v.info.boundaryConditions)
+      return result.status = Status::invalid("boundary conditions are implemented for the " +
+                                             variantList(&VariantInfo::boundaryConditions) + " variant"),
+             result;
     d.solveWithBoundary(rho, options, cancel, result, sw);
     return result;
   }
 
-  result.status = d.factorize(variant);
+  result.status = d.factorize(options.variant);
   result.shift = d.factorShift;
   result.times.factorization = sw.lap();
   if (!result.status.ok()) return result;
   if (cancel.cancelled()) return result.status = Status::cancelled(), result;
 
-  const double diagScale = meanDiagonal(d.E);
-  const Apply applyInverse = [&](const Eigen::VectorXcd& in, Eigen::VectorXcd& out) { out = d.factor.solve(in); };
-  const Eigen::VectorXcd start = (options.warmStart && d.haveLambda && variant != EigenVariant::SpinXForm)
-                                     ? d.lastLambda
-                                     : onesQuaternion(m.nVertices());
+  const Eigen::VectorXcd start =
+      (options.warmStart && d.haveLambda && v.info.warmStart) ? d.lastLambda : onesQuaternion(m.nVertices());
   Eigen::VectorXcd lambda;
-  if (variant == EigenVariant::SpinXForm) {
-    // SpinXForm v0.1: three inverse power iterations from lambda = 1, normalised each time.
-    Eigen::VectorXcd x = start;
-    for (int it = 0; it < 3; ++it) {
-      x = d.factor.solve(x);
-      x.normalize();
-    }
-    d.factorVector = x;
-    const Eigen::VectorXcd Ex = hermitianProduct(d.E, x);
-    result.eigenvalue = x.dot(Ex).real();
-    result.eigenResidual = eigenResidual(Ex, x, result.eigenvalue, diagScale);
-    result.iterations = 3;
-    result.converged = result.eigenResidual < options.tolerance;
-    lambda = x;
-  } else {
-    // Eq. 7 (and the first stage of Eq. 6): smallest eigenpair of E = S A^H M_F A S; lambda = S lambda-hat.
-    // On a coarse open part the spurious kernel K is lifted out: E + sigma K K^H, inverted by Woodbury
-    // (spin_solver_kernel.cpp).
-    const Eigen::MatrixXcd& K = d.spuriousKernel;
-    const bool lift = variant == EigenVariant::Standard && K.cols() > 0;
-    Eigen::MatrixXcd Z;
-    Eigen::LDLT<Eigen::MatrixXcd> capacitance;
-    const double sigma = diagScale;
-    if (lift) {
-      Z.resize(K.rows(), K.cols());
-      for (int c = 0; c < K.cols(); ++c) Z.col(c) = d.factor.solve(K.col(c));
-      const Eigen::MatrixXcd cap = Eigen::MatrixXcd::Identity(K.cols(), K.cols()) / sigma + K.adjoint() * Z;
-      capacitance.compute(0.5 * (cap + cap.adjoint()));
-    }
-    const Apply liftedInverse = [&](const Eigen::VectorXcd& in, Eigen::VectorXcd& out) {
-      out = d.factor.solve(in);
-      out -= Z * capacitance.solve(K.adjoint() * out);
-    };
-    const Apply liftedE = [&](const Eigen::VectorXcd& in, Eigen::VectorXcd& out) {
-      out = hermitianProduct(d.E, in) + sigma * (K * (K.adjoint() * in));
-    };
-    Eigen::VectorXcd x0 = scalePerVertex(start, S, true);
-    if (lift) x0 -= K * (K.adjoint() * x0);
-    EigenRun run =
-        lift ? lanczosSmallest(liftedInverse, liftedE, hermitianNorm1(d.E) + sigma, x0, options.tolerance,
-                               options.maxIterations, diagScale, cancel)
-             : lanczosSmallest(applyInverse, d.E, x0, options.tolerance, options.maxIterations, diagScale, cancel);
-    result.iterations = run.solves;
-    d.factorVector = run.x.normalized();
-    if (!run.status.ok()) {
-      result.status = run.status;
-      result.eigenvalue = run.gamma;
-      result.eigenResidual = run.residual;
-      result.times.iterations = sw.lap();
-      if (run.status.code == StatusCode::Cancelled) return result;
-    }
-    lambda = scalePerVertex(run.x, S, false);
-    result.eigenvalue = run.gamma;
-    result.eigenResidual = run.residual;
-    result.residualFloor = run.floor;
-    result.converged = run.converged;
-
-    if (variant == EigenVariant::Generalized && run.converged && !isNearZeroEigenvalue(run.gamma, diagScale)) {
-      // Eq. 6: A*A l = gamma B*A l. The first stage found the near-kernel of A*A; now inverse iteration on the
-      // pencil, x <- (A*A)^{-1} B*A x, converges to the gamma of smallest |gamma|. (When A*A is singular rho is
-      // already integrable: gamma = 0 and the first stage's lambda is the answer.)
-      Eigen::VectorXcd x = lambda.normalized();
-      result.converged = false;
-      const int cap = options.maxIterations;
-      const double normL = hermitianNorm1(d.E), normR = hermitianNorm1(d.R);
-      for (int it = 0; it < cap; ++it) {
-        if (cancel.cancelled()) return result.status = Status::cancelled(), result;
-        const Eigen::VectorXcd Rx = hermitianProduct(d.R, x);
-        const Eigen::VectorXcd Lx = hermitianProduct(d.E, x);
-        const double gamma = x.dot(Lx).real() / x.dot(Rx).real();
-        result.eigenvalue = gamma;
-        result.eigenResidual = (Lx - gamma * Rx).norm() / (std::abs(gamma) * Rx.norm());
-        // Rounding floor as in residualFloor(): eps (|L| + |gamma| |R|) |x| against |gamma| |R x|.
-        result.residualFloor = 8.0 * DBL_EPSILON * (normL + std::abs(gamma) * normR) / (std::abs(gamma) * Rx.norm());
-        cancel.report(result.iterations, result.eigenResidual);
-        if (result.eigenResidual < std::max(options.tolerance, result.residualFloor)) {
-          result.converged = true;
-          break;
-        }
-        x = d.factor.solve(Rx);
-        x.normalize();
-        ++result.iterations;
-      }
-      lambda = x;
-      if (!result.converged) {
-        char msg[160];
-        std::snprintf(msg, sizeof msg,
-                      "the generalized eigen solve (Eq. 6) stopped after %d solves at relative residual %.3g "
-                      "(tolerance %.3g)",
-                      result.iterations, result.eigenResidual, options.tolerance);
-        result.status = Status::fail(StatusCode::NotConverged, msg);
-      }
-    }
-  }
+  const bool finished = v.problem.solve(d, start, options, cancel, result, lambda);
   result.times.iterations = sw.lap();
+  if (!finished) return result;
   if (cancel.cancelled()) return result.status = Status::cancelled(), result;
 
   const Status keep = result.status;
@@ -468,15 +355,15 @@ SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& op
   if (parts_) return solveParts(rho, options, cancel, PartCall::Preview);
   Internals& d = *d_;
   if (proxy_ && proxy_->status().ok() && d.setup.ok() &&
-      (d.mesh->closed() || options.boundary == BoundaryCondition::Free) &&
-      (options.variant == EigenVariant::Standard || options.variant == EigenVariant::Generalized))
+      (d.mesh->closed() || options.boundary == BoundaryCondition::Free) && variantInfo(options.variant).proxyPreview)
     return proxy_->preview(*this, rho, options, cancel);
   // Under a boundary condition (Sec. 5.7) the preview steps with the last boundary solve's factor (the free
   // factor and the plain reconstruction would show the free boundary's surface); without one yet, it solves.
   const bool constrained = !d.mesh->closed() && options.boundary != BoundaryCondition::Free;
   const bool inputOk = d.setup.ok() && d.haveLambda && rho.size() == d.mesh->nFaces() && rho.allFinite();
   if (constrained) {
-    if (!inputOk || !d.boundaryReady() || options.variant != EigenVariant::Standard) return solve(rho, options, cancel);
+    if (!inputOk || !d.boundaryReady() || !variantInfo(options.variant).boundaryConditions)
+      return solve(rho, options, cancel);
     SpinResult result;
     result.preview = true;
     Stopwatch sw;
@@ -493,7 +380,7 @@ SpinResult SpinSolver::preview(const Eigen::VectorXd& rho, const SpinOptions& op
   result.preview = true;
   Stopwatch sw;
   // The factor holds S E_old S for this variant (the generalized variant previews with its left side A*A).
-  const Eigen::VectorXd& S = d.scaleFor(options.variant);
+  const Eigen::VectorXd& S = variant(options.variant).problem.scale(d);
   d.assembler->assemble(rho, S, DiracProduct::AhMA, d.Enew);
   result.times.assembly = sw.lap();
 
@@ -586,7 +473,7 @@ bool isIdentityRequest(const TriMesh& mesh, const Eigen::VectorXd& rho, const Sp
   for (Eigen::Index f = 0; f < rho.size(); ++f)
     if (rho[f] != c) return false; // -0.0 is 0
   if (c == 0.0) return options.boundary == BoundaryCondition::Free || options.boundary == BoundaryCondition::Keep;
-  return mesh.closed() && options.variant == EigenVariant::Standard;
+  return mesh.closed() && variantInfo(options.variant).constantRhoKeepsClosed;
 }
 
 SpinResult identityResult(const TriMesh& mesh, const SpinOptions& options, double rho) {

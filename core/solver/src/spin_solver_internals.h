@@ -174,8 +174,6 @@ struct SpinSolver::Internals {
   Eigen::MatrixXcd spuriousKernel; // #2V x k, empty when there is none (or the part is too large to look)
   void findSpuriousKernel();
 
-  const Eigen::VectorXd& scaleFor(EigenVariant v) const { return v == EigenVariant::Standard ? standardScale : ones; }
-
   Status factorize(EigenVariant variant);
   void solveWithBoundary(const Eigen::VectorXd& rho, const SpinOptions& options, const CancelToken& cancel,
                          SpinResult& result, Stopwatch& sw);

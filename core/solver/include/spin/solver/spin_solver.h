@@ -11,6 +11,7 @@
 #include "spin/base/cancel.h"
 #include "spin/base/status.h"
 #include "spin/mesh/tri_mesh.h"
+#include "spin/solver/variants.h"
 
 #include <Eigen/Core>
 #include <atomic>
@@ -22,19 +23,12 @@
 
 namespace spin {
 
-enum class EigenVariant {
-  Standard,    // Eq. 7: (AV)*(AV) l = gamma l, V = M_V^{-1/2} rescaled to mean 1, smallest gamma, converged
-  Generalized, // Eq. 6: A*A l = gamma B*A l, the gamma of smallest |gamma|, converged
-  SpinXForm    // SpinXForm v0.1: E = A^H M_F A, exactly 3 inverse iterations from lambda = 1
-};
 enum class Placement {
   Original, // the input's frame and units: centroid, total area and orientation matched (best similarity)
   Unit      // SpinXForm's: centred at the mean vertex, largest vertex norm 1
 };
 
-const char* variantName(EigenVariant v);
 const char* placementName(Placement p);
-bool parseVariant(const std::string& name, EigenVariant& out);
 bool parsePlacement(const std::string& name, Placement& out);
 
 /// Boundary conditions on meshes with boundary (paper Sec. 4.3 and 5.7).
@@ -234,8 +228,11 @@ public:
   /// For tests and benchmarks; takes effect before the first boundary solve.
   void setBoundarySchurLimit(int boundaryVertices);
 
-private:
+  /// The solver's state: opaque outside the solver's sources (spin_solver_internals.h), where the variants'
+  /// eigenproblems (eigenproblem.h) work on it.
   struct Internals;
+
+private:
   struct Parts; // spin_solver_parts.cpp
   std::unique_ptr<Internals> d_;
   std::unique_ptr<Parts> parts_;
