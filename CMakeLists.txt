@@ -214,7 +214,7 @@ if(SPIN_BUILD_GUI)
     app/src/tools/boundary_tool_view.cpp
     app/src/tools/boundary_tool_script.cpp)
   target_include_directories(spin_editor PUBLIC app/src)
-  # GLFW's header for its key codes only (keymap.cpp); nothing of GLFW is linked here.
+  # GLFW's header for its key codes only (keys.h); nothing of GLFW is linked here.
   target_include_directories(spin_editor PRIVATE ${GLFW_INCLUDE_DIRS})
   # The only target that links the editor's modules: editing (the brush) and jobs (the solver's and background
   # threads).

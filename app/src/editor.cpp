@@ -1,6 +1,7 @@
 #include "editor.h"
 
 #include "keymap.h"
+#include "keys.h"
 #include "tools/boundary_tool.h"
 #include "tools/brush_tool.h"
 #include "tools/bump_tool.h"
@@ -111,38 +112,87 @@ bool Editor::animating() const {
 void Editor::defineActions() {
   ActionTable& a = actions_;
   const auto loaded = [this] { return doc_.loaded(); };
-  a.define(Action::Solve, {"Solve", loaded, [this] { solve_.requestSolve(); }, "nothing to solve: open a mesh first"});
-  a.define(Action::CancelSolve, {"Cancel", nullptr, [this] {
-                                   if (loading()) return cancelLoading();
-                                   for (const std::unique_ptr<Tool>& t : tools_)
-                                     if (t->cancelInteraction()) return; // Esc ends the innermost interaction
-                                   if (showHelp_ && !solve_.solving()) {
-                                     showHelp_ = false; // then the Help window
-                                     return;
-                                   }
-                                   solve_.cancel();
-                                 }});
-  a.define(Action::OpenMeshDialog, {"Open...", nullptr, [this] { openMeshDialog(); }});
-  a.define(Action::OpenSessionDialog, {"Open session...", nullptr, [this] { openMeshDialog(); }});
-  a.define(Action::SaveSession, {"Save session", loaded, [this] { session_.saveOrAsk(); }});
-  a.define(Action::SaveSessionAs, {"Save session as...", loaded, [this] {
-                                     askSessionPath([this](const std::string& p) { shownToUser(session_.save(p)); });
-                                   }});
-  a.define(Action::ExportDialog, {"Export deformed OBJ...", [this] { return doc_.hasDeformed; },
-                                  [this] { openExportDialog(); }, "nothing to export yet: solve first"});
-  a.define(Action::ScreenshotDialog, {"Screenshot...", [this] { return viewport_.hasRenderer(); },
-                                      [this] { openScreenshotDialog(); }, "screenshots need a window"});
-  a.define(Action::ToggleHelp, {"Keys and mouse", nullptr, [this] { showHelp_ = !showHelp_; }});
-  a.define(Action::Undo,
-           {"Undo", [this] { return doc_.loaded() && (doc_.history.undoDepth() > 0 || doc_.anyPreviewOpen()); },
-            [this] { undo(); }, "nothing to undo"});
-  a.define(Action::Redo, {"Redo", [this] { return doc_.loaded() && doc_.history.redoDepth() > 0; }, [this] { redo(); },
-                          "nothing to redo"});
-  a.define(Action::Quit, {"Quit", nullptr, [this] { session_.confirmThen([this] { quit_ = true; }); }});
+  a.define("solve.run", {"Solve",
+                         loaded,
+                         [this] { solve_.requestSolve(); },
+                         "nothing to solve: open a mesh first",
+                         {{GLFW_KEY_SPACE, false, false, "Space"}},
+                         "solve"});
+  a.define("edit.cancel", {"Cancel",
+                           nullptr,
+                           [this] {
+                             if (loading()) return cancelLoading();
+                             for (const std::unique_ptr<Tool>& t : tools_)
+                               if (t->cancelInteraction()) return; // Esc ends the innermost interaction
+                             if (showHelp_ && !solve_.solving()) {
+                               showHelp_ = false; // then the Help window
+                               return;
+                             }
+                             solve_.cancel();
+                           },
+                           "",
+                           {{GLFW_KEY_ESCAPE, false, false, "Esc"}},
+                           "cancel the solve (or the radius drag)"});
+  a.define("edit.undo", {"Undo",
+                         [this] { return doc_.loaded() && (doc_.history.undoDepth() > 0 || doc_.anyPreviewOpen()); },
+                         [this] { undo(); },
+                         "nothing to undo",
+                         {{GLFW_KEY_Z, true, false, "Ctrl+Z"}},
+                         "undo the last edit"});
+  a.define("edit.redo", {"Redo",
+                         [this] { return doc_.loaded() && doc_.history.redoDepth() > 0; },
+                         [this] { redo(); },
+                         "nothing to redo",
+                         {{GLFW_KEY_Y, true, false, "Ctrl+Y"}, {GLFW_KEY_Z, true, true, "Ctrl+Shift+Z"}},
+                         "redo"});
+  a.define("file.open_mesh", {"Open...",
+                              nullptr,
+                              [this] { openMeshDialog(); },
+                              "",
+                              {{GLFW_KEY_O, true, false, "Ctrl+O"}},
+                              "open a mesh or a session"});
+  a.define("file.open_session", {"Open session...", nullptr, [this] { openMeshDialog(); }});
+  a.define("file.save_session", {"Save session",
+                                 loaded,
+                                 [this] { session_.saveOrAsk(); },
+                                 "",
+                                 {{GLFW_KEY_S, true, false, "Ctrl+S"}},
+                                 "save the session"});
+  a.define("file.save_session_as",
+           {"Save session as...",
+            loaded,
+            [this] { askSessionPath([this](const std::string& p) { shownToUser(session_.save(p)); }); },
+            "",
+            {{GLFW_KEY_S, true, true, "Ctrl+Shift+S"}},
+            "save the session as ..."});
+  a.define("file.export", {"Export deformed OBJ...",
+                           [this] { return doc_.hasDeformed; },
+                           [this] { openExportDialog(); },
+                           "nothing to export yet: solve first",
+                           {{GLFW_KEY_E, true, false, "Ctrl+E"}},
+                           "export the deformed OBJ"});
+  a.define("file.screenshot", {"Screenshot...",
+                               [this] { return viewport_.hasRenderer(); },
+                               [this] { openScreenshotDialog(); },
+                               "screenshots need a window",
+                               {{GLFW_KEY_P, true, false, "Ctrl+P"}, {GLFW_KEY_F12, false, false, "F12"}},
+                               "screenshot"});
+  a.define("help.toggle", {"Keys and mouse",
+                           nullptr,
+                           [this] { showHelp_ = !showHelp_; },
+                           "",
+                           {{GLFW_KEY_F1, false, false, "F1"}},
+                           "this window"});
+  a.define("file.quit", {"Quit",
+                         nullptr,
+                         [this] { session_.confirmThen([this] { quit_ = true; }); },
+                         "",
+                         {{GLFW_KEY_Q, true, false, "Ctrl+Q"}},
+                         "quit"});
 }
 
 bool Editor::handleKey(int key, int mods) {
-  const std::optional<Action> action = actionForKey(key, mods);
+  const std::optional<std::string> action = actionForKey(actions_, key, mods);
   if (!action) return false;
   if (!actions_.run(*action) && !actions_.unavailable(*action).empty()) messages_.info(actions_.unavailable(*action));
   return true;

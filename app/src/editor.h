@@ -83,7 +83,10 @@ public:
   /// A key press from the platform layer (GLFW key code and modifier bits), looked up in the keymap.
   /// @return whether the key is bound (it is then the view's, not ImGui's).
   bool handleKey(int key, int mods);
-  void perform(Action action) { actions_.run(action); }
+  /// Runs an action by its id (actions.h), as its key or menu item would. @return whether it ran
+  bool perform(const std::string& action) { return actions_.run(action); }
+  /// The actions of the editor and its tools, with their default keys.
+  const ActionTable& actions() const { return actions_; }
   /// Takes a finished outcome, if any, and shows it (once per frame on the GL thread). @return true on a change
   bool pollSolver();
   /// Once per frame: tools' per-frame work (watchers, jobs) and autosave when due.

@@ -48,7 +48,7 @@ void Editor::drawUi() {
                         IM_COL32(20, 20, 24, 220), 4.0f);
     draw->AddText(at, IM_COL32(235, 235, 235, 255), text.c_str());
   }
-  if (showHelp_) drawHelpWindow(showHelp_);
+  if (showHelp_) drawHelpWindow(actions_, showHelp_);
   if (showPreferences_) {
     KeymapPreset keymap = preferences_.keymap;
     if (drawPreferencesWindow(keymap, showPreferences_)) shownToUser(setKeymap(keymap));
@@ -111,7 +111,7 @@ void Editor::drawToolsPanel() {
 void Editor::drawMenuBar() {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
-    menuItem(actions_, Action::OpenMeshDialog);
+    menuItem(actions_, "file.open_mesh");
     if (ImGui::BeginMenu("Open Recent", !recent_.paths().empty())) {
       std::string chosen;
       for (const std::string& p : recent_.paths())
@@ -122,10 +122,10 @@ void Editor::drawMenuBar() {
       if (!chosen.empty()) requestOpen(chosen);
     }
     if (!demoMesh_.empty() && ImGui::MenuItem("Open demo")) openDemo();
-    menuItem(actions_, Action::OpenRhoDialog);
+    menuItem(actions_, "rho.open_image");
     ImGui::Separator();
-    menuItem(actions_, Action::SaveSession);
-    menuItem(actions_, Action::SaveSessionAs);
+    menuItem(actions_, "file.save_session");
+    menuItem(actions_, "file.save_session_as");
     if (!session_.offeredRecovery().empty() && !session_.recoveryOffered()) { // "Later" was chosen
       if (ImGui::MenuItem("Recover autosaved work")) session_.confirmThen([this] { shownToUser(session_.recover()); });
       if (ImGui::MenuItem("Discard autosaved work")) session_.discardRecovery();
@@ -136,15 +136,15 @@ void Editor::drawMenuBar() {
     if (ImGui::MenuItem("Export ρ image...", nullptr, false, doc_.loaded() && doc_.mesh->hasUV))
       rhoSource_->openExportImageDialog();
     for (const std::unique_ptr<Tool>& t : tools_) t->drawMenuItems("File");
-    menuItem(actions_, Action::ExportDialog);
-    menuItem(actions_, Action::ScreenshotDialog);
+    menuItem(actions_, "file.export");
+    menuItem(actions_, "file.screenshot");
     ImGui::Separator();
-    menuItem(actions_, Action::Quit);
+    menuItem(actions_, "file.quit");
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Edit")) {
-    menuItem(actions_, Action::Undo);
-    menuItem(actions_, Action::Redo);
+    menuItem(actions_, "edit.undo");
+    menuItem(actions_, "edit.redo");
     ImGui::Separator();
     ImGui::MenuItem("Preferences...", nullptr, &showPreferences_);
     ImGui::EndMenu();
@@ -167,7 +167,7 @@ void Editor::drawMenuBar() {
         viewport_.surfaceMode = static_cast<SurfaceMode>(i);
     ImGui::Separator();
     ImGui::MenuItem("Orthographic", "5", &viewport_.camera.orthographic);
-    menuItem(actions_, Action::FrameAll);
+    menuItem(actions_, "view.frame_all");
     ImGui::Separator();
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("UV scale", &draw.uvScale, 1.0f, 64.0f, "%.1f", ImGuiSliderFlags_Logarithmic);

@@ -1,10 +1,8 @@
 #include "keymap.h"
+#include "keys.h"
 
 #include <imgui.h>
 #include <string>
-
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h> // the key codes only (the editor library does not link GLFW)
 
 namespace spin::app {
 
@@ -12,43 +10,18 @@ namespace {
 
 KeymapPreset current = KeymapPreset::SpinPaint;
 
-std::vector<KeyBinding> commonBindings() {
-  return {
-      {GLFW_KEY_SPACE, false, false, Action::Solve, "Space", "solve"},
-      {GLFW_KEY_ESCAPE, false, false, Action::CancelSolve, "Esc", "cancel the solve (or the radius drag)"},
-      {GLFW_KEY_HOME, false, false, Action::FrameAll, "Home", "frame all"},
-      {GLFW_KEY_KP_DECIMAL, false, false, Action::FrameAll, "Num .", "frame all"},
-      {GLFW_KEY_5, false, false, Action::ToggleOrthographic, "5", "perspective / orthographic"},
-      {GLFW_KEY_KP_5, false, false, Action::ToggleOrthographic, "Num 5", "perspective / orthographic"},
-      {GLFW_KEY_KP_1, false, false, Action::ViewFront, "Num 1", "front view (from +Z)"},
-      {GLFW_KEY_KP_1, true, false, Action::ViewBack, "Ctrl+Num 1", "back view (from -Z)"},
-      {GLFW_KEY_KP_3, false, false, Action::ViewRight, "Num 3", "right view (from +X)"},
-      {GLFW_KEY_KP_3, true, false, Action::ViewLeft, "Ctrl+Num 3", "left view (from -X)"},
-      {GLFW_KEY_KP_7, false, false, Action::ViewTop, "Num 7", "top view (from +Y)"},
-      {GLFW_KEY_KP_7, true, false, Action::ViewBottom, "Ctrl+Num 7", "bottom view (from -Y)"},
-      {GLFW_KEY_W, false, false, Action::ToggleWireframe, "W", "wireframe"},
-      {GLFW_KEY_TAB, false, false, Action::CycleSurface, "Tab", "original / deformed / side by side"},
-      {GLFW_KEY_B, false, false, Action::ToggleBrush, "B", "brush on / off (left-drag paints rho)"},
-      {GLFW_KEY_LEFT_BRACKET, false, false, Action::BrushSmaller, "[", "brush radius smaller"},
-      {GLFW_KEY_RIGHT_BRACKET, false, false, Action::BrushLarger, "]", "brush radius larger"},
-      {GLFW_KEY_F, false, false, Action::AdjustBrushRadius, "F",
-       "brush radius follows the mouse; click sets it, Esc restores it"},
-      {GLFW_KEY_H, false, false, Action::ToggleBoundaryHandles, "H",
-       "boundary handles on / off (click the boundary to add one, drag it to turn the tangent there)"},
-      {GLFW_KEY_DELETE, false, false, Action::DeleteBoundaryHandle, "Delete", "delete the selected boundary handle"},
-      {GLFW_KEY_Z, true, false, Action::Undo, "Ctrl+Z", "undo the last edit"},
-      {GLFW_KEY_Y, true, false, Action::Redo, "Ctrl+Y", "redo"},
-      {GLFW_KEY_Z, true, true, Action::Redo, "Ctrl+Shift+Z", "redo"},
-      {GLFW_KEY_O, true, false, Action::OpenMeshDialog, "Ctrl+O", "open a mesh or a session"},
-      {GLFW_KEY_I, true, false, Action::OpenRhoDialog, "Ctrl+I", "open a ρ image"},
-      {GLFW_KEY_S, true, false, Action::SaveSession, "Ctrl+S", "save the session"},
-      {GLFW_KEY_S, true, true, Action::SaveSessionAs, "Ctrl+Shift+S", "save the session as ..."},
-      {GLFW_KEY_E, true, false, Action::ExportDialog, "Ctrl+E", "export the deformed OBJ"},
-      {GLFW_KEY_P, true, false, Action::ScreenshotDialog, "Ctrl+P", "screenshot"},
-      {GLFW_KEY_F12, false, false, Action::ScreenshotDialog, "F12", "screenshot"},
-      {GLFW_KEY_F1, false, false, Action::ToggleHelp, "F1", "this window"},
-      {GLFW_KEY_Q, true, false, Action::Quit, "Ctrl+Q", "quit"},
+/// What a preset binds besides the actions' own keys.
+struct PresetBinding {
+  const char* action;
+  KeyChord chord;
+};
+
+const std::vector<PresetBinding>& presetBindings(KeymapPreset preset) {
+  static const std::vector<PresetBinding> spinpaint; // the defaults alone
+  static const std::vector<PresetBinding> blender = {
+      {"brush.adjust_strength", {GLFW_KEY_F, false, true, "Shift+F"}},
   };
+  return preset == KeymapPreset::Blender ? blender : spinpaint;
 }
 
 } // namespace
@@ -78,32 +51,31 @@ KeymapPreset keymapPreset() {
   return current;
 }
 
-const std::vector<KeyBinding>& keymap() {
-  static const std::vector<KeyBinding> spinpaint = commonBindings();
-  static const std::vector<KeyBinding> blender = [] {
-    std::vector<KeyBinding> t = commonBindings();
-    t.push_back({GLFW_KEY_F, false, true, Action::AdjustBrushStrength, "Shift+F",
-                 "brush strength follows the mouse; click sets it, Esc restores it"});
-    return t;
-  }();
-  return current == KeymapPreset::Blender ? blender : spinpaint;
+std::vector<KeyBinding> keymap(const ActionTable& actions) {
+  std::vector<KeyBinding> bindings;
+  for (const std::string& id : actions.ids())
+    for (const KeyChord& chord : actions.find(id)->keys) bindings.push_back({chord, id});
+  for (const PresetBinding& b : presetBindings(current))
+    if (actions.defined(b.action)) bindings.push_back({b.chord, b.action});
+  return bindings;
 }
 
-std::optional<Action> actionForKey(int key, int mods) {
+std::optional<std::string> actionForKey(const ActionTable& actions, int key, int mods) {
   const bool ctrl = (mods & GLFW_MOD_CONTROL) != 0, shift = (mods & GLFW_MOD_SHIFT) != 0;
   // An exact match on Shift first (Ctrl+Shift+Z redoes, Blender's Shift+F), then with Ctrl the binding without
   // Shift, and without Ctrl any binding of the key (plain keys ignore Shift).
-  for (const KeyBinding& b : keymap())
-    if (b.key == key && b.ctrl == ctrl && b.shift == shift) return b.action;
-  for (const KeyBinding& b : keymap())
-    if (b.key == key && b.ctrl == ctrl && (!ctrl || !b.shift)) return b.action;
+  const std::vector<KeyBinding> bindings = keymap(actions);
+  for (const KeyBinding& b : bindings)
+    if (b.chord.key == key && b.chord.ctrl == ctrl && b.chord.shift == shift) return b.action;
+  for (const KeyBinding& b : bindings)
+    if (b.chord.key == key && b.chord.ctrl == ctrl && (!ctrl || !b.chord.shift)) return b.action;
   return std::nullopt;
 }
 
-std::string shortcutOf(Action action) {
+std::string shortcutOf(const ActionTable& actions, const std::string& id) {
   std::string keys;
-  for (const KeyBinding& b : keymap())
-    if (b.action == action) keys += (keys.empty() ? "" : ", ") + std::string(b.keys);
+  for (const KeyBinding& b : keymap(actions))
+    if (b.action == id) keys += (keys.empty() ? "" : ", ") + std::string(b.chord.text);
   return keys;
 }
 
@@ -129,12 +101,12 @@ const std::vector<HelpRow>& mouseHelp() {
   return current == KeymapPreset::Blender ? blender : spinpaint;
 }
 
-bool menuItem(const ActionTable& actions, Action action) {
-  const std::string shortcut = shortcutOf(action);
-  if (!ImGui::MenuItem(actions.label(action).c_str(), shortcut.empty() ? nullptr : shortcut.c_str(), false,
-                       actions.enabled(action)))
+bool menuItem(const ActionTable& actions, const std::string& id) {
+  const std::string shortcut = shortcutOf(actions, id);
+  if (!ImGui::MenuItem(actions.label(id).c_str(), shortcut.empty() ? nullptr : shortcut.c_str(), false,
+                       actions.enabled(id)))
     return false;
-  return actions.run(action);
+  return actions.run(id);
 }
 
 } // namespace spin::app

@@ -1,8 +1,8 @@
 #pragma once
-// The one table of keyboard shortcuts: the key handler looks keys up here, and the Help window and the menus
-// show the same table. Keys are GLFW key codes (the platform layer passes them through). Two presets: SpinPaint's
-// own, and Blender's habits (its mouse navigation in viewport.cpp, Shift+F for the brush strength); the numpad
-// views are in both.
+// The keyboard shortcuts: the key handler looks keys up here, and the Help window and the menus show the same
+// table. Actions declare their default keys (actions.h); a preset binds more keys to action ids on top of them.
+// Two presets: SpinPaint's own (the defaults), and Blender's habits (its mouse navigation in viewport.cpp, Shift+F
+// for the brush strength); the numpad views are in both.
 
 #include "actions.h"
 
@@ -13,12 +13,8 @@
 namespace spin::app {
 
 struct KeyBinding {
-  int key = 0;        // GLFW_KEY_*
-  bool ctrl = false;  // Ctrl held
-  bool shift = false; // Shift held (with Ctrl; plain keys ignore Shift)
-  Action action{};
-  const char* keys; // as shown: "Ctrl+Shift+S"
-  const char* what; // for Help: "save the session as ..."
+  KeyChord chord;
+  std::string action; // the action's id
 };
 
 enum class KeymapPreset { SpinPaint, Blender };
@@ -29,16 +25,17 @@ bool parseKeymapPreset(const std::string& name, KeymapPreset& out);
 void setKeymapPreset(KeymapPreset preset);
 KeymapPreset keymapPreset();
 
-/// The bindings of the current preset.
-const std::vector<KeyBinding>& keymap();
+/// The bindings of the current preset for the actions of `actions`: every action's default keys in the order
+/// the actions were declared, then the preset's own bindings (of actions that are declared).
+std::vector<KeyBinding> keymap(const ActionTable& actions);
 /// The action of a key press (GLFW key and modifier bits), if the key is bound: a binding with the same Ctrl and
 /// Shift first, then (without Ctrl) one that ignores Shift.
-std::optional<Action> actionForKey(int key, int mods);
+std::optional<std::string> actionForKey(const ActionTable& actions, int key, int mods);
 /// The keys of an action's bindings, joined ("Ctrl+Y, Ctrl+Shift+Z"); "" when unbound.
-std::string shortcutOf(Action action);
+std::string shortcutOf(const ActionTable& actions, const std::string& id);
 /// An ImGui menu item for an action of `actions` (its label, its shortcut from the keymap, greyed out when not
 /// enabled); runs it when clicked. @return whether it ran
-bool menuItem(const ActionTable& actions, Action action);
+bool menuItem(const ActionTable& actions, const std::string& id);
 
 /// Mouse and drop rows of the Help window for the current preset: {keys, what}.
 struct HelpRow {

@@ -394,7 +394,7 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
         editor.tick();
         if (glfwWindowShouldClose(window) && !batch) {
           glfwSetWindowShouldClose(window, GLFW_FALSE); // the close button asks about unsaved changes
-          editor.perform(Action::Quit);
+          editor.perform("file.quit");
         }
         // With input (orbiting) while a converged solve runs, a frame once 3x the last one's cost has passed since
         // it started: a third of the time to drawing. Frames back to back took the CPU from the solver's BLAS

@@ -1,6 +1,8 @@
 // The editor's own script commands (the tools add theirs): opening, waiting, history, outputs, `expect`, `quit`.
 
 #include "editor.h"
+#include "keymap.h"
+#include "keys.h"
 
 #include <cstdio>
 #include <sstream>
@@ -143,15 +145,33 @@ void Editor::addScriptCommands() {
 
   // Actions that scripts share with menus and keys: the same run, and an action that is not available fails
   // with what a key press would say ("nothing to undo").
-  const std::pair<const char*, Action> shared[] = {
-      {"solve", Action::Solve},    {"cancel", Action::CancelSolve}, {"undo", Action::Undo},      {"redo", Action::Redo},
-      {"reset", Action::ResetRho}, {"frame", Action::FrameAll},     {"help", Action::ToggleHelp}};
+  const std::pair<const char*, const char*> shared[] = {
+      {"solve", "solve.run"}, {"cancel", "edit.cancel"},   {"undo", "edit.undo"},  {"redo", "edit.redo"},
+      {"reset", "rho.reset"}, {"frame", "view.frame_all"}, {"help", "help.toggle"}};
   for (const auto& [name, action] : shared)
-    t.add(name, {0, 0, nullptr, [this, action = action](const ScriptArgs&, ScriptContext& ctx) {
+    t.add(name, {0, 0, nullptr, [this, action = std::string(action)](const ScriptArgs&, ScriptContext& ctx) {
                    if (actions_.run(action)) return true;
                    const std::string& why = actions_.unavailable(action);
                    return ctx.fail(why.empty() ? actions_.label(action) + " is not available now" : why);
                  }});
+
+  // Any action by its id, and a key press by its text as the Help window shows it ("B", "Ctrl+Shift+S", "Num 1"),
+  // looked up in the current preset: what the key would do in the window.
+  t.add("action", {1, 1, nullptr, [this](const ScriptArgs& a, ScriptContext& ctx) {
+                     if (!actions_.defined(a[0])) return ctx.fail("no action " + a[0]);
+                     if (actions_.run(a[0])) return true;
+                     const std::string& why = actions_.unavailable(a[0]);
+                     return ctx.fail(why.empty() ? actions_.label(a[0]) + " is not available now" : why);
+                   }});
+  t.add("key", {1, 1, nullptr, [this](const ScriptArgs& a, ScriptContext& ctx) {
+                  for (const KeyBinding& b : keymap(actions_))
+                    if (a[0] == b.chord.text) {
+                      handleKey(b.chord.key,
+                                (b.chord.ctrl ? GLFW_MOD_CONTROL : 0) | (b.chord.shift ? GLFW_MOD_SHIFT : 0));
+                      return true;
+                    }
+                  return ctx.fail("no key " + a[0] + " in the " + keymapPresetName(keymapPreset()) + " keymap");
+                }});
 
   t.addQuantity("undo-depth",
                 [this](std::string&) -> std::optional<double> { return static_cast<double>(undoDepth()); });

@@ -194,7 +194,7 @@ TEST(Editor, OpeningRunsInTheBackgroundAndKeepsTheDocumentUntilReady) {
   editor.openAsync(dir + "/big/sphere.obj");
   EXPECT_TRUE(editor.loading());
   EXPECT_EQ(editor.document().meshVersion, version); // not yet
-  editor.perform(Action::CancelSolve);               // Esc cancels the open
+  editor.perform("edit.cancel");                     // Esc cancels the open
   EXPECT_FALSE(editor.loading());
   ASSERT_TRUE(waitUntilIdle(editor));
   EXPECT_EQ(editor.document().meshVersion, version);
@@ -342,19 +342,19 @@ TEST(Editor, PanelsDrawWithABareImGuiContext) {
     for (int i = 0; i < 3; ++i) frame();
     // Side by side, help, the file dialog and the load-error modal all draw.
     const float single = editor.camera().distance;
-    editor.perform(Action::CycleSurface);
+    editor.perform("view.cycle_surface");
     frame(); // side by side is framed for its half-width views, as Frame all would
     const float split = editor.camera().distance;
-    editor.perform(Action::FrameAll);
+    editor.perform("view.frame_all");
     frame();
     EXPECT_FLOAT_EQ(editor.camera().distance, split);
     EXPECT_GT(split, 1.2f * single) << single;
-    editor.perform(Action::ToggleHelp);
+    editor.perform("help.toggle");
     EXPECT_TRUE(editor.helpShown());
-    editor.perform(Action::CancelSolve); // Esc with nothing running closes Help
+    editor.perform("edit.cancel"); // Esc with nothing running closes Help
     EXPECT_FALSE(editor.helpShown());
-    editor.perform(Action::ToggleHelp);
-    editor.perform(Action::OpenMeshDialog);
+    editor.perform("help.toggle");
+    editor.perform("file.open_mesh");
     for (int i = 0; i < 3; ++i) frame();
     EXPECT_FALSE(editor.openMesh(dir + "/broken.obj").ok());
     for (int i = 0; i < 3; ++i) frame();
@@ -362,14 +362,14 @@ TEST(Editor, PanelsDrawWithABareImGuiContext) {
     EXPECT_EQ(editor.surfaceMode(), SurfaceMode::SideBySide);
     // The rho image is an unsaved change: Quit asks first; Cancel keeps the editor, Don't save quits.
     ASSERT_TRUE(editor.unsavedChanges());
-    editor.perform(Action::Quit);
+    editor.perform("file.quit");
     EXPECT_FALSE(editor.quitRequested());
     EXPECT_TRUE(editor.unsavedPromptShown());
     for (int i = 0; i < 3; ++i) frame(); // the prompt draws
     editor.answerUnsavedPrompt(2);
     EXPECT_FALSE(editor.quitRequested());
     EXPECT_FALSE(editor.unsavedPromptShown());
-    editor.perform(Action::Quit);
+    editor.perform("file.quit");
     editor.answerUnsavedPrompt(1);
     EXPECT_TRUE(editor.quitRequested());
   }

@@ -52,13 +52,17 @@ TEST_F(KeymapTest, TheNumpadViewsLookAlongTheAxesInEveryPreset) {
 }
 
 TEST_F(KeymapTest, ShiftFSetsTheStrengthInTheBlenderPresetAndTheRadiusInSpinPaints) {
-  setKeymapPreset(KeymapPreset::SpinPaint);
-  EXPECT_EQ(actionForKey(GLFW_KEY_F, GLFW_MOD_SHIFT), Action::AdjustBrushRadius); // plain keys ignore Shift
-  setKeymapPreset(KeymapPreset::Blender);
-  EXPECT_EQ(actionForKey(GLFW_KEY_F, GLFW_MOD_SHIFT), Action::AdjustBrushStrength);
-  EXPECT_EQ(actionForKey(GLFW_KEY_F, 0), Action::AdjustBrushRadius);
-  EXPECT_EQ(actionForKey(GLFW_KEY_Z, GLFW_MOD_CONTROL | GLFW_MOD_SHIFT), Action::Redo);
-  EXPECT_EQ(actionForKey(GLFW_KEY_Z, GLFW_MOD_CONTROL), Action::Undo);
+  {
+    const Editor keys(testSettings("", false)); // the actions and their default keys
+    const ActionTable& a = keys.actions();
+    setKeymapPreset(KeymapPreset::SpinPaint);
+    EXPECT_EQ(actionForKey(a, GLFW_KEY_F, GLFW_MOD_SHIFT), "brush.adjust_radius"); // plain keys ignore Shift
+    setKeymapPreset(KeymapPreset::Blender);
+    EXPECT_EQ(actionForKey(a, GLFW_KEY_F, GLFW_MOD_SHIFT), "brush.adjust_strength");
+    EXPECT_EQ(actionForKey(a, GLFW_KEY_F, 0), "brush.adjust_radius");
+    EXPECT_EQ(actionForKey(a, GLFW_KEY_Z, GLFW_MOD_CONTROL | GLFW_MOD_SHIFT), "edit.redo");
+    EXPECT_EQ(actionForKey(a, GLFW_KEY_Z, GLFW_MOD_CONTROL), "edit.undo");
+  }
 
   // The strength follows the mouse to the right, and Esc gives the old one back.
   const std::string dir = tmpDir("keymap_strength");

@@ -4,11 +4,13 @@
 #include "../ui_widgets.h"
 
 #include <algorithm>
-#include <map>
+#include <set>
+#include <string>
+#include <vector>
 
 namespace spin::app {
 
-void drawHelpWindow(bool& open) {
+void drawHelpWindow(const ActionTable& actions, bool& open) {
   ImGui::SetNextWindowSize(ImVec2(ImGui::GetFontSize() * 42.0f, 0), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_FirstUseEver, ImVec2(0.5f, 0.5f));
   // Never taller than the window: the table scrolls instead of running off the screen.
@@ -21,16 +23,17 @@ void drawHelpWindow(bool& open) {
     // The key column as wide as its longest entry, so that no key is cut off.
     float keysWidth = 0;
     for (const HelpRow& r : mouseHelp()) keysWidth = std::max(keysWidth, ImGui::CalcTextSize(r.keys).x);
-    for (const KeyBinding& b : keymap())
-      keysWidth = std::max(keysWidth, ImGui::CalcTextSize(shortcutOf(b.action).c_str()).x);
+    const std::vector<KeyBinding> bindings = keymap(actions);
+    for (const KeyBinding& b : bindings)
+      keysWidth = std::max(keysWidth, ImGui::CalcTextSize(shortcutOf(actions, b.action).c_str()).x);
     if (beginTable("##keys", keysWidth + ImGui::GetFontSize())) {
       for (const HelpRow& r : mouseHelp()) row(r.keys, r.what);
-      // The keymap, one row per action (its keys joined), in the table's order.
-      std::map<Action, bool> shown;
-      for (const KeyBinding& b : keymap()) {
-        if (shown[b.action]) continue;
-        shown[b.action] = true;
-        row(shortcutOf(b.action).c_str(), b.what);
+      // The actions with keys, one row per action (its keys joined), in the order they were declared.
+      std::set<std::string> shown;
+      for (const KeyBinding& b : bindings) {
+        if (!shown.insert(b.action).second) continue;
+        const ActionSpec* spec = actions.find(b.action);
+        row(shortcutOf(actions, b.action).c_str(), (spec->help.empty() ? spec->label : spec->help).c_str());
       }
       ImGui::EndTable();
     }

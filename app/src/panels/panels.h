@@ -31,7 +31,7 @@ void drawStatusBar(const Document& doc, const SolveController& solve, const View
 void drawMessagesWindow(Messages& messages, bool& open);
 
 /// The keymap and the mouse, from the one keymap table.
-void drawHelpWindow(bool& open);
+void drawHelpWindow(const ActionTable& actions, bool& open);
 
 /// Edit > Preferences: the keymap preset. @return whether the user changed it (then `keymap` holds the choice).
 bool drawPreferencesWindow(KeymapPreset& keymap, bool& open);

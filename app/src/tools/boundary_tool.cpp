@@ -1,6 +1,7 @@
 #include "boundary_tool.h"
 
 #include "../actions.h"
+#include "../keys.h"
 #include "../ui_widgets.h"
 
 #include "spin/io/tangent_file.h"
@@ -14,12 +15,20 @@ namespace spin::app {
 
 BoundaryTool::BoundaryTool(EditorParts parts) : Tool(parts) {
   ActionTable& a = parts_.actions;
-  a.define(Action::ToggleBoundaryHandles, {"Edit boundary handles", [this] { return hasBoundary(); },
-                                           [this] { editing_ = !editing_; }, "the mesh has no boundary"});
-  a.define(Action::DeleteBoundaryHandle,
+  a.define("boundary.toggle_handles",
+           {"Edit boundary handles",
+            [this] { return hasBoundary(); },
+            [this] { editing_ = !editing_; },
+            "the mesh has no boundary",
+            {{GLFW_KEY_H, false, false, "H"}},
+            "boundary handles on / off (click the boundary to add one, drag it to turn the tangent there)"});
+  a.define("boundary.delete_handle",
            {"Delete the boundary handle",
             [this] { return selected_ >= 0 && selected_ < static_cast<int>(handles().size()); },
-            [this] { warnOnFailure(parts_.messages, deleteHandle(selected_)); }, ""});
+            [this] { warnOnFailure(parts_.messages, deleteHandle(selected_)); },
+            "",
+            {{GLFW_KEY_DELETE, false, false, "Delete"}},
+            "delete the selected boundary handle"});
 }
 
 bool BoundaryTool::hasBoundary() const {

@@ -1,6 +1,7 @@
 #include "brush_tool.h"
 
 #include "../actions.h"
+#include "../keys.h"
 #include "../ui_widgets.h"
 
 #include <imgui.h>
@@ -18,11 +19,24 @@ constexpr double kMinStrength = 1e-4; // the strength slider's range: up to 10 (
 
 BrushTool::BrushTool(EditorParts parts) : Tool(parts) {
   ActionTable& a = parts_.actions;
-  a.define(Action::ToggleBrush, {"Brush", nullptr, [this] { enabled_ = !enabled_; }});
-  a.define(Action::BrushSmaller,
-           {"Brush smaller", nullptr, [this] { brush_.radius = std::max(kMinRadius, brush_.radius / 1.2); }});
-  a.define(Action::BrushLarger,
-           {"Brush larger", nullptr, [this] { brush_.radius = std::min(kMaxRadius, brush_.radius * 1.2); }});
+  a.define("brush.toggle", {"Brush",
+                            nullptr,
+                            [this] { enabled_ = !enabled_; },
+                            "",
+                            {{GLFW_KEY_B, false, false, "B"}},
+                            "brush on / off (left-drag paints rho)"});
+  a.define("brush.smaller", {"Brush smaller",
+                             nullptr,
+                             [this] { brush_.radius = std::max(kMinRadius, brush_.radius / 1.2); },
+                             "",
+                             {{GLFW_KEY_LEFT_BRACKET, false, false, "["}},
+                             "brush radius smaller"});
+  a.define("brush.larger", {"Brush larger",
+                            nullptr,
+                            [this] { brush_.radius = std::min(kMaxRadius, brush_.radius * 1.2); },
+                            "",
+                            {{GLFW_KEY_RIGHT_BRACKET, false, false, "]"}},
+                            "brush radius larger"});
   // F (Shift+F in the Blender keymap): the radius (strength) follows the mouse until a click; the key again
   // keeps it.
   const auto adjust = [this](bool strength) {
@@ -38,8 +52,19 @@ BrushTool::BrushTool(EditorParts parts) : Tool(parts) {
       }
     };
   };
-  a.define(Action::AdjustBrushRadius, {"Set the brush radius with the mouse", nullptr, adjust(false)});
-  a.define(Action::AdjustBrushStrength, {"Set the brush strength with the mouse", nullptr, adjust(true)});
+  a.define("brush.adjust_radius", {"Set the brush radius with the mouse",
+                                   nullptr,
+                                   adjust(false),
+                                   "",
+                                   {{GLFW_KEY_F, false, false, "F"}},
+                                   "brush radius follows the mouse; click sets it, Esc restores it"});
+  // No key by default: the Blender preset binds Shift+F (keymap.cpp).
+  a.define("brush.adjust_strength", {"Set the brush strength with the mouse",
+                                     nullptr,
+                                     adjust(true),
+                                     "",
+                                     {},
+                                     "brush strength follows the mouse; click sets it, Esc restores it"});
 }
 
 void BrushTool::meshChanged() {
@@ -298,12 +323,12 @@ void BrushTool::drawPanel() {
   }
   hint("live preview while stroking, converged solve on release");
   const ActionTable& actions = parts_.actions;
-  ImGui::BeginDisabled(!actions.enabled(Action::Undo));
-  if (ImGui::Button("Undo (Ctrl+Z)")) actions.run(Action::Undo);
+  ImGui::BeginDisabled(!actions.enabled("edit.undo"));
+  if (ImGui::Button("Undo (Ctrl+Z)")) actions.run("edit.undo");
   ImGui::EndDisabled();
   ImGui::SameLine();
-  ImGui::BeginDisabled(!actions.enabled(Action::Redo));
-  if (ImGui::Button("Redo (Ctrl+Y)")) actions.run(Action::Redo);
+  ImGui::BeginDisabled(!actions.enabled("edit.redo"));
+  if (ImGui::Button("Redo (Ctrl+Y)")) actions.run("edit.redo");
   ImGui::EndDisabled();
 }
 

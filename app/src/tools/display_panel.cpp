@@ -1,6 +1,7 @@
 #include "display_panel.h"
 
 #include "../actions.h"
+#include "../keys.h"
 #include "../ui_widgets.h"
 
 #include <imgui.h>
@@ -17,9 +18,18 @@ const render::View kViews[7] = {render::View::Texture, render::View::Checker,   
 DisplayPanel::DisplayPanel(EditorParts parts) : Tool(parts) {
   Viewport& v = parts_.viewport;
   ActionTable& a = parts_.actions;
-  a.define(Action::FrameAll, {"Frame all", nullptr, [&v] { v.frameAll(); }});
-  a.define(Action::ToggleOrthographic,
-           {"Orthographic", nullptr, [&v] { v.camera.orthographic = !v.camera.orthographic; }});
+  a.define("view.frame_all", {"Frame all",
+                              nullptr,
+                              [&v] { v.frameAll(); },
+                              "",
+                              {{GLFW_KEY_HOME, false, false, "Home"}, {GLFW_KEY_KP_DECIMAL, false, false, "Num ."}},
+                              "frame all"});
+  a.define("view.orthographic", {"Orthographic",
+                                 nullptr,
+                                 [&v] { v.camera.orthographic = !v.camera.orthographic; },
+                                 "",
+                                 {{GLFW_KEY_5, false, false, "5"}, {GLFW_KEY_KP_5, false, false, "Num 5"}},
+                                 "perspective / orthographic"});
   // The numpad views: the camera turned to look along an axis (target and distance kept), as in Blender with
   // +Y up (the OBJ convention): front from +Z, right from +X, top from +Y; Ctrl the opposite sides.
   const auto view = [&v](float azimuth, float elevation) {
@@ -29,16 +39,46 @@ DisplayPanel::DisplayPanel(EditorParts parts) : Tool(parts) {
       v.keepCamera();
     };
   };
-  a.define(Action::ViewFront, {"Front view", nullptr, view(0.0f, 0.0f)});
-  a.define(Action::ViewBack, {"Back view", nullptr, view(180.0f, 0.0f)});
-  a.define(Action::ViewRight, {"Right view", nullptr, view(90.0f, 0.0f)});
-  a.define(Action::ViewLeft, {"Left view", nullptr, view(-90.0f, 0.0f)});
-  a.define(Action::ViewTop, {"Top view", nullptr, view(0.0f, 89.9f)});
-  a.define(Action::ViewBottom, {"Bottom view", nullptr, view(0.0f, -89.9f)});
-  a.define(Action::ToggleWireframe, {"Wireframe", nullptr, [&v] { v.draw.wireframe = !v.draw.wireframe; }});
-  a.define(Action::CycleSurface, {"Cycle original / deformed / side by side", nullptr, [&v] {
-                                    v.surfaceMode = static_cast<SurfaceMode>((static_cast<int>(v.surfaceMode) + 1) % 3);
-                                  }});
+  a.define(
+      "view.front",
+      {"Front view", nullptr, view(0.0f, 0.0f), "", {{GLFW_KEY_KP_1, false, false, "Num 1"}}, "front view (from +Z)"});
+  a.define("view.back", {"Back view",
+                         nullptr,
+                         view(180.0f, 0.0f),
+                         "",
+                         {{GLFW_KEY_KP_1, true, false, "Ctrl+Num 1"}},
+                         "back view (from -Z)"});
+  a.define(
+      "view.right",
+      {"Right view", nullptr, view(90.0f, 0.0f), "", {{GLFW_KEY_KP_3, false, false, "Num 3"}}, "right view (from +X)"});
+  a.define("view.left", {"Left view",
+                         nullptr,
+                         view(-90.0f, 0.0f),
+                         "",
+                         {{GLFW_KEY_KP_3, true, false, "Ctrl+Num 3"}},
+                         "left view (from -X)"});
+  a.define(
+      "view.top",
+      {"Top view", nullptr, view(0.0f, 89.9f), "", {{GLFW_KEY_KP_7, false, false, "Num 7"}}, "top view (from +Y)"});
+  a.define("view.bottom", {"Bottom view",
+                           nullptr,
+                           view(0.0f, -89.9f),
+                           "",
+                           {{GLFW_KEY_KP_7, true, false, "Ctrl+Num 7"}},
+                           "bottom view (from -Y)"});
+  a.define("view.wireframe", {"Wireframe",
+                              nullptr,
+                              [&v] { v.draw.wireframe = !v.draw.wireframe; },
+                              "",
+                              {{GLFW_KEY_W, false, false, "W"}},
+                              "wireframe"});
+  a.define("view.cycle_surface",
+           {"Cycle original / deformed / side by side",
+            nullptr,
+            [&v] { v.surfaceMode = static_cast<SurfaceMode>((static_cast<int>(v.surfaceMode) + 1) % 3); },
+            "",
+            {{GLFW_KEY_TAB, false, false, "Tab"}},
+            "original / deformed / side by side"});
 }
 
 void DisplayPanel::saveSession(SessionData& d) const {

@@ -1,6 +1,7 @@
 #include "rho_source_tool.h"
 
 #include "../actions.h"
+#include "../keys.h"
 #include "../ui_widgets.h"
 
 #include "spin/io/rho_source.h"
@@ -16,8 +17,13 @@ namespace fs = std::filesystem;
 namespace spin::app {
 
 RhoSourceTool::RhoSourceTool(EditorParts parts) : Tool(parts) {
-  parts_.actions.define(Action::OpenRhoDialog, {"Open ρ image...", nullptr, [this] { openImageDialog(); }});
-  parts_.actions.define(Action::ResetRho, {"Reset ρ", nullptr, [this] { reset(); }});
+  parts_.actions.define("rho.open_image", {"Open ρ image...",
+                                           nullptr,
+                                           [this] { openImageDialog(); },
+                                           "",
+                                           {{GLFW_KEY_I, true, false, "Ctrl+I"}},
+                                           "open a ρ image"});
+  parts_.actions.define("rho.reset", {"Reset ρ", nullptr, [this] { reset(); }});
 }
 
 // === Operations

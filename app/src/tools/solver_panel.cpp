@@ -48,8 +48,8 @@ void SolverPanel::drawPanel() {
   ImGui::Checkbox("auto-solve on changes", &solve.autoSolve());
 
   const ActionTable& actions = parts_.actions;
-  ImGui::BeginDisabled(!actions.enabled(Action::Solve));
-  if (ImGui::Button("Solve (Space)", ImVec2(140, 0))) actions.run(Action::Solve);
+  ImGui::BeginDisabled(!actions.enabled("solve.run"));
+  if (ImGui::Button("Solve (Space)", ImVec2(140, 0))) actions.run("solve.run");
   ImGui::EndDisabled();
   ImGui::SameLine();
   ImGui::BeginDisabled(!solve.solving());
