@@ -186,6 +186,7 @@ if(SPIN_BUILD_GUI)
     app/src/script_commands.cpp
     app/src/session.cpp
     app/src/session_json.cpp
+    app/src/session_section.cpp
     app/src/session_controller.cpp
     app/src/solve_controller.cpp
     app/src/ui_widgets.cpp
@@ -212,7 +213,8 @@ if(SPIN_BUILD_GUI)
     app/src/tools/boundary_tool.cpp
     app/src/tools/mesh_problems_tool.cpp
     app/src/tools/boundary_tool_view.cpp
-    app/src/tools/boundary_tool_script.cpp)
+    app/src/tools/boundary_tool_script.cpp
+    app/src/tools/boundary_tool_session.cpp)
   target_include_directories(spin_editor PUBLIC app/src)
   # GLFW's header for its key codes only (keys.h); nothing of GLFW is linked here.
   target_include_directories(spin_editor PRIVATE ${GLFW_INCLUDE_DIRS})

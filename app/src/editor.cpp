@@ -72,6 +72,10 @@ Editor::Editor(EditorSettings settings)
     t->addScriptCommands(script_);
     inputOrder_.push_back(t.get());
   }
+  for (const std::unique_ptr<Tool>& t : tools_) {
+    Tool* tool = t.get();
+    sessionSchema_.sections.emplace_back(tool->id(), [tool](SessionIn& in) { return tool->restoreSession(in); });
+  }
   std::stable_sort(inputOrder_.begin(), inputOrder_.end(),
                    [](const Tool* a, const Tool* b) { return a->inputPriority() > b->inputPriority(); });
 }
@@ -278,15 +282,16 @@ void Editor::openAsync(const std::string& path, std::function<void()> then) {
   loadingPath_ = absoluteOrSame(path);
   afterLoad_ = std::move(then);
   loading_ = result;
-  loadRequest_ = loader_.submit([path, result](const CancelToken& cancel, TaskProgress& progress) {
-    const auto stage = [&](const char* name) {
-      progress.set(0.0, name);
-      return !cancel.cancelled();
-    };
-    result->status = result->session ? SessionController::prepare(path, result->data, result->mesh, stage)
-                                     : prepareMesh(path, result->mesh, stage);
-    return std::string();
-  });
+  loadRequest_ =
+      loader_.submit([path, result, &schema = sessionSchema_](const CancelToken& cancel, TaskProgress& progress) {
+        const auto stage = [&](const char* name) {
+          progress.set(0.0, name);
+          return !cancel.cancelled();
+        };
+        result->status = result->session ? SessionController::prepare(path, schema, result->data, result->mesh, stage)
+                                         : prepareMesh(path, result->mesh, stage);
+        return std::string();
+      });
   messages_.info("opening " + fileName(path) + "...");
 }
 
@@ -558,7 +563,11 @@ SessionData Editor::sessionData() const {
   d.rhoImagePath = doc_.image.loaded ? doc_.image.path : std::string();
   d.rhoScale = doc_.image.scale;
   d.repair = doc_.repair;
-  for (const std::unique_ptr<Tool>& t : tools_) t->saveSession(d);
+  for (const std::unique_ptr<Tool>& t : tools_) {
+    nlohmann::json section = nlohmann::json::object();
+    t->saveSession(section);
+    if (!section.empty()) d.tools[t->id()] = std::move(section);
+  }
   return d;
 }
 
@@ -566,7 +575,7 @@ void Editor::applySession(SessionData d, PreparedMesh prepared) {
   doc_.image = RhoImageSource{}; // the session's rho is what was painted; its image is only remembered
   solve_.autoSolve() = false;    // one solve below, once rho is in place
   adopt(std::move(prepared));
-  for (const std::unique_ptr<Tool>& t : tools_) t->restoreSession(d);
+  for (const SessionRestore& restore : d.restore) restore(); // each tool's section, in the Tools panel's order
   doc_.rho = d.rho;
   doc_.mask = d.mask;
   doc_.maskChanged();

@@ -230,6 +230,8 @@ public:
   /// Sets the keymap preset (keys, the view's mouse, the Help window) and saves the preferences.
   Status setKeymap(KeymapPreset preset);
   bool loadErrorShown() const { return messages_.alertShown(); }
+  /// The sections of a session besides the document's: every tool's reader, by the tool's id (readSession).
+  const SessionSchema& sessionSchema() const override { return sessionSchema_; }
   /// The commands and quantities scripts may use (the editor's and every tool's).
   const ScriptTable& scriptTable() const { return script_; }
   /// A tool by its type (nullptr when the editor has none).
@@ -272,6 +274,7 @@ private:
   SessionController session_;
   std::vector<std::unique_ptr<Tool>> tools_; // in the Tools panel's order
   std::vector<Tool*> inputOrder_;            // the same, by input priority (Tool::inputPriority)
+  SessionSchema sessionSchema_;              // their sections of a session, by id (read on the loading thread)
   BrushTool* brush_ = nullptr;
   RhoSourceTool* rhoSource_ = nullptr;
   BumpTool* bump_ = nullptr;

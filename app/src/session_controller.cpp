@@ -62,9 +62,9 @@ void SessionController::saveOrAsk() {
     host_.askSessionPath([this](const std::string& chosen) { shownToUser(save(chosen)); });
 }
 
-Status SessionController::prepare(const std::string& path, SessionData& d, PreparedMesh& prepared,
-                                  const std::function<bool(const char*)>& progress) {
-  Status s = readSession(path, d);
+Status SessionController::prepare(const std::string& path, const SessionSchema& schema, SessionData& d,
+                                  PreparedMesh& prepared, const std::function<bool(const char*)>& progress) {
+  Status s = readSession(path, d, schema);
   if (s.ok()) {
     s = prepareMesh(d.meshPath, prepared, progress, d.repair); // the session's repair, made again on the file
     if (!s.ok() && s.code != StatusCode::Cancelled)
@@ -81,7 +81,7 @@ Status SessionController::prepare(const std::string& path, SessionData& d, Prepa
 Status SessionController::open(const std::string& path) {
   SessionData d;
   PreparedMesh prepared;
-  const Status s = prepare(path, d, prepared);
+  const Status s = prepare(path, host_.sessionSchema(), d, prepared);
   if (!s.ok()) {
     messages_.error(s.message); // the open document stays as it was
     messages_.alert(s.message);

@@ -28,6 +28,8 @@ public:
   virtual SessionData sessionData() const = 0;
   /// Puts a session in place: its prepared mesh, rho and every setting (and solves).
   virtual void applySession(SessionData session, PreparedMesh mesh) = 0;
+  /// The sections a session holds besides the document's fields: the tools', by id.
+  virtual const SessionSchema& sessionSchema() const = 0;
   /// Asks the user for a session file to save to (a Save dialog); `then` runs with the chosen path.
   virtual void askSessionPath(std::function<void(const std::string&)> then) = 0;
 };
@@ -47,7 +49,7 @@ public:
   Status open(const std::string& path);
   /// open() in two halves: reading and checking the session and its mesh (any thread, touches nothing), then
   /// putting it in place (the UI thread).
-  static Status prepare(const std::string& path, SessionData& session, PreparedMesh& mesh,
+  static Status prepare(const std::string& path, const SessionSchema& schema, SessionData& session, PreparedMesh& mesh,
                         const std::function<bool(const char*)>& progress = nullptr);
   void finishOpen(const std::string& path, SessionData session, PreparedMesh mesh);
   /// The session file of the document ("" when it has none).

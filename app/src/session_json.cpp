@@ -55,10 +55,19 @@ private:
     if (stack_.size() != 2 || stack_[0].isArray || !stack_[1].isArray) return nullptr;
     return stack_[1].key == "rho" ? &a_.rho : stack_[1].key == "mask" ? &a_.mask : nullptr;
   }
+  // Whether the first n containers open are the boundary's object: "boundary" in the root (version 1) or
+  // "tools"."boundary".
+  bool boundaryObject(std::size_t n) const {
+    if (n == 2) return !stack_[0].isArray && !stack_[1].isArray && stack_[1].key == "boundary";
+    if (n == 3)
+      return !stack_[0].isArray && !stack_[1].isArray && stack_[1].key == "tools" && !stack_[2].isArray &&
+             stack_[2].key == "boundary";
+    return false;
+  }
   // Whether an element now is an element of boundary.base.
   bool inBase() const {
-    return stack_.size() == 3 && !stack_[0].isArray && !stack_[1].isArray && stack_[1].key == "boundary" &&
-           stack_[2].isArray && stack_[2].key == "base";
+    const std::size_t n = stack_.size();
+    return (n == 3 || n == 4) && boundaryObject(n - 1) && stack_[n - 1].isArray && stack_[n - 1].key == "base";
   }
   bool inBaseEntry() const { return !stack_.empty() && stack_.back().baseEntry; }
 
@@ -141,8 +150,10 @@ private:
     if (!outOfTree) f.node = add(isArray ? json::array() : json::object());
     if (isArray && stack_.size() == 1 && !stack_[0].isArray && (f.key == "rho" || f.key == "mask"))
       (f.key == "rho" ? a_.rho : a_.mask).present = true;
-    if (isArray && stack_.size() == 2 && !stack_[1].isArray && stack_[1].key == "boundary" && f.key == "base")
+    if (isArray && f.key == "base" && boundaryObject(stack_.size())) {
+      a_.baseTwice = a_.basePresent;
       a_.basePresent = true;
+    }
     stack_.push_back(std::move(f));
     return true;
   }

@@ -5,9 +5,10 @@
 // session is read in two passes: one that keeps nothing refuses nesting deeper than kMaxSessionDepth; the second
 // builds the tree of everything except the three arrays that grow with the mesh (rho and mask, one number per
 // face, and the boundary's base tangents, [vertex, tx, ty, tz] per boundary vertex), whose numbers go straight
-// into arrays of doubles. Everything else may hold at most kSessionFixedValues values (the brush, the solver,
-// the camera, up to 100000 boundary handles of seven values). What a session of n bytes costs is then the text,
-// at most 8 bytes per number of the three arrays (a number is at least 2 bytes of text) and a fixed bound.
+// into arrays of doubles (boundary.base at the top level in version 1 sessions, under "tools" since). Everything else
+// may hold at most kSessionFixedValues values (the brush, the solver, the camera, up to 100000 boundary handles of
+// seven values). What a session of n bytes costs is then the text, at most 8 bytes per number of the three arrays (a
+// number is at least 2 bytes of text) and a fixed bound.
 
 #include "spin/base/status.h"
 
@@ -40,7 +41,8 @@ struct SessionBaseEntry {
 
 struct SessionArrays {
   SessionNumbers rho, mask;
-  bool basePresent = false;
+  bool basePresent = false; // "boundary"."base" (version 1) or "tools"."boundary"."base" held an array
+  bool baseTwice = false;   // both did (or one twice): the entries are of neither
   std::vector<SessionBaseEntry> base;
   long baseFirstBad = -1; // an element of base that is not an array
 };

@@ -12,6 +12,7 @@
 #include "messages.h"
 #include "script.h"
 #include "session.h"
+#include "session_section.h"
 #include "solve_controller.h"
 #include "viewport.h"
 
@@ -47,6 +48,9 @@ public:
   Tool(const Tool&) = delete;
   Tool& operator=(const Tool&) = delete;
 
+  /// The tool's id: its section of a session ("tools": {"<id>": {...}}) and, by custom, the first part of its
+  /// actions' ids ("brush.toggle"). Lower case, unique among the tools.
+  virtual const char* id() const = 0;
   /// The panel's header in the Tools window.
   virtual const char* title() const = 0;
   /// Whether the panel starts open.
@@ -72,9 +76,13 @@ public:
   virtual void update() {}
   /// A new document mesh (the tool drops what belonged to the old one).
   virtual void meshChanged() {}
-  /// The tool's share of a session.
-  virtual void saveSession(SessionData&) const {}
-  virtual void restoreSession(const SessionData&) {}
+  /// The tool's share of a session: the fields of its section (a JSON object; none written, no section).
+  virtual void saveSession(nlohmann::json& /*section*/) const {}
+  /// Reads the tool's section (session_section.h): checks each field through `in`, which keeps the first
+  /// problem, and returns what applies it once every section has read well (nullptr: nothing). It may run on
+  /// the loading thread: it reads `in` only, never the tool's state, which only the returned function changes.
+  /// A section the file does not have reads as empty (the defaults).
+  virtual SessionRestore restoreSession(SessionIn& /*in*/) { return nullptr; }
   /// Work in progress that needs frames to keep coming (and that a script's `wait` waits for).
   virtual bool busy() const { return false; }
   /// A running job's stage and progress for the status line ("" when none).

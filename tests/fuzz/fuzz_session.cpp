@@ -1,5 +1,6 @@
 // libFuzzer: readSession on any bytes: a Status, never a crash; a session it accepts has rho and mask of the
-// sizes it claims, finite, and a boundary whose handles are vertex numbers >= 1 (scripts/fuzz.sh).
+// sizes it claims, finite (scripts/fuzz.sh). The tools' sections are read by the tools (the UI tests' hostile
+// sessions check them).
 
 #include "session.h"
 
@@ -23,9 +24,5 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   if (s.rho.size() != s.nFaces || !s.rho.allFinite()) std::abort();
   if (s.mask.size() != 0 && (s.mask.size() != s.nFaces || s.mask.minCoeff() < 0 || s.mask.maxCoeff() > 1)) std::abort();
-  for (const auto& h : s.boundary.handles)
-    if (h.vertex < 1 || !std::isfinite(h.twist) || !std::isfinite(h.tilt)) std::abort();
-  for (const auto& [v, t] : s.boundary.base)
-    if (v < 1 || !t.allFinite() || t.norm() < 1e-12) std::abort();
   return 0;
 }

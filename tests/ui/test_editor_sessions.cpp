@@ -98,7 +98,7 @@ TEST(Editor, SessionRoundTripRestoresTheSameResult) {
       {variant("gain.spinpaint", "\"rho_gain\":", "\"rho_gain\": 1e300, \"y\":"), "rho_gain"},
       {variant("mode.spinpaint", "\"mode\": \"raise\"", "\"mode\": \"explode\""), "brush.mode"},
       {variant("mesh.spinpaint", "sphere.obj", "gone.obj"), "gone.obj"}, // both the relative and absolute path
-      {variant("version.spinpaint", "\"version\": 1", "\"version\": 99"), "newer"},
+      {variant("version.spinpaint", "\"version\": 2", "\"version\": 99"), "newer"},
       // Found by fuzzing: a number outside double range and a value of the wrong type once aborted the editor.
       {variant("overflow.spinpaint", "\"rho_gain\":", "\"rho_gain\": 1e400, \"y\":"), "JSON"},
       {variant("format.spinpaint", "\"format\": \"spinpaint-session\"", "\"format\": 7"), "not a SpinPaint session"}};

@@ -5,6 +5,7 @@
 #include "preferences.h"
 #include "script.h"
 #include "session.h"
+#include "session_json.h"
 #include "ui_test_util.h"
 
 #include <chrono>
@@ -93,11 +94,34 @@ std::string session(const std::string& extra, int faces = 2, long long claimedFa
 // 2^20 values; a normal session still loads.
 TEST(HostileInputs, SessionsBeyondWhatASessionHoldsAreRefusedQuickly) {
   const std::string dir = tmpDir("hostile_sessions");
+  // The tools' sections are read by the tools' own readers (the editor's schema); what they accepted is looked
+  // at through wrappers: the brush's radius, and the boundary's base as the session's arrays hold it.
+  const Editor editor(testSettings("", false));
+  SessionSchema schema = editor.sessionSchema();
+  double radius = 0;
+  std::vector<SessionBaseEntry> base;
+  for (auto& [id, reader] : schema.sections) {
+    if (id == "brush")
+      reader = [real = reader, &radius](SessionIn& in) {
+        SessionRestore restore = real(in);
+        if (const nlohmann::json* r = in.find("radius"); r && in.ok()) radius = r->get<double>();
+        return restore;
+      };
+    if (id == "boundary")
+      reader = [real = reader, &base](SessionIn& in) {
+        SessionRestore restore = real(in);
+        if (in.ok() && in.find("base")) base = in.context().arrays->base;
+        return restore;
+      };
+  }
+  const auto readSession = [&schema](const std::string& path, SessionData& out) {
+    return spin::app::readSession(path, out, schema);
+  };
   SessionData s;
   std::ofstream(dir + "/good.spinpaint") << session(", \"brush\": {\"radius\": 0.25}");
   ASSERT_TRUE(readSession(dir + "/good.spinpaint", s).ok());
   EXPECT_EQ(s.nFaces, 2);
-  EXPECT_EQ(s.brush.radius, 0.25);
+  EXPECT_EQ(radius, 0.25);
 
   // 100000 open brackets (a tree of them would cost 100000 arrays): refused at the 65th.
   std::ofstream(dir + "/deep.spinpaint") << session(", \"x\": " + std::string(100000, '['));
@@ -154,9 +178,9 @@ TEST(HostileInputs, SessionsBeyondWhatASessionHoldsAreRefusedQuickly) {
   st = readSession(dir + "/base.spinpaint", s);
   ASSERT_TRUE(st.ok()) << st.message;
   EXPECT_EQ(s.mask[0], 0.25);
-  ASSERT_EQ(s.boundary.base.size(), 2u);
-  EXPECT_EQ(s.boundary.base[1].first, 3);
-  EXPECT_EQ(s.boundary.base[1].second.y(), 0.5);
+  ASSERT_EQ(base.size(), 2u);
+  EXPECT_EQ(base[1].v[0], 3);
+  EXPECT_EQ(base[1].v[2], 0.5);
 
   // The budget follows the mesh: the same values as rho of a mesh that many faces have are a session.
   std::ofstream(dir + "/large.spinpaint") << session("", 2000000);

@@ -5,6 +5,7 @@
 #include "heap_counter.h"
 #include "script.h"
 #include "session.h"
+#include "session_json.h"
 
 #include <gtest/gtest.h>
 
@@ -36,16 +37,24 @@ TEST(ReaderCostApp, ASessionCostsItsTextAndItsArrays) {
   s.nFaces = 200000, s.nVertices = 100002;
   s.rho.resize(s.nFaces), s.mask.resize(s.nFaces);
   for (int f = 0; f < s.nFaces; ++f) s.rho[f] = 0.001 * (f % 1000) - 0.37, s.mask[f] = (f % 7) / 7.0;
-  s.boundary.present = s.boundary.active = true;
-  for (long v = 1; v <= 20000; ++v) s.boundary.base.emplace_back(v, Eigen::Vector3d(0.6, 0.8, 1e-3 * v));
+  nlohmann::json base = nlohmann::json::array();
+  for (long v = 1; v <= 20000; ++v) base.push_back({v, 0.6, 0.8, 1e-3 * v});
+  s.tools["boundary"] = {{"active", true}, {"base", std::move(base)}};
+  // The base's entries reach the boundary's reader as the session's arrays (session_json.h), as the tool reads them.
+  std::size_t baseEntries = 0;
+  SessionSchema schema;
+  schema.sections.emplace_back("boundary", [&baseEntries](SessionIn& in) -> SessionRestore {
+    if (in.find("base") && in.context().arrays) baseEntries = in.context().arrays->base.size();
+    return nullptr;
+  });
   const std::string path = tmp("large.spinpaint");
   ASSERT_TRUE(writeSession(path, s).ok());
   const long long n = sizeOf(path);
   const long long values = 8LL * (2 * s.nFaces) + 32LL * 20000; // what SessionData holds in the end
   SessionData back;
-  const long long cost = test::heapPeakWhile([&] { EXPECT_TRUE(readSession(path, back).ok()); });
+  const long long cost = test::heapPeakWhile([&] { EXPECT_TRUE(readSession(path, back, schema).ok()); });
   EXPECT_EQ(back.rho, s.rho);
-  EXPECT_EQ(back.boundary.base.size(), 20000u);
+  EXPECT_EQ(baseEntries, 20000u);
   std::printf("  session of %lld bytes: peak %lld bytes (%.2f n; what it holds: %.2f n)\n", n, cost,
               static_cast<double>(cost) / n, static_cast<double>(values) / n);
   EXPECT_LE(cost, 4 * n);

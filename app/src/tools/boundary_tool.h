@@ -10,8 +10,8 @@
 // The boundary is part of the document (Document::boundary): every edit is one undo step, sessions keep it, and
 // the solve controller solves under it. A drag sends live previews, the release the converged solve.
 //
-// boundary_tool.cpp: the edits, the panel and the session; boundary_tool_view.cpp: the drawing, the picking
-// and the drag; boundary_tool_script.cpp: the script commands.
+// boundary_tool.cpp: the edits and the panel; boundary_tool_view.cpp: the drawing, the picking and the drag;
+// boundary_tool_script.cpp: the script commands; boundary_tool_session.cpp: its section of a session.
 
 #include "../tool.h"
 
@@ -30,6 +30,8 @@ class BoundaryTool : public Tool {
 public:
   explicit BoundaryTool(EditorParts parts);
 
+  const char* id() const override { return "boundary"; }
+
   const char* title() const override { return "Boundary"; }
   int inputPriority() const override { return 10; } // before the brush: a press on a handle drags the handle
   void drawPanel() override;
@@ -40,8 +42,8 @@ public:
   void drawSceneOverlay() override;
   void addScriptCommands(ScriptTable& table) override;
   void meshChanged() override;
-  void saveSession(SessionData& session) const override;
-  void restoreSession(const SessionData& session) override;
+  void saveSession(nlohmann::json& section) const override;
+  SessionRestore restoreSession(SessionIn& in) override;
 
   // === Whole-loop edits (each one undo step and a converged solve). @return a failure when there is no boundary
   Status setFree();

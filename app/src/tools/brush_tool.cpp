@@ -96,19 +96,53 @@ Brush BrushTool::absolute() const {
 }
 
 // Sessions hold the brush in the mesh's units (a session is of one mesh); the tool keeps it relative.
-void BrushTool::saveSession(SessionData& d) const {
-  d.brush = absolute();
-  if (addsRho(d.brush.mode)) d.brush.strength /= modelRadius();
-  d.brushEnabled = enabled_;
+namespace {
+const std::vector<const char*> kFalloffs = {"smooth", "linear", "constant", "sharp"};
+} // namespace
+
+void BrushTool::saveSession(nlohmann::json& section) const {
+  Brush b = absolute();
+  if (addsRho(b.mode)) b.strength /= modelRadius();
+  section = {{"enabled", enabled_},
+             {"mode", brushModeName(b.mode)},
+             {"falloff", kFalloffs[static_cast<int>(b.falloff)]},
+             {"radius", b.radius},
+             {"strength", b.strength},
+             {"value", b.value},
+             {"spacing", b.spacing},
+             {"mirror", {b.mirror[0], b.mirror[1], b.mirror[2]}}};
 }
 
-void BrushTool::restoreSession(const SessionData& d) {
-  const double r = modelRadius();
-  brush_ = d.brush;
-  brush_.radius /= r;
-  brush_.value *= r;
-  if (addsRho(brush_.mode)) brush_.strength *= r;
-  enabled_ = d.brushEnabled;
+SessionRestore BrushTool::restoreSession(SessionIn& in) {
+  Brush b;
+  bool enabled = false;
+  in.boolean("enabled", enabled);
+  std::string mode;
+  in.string("mode", mode);
+  if (!mode.empty() && !parseBrushMode(mode, b.mode))
+    in.fail(in.name("mode"), "is \"" + mode + "\", not one of the known names");
+  int falloff = static_cast<int>(b.falloff);
+  in.choice("falloff", kFalloffs, falloff);
+  b.falloff = static_cast<Falloff>(falloff);
+  in.number("radius", b.radius, 1e-9, 1e9);
+  in.number("strength", b.strength, -1e6, 1e6);
+  in.number("value", b.value, -1e6, 1e6);
+  in.number("spacing", b.spacing, 1e-3, 100);
+  if (const nlohmann::json* m = in.find("mirror")) {
+    if (!m->is_array() || m->size() != 3 || !(*m)[0].is_boolean() || !(*m)[1].is_boolean() || !(*m)[2].is_boolean())
+      in.fail(in.name("mirror"), "is not an array of 3 booleans");
+    else
+      for (int i = 0; i < 3; ++i) b.mirror[i] = (*m)[static_cast<std::size_t>(i)].get<bool>();
+  }
+  // The session holds the brush in the mesh's units; the tool keeps it relative to the mesh it opens with.
+  return [this, b, enabled] {
+    const double r = modelRadius();
+    brush_ = b;
+    brush_.radius /= r;
+    brush_.value *= r;
+    if (addsRho(b.mode)) brush_.strength *= r;
+    enabled_ = enabled;
+  };
 }
 
 // === Painting

@@ -21,6 +21,8 @@ class BrushTool : public Tool {
 public:
   explicit BrushTool(EditorParts parts);
 
+  const char* id() const override { return "brush"; }
+
   const char* title() const override { return "Brush (paint ρ)"; }
   bool openByDefault() const override { return true; }
   void drawPanel() override;
@@ -30,8 +32,8 @@ public:
   void drawSceneOverlay() override;
   void addScriptCommands(ScriptTable& table) override;
   void meshChanged() override;
-  void saveSession(SessionData& session) const override;
-  void restoreSession(const SessionData& session) override;
+  void saveSession(nlohmann::json& section) const override;
+  SessionRestore restoreSession(SessionIn& in) override;
 
   bool& enabled() { return enabled_; }
   /// The settings in relative units: radius x R, strength (raise/lower) and value as rho x R; the other modes'

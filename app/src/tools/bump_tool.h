@@ -13,6 +13,7 @@ namespace spin::app {
 class BumpTool : public Tool {
 public:
   explicit BumpTool(EditorParts parts);
+  const char* id() const override { return "bump"; }
   const char* title() const override { return "Bumps (conformal)"; }
   void drawPanel() override;
   void drawMenuItems(const char* menu) override;

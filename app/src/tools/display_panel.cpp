@@ -81,18 +81,57 @@ DisplayPanel::DisplayPanel(EditorParts parts) : Tool(parts) {
             "original / deformed / side by side"});
 }
 
-void DisplayPanel::saveSession(SessionData& d) const {
-  d.camera = parts_.viewport.camera;
-  d.draw = parts_.viewport.draw;
-  d.surfaceMode = static_cast<int>(parts_.viewport.surfaceMode);
+void DisplayPanel::saveSession(nlohmann::json& section) const {
+  const render::OrbitCamera& c = parts_.viewport.camera;
+  const render::DrawOptions& d = parts_.viewport.draw;
+  section = {{"view", render::viewName(d.view)},
+             {"surface", static_cast<int>(parts_.viewport.surfaceMode)},
+             {"wireframe", d.wireframe},
+             {"uv_scale", d.uvScale},
+             {"rho_range", d.rhoRange},
+             {"texture_repeat", d.textureRepeat},
+             {"color_bar", d.colorBar},
+             {"background", {d.background[0], d.background[1], d.background[2]}},
+             {"camera",
+              {{"target", {c.target.x, c.target.y, c.target.z}},
+               {"distance", c.distance},
+               {"azimuth", c.azimuth},
+               {"elevation", c.elevation},
+               {"fov_y", c.fovY},
+               {"orthographic", c.orthographic}}}};
 }
 
-void DisplayPanel::restoreSession(const SessionData& d) {
-  Viewport& v = parts_.viewport;
-  v.draw = d.draw;
-  v.surfaceMode = static_cast<SurfaceMode>(std::clamp(d.surfaceMode, 0, 2));
-  v.camera = d.camera;
-  v.keepCamera();
+SessionRestore DisplayPanel::restoreSession(SessionIn& in) {
+  render::DrawOptions d;
+  int surface = 1;
+  std::string view;
+  in.string("view", view);
+  if (!view.empty() && !render::parseView(view, d.view))
+    in.fail(in.name("view"), "is \"" + view + "\", not a known view");
+  in.integer("surface", surface, 0, 2);
+  in.boolean("wireframe", d.wireframe);
+  in.number("uv_scale", d.uvScale, 1e-3, 1e4);
+  in.number("rho_range", d.rhoRange, 0, 1e12);
+  in.boolean("texture_repeat", d.textureRepeat);
+  in.boolean("color_bar", d.colorBar);
+  in.vec3("background", d.background, 0, 1);
+  render::OrbitCamera c;
+  SessionIn cr = in.child("camera");
+  float target[3] = {c.target.x, c.target.y, c.target.z};
+  cr.vec3("target", target, -1e30, 1e30);
+  c.target = glm::vec3(target[0], target[1], target[2]);
+  cr.number("distance", c.distance, 1e-12, 1e30);
+  cr.number("azimuth", c.azimuth, -1e6, 1e6);
+  cr.number("elevation", c.elevation, -89.9, 89.9);
+  cr.number("fov_y", c.fovY, 1, 170);
+  cr.boolean("orthographic", c.orthographic);
+  return [this, d, surface, c] {
+    Viewport& v = parts_.viewport;
+    v.draw = d;
+    v.surfaceMode = static_cast<SurfaceMode>(std::clamp(surface, 0, 2));
+    v.camera = c;
+    v.keepCamera();
+  };
 }
 
 void DisplayPanel::drawPanel() {

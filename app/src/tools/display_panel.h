@@ -9,12 +9,13 @@ namespace spin::app {
 class DisplayPanel : public Tool {
 public:
   explicit DisplayPanel(EditorParts parts);
+  const char* id() const override { return "display"; }
   const char* title() const override { return "Display"; }
   bool openByDefault() const override { return true; }
   void drawPanel() override;
   void addScriptCommands(ScriptTable& table) override;
-  void saveSession(SessionData& session) const override;
-  void restoreSession(const SessionData& session) override;
+  void saveSession(nlohmann::json& section) const override;
+  SessionRestore restoreSession(SessionIn& in) override;
 };
 
 /// The views in menu order, with their labels.

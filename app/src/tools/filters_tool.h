@@ -37,6 +37,8 @@ public:
   explicit FiltersTool(EditorParts parts);
   ~FiltersTool() override;
 
+  const char* id() const override { return "filters"; }
+
   const char* title() const override { return "Filters"; }
   void drawPanel() override;
   void addScriptCommands(ScriptTable& table) override;

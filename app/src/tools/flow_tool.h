@@ -15,6 +15,7 @@ namespace spin::app {
 class FlowTool : public Tool {
 public:
   explicit FlowTool(EditorParts parts);
+  const char* id() const override { return "flow"; }
   const char* title() const override { return "Willmore flow"; }
   void drawPanel() override;
   void addScriptCommands(ScriptTable& table) override;

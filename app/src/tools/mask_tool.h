@@ -12,6 +12,7 @@ class BrushTool;
 class MaskTool : public Tool {
 public:
   MaskTool(EditorParts parts, BrushTool& brush);
+  const char* id() const override { return "mask"; }
   const char* title() const override { return "Mask"; }
   void drawPanel() override;
   /// The blue tint of the masked faces (the viewport gives the renderer the mask as the tint's weights).

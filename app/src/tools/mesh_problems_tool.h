@@ -24,6 +24,8 @@ public:
   using Repair = std::function<Status(const RepairOptions&, bool inBackground)>;
   MeshProblemsTool(EditorParts parts, Repair repair);
 
+  const char* id() const override { return "mesh_problems"; }
+
   const char* title() const override { return "Mesh problems"; }
   void drawPanel() override;
   void decorate(render::DrawOptions& options) const override;

@@ -15,6 +15,7 @@ namespace spin::app {
 class ProjectionTool : public Tool {
 public:
   explicit ProjectionTool(EditorParts parts);
+  const char* id() const override { return "projection"; }
   const char* title() const override { return "Projection"; }
   void drawPanel() override;
   void drawMenuItems(const char* menu) override;

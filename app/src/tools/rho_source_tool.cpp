@@ -168,22 +168,25 @@ void RhoSourceTool::meshChanged() {
   pathField_ = parts_.document.image.path; // "" once another mesh replaced the image's
 }
 
-void RhoSourceTool::restoreSession(const SessionData& d) {
-  // The image is remembered (and watched) but not re-applied: the session's rho is what was painted.
-  Document& doc = parts_.document;
-  pathField_.clear();
-  if (d.rhoImagePath.empty()) return;
-  GrayImage image;
-  if (loadGrayImage(d.rhoImagePath, image).ok()) {
-    doc.image.image = std::move(image);
-    doc.image.loaded = true;
-    doc.image.path = d.rhoImagePath;
-    pathField_ = doc.image.path;
-    std::error_code ec;
-    doc.image.time = fs::last_write_time(doc.image.path, ec);
-  } else {
-    parts_.messages.warning("the session's ρ image " + d.rhoImagePath + " is gone (ρ is kept)");
-  }
+SessionRestore RhoSourceTool::restoreSession(SessionIn& in) {
+  // No section of its own: the image is the document's (rho_image), remembered (and watched) but not re-applied:
+  // the session's rho is what was painted.
+  return [this, path = in.context().session->rhoImagePath] {
+    Document& doc = parts_.document;
+    pathField_.clear();
+    if (path.empty()) return;
+    GrayImage image;
+    if (loadGrayImage(path, image).ok()) {
+      doc.image.image = std::move(image);
+      doc.image.loaded = true;
+      doc.image.path = path;
+      pathField_ = doc.image.path;
+      std::error_code ec;
+      doc.image.time = fs::last_write_time(doc.image.path, ec);
+    } else {
+      parts_.messages.warning("the session's ρ image " + path + " is gone (ρ is kept)");
+    }
+  };
 }
 
 void RhoSourceTool::update() {

@@ -11,12 +11,14 @@ class RhoSourceTool : public Tool {
 public:
   explicit RhoSourceTool(EditorParts parts);
 
+  const char* id() const override { return "rho"; }
+
   const char* title() const override { return "ρ source"; }
   bool openByDefault() const override { return true; }
   void drawPanel() override;
   void addScriptCommands(ScriptTable& table) override;
   void update() override;
-  void restoreSession(const SessionData& session) override;
+  SessionRestore restoreSession(SessionIn& in) override;
   void meshChanged() override;
 
   /// Loads a grayscale rho image (any stb_image format); rho = (2 g - 1) * scale at the corners' UVs.

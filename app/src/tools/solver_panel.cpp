@@ -13,14 +13,65 @@ namespace spin::app {
 
 SolverPanel::SolverPanel(EditorParts parts) : Tool(parts) {}
 
-void SolverPanel::saveSession(SessionData& d) const {
-  d.solver = parts_.solve.options();
-  d.autoSolve = parts_.solve.autoSolve();
+namespace {
+const std::vector<const char*> kBoundaries = {"free", "keep", "rotate"};
+} // namespace
+
+void SolverPanel::saveSession(nlohmann::json& section) const {
+  const SpinOptions& o = parts_.solve.options();
+  const int boundary = o.boundary == BoundaryCondition::Keep ? 1 : o.boundary == BoundaryCondition::Rotate ? 2 : 0;
+  section = {{"variant", variantName(o.variant)},
+             {"placement", placementName(o.placement)},
+             {"tolerance", o.tolerance},
+             {"max_iterations", o.maxIterations},
+             {"boundary", kBoundaries[boundary]},
+             {"rotate_degrees", o.rotateDegrees},
+             {"boundary_tangent", boundaryTangentName(o.boundaryTangent)},
+             {"boundary_edges", !o.exactBoundaryEdges              ? "soft"
+                                : std::isinf(o.boundaryEdgeWeight) ? "exact"
+                                                                   : "weighted"},
+             {"boundary_edge_weight", std::isinf(o.boundaryEdgeWeight) ? 0.0 : o.boundaryEdgeWeight},
+             {"auto_solve", parts_.solve.autoSolve()}};
 }
 
-void SolverPanel::restoreSession(const SessionData& d) {
-  parts_.solve.options() = d.solver;
-  parts_.solve.autoSolve() = d.autoSolve;
+SessionRestore SolverPanel::restoreSession(SessionIn& in) {
+  SpinOptions o;
+  bool autoSolve = true;
+  std::string variant, placement;
+  in.string("variant", variant);
+  if (!variant.empty() && !parseVariant(variant, o.variant))
+    in.fail(in.name("variant"), "is \"" + variant + "\", not standard, generalized or spinxform");
+  in.string("placement", placement);
+  if (!placement.empty() && !parsePlacement(placement, o.placement))
+    in.fail(in.name("placement"), "is \"" + placement + "\", not a known placement");
+  in.number("tolerance", o.tolerance, kMinTolerance, kMaxTolerance); // what the panel offers
+  in.integer("max_iterations", o.maxIterations, 1, 1000000);
+  int boundary = 0;
+  in.choice("boundary", kBoundaries, boundary);
+  o.boundary = boundary == 1   ? BoundaryCondition::Keep
+               : boundary == 2 ? BoundaryCondition::Rotate
+                               : BoundaryCondition::Free;
+  in.number("rotate_degrees", o.rotateDegrees, -1e6, 1e6);
+  std::string tangent, edges;
+  in.string("boundary_tangent", tangent);
+  if (tangent == "outgoing" || tangent == "central")
+    o.boundaryTangent = tangent == "central" ? BoundaryTangent::Central : BoundaryTangent::Outgoing;
+  else if (!tangent.empty())
+    in.fail(in.name("boundary_tangent"), "is \"" + tangent + "\", not central or outgoing");
+  in.string("boundary_edges", edges);
+  if (edges == "soft" || edges == "exact" || edges == "weighted") {
+    o.exactBoundaryEdges = edges != "soft";
+    double weight = 0;
+    in.number("boundary_edge_weight", weight, 0, 1e12);
+    o.boundaryEdgeWeight = edges == "weighted" && weight > 0 ? weight : HUGE_VAL;
+  } else if (!edges.empty()) {
+    in.fail(in.name("boundary_edges"), "is \"" + edges + "\", not soft, exact or weighted");
+  }
+  in.boolean("auto_solve", autoSolve);
+  return [this, o, autoSolve] {
+    parts_.solve.options() = o;
+    parts_.solve.autoSolve() = autoSolve;
+  };
 }
 
 void SolverPanel::drawPanel() {

@@ -12,12 +12,13 @@ inline constexpr double kMinTolerance = 1e-14, kMaxTolerance = 1e-2;
 class SolverPanel : public Tool {
 public:
   explicit SolverPanel(EditorParts parts);
+  const char* id() const override { return "solver"; }
   const char* title() const override { return "Solver"; }
   bool openByDefault() const override { return true; }
   void drawPanel() override;
   void addScriptCommands(ScriptTable& table) override;
-  void saveSession(SessionData& session) const override;
-  void restoreSession(const SessionData& session) override;
+  void saveSession(nlohmann::json& section) const override;
+  SessionRestore restoreSession(SessionIn& in) override;
 };
 
 } // namespace spin::app

@@ -20,6 +20,7 @@ class SpectrumTool : public Tool {
 public:
   explicit SpectrumTool(EditorParts parts);
   ~SpectrumTool() override;
+  const char* id() const override { return "spectrum"; }
   const char* title() const override { return "Dirac spectrum"; }
   void drawPanel() override;
   void addScriptCommands(ScriptTable& table) override;
