@@ -48,25 +48,20 @@ Editor::Editor(EditorSettings settings)
   defineActions();
   const EditorParts parts{doc_, solve_, viewport_, messages_, dialogs_, actions_};
   // The Tools panel, in order. A new tool is one line here (and its files).
-  auto rhoSource = std::make_unique<RhoSourceTool>(parts);
-  auto brush = std::make_unique<BrushTool>(parts);
-  rhoSource_ = rhoSource.get();
-  brush_ = brush.get();
   tools_.push_back(std::make_unique<MeshProblemsTool>(
       parts, [this](const RepairOptions& o, bool inBackground) { return repairMesh(o, inBackground); }));
-  tools_.push_back(std::move(rhoSource));
-  tools_.push_back(std::move(brush));
-  tools_.push_back(std::make_unique<MaskTool>(parts, *brush_));
+  tools_.push_back(std::make_unique<RhoSourceTool>(parts));
+  tools_.push_back(std::make_unique<BrushTool>(parts));
+  tools_.push_back(std::make_unique<MaskTool>(parts, *tool<BrushTool>()));
   tools_.push_back(std::make_unique<FiltersTool>(parts));
-  auto bump = std::make_unique<BumpTool>(parts);
-  bump_ = bump.get();
-  tools_.push_back(std::move(bump));
+  tools_.push_back(std::make_unique<BumpTool>(parts));
   tools_.push_back(std::make_unique<ProjectionTool>(parts));
   tools_.push_back(std::make_unique<FlowTool>(parts));
   tools_.push_back(std::make_unique<SpectrumTool>(parts));
   tools_.push_back(std::make_unique<BoundaryTool>(parts));
   tools_.push_back(std::make_unique<SolverPanel>(parts));
   tools_.push_back(std::make_unique<DisplayPanel>(parts));
+  for (const ToolFactory& make : settings.tools) tools_.push_back(make(parts)); // registered from outside
   addScriptCommands();
   for (const std::unique_ptr<Tool>& t : tools_) {
     t->addScriptCommands(script_);
@@ -74,6 +69,7 @@ Editor::Editor(EditorSettings settings)
   }
   for (const std::unique_ptr<Tool>& t : tools_) {
     Tool* tool = t.get();
+    SPIN_ASSERT(this->tool(tool->id()) == tool, "tool ids are unique");
     sessionSchema_.sections.emplace_back(tool->id(), [tool](SessionIn& in) { return tool->restoreSession(in); });
   }
   std::stable_sort(inputOrder_.begin(), inputOrder_.end(),
@@ -81,6 +77,16 @@ Editor::Editor(EditorSettings settings)
 }
 
 Editor::~Editor() = default;
+
+Tool* Editor::tool(const std::string& id) const {
+  for (const std::unique_ptr<Tool>& t : tools_)
+    if (id == t->id()) return t.get();
+  return nullptr;
+}
+
+void Editor::endStroke() {
+  if (BrushTool* brush = tool<BrushTool>(); brush->stroking()) brush->endStroke();
+}
 
 bool Editor::finishForExit() {
   solve_.cancel();
@@ -262,7 +268,8 @@ void Editor::openDemo() {
   if (demoMesh_.empty()) return;
   session_.confirmThen([this] {
     openAsync(demoMesh_, [this] {
-      if (!demoRhoImage_.empty()) warnOnFailure(messages_, loadRhoImageOfOpen(demoRhoImage_, 5.0)); // run.sh's scale
+      if (!demoRhoImage_.empty())
+        warnOnFailure(messages_, tool<RhoSourceTool>()->loadImage(demoRhoImage_, 5.0, false)); // run.sh's scale
     });
   });
 }
@@ -400,7 +407,7 @@ void Editor::openDropped(const std::vector<std::string>& paths) {
         droppedImage_ = p; // the question: rho image or displacement?
         openDropPopup_ = true;
       } else {
-        shownToUser(rhoSource_->loadImage(p, doc_.image.scale));
+        shownToUser(tool<RhoSourceTool>()->loadImage(p, doc_.image.scale));
       }
     } else {
       messages_.warning("cannot open " + fileName(p) + ": drop an .obj mesh or a ρ image");
@@ -416,61 +423,15 @@ void Editor::windowScreenshotDone(const Status& s) {
 void Editor::answerDropQuestion(int answer) {
   const std::string path = std::move(droppedImage_);
   droppedImage_.clear();
-  if (answer == 0) shownToUser(rhoSource_->loadImage(path, doc_.image.scale));
-  if (answer == 1) shownToUser(bump_->loadImage(path));
+  if (answer == 0) shownToUser(tool<RhoSourceTool>()->loadImage(path, doc_.image.scale));
+  if (answer == 1) shownToUser(tool<BumpTool>()->loadImage(path));
 }
 
-// === rho, painting, history: the tools do the work
-
-Status Editor::loadRhoImage(const std::string& path, double scale) {
-  return rhoSource_->loadImage(path, scale);
-}
-Status Editor::loadRhoImageOfOpen(const std::string& path, double scale) {
-  return rhoSource_->loadImage(path, scale, false);
-}
-Status Editor::setRhoScale(double scale) {
-  return rhoSource_->setScale(scale);
-}
-void Editor::clearRho() {
-  rhoSource_->reset();
-}
-Status Editor::setRhoGain(double gain) {
-  return rhoSource_->setGain(gain);
-}
-Status Editor::importRhoFile(const std::string& path) {
-  return rhoSource_->importFile(path);
-}
-Status Editor::exportRhoFile(const std::string& path) {
-  return rhoSource_->exportFile(path);
-}
-Status Editor::exportRhoImage(const std::string& path, int bits) {
-  return rhoSource_->exportImage(path, bits);
-}
-bool& Editor::brushEnabled() {
-  return brush_->enabled();
-}
-Brush& Editor::brush() {
-  return brush_->brush();
-}
-bool Editor::paintAt(float windowX, float windowY) {
-  return brush_->paintAt(windowX, windowY);
-}
-bool Editor::paintAtSurface(const Eigen::Vector3d& point) {
-  return brush_->paintAtSurface(point);
-}
-void Editor::endStroke() {
-  brush_->endStroke();
-}
-bool Editor::stroking() const {
-  return brush_->stroking();
-}
-std::optional<Eigen::Vector3d> Editor::snapToSurface(const Eigen::Vector3d& p) const {
-  return brush_->snapToSurface(p);
-}
+// === History
 
 bool Editor::undo() {
   if (!doc_.loaded() || (doc_.history.undoDepth() == 0 && !doc_.anyPreviewOpen())) return false;
-  if (brush_->stroking()) brush_->endStroke();
+  endStroke();
   const DocumentState* next = doc_.history.nextUndo();
   if (!doc_.anyPreviewOpen() && next && next->mesh) return swapMesh(true);
   if (!doc_.undo()) return false;
@@ -480,7 +441,7 @@ bool Editor::undo() {
 
 bool Editor::redo() {
   if (!doc_.loaded() || doc_.history.redoDepth() == 0) return false;
-  if (brush_->stroking()) brush_->endStroke();
+  endStroke();
   const DocumentState* next = doc_.history.nextRedo();
   if (!doc_.anyPreviewOpen() && next && next->mesh) return swapMesh(false);
   if (!doc_.redo()) return false;
@@ -535,7 +496,7 @@ Status Editor::repairMesh(const RepairOptions& options, bool inBackground) {
 }
 
 void Editor::finishRepair(PreparedMesh repaired) {
-  if (brush_->stroking()) brush_->endStroke();
+  endStroke();
   if (doc_.anyPreviewOpen()) doc_.applyPreview();
   DocumentState before = doc_.state();
   before.mesh = std::make_shared<PreparedMesh>(doc_.takeMesh());

@@ -42,10 +42,6 @@
 
 namespace spin::app {
 
-class BrushTool;
-class BumpTool;
-class RhoSourceTool;
-
 struct EditorSettings {
   std::string recentFilesPath; // "" = keep the recent list in memory only
   bool autoSolve = true;       // solve after every edit of rho (a live preview while stroking)
@@ -55,6 +51,9 @@ struct EditorSettings {
   std::string demoMesh;        // the bundled demo (File > Open demo); "" = none installed
   std::string demoRhoImage;    // its rho image, loaded with it
   std::string preferencesPath; // preferences.h: read at start, written when changed; "" = in memory only
+  /// Tools besides the built-in ones, after them in the Tools panel: one line registers one,
+  /// `settings.tools.push_back(makeTool<NameTool>);` (tool.h).
+  std::vector<ToolFactory> tools;
 };
 
 class Editor : private SessionHost {
@@ -128,18 +127,9 @@ public:
   std::string takeWindowScreenshotRequest() { return std::exchange(windowShot_, std::string()); }
   void windowScreenshotDone(const Status& s);
 
-  // rho (the rho source tool)
-  Status loadRhoImage(const std::string& path, double scale);
-  /// The rho image that comes with the mesh just opened (--rho-image, the demo's): not an edit, no solve.
-  Status loadRhoImageOfOpen(const std::string& path, double scale);
-  Status setRhoScale(double scale);
-  void clearRho();
-  Status setRhoGain(double gain);
+  // rho: the document's (the rho source tool edits it: tool<RhoSourceTool>())
   double rhoGain() const { return doc_.gain; }
   Eigen::VectorXd effectiveRho() const { return doc_.effectiveRho(); }
-  Status importRhoFile(const std::string& path);
-  Status exportRhoFile(const std::string& path);
-  Status exportRhoImage(const std::string& path, int bits = 16);
   const std::string& rhoImagePath() const { return doc_.image.path; }
   double rhoScale() const { return doc_.image.scale; }
 
@@ -163,15 +153,8 @@ public:
   /// Frames should keep coming (a solve or a job runs, a drag is in progress).
   bool animating() const;
 
-  // Painting (the brush tool)
-  bool& brushEnabled();
-  Brush& brush();
-  bool paintAt(float windowX, float windowY);
-  bool paintAtSurface(const Eigen::Vector3d& point);
-  void endStroke();
-  bool stroking() const;
+  // Picking (painting is the brush tool's: tool<BrushTool>())
   std::optional<SurfaceHit> pick(float windowX, float windowY) const { return viewport_.pick(windowX, windowY); }
-  std::optional<Eigen::Vector3d> snapToSurface(const Eigen::Vector3d& p) const;
 
   // History
   bool undo();
@@ -234,13 +217,15 @@ public:
   const SessionSchema& sessionSchema() const override { return sessionSchema_; }
   /// The commands and quantities scripts may use (the editor's and every tool's).
   const ScriptTable& scriptTable() const { return script_; }
-  /// A tool by its type (nullptr when the editor has none).
+  /// A tool by its type (nullptr when the editor has none): how tests, scripts and the editor reach a tool.
   template <typename T>
   T* tool() const {
     for (const std::unique_ptr<Tool>& t : tools_)
       if (T* found = dynamic_cast<T*>(t.get())) return found;
     return nullptr;
   }
+  /// A tool by its id (Tool::id), or nullptr.
+  Tool* tool(const std::string& id) const;
 
 private:
   // SessionHost
@@ -249,6 +234,7 @@ private:
   void askSessionPath(std::function<void(const std::string&)> then) override;
 
   void adopt(PreparedMesh mesh, bool keepHistory = false);
+  void endStroke(); // a stroke in progress ends before the history moves or the mesh changes
   bool swapMesh(bool undo);
   void finishRepair(PreparedMesh repaired);
   void defineActions();
@@ -275,9 +261,6 @@ private:
   std::vector<std::unique_ptr<Tool>> tools_; // in the Tools panel's order
   std::vector<Tool*> inputOrder_;            // the same, by input priority (Tool::inputPriority)
   SessionSchema sessionSchema_;              // their sections of a session, by id (read on the loading thread)
-  BrushTool* brush_ = nullptr;
-  RhoSourceTool* rhoSource_ = nullptr;
-  BumpTool* bump_ = nullptr;
   ScriptTable script_;
   TaskWorker loader_{true}; // opens meshes and sessions in the background (at a lower priority)
   struct Loaded;

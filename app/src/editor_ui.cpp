@@ -131,10 +131,6 @@ void Editor::drawMenuBar() {
       if (ImGui::MenuItem("Discard autosaved work")) session_.discardRecovery();
     }
     ImGui::Separator();
-    if (ImGui::MenuItem("Import ρ file...", nullptr, false, doc_.loaded())) rhoSource_->openImportDialog();
-    if (ImGui::MenuItem("Export ρ file...", nullptr, false, doc_.loaded())) rhoSource_->openExportFileDialog();
-    if (ImGui::MenuItem("Export ρ image...", nullptr, false, doc_.loaded() && doc_.mesh->hasUV))
-      rhoSource_->openExportImageDialog();
     for (const std::unique_ptr<Tool>& t : tools_) t->drawMenuItems("File");
     menuItem(actions_, "file.export");
     menuItem(actions_, "file.screenshot");

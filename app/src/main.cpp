@@ -7,6 +7,7 @@
 #include "file_dialog.h"
 #include "huge_page_heap.h"
 #include "script.h"
+#include "tools/rho_source_tool.h"
 
 #include "spin/base/version.h"
 #include "spin/render/renderer.h"
@@ -335,7 +336,7 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
       const bool batchRun = !cl.screenshot.empty() || !cl.script.empty();
       // A rho image that cannot be read is in the message log; a batch run also exits 1 for it.
       const auto loadRhoImage = [&editor, &cl, &rc, batchRun] {
-        if (!editor.loadRhoImageOfOpen(cl.rhoImage, cl.rhoScale).ok() && batchRun) rc = kFailure;
+        if (!editor.tool<RhoSourceTool>()->loadImage(cl.rhoImage, cl.rhoScale, false).ok() && batchRun) rc = kFailure;
       };
       // The rho image is the mesh's: loaded once the mesh is open (with no mesh, it waits for the first one).
       if (!cl.rhoImage.empty() && cl.mesh.empty()) loadRhoImage();

@@ -18,6 +18,10 @@
 
 #include "spin/render/renderer.h"
 
+#include <functional>
+#include <memory>
+#include <string>
+
 struct ImGuiIO;
 
 namespace spin::app {
@@ -96,5 +100,12 @@ protected:
   EditorParts parts_;
   bool panelOpen_ = false;
 };
+
+/// Makes a tool for the editor (EditorSettings::tools).
+using ToolFactory = std::function<std::unique_ptr<Tool>(EditorParts)>;
+template <typename T>
+std::unique_ptr<Tool> makeTool(EditorParts parts) {
+  return std::make_unique<T>(parts);
+}
 
 } // namespace spin::app

@@ -17,6 +17,7 @@
 #include "osmesa_context.h"
 #include "tools/filters_tool.h"
 #include "tools/projection_tool.h"
+#include "tools/rho_source_tool.h"
 
 #include "spin/io/obj_io.h"
 #include "spin/io/rho_source.h"
@@ -113,7 +114,7 @@ Rig& filterRig(int n) {
       rho[f] = std::sin(4 * c.x()) * std::cos(3 * c.y()) + 0.3 * std::sin(40 * c.z());
     }
     if (!writeRhoFile(kDir + "/rho" + std::to_string(n) + ".txt", rho).ok()) std::abort();
-    if (!rig->editor->importRhoFile(kDir + "/rho" + std::to_string(n) + ".txt").ok()) std::abort();
+    if (!rig->editor->tool<RhoSourceTool>()->importFile(kDir + "/rho" + std::to_string(n) + ".txt").ok()) std::abort();
     rig->idle();
   }
   return *rig;

@@ -3,6 +3,7 @@
 // of amplitude 0.1 rises by about 0.1 with almost no shear (the paper's Figure 20).
 
 #include "tools/bump_tool.h"
+#include "tools/rho_source_tool.h"
 #include "ui_test_util.h"
 
 #include "spin/io/rho_source.h"
@@ -50,7 +51,7 @@ TEST(BumpTool, RhoIsTheConformalBumpOfTheImageAndAppliesAsOneUndoStep) {
   writeBumpImage(dir + "/bump.png");
   Editor editor(testSettings("", false));
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
-  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->loadImage(dir + "/rho.png", 5.0).ok());
   BumpTool& bump = *editor.tool<BumpTool>();
   const Eigen::VectorXd painted = editor.document().rho;
   const std::size_t depth = editor.undoDepth();

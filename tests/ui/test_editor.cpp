@@ -3,6 +3,8 @@
 
 #include "file_dialog.h"
 #include "script.h"
+#include "tools/brush_tool.h"
+#include "tools/rho_source_tool.h"
 #include "ui_test_util.h"
 
 #include <sys/wait.h>
@@ -66,7 +68,7 @@ TEST(Editor, SolveExportAndAFailedSolveKeepsTheLastGoodSurface) {
   writeAssets(dir);
   Editor editor(testSettings());
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
-  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->loadImage(dir + "/rho.png", 5.0).ok());
   EXPECT_GT(editor.document().rho.maxCoeff(), 1.0);
   EXPECT_FALSE(editor.exportDeformed(dir + "/early.obj").ok()); // nothing solved yet
   EXPECT_FALSE(fs::exists(dir + "/early.obj"));
@@ -90,7 +92,7 @@ TEST(Editor, SolveExportAndAFailedSolveKeepsTheLastGoodSurface) {
   EXPECT_LT((written.positions[v0] - good.row(0).transpose()).norm(), 1e-12);
 
   editor.solveOptions().maxIterations = 1; // cannot converge to a new rho in one solve
-  ASSERT_TRUE(editor.setRhoScale(10.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->setScale(10.0).ok());
   editor.requestSolve();
   ASSERT_TRUE(waitForSolve(editor));
   EXPECT_FALSE(editor.lastSolveError().empty());
@@ -104,7 +106,7 @@ TEST(Editor, TheBackgroundExportWritesTheSameFile) {
   writeAssets(dir);
   Editor editor(testSettings());
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
-  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->loadImage(dir + "/rho.png", 5.0).ok());
   ASSERT_TRUE(waitForSolve(editor));
   ASSERT_TRUE(editor.exportDeformed(dir + "/direct.obj").ok());
   editor.exportDeformedAsync(dir + "/background.obj", ExportFrame::Original);
@@ -127,7 +129,7 @@ TEST(Editor, AnExportThatFailsLeavesNoFile) {
   ASSERT_TRUE(writeDemoAssets(dir + "/in", 8).ok());
   Editor editor(testSettings());
   ASSERT_TRUE(editor.openMesh(dir + "/in/demo.obj").ok());
-  ASSERT_TRUE(editor.loadRhoImage(dir + "/in/demo_rho.png", 2.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->loadImage(dir + "/in/demo_rho.png", 2.0).ok());
   ASSERT_TRUE(waitForSolve(editor));
   ASSERT_TRUE(editor.document().hasDeformed);
 
@@ -169,7 +171,7 @@ TEST(Editor, DroppedFilesOpenTheMeshAndTheRhoImage) {
   EXPECT_EQ(editor.errorCount(), 0); // the text file is a warning
   ASSERT_FALSE(editor.messages().empty());
   // An image dropped on a textured mesh: the rho image or a displacement?
-  editor.clearRho();
+  editor.tool<RhoSourceTool>()->reset();
   editor.openDropped({dir + "/rho.png"});
   ASSERT_TRUE(editor.dropQuestionShown());
   editor.answerDropQuestion(0);
@@ -212,7 +214,7 @@ TEST(Editor, AnOutcomeForAClosedMeshIsDropped) {
   writeAssets(dir, 16);
   Editor editor(testSettings("", /*autoSolve=*/false)); // the second open must not solve again
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
-  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->loadImage(dir + "/rho.png", 5.0).ok());
   editor.requestSolve();
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok()); // a new meshVersion while the solve runs
   ASSERT_TRUE(waitForSolve(editor));
@@ -229,7 +231,7 @@ TEST(Editor, OpeningStartsNoSolveAndTheFirstEditDoes) {
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
   EXPECT_FALSE(editor.solving());
   EXPECT_FALSE(editor.document().hasDeformed);
-  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->loadImage(dir + "/rho.png", 5.0).ok());
   EXPECT_TRUE(editor.solving());
   ASSERT_TRUE(waitForSolve(editor));
   EXPECT_TRUE(editor.document().hasDeformed) << editor.lastSolveError();
@@ -248,9 +250,9 @@ TEST(Editor, BrushStrokePaintsRhoAndConvergesOnRelease) {
     ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
     editor.setSurfaceMode(SurfaceMode::Original);
     for (int i = 0; i < 3; ++i) frame();
-    editor.brushEnabled() = true;
-    editor.brush().radius = 0.5;
-    editor.brush().strength = 1.5;
+    editor.tool<BrushTool>()->enabled() = true;
+    editor.tool<BrushTool>()->brush().radius = 0.5;
+    editor.tool<BrushTool>()->brush().strength = 1.5;
     EXPECT_EQ(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
     // Press and drag across the middle of the view (the sphere is framed there).
     io.MousePos = ImVec2(620, 400);
@@ -302,18 +304,18 @@ TEST(Editor, BrushStrokePaintsRhoAndConvergesOnRelease) {
     ASSERT_TRUE(waitForSolve(editor));
     frame();
     // rho round-trips through a per-face file; a bad file keeps rho.
-    ASSERT_TRUE(editor.exportRhoFile(dir + "/rho.txt").ok());
-    editor.clearRho();
+    ASSERT_TRUE(editor.tool<RhoSourceTool>()->exportFile(dir + "/rho.txt").ok());
+    editor.tool<RhoSourceTool>()->reset();
     EXPECT_EQ(editor.document().rho.cwiseAbs().maxCoeff(), 0.0);
-    ASSERT_TRUE(editor.importRhoFile(dir + "/rho.txt").ok());
+    ASSERT_TRUE(editor.tool<RhoSourceTool>()->importFile(dir + "/rho.txt").ok());
     EXPECT_EQ(editor.document().rho, painted);
     std::ofstream(dir + "/short.txt") << "1\n2\n";
-    EXPECT_FALSE(editor.importRhoFile(dir + "/short.txt").ok());
+    EXPECT_FALSE(editor.tool<RhoSourceTool>()->importFile(dir + "/short.txt").ok());
     EXPECT_EQ(editor.document().rho, painted);
     ASSERT_TRUE(waitForSolve(editor));
     frame();
     // The brush off: a drag orbits instead of painting.
-    editor.brushEnabled() = false;
+    editor.tool<BrushTool>()->enabled() = false;
     const float azimuth = editor.camera().azimuth;
     io.MouseDown[0] = true;
     frame();
@@ -335,7 +337,7 @@ TEST(Editor, PanelsDrawWithABareImGuiContext) {
     auto frame = [&] { headlessFrame(editor, false); };
     for (int i = 0; i < 3; ++i) frame();
     ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
-    ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+    ASSERT_TRUE(editor.tool<RhoSourceTool>()->loadImage(dir + "/rho.png", 5.0).ok());
     editor.requestSolve();
     for (int i = 0; i < 3; ++i) frame(); // progress while solving
     ASSERT_TRUE(waitForSolve(editor));
@@ -381,7 +383,7 @@ TEST(Editor, ARhoImageThatChangesOnDiskIsReloaded) {
   writeAssets(dir);
   Editor editor(testSettings("", false));
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
-  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->loadImage(dir + "/rho.png", 5.0).ok());
   const Eigen::VectorXd before = editor.document().rho;
   EXPECT_EQ(editor.undoDepth(), 1u); // loading the image is one edit
   // Nothing changed on disk: the watcher's checks (twice a second) must not reload it.
@@ -416,22 +418,22 @@ TEST(Editor, GainAndInvertedStrokes) {
   HeadlessImGui imgui;
   Editor editor(testSettings("", false));
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
-  editor.brush().radius = 0.3;
+  editor.tool<BrushTool>()->brush().radius = 0.3;
   ImGui::GetIO().KeyCtrl = true; // read at the start of the stroke
-  ASSERT_TRUE(editor.paintAtSurface(Eigen::Vector3d(1, 0, 0)));
+  ASSERT_TRUE(editor.tool<BrushTool>()->paintAtSurface(Eigen::Vector3d(1, 0, 0)));
   ImGui::GetIO().KeyCtrl = false;
-  editor.endStroke();
+  editor.tool<BrushTool>()->endStroke();
   const Eigen::VectorXd painted = editor.document().rho;
   EXPECT_LT(painted.minCoeff(), -0.2); // raise inverted: lowered
   EXPECT_EQ(painted.maxCoeff(), 0.0);
-  ASSERT_TRUE(editor.setRhoGain(-2.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->setGain(-2.0).ok());
   EXPECT_EQ(editor.document().rho, painted);
   EXPECT_TRUE(editor.effectiveRho().isApprox(-2.0 * painted));
-  ASSERT_TRUE(editor.exportRhoFile(dir + "/rho.txt").ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->exportFile(dir + "/rho.txt").ok());
   Eigen::VectorXd written;
   ASSERT_TRUE(rhoFromFile(dir + "/rho.txt", static_cast<int>(painted.size()), written).ok());
   EXPECT_TRUE(written.isApprox(-2.0 * painted));
-  EXPECT_FALSE(editor.setRhoGain(std::nan("")).ok());
+  EXPECT_FALSE(editor.tool<RhoSourceTool>()->setGain(std::nan("")).ok());
   EXPECT_EQ(editor.rhoGain(), -2.0);
   ASSERT_TRUE(editor.undo());
   EXPECT_EQ(editor.rhoGain(), 1.0);
@@ -448,11 +450,12 @@ TEST(Editor, ABurstOfDabsDeliversOnlyTheNewestGeneration) {
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
   ASSERT_TRUE(waitForSolve(editor)); // the identity, and the worker's set-up
   const std::uint64_t before = editor.document().shownGeneration;
-  editor.brush().radius = 0.3;
-  editor.brush().spacing = 0.1;
+  editor.tool<BrushTool>()->brush().radius = 0.3;
+  editor.tool<BrushTool>()->brush().spacing = 0.1;
   for (int i = 0; i < 40; ++i)
-    editor.paintAtSurface(Eigen::Vector3d(std::cos(0.05 * i), std::sin(0.05 * i), 0.0)); // 40 previews
-  editor.endStroke();                                                                    // the converged solve
+    editor.tool<BrushTool>()->paintAtSurface(
+        Eigen::Vector3d(std::cos(0.05 * i), std::sin(0.05 * i), 0.0)); // 40 previews
+  editor.tool<BrushTool>()->endStroke();                               // the converged solve
   int shown = 0;
   std::uint64_t last = before;
   const auto t0 = std::chrono::steady_clock::now();
@@ -489,8 +492,8 @@ TEST(Editor, OpeningAnotherMeshStartsWithRhoZeroAndNoImage) {
   fs::copy_file(dir + "/sphere.obj", dir + "/other.obj");
   Editor editor(testSettings());
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
-  ASSERT_TRUE(editor.loadRhoImage(dir + "/rho.png", 5.0).ok());
-  ASSERT_TRUE(editor.setRhoGain(2.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->loadImage(dir + "/rho.png", 5.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->setGain(2.0).ok());
   ASSERT_TRUE(waitForSolve(editor)); // the auto-solve of the edits
   ASSERT_GT(editor.document().rho.cwiseAbs().maxCoeff(), 1.0);
   ASSERT_GT(editor.undoDepth(), 0u);
@@ -506,7 +509,7 @@ TEST(Editor, OpeningAnotherMeshStartsWithRhoZeroAndNoImage) {
   EXPECT_FALSE(doc.dirty);
 
   // The image that comes with an open (--rho-image, the demo's) is part of it: not an edit, nothing to save.
-  ASSERT_TRUE(editor.loadRhoImageOfOpen(dir + "/rho.png", 5.0).ok());
+  ASSERT_TRUE(editor.tool<RhoSourceTool>()->loadImage(dir + "/rho.png", 5.0, false).ok());
   EXPECT_GT(editor.document().rho.cwiseAbs().maxCoeff(), 1.0);
   EXPECT_EQ(editor.undoDepth(), 0u);
   EXPECT_FALSE(editor.document().dirty);

@@ -2,6 +2,8 @@
 // nothing, and the autosave's recovery files survive a crash and a second editor.
 #include "file_dialog.h"
 #include "script.h"
+#include "tools/brush_tool.h"
+#include "tools/rho_source_tool.h"
 #include "ui_test_util.h"
 
 #include <sys/wait.h>
@@ -37,14 +39,14 @@ TEST(Editor, SessionRoundTripRestoresTheSameResult) {
   {
     Editor editor(testSettings());
     ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
-    editor.brush().radius = 0.4;
-    editor.brush().strength = 1.25;
-    editor.brush().falloff = Falloff::Linear;
-    editor.brush().mirror[1] = true;
-    ASSERT_TRUE(editor.paintAtSurface(Eigen::Vector3d(0, 0, 1)));
-    ASSERT_TRUE(editor.paintAtSurface(Eigen::Vector3d(0.3, 0, 0.95)));
-    editor.endStroke();
-    ASSERT_TRUE(editor.setRhoGain(1.5).ok());
+    editor.tool<BrushTool>()->brush().radius = 0.4;
+    editor.tool<BrushTool>()->brush().strength = 1.25;
+    editor.tool<BrushTool>()->brush().falloff = Falloff::Linear;
+    editor.tool<BrushTool>()->brush().mirror[1] = true;
+    ASSERT_TRUE(editor.tool<BrushTool>()->paintAtSurface(Eigen::Vector3d(0, 0, 1)));
+    ASSERT_TRUE(editor.tool<BrushTool>()->paintAtSurface(Eigen::Vector3d(0.3, 0, 0.95)));
+    editor.tool<BrushTool>()->endStroke();
+    ASSERT_TRUE(editor.tool<RhoSourceTool>()->setGain(1.5).ok());
     editor.camera().azimuth = 71.5f;
     editor.solveOptions().tolerance = 1e-11;
     editor.solveOptions().boundaryTangent = BoundaryTangent::Outgoing; // the boundary's settings too
@@ -64,10 +66,10 @@ TEST(Editor, SessionRoundTripRestoresTheSameResult) {
   ASSERT_TRUE(editor.openSession(dir + "/work.spinpaint").ok());
   EXPECT_EQ(editor.document().rho, rho); // exact doubles
   EXPECT_EQ(editor.rhoGain(), 1.5);
-  EXPECT_EQ(editor.brush().radius, 0.4);
-  EXPECT_EQ(editor.brush().strength, 1.25);
-  EXPECT_EQ(editor.brush().falloff, Falloff::Linear);
-  EXPECT_TRUE(editor.brush().mirror[1]);
+  EXPECT_EQ(editor.tool<BrushTool>()->brush().radius, 0.4);
+  EXPECT_EQ(editor.tool<BrushTool>()->brush().strength, 1.25);
+  EXPECT_EQ(editor.tool<BrushTool>()->brush().falloff, Falloff::Linear);
+  EXPECT_TRUE(editor.tool<BrushTool>()->brush().mirror[1]);
   EXPECT_EQ(editor.camera().azimuth, 71.5f);
   EXPECT_EQ(editor.solveOptions().tolerance, 1e-11);
   EXPECT_EQ(editor.solveOptions().boundaryTangent, BoundaryTangent::Outgoing);
@@ -126,8 +128,8 @@ TEST(Editor, AutosaveWritesARecoveryFileThatALaterRunRecovers) {
     ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
     editor.tick();
     EXPECT_FALSE(fs::exists(recovery)); // nothing unsaved yet
-    ASSERT_TRUE(editor.paintAtSurface(Eigen::Vector3d(0, 1, 0)));
-    editor.endStroke();
+    ASSERT_TRUE(editor.tool<BrushTool>()->paintAtSurface(Eigen::Vector3d(0, 1, 0)));
+    editor.tool<BrushTool>()->endStroke();
     editor.tick(); // the autosave is written on a background thread
     for (int i = 0; i < 5000 && editor.autosaving(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     editor.tick();
@@ -149,8 +151,8 @@ TEST(Editor, AutosaveWritesARecoveryFileThatALaterRunRecovers) {
     ASSERT_TRUE(later.recoveryOffered());
     later.postponeRecovery();
     ASSERT_TRUE(later.openMesh(dir + "/sphere.obj").ok());
-    ASSERT_TRUE(later.paintAtSurface(Eigen::Vector3d(1, 0, 0)));
-    later.endStroke();
+    ASSERT_TRUE(later.tool<BrushTool>()->paintAtSurface(Eigen::Vector3d(1, 0, 0)));
+    later.tool<BrushTool>()->endStroke();
     later.tick();
     EXPECT_TRUE(later.autosaveNow().ok());
     EXPECT_NE(later.recoveryPath(), kept);
@@ -182,8 +184,8 @@ TEST(Editor, TwoEditorsNeverLoseEachOthersAutosave) {
   sa.autosaveSeconds = sb.autosaveSeconds = 0;
   auto first = std::make_unique<Editor>(sa);
   ASSERT_TRUE(first->openMesh(dir + "/sphere.obj").ok());
-  ASSERT_TRUE(first->paintAtSurface(Eigen::Vector3d(0, 1, 0)));
-  first->endStroke();
+  ASSERT_TRUE(first->tool<BrushTool>()->paintAtSurface(Eigen::Vector3d(0, 1, 0)));
+  first->tool<BrushTool>()->endStroke();
   ASSERT_TRUE(first->autosaveNow().ok());
   ASSERT_TRUE(fs::exists(a));
   {
@@ -191,8 +193,8 @@ TEST(Editor, TwoEditorsNeverLoseEachOthersAutosave) {
     second.checkForRecovery();
     EXPECT_FALSE(second.recoveryOffered()); // the first editor runs: its file is its own
     ASSERT_TRUE(second.openMesh(dir + "/sphere.obj").ok());
-    ASSERT_TRUE(second.paintAtSurface(Eigen::Vector3d(1, 0, 0)));
-    second.endStroke();
+    ASSERT_TRUE(second.tool<BrushTool>()->paintAtSurface(Eigen::Vector3d(1, 0, 0)));
+    second.tool<BrushTool>()->endStroke();
     ASSERT_TRUE(second.autosaveNow().ok());
     EXPECT_TRUE(fs::exists(b));
   }

@@ -2,8 +2,10 @@
 // exactly, results equal to the core's filters, no refactorisation when only the amount moves, the mask keeping
 // the faces outside it untouched, the mask in the history and in sessions.
 
+#include "tools/brush_tool.h"
 #include "tools/filters_tool.h"
 #include "tools/mask_tool.h"
+#include "tools/rho_source_tool.h"
 #include "ui_test_util.h"
 
 #include "spin/io/rho_source.h"
@@ -21,7 +23,7 @@ struct FilterFixture : ::testing::Test {
     writeAssets(dir, 12);
     editor = std::make_unique<Editor>(testSettings("", /*autoSolve=*/false));
     ASSERT_TRUE(editor->openMesh(dir + "/sphere.obj").ok());
-    ASSERT_TRUE(editor->loadRhoImage(dir + "/rho.png", 5.0).ok());
+    ASSERT_TRUE(editor->tool<RhoSourceTool>()->loadImage(dir + "/rho.png", 5.0).ok());
     filters = editor->tool<FiltersTool>();
     mask = editor->tool<MaskTool>();
     ASSERT_NE(filters, nullptr);
@@ -154,7 +156,7 @@ TEST_F(FilterFixture, FiltersAndResetActOnlyInsideTheMask) {
   EXPECT_GT(inside, 20); // and it did change inside
 
   const Eigen::VectorXd filtered = doc().rho;
-  editor->clearRho(); // Reset with a mask: rho (1 - m)
+  editor->tool<RhoSourceTool>()->reset(); // Reset with a mask: rho (1 - m)
   for (int f = 0; f < mesh.nFaces(); ++f) {
     EXPECT_EQ(doc().rho[f], filtered[f] * (1 - m[f]));
   }
@@ -164,12 +166,12 @@ TEST_F(FilterFixture, FiltersAndResetActOnlyInsideTheMask) {
 }
 
 TEST_F(FilterFixture, TheMaskBrushPaintsAnUndoableMaskThatSessionsKeep) {
-  editor->brush().radius = 0.4;
-  editor->brush().strength = 1.0;
-  editor->brush().mode = BrushMode::Mask;
+  editor->tool<BrushTool>()->brush().radius = 0.4;
+  editor->tool<BrushTool>()->brush().strength = 1.0;
+  editor->tool<BrushTool>()->brush().mode = BrushMode::Mask;
   const Eigen::VectorXd rho = doc().rho;
-  ASSERT_TRUE(editor->paintAtSurface(Eigen::Vector3d(0, 0, 1)));
-  editor->endStroke();
+  ASSERT_TRUE(editor->tool<BrushTool>()->paintAtSurface(Eigen::Vector3d(0, 0, 1)));
+  editor->tool<BrushTool>()->endStroke();
   const int painted = mask->maskedFaces();
   EXPECT_GT(painted, 5);
   EXPECT_LT(painted, doc().mesh->nFaces() / 2);

@@ -73,16 +73,16 @@ TEST_F(KeymapTest, ShiftFSetsTheStrengthInTheBlenderPresetAndTheRadiusInSpinPain
   ASSERT_TRUE(editor.setKeymap(KeymapPreset::Blender).ok());
   ASSERT_TRUE(editor.openMesh(dir + "/sphere.obj").ok());
   for (int i = 0; i < 3; ++i) headlessFrame(editor, false);
-  const double strength = editor.brush().strength, radius = editor.brush().radius;
+  const double strength = editor.tool<BrushTool>()->brush().strength, radius = editor.tool<BrushTool>()->brush().radius;
   io.MousePos = ImVec2(600, 400);
   headlessFrame(editor, false);
   EXPECT_TRUE(editor.handleKey(GLFW_KEY_F, GLFW_MOD_SHIFT));
   io.MousePos = ImVec2(700, 400);
   headlessFrame(editor, false);
-  EXPECT_NEAR(editor.brush().strength, strength * std::exp(100.0 / 150.0), 1e-6 * strength);
-  EXPECT_EQ(editor.brush().radius, radius);
+  EXPECT_NEAR(editor.tool<BrushTool>()->brush().strength, strength * std::exp(100.0 / 150.0), 1e-6 * strength);
+  EXPECT_EQ(editor.tool<BrushTool>()->brush().radius, radius);
   EXPECT_TRUE(editor.handleKey(GLFW_KEY_ESCAPE, 0));
-  EXPECT_EQ(editor.brush().strength, strength);
+  EXPECT_EQ(editor.tool<BrushTool>()->brush().strength, strength);
 }
 
 TEST_F(KeymapTest, BlenderMiddleDragOrbitsShiftPansCtrlZooms) {

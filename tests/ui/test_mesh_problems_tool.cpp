@@ -3,6 +3,7 @@
 // whole mesh, rho and mask come back), a session keeps the repair's options and makes it again on the file; a
 // mesh of two parts solves part by part, and a stroke paints across parts.
 
+#include "tools/brush_tool.h"
 #include "tools/mesh_problems_tool.h"
 #include "ui_test_util.h"
 
@@ -39,7 +40,7 @@ TEST_F(ProblemsFixture, AMeshWithProblemsOpensDrawsAndWaitsForARepair) {
   for (int i = 0; i < 3; ++i) headlessFrame(*editor, true); // the panel draws with its list
   EXPECT_EQ(editor->requestSolve(), 0u);                    // refused with a message
   EXPECT_FALSE(editor->solving());
-  EXPECT_FALSE(editor->paintAtSurface(Eigen::Vector3d(0.5, 0.5, 0))); // the brush waits too
+  EXPECT_FALSE(editor->tool<BrushTool>()->paintAtSurface(Eigen::Vector3d(0.5, 0.5, 0))); // the brush waits too
   EXPECT_EQ(doc().rho.cwiseAbs().maxCoeff(), 0.0);
 
   // A click on an example: its faces outlined in red, the camera on them.
@@ -61,8 +62,8 @@ TEST_F(ProblemsFixture, AMeshWithProblemsOpensDrawsAndWaitsForARepair) {
   EXPECT_TRUE(doc().hasDeformed);
   tool->decorate(o = render::DrawOptions());
   EXPECT_FALSE(o.lines); // the outline belonged to the old mesh
-  ASSERT_TRUE(editor->paintAtSurface(Eigen::Vector3d(0.5, 0.5, 0)));
-  editor->endStroke();
+  ASSERT_TRUE(editor->tool<BrushTool>()->paintAtSurface(Eigen::Vector3d(0.5, 0.5, 0)));
+  editor->tool<BrushTool>()->endStroke();
   const Eigen::VectorXd painted = doc().rho;
   EXPECT_GT(painted.cwiseAbs().maxCoeff(), 0.0);
   ASSERT_TRUE(editor->undo()); // the stroke

@@ -2,6 +2,7 @@
 // same stroke on the same model at any scale gives the same surface, up to that scale.
 
 #include "script.h"
+#include "tools/brush_tool.h"
 #include "ui_test_util.h"
 
 #include "spin/io/obj_io.h"
@@ -41,7 +42,7 @@ Painted paintAtScale(double scale, const std::string& brushLine) {
   Painted p;
   p.rho = editor.document().rho * scale;
   p.deformed = editor.document().deformed / scale;
-  p.brushRadius = editor.brush().radius; // relative
+  p.brushRadius = editor.tool<BrushTool>()->brush().radius; // relative
   EXPECT_TRUE(editor.document().hasDeformed) << "at scale " << scale;
   return p;
 }

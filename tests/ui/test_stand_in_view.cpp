@@ -5,6 +5,7 @@
 // of 2000) so the test opens a small mesh.
 
 #include "osmesa_context.h"
+#include "tools/brush_tool.h"
 #include "ui_test_util.h"
 
 #include "spin/io/obj_io.h"
@@ -91,8 +92,8 @@ TEST(StandInView, DrawnWhileTheViewMovesAndTheMeshOnceItRests) {
   EXPECT_FALSE(drewCoarse());
 
   // A brush stroke moves what the view shows.
-  editor.brushEnabled() = true;
-  editor.brush().radius = 0.3;
+  editor.tool<BrushTool>()->enabled() = true;
+  editor.tool<BrushTool>()->brush().radius = 0.3;
   io.MousePos = ImVec2(620, 400);
   io.MouseDown[0] = true;
   frame();

@@ -26,6 +26,14 @@ RhoSourceTool::RhoSourceTool(EditorParts parts) : Tool(parts) {
   parts_.actions.define("rho.reset", {"Reset ρ", nullptr, [this] { reset(); }});
 }
 
+void RhoSourceTool::drawMenuItems(const char* menu) {
+  if (std::string(menu) != "File") return;
+  const Document& doc = parts_.document;
+  if (ImGui::MenuItem("Import ρ file...", nullptr, false, doc.loaded())) openImportDialog();
+  if (ImGui::MenuItem("Export ρ file...", nullptr, false, doc.loaded())) openExportFileDialog();
+  if (ImGui::MenuItem("Export ρ image...", nullptr, false, doc.loaded() && doc.mesh->hasUV)) openExportImageDialog();
+}
+
 // === Operations
 
 Status RhoSourceTool::loadImage(const std::string& path, double scale, bool edit) {

@@ -19,6 +19,7 @@ public:
   void addScriptCommands(ScriptTable& table) override;
   void update() override;
   SessionRestore restoreSession(SessionIn& in) override;
+  void drawMenuItems(const char* menu) override;
   void meshChanged() override;
 
   /// Loads a grayscale rho image (any stb_image format); rho = (2 g - 1) * scale at the corners' UVs.
