@@ -111,7 +111,7 @@ endif()
 
 # The editor driven headless: ImGui frames with synthetic input, no window and no GL context.
 if(SPIN_BUILD_GUI)
-  add_executable(spin_ui_tests ui/test_editor.cpp ui/test_editor_sessions.cpp ui/test_script_files.cpp ui/test_filters_mask.cpp ui/test_bump_tool.cpp ui/test_projection_tool.cpp ui/test_flow_tool.cpp ui/test_spectrum_tool.cpp ui/test_boundary_tool.cpp ui/test_mesh_problems_tool.cpp ui/test_stand_in_view.cpp ui/test_model_scale.cpp ui/test_keymap.cpp ui/test_papercuts.cpp ui/test_hostile_inputs.cpp ui/test_session_layouts.cpp)
+  add_executable(spin_ui_tests ui/test_editor.cpp ui/test_editor_sessions.cpp ui/test_script_files.cpp ui/test_filters_mask.cpp ui/test_bump_tool.cpp ui/test_projection_tool.cpp ui/test_flow_tool.cpp ui/test_spectrum_tool.cpp ui/test_boundary_tool.cpp ui/test_mesh_problems_tool.cpp ui/test_stand_in_view.cpp ui/test_model_scale.cpp ui/test_keymap.cpp ui/test_papercuts.cpp ui/test_hostile_inputs.cpp ui/test_session_layouts.cpp ui/test_sample_tool.cpp ui/sample_tool.cpp)
   # The editor brings no GL library: OSMesa provides the GL entry points (most of these tests draw nothing).
   target_link_libraries(spin_ui_tests PRIVATE spin_editor spin_headless spin_test_support spin_test_imgui
     GTest::gtest_main nlohmann_json::nlohmann_json)
