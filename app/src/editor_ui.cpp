@@ -150,7 +150,8 @@ void Editor::drawMenuBar() {
     for (int i = 0; i < 7; ++i)
       if (ImGui::MenuItem(kViewLabels[i], nullptr, draw.view == kViews[i])) draw.view = kViews[i];
     ImGui::Separator();
-    ImGui::MenuItem("Wireframe", "W", &draw.wireframe);
+    // Toggles that show their state; their keys are the actions' of the same name, as the keymap binds them.
+    ImGui::MenuItem("Wireframe", shortcutOf(actions_, "view.wireframe").c_str(), &draw.wireframe);
     ImGui::MenuItem("Stand-in while moving", nullptr, &viewport_.standIn().enabled);
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("A mesh of 200,000 faces or more draws a 30,000-face copy while the camera or a brush\n"
@@ -162,7 +163,7 @@ void Editor::drawMenuBar() {
       if (ImGui::MenuItem(surfaceLabels[i], nullptr, static_cast<int>(viewport_.surfaceMode) == i))
         viewport_.surfaceMode = static_cast<SurfaceMode>(i);
     ImGui::Separator();
-    ImGui::MenuItem("Orthographic", "5", &viewport_.camera.orthographic);
+    ImGui::MenuItem("Orthographic", shortcutOf(actions_, "view.orthographic").c_str(), &viewport_.camera.orthographic);
     menuItem(actions_, "view.frame_all");
     ImGui::Separator();
     ImGui::SetNextItemWidth(160);
