@@ -1,6 +1,7 @@
 #include "editor.h"
 
 #include "keymap.h"
+#include "keys.h"
 #include "tools/boundary_tool.h"
 #include "tools/brush_tool.h"
 #include "tools/bump_tool.h"
@@ -47,35 +48,45 @@ Editor::Editor(EditorSettings settings)
   defineActions();
   const EditorParts parts{doc_, solve_, viewport_, messages_, dialogs_, actions_};
   // The Tools panel, in order. A new tool is one line here (and its files).
-  auto rhoSource = std::make_unique<RhoSourceTool>(parts);
-  auto brush = std::make_unique<BrushTool>(parts);
-  rhoSource_ = rhoSource.get();
-  brush_ = brush.get();
   tools_.push_back(std::make_unique<MeshProblemsTool>(
       parts, [this](const RepairOptions& o, bool inBackground) { return repairMesh(o, inBackground); }));
-  tools_.push_back(std::move(rhoSource));
-  tools_.push_back(std::move(brush));
-  tools_.push_back(std::make_unique<MaskTool>(parts, *brush_));
+  tools_.push_back(std::make_unique<RhoSourceTool>(parts));
+  tools_.push_back(std::make_unique<BrushTool>(parts));
+  tools_.push_back(std::make_unique<MaskTool>(parts, *tool<BrushTool>()));
   tools_.push_back(std::make_unique<FiltersTool>(parts));
-  auto bump = std::make_unique<BumpTool>(parts);
-  bump_ = bump.get();
-  tools_.push_back(std::move(bump));
+  tools_.push_back(std::make_unique<BumpTool>(parts));
   tools_.push_back(std::make_unique<ProjectionTool>(parts));
   tools_.push_back(std::make_unique<FlowTool>(parts));
   tools_.push_back(std::make_unique<SpectrumTool>(parts));
   tools_.push_back(std::make_unique<BoundaryTool>(parts));
   tools_.push_back(std::make_unique<SolverPanel>(parts));
   tools_.push_back(std::make_unique<DisplayPanel>(parts));
+  for (const ToolFactory& make : settings.tools) tools_.push_back(make(parts)); // registered from outside
   addScriptCommands();
   for (const std::unique_ptr<Tool>& t : tools_) {
     t->addScriptCommands(script_);
     inputOrder_.push_back(t.get());
+  }
+  for (const std::unique_ptr<Tool>& t : tools_) {
+    Tool* tool = t.get();
+    SPIN_ASSERT(this->tool(tool->id()) == tool, "tool ids are unique");
+    sessionSchema_.sections.emplace_back(tool->id(), [tool](SessionIn& in) { return tool->restoreSession(in); });
   }
   std::stable_sort(inputOrder_.begin(), inputOrder_.end(),
                    [](const Tool* a, const Tool* b) { return a->inputPriority() > b->inputPriority(); });
 }
 
 Editor::~Editor() = default;
+
+Tool* Editor::tool(const std::string& id) const {
+  for (const std::unique_ptr<Tool>& t : tools_)
+    if (id == t->id()) return t.get();
+  return nullptr;
+}
+
+void Editor::endStroke() {
+  if (BrushTool* brush = tool<BrushTool>(); brush->stroking()) brush->endStroke();
+}
 
 bool Editor::finishForExit() {
   solve_.cancel();
@@ -111,38 +122,87 @@ bool Editor::animating() const {
 void Editor::defineActions() {
   ActionTable& a = actions_;
   const auto loaded = [this] { return doc_.loaded(); };
-  a.define(Action::Solve, {"Solve", loaded, [this] { solve_.requestSolve(); }, "nothing to solve: open a mesh first"});
-  a.define(Action::CancelSolve, {"Cancel", nullptr, [this] {
-                                   if (loading()) return cancelLoading();
-                                   for (const std::unique_ptr<Tool>& t : tools_)
-                                     if (t->cancelInteraction()) return; // Esc ends the innermost interaction
-                                   if (showHelp_ && !solve_.solving()) {
-                                     showHelp_ = false; // then the Help window
-                                     return;
-                                   }
-                                   solve_.cancel();
-                                 }});
-  a.define(Action::OpenMeshDialog, {"Open...", nullptr, [this] { openMeshDialog(); }});
-  a.define(Action::OpenSessionDialog, {"Open session...", nullptr, [this] { openMeshDialog(); }});
-  a.define(Action::SaveSession, {"Save session", loaded, [this] { session_.saveOrAsk(); }});
-  a.define(Action::SaveSessionAs, {"Save session as...", loaded, [this] {
-                                     askSessionPath([this](const std::string& p) { shownToUser(session_.save(p)); });
-                                   }});
-  a.define(Action::ExportDialog, {"Export deformed OBJ...", [this] { return doc_.hasDeformed; },
-                                  [this] { openExportDialog(); }, "nothing to export yet: solve first"});
-  a.define(Action::ScreenshotDialog, {"Screenshot...", [this] { return viewport_.hasRenderer(); },
-                                      [this] { openScreenshotDialog(); }, "screenshots need a window"});
-  a.define(Action::ToggleHelp, {"Keys and mouse", nullptr, [this] { showHelp_ = !showHelp_; }});
-  a.define(Action::Undo,
-           {"Undo", [this] { return doc_.loaded() && (doc_.history.undoDepth() > 0 || doc_.anyPreviewOpen()); },
-            [this] { undo(); }, "nothing to undo"});
-  a.define(Action::Redo, {"Redo", [this] { return doc_.loaded() && doc_.history.redoDepth() > 0; }, [this] { redo(); },
-                          "nothing to redo"});
-  a.define(Action::Quit, {"Quit", nullptr, [this] { session_.confirmThen([this] { quit_ = true; }); }});
+  a.define("solve.run", {"Solve",
+                         loaded,
+                         [this] { solve_.requestSolve(); },
+                         "nothing to solve: open a mesh first",
+                         {{GLFW_KEY_SPACE, false, false, "Space"}},
+                         "solve"});
+  a.define("edit.cancel", {"Cancel",
+                           nullptr,
+                           [this] {
+                             if (loading()) return cancelLoading();
+                             for (const std::unique_ptr<Tool>& t : tools_)
+                               if (t->cancelInteraction()) return; // Esc ends the innermost interaction
+                             if (showHelp_ && !solve_.solving()) {
+                               showHelp_ = false; // then the Help window
+                               return;
+                             }
+                             solve_.cancel();
+                           },
+                           "",
+                           {{GLFW_KEY_ESCAPE, false, false, "Esc"}},
+                           "cancel the solve (or the radius drag)"});
+  a.define("edit.undo", {"Undo",
+                         [this] { return doc_.loaded() && (doc_.history.undoDepth() > 0 || doc_.anyPreviewOpen()); },
+                         [this] { undo(); },
+                         "nothing to undo",
+                         {{GLFW_KEY_Z, true, false, "Ctrl+Z"}},
+                         "undo the last edit"});
+  a.define("edit.redo", {"Redo",
+                         [this] { return doc_.loaded() && doc_.history.redoDepth() > 0; },
+                         [this] { redo(); },
+                         "nothing to redo",
+                         {{GLFW_KEY_Y, true, false, "Ctrl+Y"}, {GLFW_KEY_Z, true, true, "Ctrl+Shift+Z"}},
+                         "redo"});
+  a.define("file.open_mesh", {"Open...",
+                              nullptr,
+                              [this] { openMeshDialog(); },
+                              "",
+                              {{GLFW_KEY_O, true, false, "Ctrl+O"}},
+                              "open a mesh or a session"});
+  a.define("file.open_session", {"Open session...", nullptr, [this] { openMeshDialog(); }});
+  a.define("file.save_session", {"Save session",
+                                 loaded,
+                                 [this] { session_.saveOrAsk(); },
+                                 "",
+                                 {{GLFW_KEY_S, true, false, "Ctrl+S"}},
+                                 "save the session"});
+  a.define("file.save_session_as",
+           {"Save session as...",
+            loaded,
+            [this] { askSessionPath([this](const std::string& p) { shownToUser(session_.save(p)); }); },
+            "",
+            {{GLFW_KEY_S, true, true, "Ctrl+Shift+S"}},
+            "save the session as ..."});
+  a.define("file.export", {"Export deformed OBJ...",
+                           [this] { return doc_.hasDeformed; },
+                           [this] { openExportDialog(); },
+                           "nothing to export yet: solve first",
+                           {{GLFW_KEY_E, true, false, "Ctrl+E"}},
+                           "export the deformed OBJ"});
+  a.define("file.screenshot", {"Screenshot...",
+                               [this] { return viewport_.hasRenderer(); },
+                               [this] { openScreenshotDialog(); },
+                               "screenshots need a window",
+                               {{GLFW_KEY_P, true, false, "Ctrl+P"}, {GLFW_KEY_F12, false, false, "F12"}},
+                               "screenshot"});
+  a.define("help.toggle", {"Keys and mouse",
+                           nullptr,
+                           [this] { showHelp_ = !showHelp_; },
+                           "",
+                           {{GLFW_KEY_F1, false, false, "F1"}},
+                           "this window"});
+  a.define("file.quit", {"Quit",
+                         nullptr,
+                         [this] { session_.confirmThen([this] { quit_ = true; }); },
+                         "",
+                         {{GLFW_KEY_Q, true, false, "Ctrl+Q"}},
+                         "quit"});
 }
 
 bool Editor::handleKey(int key, int mods) {
-  const std::optional<Action> action = actionForKey(key, mods);
+  const std::optional<std::string> action = actionForKey(actions_, key, mods);
   if (!action) return false;
   if (!actions_.run(*action) && !actions_.unavailable(*action).empty()) messages_.info(actions_.unavailable(*action));
   return true;
@@ -208,7 +268,8 @@ void Editor::openDemo() {
   if (demoMesh_.empty()) return;
   session_.confirmThen([this] {
     openAsync(demoMesh_, [this] {
-      if (!demoRhoImage_.empty()) warnOnFailure(messages_, loadRhoImageOfOpen(demoRhoImage_, 5.0)); // run.sh's scale
+      if (!demoRhoImage_.empty())
+        warnOnFailure(messages_, tool<RhoSourceTool>()->loadImage(demoRhoImage_, 5.0, false)); // run.sh's scale
     });
   });
 }
@@ -228,15 +289,16 @@ void Editor::openAsync(const std::string& path, std::function<void()> then) {
   loadingPath_ = absoluteOrSame(path);
   afterLoad_ = std::move(then);
   loading_ = result;
-  loadRequest_ = loader_.submit([path, result](const CancelToken& cancel, TaskProgress& progress) {
-    const auto stage = [&](const char* name) {
-      progress.set(0.0, name);
-      return !cancel.cancelled();
-    };
-    result->status = result->session ? SessionController::prepare(path, result->data, result->mesh, stage)
-                                     : prepareMesh(path, result->mesh, stage);
-    return std::string();
-  });
+  loadRequest_ =
+      loader_.submit([path, result, &schema = sessionSchema_](const CancelToken& cancel, TaskProgress& progress) {
+        const auto stage = [&](const char* name) {
+          progress.set(0.0, name);
+          return !cancel.cancelled();
+        };
+        result->status = result->session ? SessionController::prepare(path, schema, result->data, result->mesh, stage)
+                                         : prepareMesh(path, result->mesh, stage);
+        return std::string();
+      });
   messages_.info("opening " + fileName(path) + "...");
 }
 
@@ -345,7 +407,7 @@ void Editor::openDropped(const std::vector<std::string>& paths) {
         droppedImage_ = p; // the question: rho image or displacement?
         openDropPopup_ = true;
       } else {
-        shownToUser(rhoSource_->loadImage(p, doc_.image.scale));
+        shownToUser(tool<RhoSourceTool>()->loadImage(p, doc_.image.scale));
       }
     } else {
       messages_.warning("cannot open " + fileName(p) + ": drop an .obj mesh or a ρ image");
@@ -361,61 +423,15 @@ void Editor::windowScreenshotDone(const Status& s) {
 void Editor::answerDropQuestion(int answer) {
   const std::string path = std::move(droppedImage_);
   droppedImage_.clear();
-  if (answer == 0) shownToUser(rhoSource_->loadImage(path, doc_.image.scale));
-  if (answer == 1) shownToUser(bump_->loadImage(path));
+  if (answer == 0) shownToUser(tool<RhoSourceTool>()->loadImage(path, doc_.image.scale));
+  if (answer == 1) shownToUser(tool<BumpTool>()->loadImage(path));
 }
 
-// === rho, painting, history: the tools do the work
-
-Status Editor::loadRhoImage(const std::string& path, double scale) {
-  return rhoSource_->loadImage(path, scale);
-}
-Status Editor::loadRhoImageOfOpen(const std::string& path, double scale) {
-  return rhoSource_->loadImage(path, scale, false);
-}
-Status Editor::setRhoScale(double scale) {
-  return rhoSource_->setScale(scale);
-}
-void Editor::clearRho() {
-  rhoSource_->reset();
-}
-Status Editor::setRhoGain(double gain) {
-  return rhoSource_->setGain(gain);
-}
-Status Editor::importRhoFile(const std::string& path) {
-  return rhoSource_->importFile(path);
-}
-Status Editor::exportRhoFile(const std::string& path) {
-  return rhoSource_->exportFile(path);
-}
-Status Editor::exportRhoImage(const std::string& path, int bits) {
-  return rhoSource_->exportImage(path, bits);
-}
-bool& Editor::brushEnabled() {
-  return brush_->enabled();
-}
-Brush& Editor::brush() {
-  return brush_->brush();
-}
-bool Editor::paintAt(float windowX, float windowY) {
-  return brush_->paintAt(windowX, windowY);
-}
-bool Editor::paintAtSurface(const Eigen::Vector3d& point) {
-  return brush_->paintAtSurface(point);
-}
-void Editor::endStroke() {
-  brush_->endStroke();
-}
-bool Editor::stroking() const {
-  return brush_->stroking();
-}
-std::optional<Eigen::Vector3d> Editor::snapToSurface(const Eigen::Vector3d& p) const {
-  return brush_->snapToSurface(p);
-}
+// === History
 
 bool Editor::undo() {
   if (!doc_.loaded() || (doc_.history.undoDepth() == 0 && !doc_.anyPreviewOpen())) return false;
-  if (brush_->stroking()) brush_->endStroke();
+  endStroke();
   const DocumentState* next = doc_.history.nextUndo();
   if (!doc_.anyPreviewOpen() && next && next->mesh) return swapMesh(true);
   if (!doc_.undo()) return false;
@@ -425,7 +441,7 @@ bool Editor::undo() {
 
 bool Editor::redo() {
   if (!doc_.loaded() || doc_.history.redoDepth() == 0) return false;
-  if (brush_->stroking()) brush_->endStroke();
+  endStroke();
   const DocumentState* next = doc_.history.nextRedo();
   if (!doc_.anyPreviewOpen() && next && next->mesh) return swapMesh(false);
   if (!doc_.redo()) return false;
@@ -480,7 +496,7 @@ Status Editor::repairMesh(const RepairOptions& options, bool inBackground) {
 }
 
 void Editor::finishRepair(PreparedMesh repaired) {
-  if (brush_->stroking()) brush_->endStroke();
+  endStroke();
   if (doc_.anyPreviewOpen()) doc_.applyPreview();
   DocumentState before = doc_.state();
   before.mesh = std::make_shared<PreparedMesh>(doc_.takeMesh());
@@ -508,7 +524,11 @@ SessionData Editor::sessionData() const {
   d.rhoImagePath = doc_.image.loaded ? doc_.image.path : std::string();
   d.rhoScale = doc_.image.scale;
   d.repair = doc_.repair;
-  for (const std::unique_ptr<Tool>& t : tools_) t->saveSession(d);
+  for (const std::unique_ptr<Tool>& t : tools_) {
+    nlohmann::json section = nlohmann::json::object();
+    t->saveSession(section);
+    if (!section.empty()) d.tools[t->id()] = std::move(section);
+  }
   return d;
 }
 
@@ -516,7 +536,7 @@ void Editor::applySession(SessionData d, PreparedMesh prepared) {
   doc_.image = RhoImageSource{}; // the session's rho is what was painted; its image is only remembered
   solve_.autoSolve() = false;    // one solve below, once rho is in place
   adopt(std::move(prepared));
-  for (const std::unique_ptr<Tool>& t : tools_) t->restoreSession(d);
+  for (const SessionRestore& restore : d.restore) restore(); // each tool's section, in the Tools panel's order
   doc_.rho = d.rho;
   doc_.mask = d.mask;
   doc_.maskChanged();

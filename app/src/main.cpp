@@ -7,6 +7,7 @@
 #include "file_dialog.h"
 #include "huge_page_heap.h"
 #include "script.h"
+#include "tools/rho_source_tool.h"
 
 #include "spin/base/version.h"
 #include "spin/render/renderer.h"
@@ -336,7 +337,7 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
       const bool batchRun = !cl.screenshot.empty() || !cl.script.empty();
       // A rho image that cannot be read is in the message log; a batch run also exits 1 for it.
       const auto loadRhoImage = [&editor, &cl, &rc, batchRun] {
-        if (!editor.loadRhoImageOfOpen(cl.rhoImage, cl.rhoScale).ok() && batchRun) rc = kFailure;
+        if (!editor.tool<RhoSourceTool>()->loadImage(cl.rhoImage, cl.rhoScale, false).ok() && batchRun) rc = kFailure;
       };
       // The rho image is the mesh's: loaded once the mesh is open (with no mesh, it waits for the first one).
       if (!cl.rhoImage.empty() && cl.mesh.empty()) loadRhoImage();
@@ -395,7 +396,7 @@ int runEditor(GLFWwindow* window, const CommandLine& cl, Editor& editor, std::ve
         editor.tick();
         if (glfwWindowShouldClose(window) && !batch) {
           glfwSetWindowShouldClose(window, GLFW_FALSE); // the close button asks about unsaved changes
-          editor.perform(Action::Quit);
+          editor.perform("file.quit");
         }
         // With input (orbiting) while a converged solve runs, a frame once 3x the last one's cost has passed since
         // it started: a third of the time to drawing. Frames back to back took the CPU from the solver's BLAS

@@ -1,6 +1,7 @@
 #include "boundary_tool.h"
 
 #include "../actions.h"
+#include "../keys.h"
 #include "../ui_widgets.h"
 
 #include "spin/io/tangent_file.h"
@@ -14,12 +15,20 @@ namespace spin::app {
 
 BoundaryTool::BoundaryTool(EditorParts parts) : Tool(parts) {
   ActionTable& a = parts_.actions;
-  a.define(Action::ToggleBoundaryHandles, {"Edit boundary handles", [this] { return hasBoundary(); },
-                                           [this] { editing_ = !editing_; }, "the mesh has no boundary"});
-  a.define(Action::DeleteBoundaryHandle,
+  a.define("boundary.toggle_handles",
+           {"Edit boundary handles",
+            [this] { return hasBoundary(); },
+            [this] { editing_ = !editing_; },
+            "the mesh has no boundary",
+            {{GLFW_KEY_H, false, false, "H"}},
+            "boundary handles on / off (click the boundary to add one, drag it to turn the tangent there)"});
+  a.define("boundary.delete_handle",
            {"Delete the boundary handle",
             [this] { return selected_ >= 0 && selected_ < static_cast<int>(handles().size()); },
-            [this] { warnOnFailure(parts_.messages, deleteHandle(selected_)); }, ""});
+            [this] { warnOnFailure(parts_.messages, deleteHandle(selected_)); },
+            "",
+            {{GLFW_KEY_DELETE, false, false, "Delete"}},
+            "delete the selected boundary handle"});
 }
 
 bool BoundaryTool::hasBoundary() const {
@@ -253,76 +262,6 @@ std::optional<std::pair<double, double>> BoundaryTool::edgeAngles() const {
       worst = std::max(worst, angle), sum += angle, ++n;
     }
   return std::make_pair(worst, n ? sum / n : 0.0);
-}
-
-// === Session
-
-void BoundaryTool::saveSession(SessionData& d) const {
-  const Document& doc = parts_.document;
-  SessionBoundary& sb = d.boundary;
-  sb = SessionBoundary{};
-  if (!doc.loaded()) return;
-  const BoundarySpec& b = doc.boundary;
-  sb.present = true;
-  sb.active = b.active;
-  sb.twistAll = b.twistAll;
-  sb.tiltAll = b.tiltAll;
-  for (const BoundaryHandle& h : b.handles)
-    sb.handles.push_back({static_cast<long>(doc.mesh->vertexToObj[h.vertex]) + 1, h.twistDegrees, h.tiltDegrees});
-  if (b.base) {
-    sb.baseSource = b.baseSource;
-    for (const std::vector<int>& loop : doc.mesh->boundaryLoops)
-      for (int v : loop) sb.base.emplace_back(static_cast<long>(doc.mesh->vertexToObj[v]) + 1, (*b.base)[v]);
-  }
-}
-
-void BoundaryTool::restoreSession(const SessionData& d) {
-  Document& doc = parts_.document;
-  selected_ = -1;
-  if (!doc.loaded()) return;
-  BoundarySpec b;
-  const SessionBoundary& sb = d.boundary;
-  const TriMesh& m = *doc.mesh;
-  const auto vertexOf = [&m](long objVertex) {
-    return objVertex >= 1 && objVertex <= static_cast<long>(m.objToVertex.size()) ? m.objToVertex[objVertex - 1] : -1;
-  };
-  if (!sb.present) { // an older session: solver.boundary
-    b.active = d.solver.boundary != BoundaryCondition::Free;
-    if (d.solver.boundary == BoundaryCondition::Rotate) b.twistAll = d.solver.rotateDegrees;
-  } else {
-    b.active = sb.active;
-    b.twistAll = sb.twistAll;
-    b.tiltAll = sb.tiltAll;
-    int skipped = 0;
-    for (const SessionBoundary::Handle& h : sb.handles) {
-      const int v = vertexOf(h.vertex);
-      if (v < 0 || !m.isBoundaryVertex[v]) {
-        ++skipped;
-        continue;
-      }
-      b.handles.push_back({v, h.twist, h.tilt});
-    }
-    if (!sb.base.empty()) {
-      auto base = std::make_shared<std::vector<Eigen::Vector3d>>(m.nVertices(), Eigen::Vector3d::Zero());
-      for (int v = 0; v < m.nVertices(); ++v) (*base)[v] = tangents().row(v).transpose();
-      for (const auto& [objVertex, t] : sb.base) {
-        const int v = vertexOf(objVertex);
-        if (v < 0 || !m.isBoundaryVertex[v]) {
-          ++skipped;
-          continue;
-        }
-        (*base)[v] = t.stableNormalized();
-      }
-      b.base = std::move(base);
-      b.baseSource = sb.baseSource;
-    }
-    if (skipped > 0)
-      parts_.messages.warning("the session's boundary names " + std::to_string(skipped) +
-                              " vertices that are not on the mesh's boundary: left out");
-  }
-  if (m.closed()) b.active = false;
-  doc.boundary = std::move(b);
-  doc.boundaryChanged();
 }
 
 // === Panel

@@ -1,6 +1,7 @@
 #include "brush_tool.h"
 
 #include "../actions.h"
+#include "../keys.h"
 #include "../ui_widgets.h"
 
 #include <imgui.h>
@@ -18,11 +19,24 @@ constexpr double kMinStrength = 1e-4; // the strength slider's range: up to 10 (
 
 BrushTool::BrushTool(EditorParts parts) : Tool(parts) {
   ActionTable& a = parts_.actions;
-  a.define(Action::ToggleBrush, {"Brush", nullptr, [this] { enabled_ = !enabled_; }});
-  a.define(Action::BrushSmaller,
-           {"Brush smaller", nullptr, [this] { brush_.radius = std::max(kMinRadius, brush_.radius / 1.2); }});
-  a.define(Action::BrushLarger,
-           {"Brush larger", nullptr, [this] { brush_.radius = std::min(kMaxRadius, brush_.radius * 1.2); }});
+  a.define("brush.toggle", {"Brush",
+                            nullptr,
+                            [this] { enabled_ = !enabled_; },
+                            "",
+                            {{GLFW_KEY_B, false, false, "B"}},
+                            "brush on / off (left-drag paints rho)"});
+  a.define("brush.smaller", {"Brush smaller",
+                             nullptr,
+                             [this] { brush_.radius = std::max(kMinRadius, brush_.radius / 1.2); },
+                             "",
+                             {{GLFW_KEY_LEFT_BRACKET, false, false, "["}},
+                             "brush radius smaller"});
+  a.define("brush.larger", {"Brush larger",
+                            nullptr,
+                            [this] { brush_.radius = std::min(kMaxRadius, brush_.radius * 1.2); },
+                            "",
+                            {{GLFW_KEY_RIGHT_BRACKET, false, false, "]"}},
+                            "brush radius larger"});
   // F (Shift+F in the Blender keymap): the radius (strength) follows the mouse until a click; the key again
   // keeps it.
   const auto adjust = [this](bool strength) {
@@ -38,8 +52,19 @@ BrushTool::BrushTool(EditorParts parts) : Tool(parts) {
       }
     };
   };
-  a.define(Action::AdjustBrushRadius, {"Set the brush radius with the mouse", nullptr, adjust(false)});
-  a.define(Action::AdjustBrushStrength, {"Set the brush strength with the mouse", nullptr, adjust(true)});
+  a.define("brush.adjust_radius", {"Set the brush radius with the mouse",
+                                   nullptr,
+                                   adjust(false),
+                                   "",
+                                   {{GLFW_KEY_F, false, false, "F"}},
+                                   "brush radius follows the mouse; click sets it, Esc restores it"});
+  // No key by default: the Blender preset binds Shift+F (keymap.cpp).
+  a.define("brush.adjust_strength", {"Set the brush strength with the mouse",
+                                     nullptr,
+                                     adjust(true),
+                                     "",
+                                     {},
+                                     "brush strength follows the mouse; click sets it, Esc restores it"});
 }
 
 void BrushTool::meshChanged() {
@@ -71,19 +96,53 @@ Brush BrushTool::absolute() const {
 }
 
 // Sessions hold the brush in the mesh's units (a session is of one mesh); the tool keeps it relative.
-void BrushTool::saveSession(SessionData& d) const {
-  d.brush = absolute();
-  if (addsRho(d.brush.mode)) d.brush.strength /= modelRadius();
-  d.brushEnabled = enabled_;
+namespace {
+const std::vector<const char*> kFalloffs = {"smooth", "linear", "constant", "sharp"};
+} // namespace
+
+void BrushTool::saveSession(nlohmann::json& section) const {
+  Brush b = absolute();
+  if (addsRho(b.mode)) b.strength /= modelRadius();
+  section = {{"enabled", enabled_},
+             {"mode", brushModeName(b.mode)},
+             {"falloff", kFalloffs[static_cast<int>(b.falloff)]},
+             {"radius", b.radius},
+             {"strength", b.strength},
+             {"value", b.value},
+             {"spacing", b.spacing},
+             {"mirror", {b.mirror[0], b.mirror[1], b.mirror[2]}}};
 }
 
-void BrushTool::restoreSession(const SessionData& d) {
-  const double r = modelRadius();
-  brush_ = d.brush;
-  brush_.radius /= r;
-  brush_.value *= r;
-  if (addsRho(brush_.mode)) brush_.strength *= r;
-  enabled_ = d.brushEnabled;
+SessionRestore BrushTool::restoreSession(SessionIn& in) {
+  Brush b;
+  bool enabled = false;
+  in.boolean("enabled", enabled);
+  std::string mode;
+  in.string("mode", mode);
+  if (!mode.empty() && !parseBrushMode(mode, b.mode))
+    in.fail(in.name("mode"), "is \"" + mode + "\", not one of the known names");
+  int falloff = static_cast<int>(b.falloff);
+  in.choice("falloff", kFalloffs, falloff);
+  b.falloff = static_cast<Falloff>(falloff);
+  in.number("radius", b.radius, 1e-9, 1e9);
+  in.number("strength", b.strength, -1e6, 1e6);
+  in.number("value", b.value, -1e6, 1e6);
+  in.number("spacing", b.spacing, 1e-3, 100);
+  if (const nlohmann::json* m = in.find("mirror")) {
+    if (!m->is_array() || m->size() != 3 || !(*m)[0].is_boolean() || !(*m)[1].is_boolean() || !(*m)[2].is_boolean())
+      in.fail(in.name("mirror"), "is not an array of 3 booleans");
+    else
+      for (int i = 0; i < 3; ++i) b.mirror[i] = (*m)[static_cast<std::size_t>(i)].get<bool>();
+  }
+  // The session holds the brush in the mesh's units; the tool keeps it relative to the mesh it opens with.
+  return [this, b, enabled] {
+    const double r = modelRadius();
+    brush_ = b;
+    brush_.radius /= r;
+    brush_.value *= r;
+    if (addsRho(b.mode)) brush_.strength *= r;
+    enabled_ = enabled;
+  };
 }
 
 // === Painting
@@ -298,12 +357,12 @@ void BrushTool::drawPanel() {
   }
   hint("live preview while stroking, converged solve on release");
   const ActionTable& actions = parts_.actions;
-  ImGui::BeginDisabled(!actions.enabled(Action::Undo));
-  if (ImGui::Button("Undo (Ctrl+Z)")) actions.run(Action::Undo);
+  ImGui::BeginDisabled(!actions.enabled("edit.undo"));
+  if (ImGui::Button("Undo (Ctrl+Z)")) actions.run("edit.undo");
   ImGui::EndDisabled();
   ImGui::SameLine();
-  ImGui::BeginDisabled(!actions.enabled(Action::Redo));
-  if (ImGui::Button("Redo (Ctrl+Y)")) actions.run(Action::Redo);
+  ImGui::BeginDisabled(!actions.enabled("edit.redo"));
+  if (ImGui::Button("Redo (Ctrl+Y)")) actions.run("edit.redo");
   ImGui::EndDisabled();
 }
 

@@ -1,6 +1,7 @@
 #include "rho_source_tool.h"
 
 #include "../actions.h"
+#include "../keys.h"
 #include "../ui_widgets.h"
 
 #include "spin/io/rho_source.h"
@@ -16,8 +17,21 @@ namespace fs = std::filesystem;
 namespace spin::app {
 
 RhoSourceTool::RhoSourceTool(EditorParts parts) : Tool(parts) {
-  parts_.actions.define(Action::OpenRhoDialog, {"Open ρ image...", nullptr, [this] { openImageDialog(); }});
-  parts_.actions.define(Action::ResetRho, {"Reset ρ", nullptr, [this] { reset(); }});
+  parts_.actions.define("rho.open_image", {"Open ρ image...",
+                                           nullptr,
+                                           [this] { openImageDialog(); },
+                                           "",
+                                           {{GLFW_KEY_I, true, false, "Ctrl+I"}},
+                                           "open a ρ image"});
+  parts_.actions.define("rho.reset", {"Reset ρ", nullptr, [this] { reset(); }});
+}
+
+void RhoSourceTool::drawMenuItems(const char* menu) {
+  if (std::string(menu) != "File") return;
+  const Document& doc = parts_.document;
+  if (ImGui::MenuItem("Import ρ file...", nullptr, false, doc.loaded())) openImportDialog();
+  if (ImGui::MenuItem("Export ρ file...", nullptr, false, doc.loaded())) openExportFileDialog();
+  if (ImGui::MenuItem("Export ρ image...", nullptr, false, doc.loaded() && doc.mesh->hasUV)) openExportImageDialog();
 }
 
 // === Operations
@@ -162,22 +176,25 @@ void RhoSourceTool::meshChanged() {
   pathField_ = parts_.document.image.path; // "" once another mesh replaced the image's
 }
 
-void RhoSourceTool::restoreSession(const SessionData& d) {
-  // The image is remembered (and watched) but not re-applied: the session's rho is what was painted.
-  Document& doc = parts_.document;
-  pathField_.clear();
-  if (d.rhoImagePath.empty()) return;
-  GrayImage image;
-  if (loadGrayImage(d.rhoImagePath, image).ok()) {
-    doc.image.image = std::move(image);
-    doc.image.loaded = true;
-    doc.image.path = d.rhoImagePath;
-    pathField_ = doc.image.path;
-    std::error_code ec;
-    doc.image.time = fs::last_write_time(doc.image.path, ec);
-  } else {
-    parts_.messages.warning("the session's ρ image " + d.rhoImagePath + " is gone (ρ is kept)");
-  }
+SessionRestore RhoSourceTool::restoreSession(SessionIn& in) {
+  // No section of its own: the image is the document's (rho_image), remembered (and watched) but not re-applied:
+  // the session's rho is what was painted.
+  return [this, path = in.context().session->rhoImagePath] {
+    Document& doc = parts_.document;
+    pathField_.clear();
+    if (path.empty()) return;
+    GrayImage image;
+    if (loadGrayImage(path, image).ok()) {
+      doc.image.image = std::move(image);
+      doc.image.loaded = true;
+      doc.image.path = path;
+      pathField_ = doc.image.path;
+      std::error_code ec;
+      doc.image.time = fs::last_write_time(doc.image.path, ec);
+    } else {
+      parts_.messages.warning("the session's ρ image " + path + " is gone (ρ is kept)");
+    }
+  };
 }
 
 void RhoSourceTool::update() {
