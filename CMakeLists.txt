@@ -39,6 +39,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spectra REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# glTF: tinygltf's header (libtinygltf-dev), compiled into core/io (TINYGLTF_IMPLEMENTATION in gltf_read.cpp) so
+# the sanitizers and fuzzers instrument it; Debian's libtinygltf.so is not linked (docs/formats.md).
+find_package(TinyGLTF REQUIRED)
+get_target_property(TINYGLTF_INCLUDE_DIR TinyGLTF::TinyGLTF INTERFACE_INCLUDE_DIRECTORIES)
 find_package(Threads REQUIRED)
 # libpng for 16-bit grayscale PNGs of rho (stb_image_write writes 8 bits only; stb_image reads 16).
 find_package(PNG REQUIRED)

@@ -63,13 +63,14 @@ spin_module(numerics
   DEPENDS mesh base
   PRIVATE spin_cholmod LAPACK::LAPACK BLAS::BLAS)
 
-# io: OBJ files (read, with their materials, and written), images (checked before decoding, PNG written), rho
+# io: mesh files (OBJ with its materials, PLY, STL, OFF, glTF; read, and OBJ, PLY, glb written), images (checked before decoding, PNG written), rho
 # images and files, boundary tangent files, the demo assets.
 spin_module(io
   SOURCES obj_io.cpp obj_scan.cpp obj_write.cpp image.cpp rho_source.cpp tangent_file.cpp demo_assets.cpp
+          mesh_io.cpp ply_read.cpp ply_write.cpp stl_read.cpp off_read.cpp gltf_read.cpp gltf_write.cpp
   DEPENDS mesh base
   PRIVATE tinyobjloader::tinyobjloader_double ${STB_LIBRARY} PNG::PNG)
-target_include_directories(spin_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_include_directories(spin_io SYSTEM PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
 
 # solver: SpinSolver (its variants, boundary conditions, parts, the multiresolution preview, the ordering cache)
 # and the paper's applications around it, which the CLI and the editor share: projection, the Dirac spectrum,

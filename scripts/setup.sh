@@ -11,7 +11,7 @@ for t in "$@"; do TARGETS+=(--target "$t"); done
 
 PACKAGES=(
   cmake ninja-build g++ pkg-config zlib1g-dev libpng-dev
-  libeigen3-dev libspectra-dev libtinyobjloader-dev libstb-dev nlohmann-json3-dev
+  libeigen3-dev libspectra-dev libtinyobjloader-dev libstb-dev nlohmann-json3-dev libtinygltf-dev
   libsuitesparse-dev libopenblas0-pthread libopenblas-dev
   libgtest-dev libbenchmark-dev
   libglfw3-dev libimgui-dev libglm-dev libgl-dev libosmesa6-dev xvfb xauth

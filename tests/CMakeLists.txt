@@ -10,6 +10,8 @@ add_executable(spin_core_tests
   core/test_main.cpp
   core/test_obj_io.cpp
   core/test_obj_write.cpp
+  core/test_mesh_formats.cpp
+  core/test_mesh_formats_errors.cpp
   core/test_tri_mesh.cpp
   core/test_mesh_repair.cpp
   core/test_parts.cpp
