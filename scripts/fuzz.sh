@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes the parsers of untrusted input with libFuzzer (clang, AddressSanitizer, UndefinedBehaviorSanitizer):
-# OBJ files (with their .mtl, then checked and repaired), rho files, rho / displacement images and texture headers,
+# OBJ files (with their .mtl, then checked and repaired), PLY, STL, OFF and glTF files (checked and repaired
+# alike), rho files, rho / displacement images and texture headers,
 # boundary tangent files, sessions and editor scripts, ordering-cache files, each for SECONDS (default 60), from the seeds in
 # tests/fuzz/seeds (every class of input that once broke something), the test meshes and the bundled assets, with
 # the dictionaries in tests/fuzz/dict. Fails on the first crash, sanitizer report, leak, input slower than 10 s or
@@ -16,7 +17,7 @@ SECONDS_EACH=${1:-60}
 BUILD_DIR=${2:-build-asan}
 source scripts/lib/install_missing.sh
 install_missing clang libfuzzer-14-dev cmake ninja-build
-TARGETS=(obj rho_file image tangent_file session script ordering_cache)
+TARGETS=(obj ply stl off gltf rho_file image tangent_file session script ordering_cache)
 # A session is read within a budget of values before its JSON tree is built (docs/testing.md, "Hostile
 # inputs"): its harness gets half the others' 2 GB (measured peak 520 MB over 60 s, 256 MB of it ASan's
 # quarantine) and no single allocation over 64 MB.
@@ -38,6 +39,7 @@ for target in "${TARGETS[@]}"; do
   rss=2048 malloc=()
   case $target in
   obj) cp tests/data/*.obj assets/demo/demo_cap.obj "$corpus"/ 2>/dev/null || true; dict=(-dict=tests/fuzz/dict/obj.dict) ;;
+  gltf) dict=(-dict=tests/fuzz/dict/json.dict) ;;
   session) dict=(-dict=tests/fuzz/dict/json.dict); rss=$SESSION_RSS_MB; malloc=(-malloc_limit_mb=$SESSION_MALLOC_MB) ;;
   image) cp tests/data/*.ppm "$corpus"/ 2>/dev/null || true ;;
   esac
