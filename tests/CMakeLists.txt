@@ -79,7 +79,7 @@ if(NOT SPIN_SANITIZE)
 endif()
 
 # CLI end-to-end tests: exit codes, no partial outputs, JSON keys.
-add_executable(spin_cli_tests cli/test_cli.cpp cli/test_cli_errors.cpp)
+add_executable(spin_cli_tests cli/test_cli.cpp cli/test_cli_errors.cpp cli/test_cli_formats.cpp)
 target_link_libraries(spin_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(spin_cli_tests PRIVATE
   SPIN_CLI="$<TARGET_FILE:spinpaint-cli>"

@@ -146,7 +146,7 @@ Status loadBoundaryTangents(const Args& a, const TriMesh& mesh, SpinSolver& solv
   if (b.rfind("mesh:", 0) == 0) { // Sec. 7.4: the tangents of another shape of the same mesh
     const std::string path = b.substr(5);
     ObjModel other;
-    Status s = readObj(path, other);
+    Status s = readMesh(path, other);
     if (!s.ok()) return s;
     if (other.positions.size() != static_cast<std::size_t>(mesh.objToVertex.size()))
       return Status::invalid(path + " has " + std::to_string(other.positions.size()) + " vertices, the mesh " +
@@ -164,7 +164,7 @@ Status loadBoundaryTangents(const Args& a, const TriMesh& mesh, SpinSolver& solv
 
 Status loadInput(const std::string& input, Loaded& l, const RepairOptions* repair) {
   double t0 = now();
-  Status s = readObj(input, l.model);
+  Status s = readMesh(input, l.model);
   l.tRead = now() - t0;
   if (!s.ok()) return s;
   printWarnings(l.model);

@@ -4,6 +4,7 @@
 // Exit codes: 0 ok, 2 usage, 3 bad input, 4 solve failed, 5 output could not be written.
 
 #include "spin/base/status.h"
+#include "spin/io/mesh_io.h"
 #include "spin/io/obj_io.h"
 #include "spin/mesh/mesh_repair.h"
 #include "spin/mesh/tri_mesh.h"

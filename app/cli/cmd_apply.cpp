@@ -1,4 +1,5 @@
-// spinpaint-cli apply: the spin transformation of a mesh for a given rho, written as an OBJ
+// spinpaint-cli apply: the spin transformation of a mesh for a given rho, written as OBJ, PLY (with rho and Q per
+// face) or glb, as the output's extension says
 
 #include "cli.h"
 #include "huge_page_heap.h"
@@ -32,13 +33,21 @@ json partsJson(const std::vector<PartStats>& parts) {
 // === apply
 int cmdApply(int argc, char** argv) {
   std::set<std::string> valueOptions = kSolveOptions, flags = kRepairFlags;
-  valueOptions.insert({"-o", "--ordering-cache"});
+  valueOptions.insert({"-o", "--ordering-cache", "--ply-colors"});
   valueOptions.insert(kRepairValueOptions.begin(), kRepairValueOptions.end());
   flags.insert({"--json", "--repair", "--overwrite-input"});
   const Args a = parseArgs(argc, argv, 2, valueOptions, flags);
   if (!a.error.empty()) return usageError(a.error);
   if (a.positional.size() != 1) return usageError("apply takes exactly one input mesh");
-  if (!a.has("-o")) return usageError("apply needs -o OUT.obj");
+  if (!a.has("-o")) return usageError("apply needs -o OUT.obj (or OUT.ply, OUT.glb)");
+  if (!isWrittenMeshPath(a.get("-o")))
+    return usageError("-o " + a.get("-o") + ": the extension says the format, one of " + kWriteFormats);
+  MeshWriteExtras extras;
+  if (a.has("--ply-colors")) {
+    const std::string c = a.get("--ply-colors");
+    if (c != "rho" && c != "q") return usageError("--ply-colors is rho or q");
+    extras.colorBy = c == "rho" ? MeshWriteExtras::ColorBy::Rho : MeshWriteExtras::ColorBy::Q;
+  }
   const int nSources = a.has("--rho-image") + a.has("--rho-file") + a.has("--rho-const");
   if (nSources != 1) return usageError("give exactly one of --rho-image, --rho-file, --rho-const");
   SpinOptions options;
@@ -115,7 +124,10 @@ int cmdApply(int argc, char** argv) {
 
   // Write: the result in the file's vertex order; unused `v` keep their position.
   t0 = now();
-  s = writeObj(output, model, positionsInFileOrder(model, *mesh, r.positions));
+  // A PLY carries rho and the quasi-conformal error Q per face (and, with --ply-colors, as vertex colours).
+  extras.rho = perPolygon(model, *mesh, rho);
+  if (r.qcPerFace.size() == mesh->nFaces()) extras.qc = perPolygon(model, *mesh, r.qcPerFace);
+  s = writeMesh(output, model, positionsInFileOrder(model, *mesh, r.positions), extras);
   const double tWrite = now() - t0;
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
 

@@ -44,7 +44,7 @@ int cmdGenerate(int argc, char** argv) {
   } else {
     return usageError("unknown kind '" + kind + "' (uv-sphere, icosphere, cube-sphere, bumps-image, demo)");
   }
-  const Status s = writeObj(a.get("-o"), model, model.positions);
+  const Status s = writeMesh(a.get("-o"), model, model.positions);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
   return kExitOk;
 }

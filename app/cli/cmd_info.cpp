@@ -17,7 +17,7 @@ int cmdInfo(int argc, char** argv) {
   ObjModel model;
   TriMesh mesh;
   // What draws is described, problems and all (only what stops drawing is an error).
-  Status s = readObj(a.positional[0], model);
+  Status s = readMesh(a.positional[0], model);
   if (s.ok()) s = buildTriMeshReporting(model, mesh);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
   printWarnings(model);

@@ -38,7 +38,7 @@ int cmdProject(int argc, char** argv) {
     return fail(kExitBadInput, a.positional[1] + ": does not have the same vertices and faces as " + a.positional[0]);
   const ProjectionResult p = projectDeformation(original.mesh, deformed.mesh->V, blend, options);
   if (!p.status.ok()) return fail(exitCodeFor(p.status), "projection failed: " + p.status.message);
-  s = writeObj(a.get("-o"), original.model, positionsInFileOrder(original.model, *original.mesh, p.positions));
+  s = writeMesh(a.get("-o"), original.model, positionsInFileOrder(original.model, *original.mesh, p.positions));
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
   const QuasiConformalStats target =
       quasiConformalStats(quasiConformalError(original.mesh->V, deformed.mesh->V, original.mesh->F),

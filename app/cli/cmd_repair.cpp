@@ -27,7 +27,7 @@ int cmdRepair(int argc, char** argv) {
     return refuseOverwrite(same);
 
   ObjModel model;
-  Status s = readObj(input, model);
+  Status s = readMesh(input, model);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
   printWarnings(model);
   TriMesh before;
@@ -57,7 +57,7 @@ int cmdRepair(int argc, char** argv) {
     s = writeTextAtomically(a.get("--report"), j.dump(2) + "\n");
     if (!s.ok()) return fail(exitCodeFor(s), s.message);
   }
-  s = writeObj(output, fixed, fixed.positions);
+  s = writeMesh(output, fixed, fixed.positions);
   if (!s.ok()) return fail(exitCodeFor(s), s.message);
   if (a.flags.count("--json")) {
     std::cout << j.dump(2) << "\n";

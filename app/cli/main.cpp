@@ -23,7 +23,8 @@ struct Command {
 
 const Command kCommands[] = {
     {"apply", cmdApply,
-     "  spinpaint-cli apply IN.obj -o OUT.obj (--rho-image IMG [--scale S] | --rho-file F | --rho-const C)\n"
+     "  spinpaint-cli apply IN.obj -o OUT.obj|OUT.ply|OUT.glb (--rho-image IMG [--scale S] | --rho-file F |\n"
+     "                --rho-const C) [--ply-colors rho|q]\n"
      "                [--variant standard|generalized|spinxform] [--place original|unit] [--tolerance T]\n"
      "                [--max-iterations N] [--boundary free|keep|rotate:DEGREES|flatten|file:PATH|mesh:PATH]\n"
      "                [--boundary-edges soft|exact|weighted:K] [--boundary-tangent central|outgoing]\n"
@@ -69,7 +70,10 @@ const std::string& usageText() {
   static const std::string text = [] {
     std::string t = "usage:\n";
     for (const Command& c : kCommands) t += c.usage;
-    t += "  spinpaint-cli --help | --version   (COMMAND --help: that command's usage)\n\nexit codes: 0 ok, 2 usage, 3 "
+    t += "  spinpaint-cli --help | --version   (COMMAND --help: that command's usage)\n\n"
+         "IN.obj is any mesh file read: OBJ, PLY, STL, OFF, glTF 2.0 (.gltf, .glb), told from its content; an\n"
+         "output mesh is written as its extension says: .obj, .ply or .glb (docs/formats.md)\n\nexit codes: 0 ok, 2 "
+         "usage, 3 "
          "bad input, 4 solve failed, 5 output could not be "
          "written\n";
     return t;
