@@ -196,7 +196,7 @@ endif()
 # The Python module's tests (pytest, tests/python; docs/python.md): one CTest test per file, with the interpreter
 # the module is built for, the build tree's package and the CLI they compare with. The timed ones run alone.
 if(SPIN_BUILD_PYTHON)
-  foreach(name arrays cli_equality cancel solver mesh_io tools examples docstrings)
+  foreach(name arrays cli_equality cancel solver mesh_io mesh_formats tools examples docstrings)
     add_test(NAME Python.${name}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py)

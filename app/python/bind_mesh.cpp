@@ -145,24 +145,24 @@ ObjModel modelOf(const py::handle& Vobj, const py::handle& Fobj, const py::handl
 
 namespace {
 
-py::dict readObjFile(const std::string& path) {
+py::dict readMeshFile(const std::string& path) {
   ObjModel model;
   Status s;
   {
     py::gil_scoped_release release;
-    s = readObj(path, model);
+    s = readMesh(path, model);
   }
   if (!s.ok()) raiseStatus(s);
   return meshDict(std::move(model));
 }
 
-void writeObjFile(const std::string& path, const py::handle& V, const py::handle& F, const py::handle& UV,
-                  const py::handle& FUV, const py::handle& source) {
+void writeMeshFile(const std::string& path, const py::handle& V, const py::handle& F, const py::handle& UV,
+                   const py::handle& FUV, const py::handle& source) {
   const ObjModel model = modelOf(V, F, UV, FUV, source);
   Status s;
   {
     py::gil_scoped_release release;
-    s = writeObj(path, model, model.positions);
+    s = writeMesh(path, model, model.positions);
   }
   if (!s.ok()) raiseStatus(s);
 }
@@ -255,19 +255,21 @@ void bindMesh(py::module_& m) {
       .def_property_readonly(
           "polygons", [](const Source& s) { return s.model->nPolygons(); }, "Its number of polygons.");
 
-  m.def("read_obj", &readObjFile, py::arg("path"),
-        "read_obj(path) -> dict: an OBJ file's mesh as the arrays of spinpaint.Mesh (V, F, UV, FUV, face_polygon, "
+  m.def("read_mesh", &readMeshFile, py::arg("path"),
+        "read_mesh(path) -> dict: a mesh file's mesh (OBJ, PLY, STL, OFF, glTF; the format told from the content) "
+        "as the arrays of spinpaint.Mesh (V, F, UV, FUV, face_polygon, "
         "face_material), its materials, problems, warnings, info and _Source. Raises InputError naming the file, "
         "line and element when it cannot be read.");
-  m.def("write_obj", &writeObjFile, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("UV") = py::none(),
+  m.def("write_mesh", &writeMeshFile, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("UV") = py::none(),
         py::arg("FUV") = py::none(), py::arg("source") = py::none(),
-        "write_obj(path, V, F, UV=None, FUV=None, source=None): writes an OBJ atomically (full precision); with "
+        "write_mesh(path, V, F, UV=None, FUV=None, source=None): writes an OBJ, PLY or glb (as the extension says) "
+        "atomically (full precision but glb's float positions); with "
         "the _Source of the arrays' mesh and the same F (and FUV), its polygons, UVs and materials are kept.");
   m.def("repair", &repairArrays, py::arg("V"), py::arg("F"), py::arg("UV") = py::none(), py::arg("FUV") = py::none(),
         py::arg("source") = py::none(), py::arg("weld") = false, py::arg("weld_tolerance") = py::none(),
         py::arg("largest_part") = false, py::arg("min_part_faces") = 0, py::arg("area_threshold") = 1e-8,
         "repair(V, F, UV, FUV, source, weld, weld_tolerance, largest_part, min_part_faces, area_threshold) -> dict: "
-        "the repaired mesh's dict (as read_obj's) with 'report' (spinpaint-cli repair --json's keys).");
+        "the repaired mesh's dict (as read_mesh's) with 'report' (spinpaint-cli repair --json's keys).");
   m.def("mesh_info", &meshInfo, py::arg("V"), py::arg("F"),
         "mesh_info(V, F) -> dict: the CLI's mesh keys (vertices, faces, edges, boundary_loops, genus, components, "
         "euler_characteristic, has_uv), area, unused_vertices, problems, solvable.");

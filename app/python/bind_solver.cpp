@@ -123,7 +123,7 @@ void makeTargets(Request& r, const TriMesh& mesh, SpinSolver& solver) {
     return;
   case Request::Targets::Mesh: {
     ObjModel other;
-    s = readObj(r.path, other);
+    s = readMesh(r.path, other);
     if (!s.ok()) raiseStatus(s);
     if (other.positions.size() != mesh.objToVertex.size())
       raiseStatus(Status::invalid(r.path + " has " + std::to_string(other.positions.size()) + " vertices, the mesh " +

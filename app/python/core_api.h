@@ -2,6 +2,7 @@
 // Every header of the core that the Python module uses, in this one place (the other files include only this).
 
 #include "spin/base/status.h"
+#include "spin/io/mesh_io.h"
 #include "spin/io/obj_io.h"
 #include "spin/io/rho_source.h"
 #include "spin/io/tangent_file.h"

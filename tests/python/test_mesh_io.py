@@ -59,15 +59,17 @@ def test_read_errors_and_unsupported_formats(tmp_path):
     with pytest.raises(sp.InputError, match=r"bad.obj:4"):
         sp.read_mesh(tmp_path / "bad.obj")
     for name in ("mesh.ply", "mesh.stl", "mesh.off", "mesh.glb", "mesh"):
-        with pytest.raises(sp.InputError, match=r"spinpaint reads and writes \.obj"):
+        (tmp_path / name).write_bytes(b"\x00\x01 not a mesh")
+        with pytest.raises(sp.InputError, match=r"OBJ, PLY, STL, OFF, glTF|STL"):
             sp.read_mesh(tmp_path / name)
     mesh = sp.icosphere(2)
-    with pytest.raises(sp.InputError, match=r"writing \.ply is not supported"):
-        sp.write_mesh(tmp_path / "x.ply", mesh)
+    with pytest.raises(sp.InputError, match=r"writing \.stl is not supported; spinpaint writes \.obj, \.ply, \.glb"):
+        sp.write_mesh(tmp_path / "x.stl", mesh)
     with pytest.raises(sp.WriteError, match="does not exist"):
         sp.write_mesh(tmp_path / "no" / "x.obj", mesh)
     assert isinstance(sp.WriteError("x"), OSError)
-    assert sp.formats() == {"obj": (".obj",)}
+    assert sp.formats() == {"obj": (".obj",), "ply": (".ply",), "stl": (".stl",), "off": (".off",),
+                            "gltf": (".gltf", ".glb")}
 
 
 def test_repair_fixes_what_stops_the_solve_and_reports_it():

@@ -83,58 +83,63 @@ class Mesh:
         return f"<spinpaint.Mesh{where}: {len(self.V)} vertices, {len(self.F)} triangles{uv}{problems}>"
 
 
-# === Formats: readers and writers by file extension. OBJ today (the core's reader: tinyobjloader and its own
-# checks); a format the core learns to read (docs/python.md) is one more row.
+# === Formats: the core reads every format it knows, telling it from the content (so a file named .obj that
+# holds a PLY reads as the PLY); the writer is chosen by the output's extension.
 
-def _read_obj(path):
-    return Mesh._from_core(_core.read_obj(path))
+def _read_any(path):
+    return Mesh._from_core(_core.read_mesh(path))
 
 
-def _write_obj(path, mesh):
-    _core.write_obj(path, mesh.V, mesh.F, mesh.UV, mesh.FUV, mesh._source)
+def _write_any(path, mesh):
+    _core.write_mesh(path, mesh.V, mesh.F, mesh.UV, mesh.FUV, mesh._source)
 
 
 _FORMATS = {
-    # name: (extensions, reader(path) -> Mesh, writer(path, mesh))
-    "obj": ((".obj",), _read_obj, _write_obj),
+    # name: (extensions, reader(path) -> Mesh, writer(path, mesh) or None when the format is only read)
+    "obj": ((".obj",), _read_any, _write_any),
+    "ply": ((".ply",), _read_any, _write_any),
+    "stl": ((".stl",), _read_any, None),
+    "off": ((".off",), _read_any, None),
+    "gltf": ((".gltf", ".glb"), _read_any, None),
 }
+_WRITTEN = (".obj", ".ply", ".glb")
 
 
 def formats():
-    """The formats read and written: a dict of name -> tuple of file extensions."""
+    """The formats read: a dict of name -> tuple of file extensions (``write_mesh`` writes .obj, .ply, .glb)."""
     return {name: exts for name, (exts, _, _) in _FORMATS.items()}
 
 
-def _format_of(path, what):
+def _writer_of(path):
     ext = os.path.splitext(os.fspath(path))[1].lower()
-    for name, (exts, reader, writer) in _FORMATS.items():
-        if ext in exts:
-            return name, reader, writer
-    known = ", ".join(e for exts, _, _ in _FORMATS.values() for e in exts)
-    raise InputError(f"{os.fspath(path)}: {what} {ext or 'files without an extension'} is not supported; "
-                     f"spinpaint reads and writes {known} (convert other formats to OBJ first)")
+    if ext in _WRITTEN:
+        return _write_any
+    raise InputError(f"{os.fspath(path)}: writing {ext or 'files without an extension'} is not supported; "
+                     f"spinpaint writes {', '.join(_WRITTEN)}")
 
 
 def read_mesh(path):
     """Reads a mesh file into a ``Mesh``.
 
     Formats: OBJ (``v``/``vt``/``vn``/``f`` in every index form, polygons, ``mtllib``/``usemtl`` with ``map_Kd``
-    and ``Kd``), chosen by the extension; ``formats()`` lists them. A mesh with problems that stop the solve is
-    read all the same, its ``problems`` listed (``repair`` fixes them).
+    and ``Kd``), PLY (ASCII and binary; UVs, a TextureFile comment), STL (ASCII and binary, welded by exact
+    position), OFF and glTF 2.0 (.gltf, .glb: TEXCOORD_0, baseColorTexture, a material per primitive), told from
+    the content, not the extension (docs/formats.md); ``formats()`` lists them. A mesh with problems that stop the
+    solve is read all the same, its ``problems`` listed (``repair`` fixes them).
 
     Raises:
         InputError: the file cannot be read (not a regular file, too large, malformed, no faces, an index out of
-            range, a NaN or huge coordinate), with the file, line and element; or its format is not read.
+            range, a NaN or huge coordinate), with the file, line and element; or its format is not read (the
+            message lists those that are).
     """
-    path = os.fspath(path)
-    _, reader, _ = _format_of(path, "reading")
-    return reader(path)
+    return _read_any(os.fspath(path))
 
 
 def write_mesh(path, mesh, F=None, *, UV=None, FUV=None):
     """Writes a mesh: ``write_mesh(path, mesh)``, ``write_mesh(path, V, F)`` or ``write_mesh(path, (V, F))``.
 
-    OBJ, chosen by the extension: numbers at full precision (the shortest text that reads back as the same
+    OBJ, PLY (binary little endian, positions as double) or glb (glTF binary, float positions, textures
+    embedded), chosen by the extension; OBJ: numbers at full precision (the shortest text that reads back as the same
     double), vertex normals recomputed, written to a temporary file and renamed (never a partial file). A ``Mesh``
     read from a file keeps its polygons, texture coordinates and material library (named relative to the new
     file) while its F and FUV are still the ones it was read with; V (and UV) are its current values. From
@@ -153,8 +158,7 @@ def write_mesh(path, mesh, F=None, *, UV=None, FUV=None):
                 raise TypeError("write_mesh takes a Mesh, (V, F), or V and F")
             mesh, F = mesh
         mesh = Mesh(mesh, F, UV, FUV)
-    _, _, writer = _format_of(path, "writing")
-    writer(path, mesh)
+    _writer_of(path)(path, mesh)
 
 
 def _arrays(mesh):
