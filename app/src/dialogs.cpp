@@ -10,8 +10,14 @@
 
 namespace spin::app {
 
-const std::vector<std::string> kMeshExtensions = {".obj"};
-const std::vector<std::string> kOpenExtensions = {".obj", kSessionExtension};
+const std::vector<std::string> kMeshExtensions = {".obj", ".ply", ".stl", ".off", ".gltf", ".glb"};
+const std::vector<std::string> kOpenExtensions = {".obj", ".ply", ".stl", ".off", ".gltf", ".glb", kSessionExtension};
+const std::vector<std::string> kExportExtensions = {".obj", ".ply", ".glb"};
+
+bool isMeshPath(const std::string& path) {
+  const std::string e = lowerExtension(path);
+  return std::find(kMeshExtensions.begin(), kMeshExtensions.end(), e) != kMeshExtensions.end();
+}
 const std::vector<std::string> kImageExtensions = {".png", ".jpg", ".jpeg", ".tga", ".bmp", ".psd",
                                                    ".gif", ".hdr", ".pic",  ".pnm", ".pgm", ".ppm"};
 

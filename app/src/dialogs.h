@@ -35,8 +35,11 @@ private:
 };
 
 /// File name extensions the editor opens.
-extern const std::vector<std::string> kMeshExtensions;  // .obj
-extern const std::vector<std::string> kOpenExtensions;  // .obj and sessions
+extern const std::vector<std::string> kMeshExtensions;   // the mesh formats read (docs/formats.md)
+extern const std::vector<std::string> kOpenExtensions;   // those and sessions
+extern const std::vector<std::string> kExportExtensions; // the mesh formats written: .obj, .ply, .glb
+/// Whether a path is named as a mesh file the editor reads (drop).
+bool isMeshPath(const std::string& path);
 extern const std::vector<std::string> kImageExtensions; // what stb_image reads
 bool isImagePath(const std::string& path);
 

@@ -80,7 +80,7 @@ Status prepareMesh(const std::string& path, PreparedMesh& out, const std::functi
   PreparedMesh p;
   p.path = absoluteOrSame(path);
   if (!goOn("reading")) return cancelled();
-  Status s = readObj(path, p.model);
+  Status s = readMesh(path, p.model); // any format read: OBJ, PLY, STL, OFF, glTF (docs/formats.md)
   if (!s.ok()) return s;
   if (repair) {
     if (!goOn("repairing")) return cancelled();

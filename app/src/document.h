@@ -10,6 +10,7 @@
 #include "spin/base/status.h"
 #include "spin/editing/brush.h"
 #include "spin/io/image.h"
+#include "spin/io/mesh_io.h"
 #include "spin/io/obj_io.h"
 #include "spin/mesh/bvh.h"
 #include "spin/mesh/mesh_repair.h"

@@ -333,7 +333,7 @@ void Editor::adopt(PreparedMesh prepared, bool keepHistory) {
 void Editor::openDropped(const std::vector<std::string>& paths) {
   bool meshOpened = false;
   for (const std::string& p : paths) {
-    if (lowerExtension(p) == ".obj" || isSessionPath(p)) {
+    if (isMeshPath(p) || isSessionPath(p)) {
       if (meshOpened) {
         messages_.warning("one mesh at a time: ignored " + fileName(p));
         continue;
@@ -348,7 +348,7 @@ void Editor::openDropped(const std::vector<std::string>& paths) {
         shownToUser(rhoSource_->loadImage(p, doc_.image.scale));
       }
     } else {
-      messages_.warning("cannot open " + fileName(p) + ": drop an .obj mesh or a ρ image");
+      messages_.warning("cannot open " + fileName(p) + ": drop a mesh (.obj .ply .stl .off .gltf .glb) or a ρ image");
     }
   }
 }

@@ -288,6 +288,7 @@ private:
   void reportExport(const std::string& path, const std::vector<std::string>& warnings, const std::string& error);
   /// The export's positions in the file's order (unused `v` keep theirs), in the chosen frame.
   std::vector<Eigen::Vector3d> exportPositions(ExportFrame frame) const;
+  MeshWriteExtras exportExtras() const;
 
   // === UI state
   std::string demoMesh_, demoRhoImage_; // the bundled demo, "" when none is installed

@@ -1,5 +1,6 @@
-// The editor's outputs: the deformed OBJ (at once or on the background writer, with its materials and textures
-// beside it, and what it could not keep said in the status line and a dialog) and screenshots.
+// The editor's outputs: the deformed mesh (at once or on the background writer; an OBJ with its materials and
+// textures beside it, a PLY with rho and Q per face, a glb with its textures embedded; what it could not keep said
+// in the status line and a dialog) and screenshots.
 
 #include "editor.h"
 
@@ -7,6 +8,7 @@
 
 #include "spin/base/atomic_write.h"
 
+#include <cctype>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -16,6 +18,35 @@
 namespace fs = std::filesystem;
 
 namespace spin::app {
+
+namespace {
+
+// The export as its extension says: an OBJ with its own material library and textures beside it (copyMaterials),
+// a PLY or glb by writeMesh (the glb embeds its textures; the PLY names the first).
+Status writeExport(const ObjModel& model, const std::string& path, const std::vector<Eigen::Vector3d>& positions,
+                   const MeshWriteExtras& extras, std::vector<std::string>& warnings) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".obj") return writeMesh(path, model, positions, extras);
+  ObjModel out;
+  Status s = copyMaterials(model, path, out, warnings);
+  if (s.ok()) s = writeObj(path, out, positions);
+  return s;
+}
+
+} // namespace
+
+// rho (as the solver saw it) and the last solve's Q per polygon, for a PLY export.
+MeshWriteExtras Editor::exportExtras() const {
+  MeshWriteExtras extras;
+  if (!doc_.loaded()) return extras;
+  const Eigen::VectorXd rho = doc_.effectiveRho();
+  if (rho.size() == doc_.mesh->nFaces()) extras.rho = perPolygon(doc_.model, *doc_.mesh, rho);
+  const SolveSummary& last = lastSolve();
+  if (last.valid && last.result.qcPerFace.size() == doc_.mesh->nFaces())
+    extras.qc = perPolygon(doc_.model, *doc_.mesh, last.result.qcPerFace);
+  return extras;
+}
 
 Status Editor::exportDeformed(const std::string& path, ExportFrame frame) {
   Status s;
@@ -27,11 +58,9 @@ Status Editor::exportDeformed(const std::string& path, ExportFrame frame) {
     const std::vector<Eigen::Vector3d> positions = exportPositions(frame);
     // The MTL and its textures beside the OBJ (unless it goes to the mesh's own folder), then the OBJ.
     // All of them or none: a failure part-way leaves every file as it was.
-    ObjModel model;
     std::vector<std::string> warnings;
     OutputGroup files;
-    s = copyMaterials(doc_.model, path, model, warnings);
-    if (s.ok()) s = writeObj(path, model, positions);
+    s = writeExport(doc_.model, path, positions, exportExtras(), warnings);
     if (s.ok()) s = files.commit();
     reportExport(path, warnings, s.ok() ? "" : s.message);
     return s;
@@ -82,18 +111,17 @@ void Editor::exportDeformedAsync(const std::string& path, ExportFrame frame) {
   auto model = std::make_shared<const ObjModel>(doc_.model);
   auto positions = std::make_shared<const std::vector<Eigen::Vector3d>>(exportPositions(frame));
   auto warnings = std::make_shared<std::vector<std::string>>();
+  auto extras = std::make_shared<const MeshWriteExtras>(exportExtras());
   exportingPath_ = path;
   exportWarnings_ = warnings;
-  exportRequest_ = exporter_.submit([path, model, positions, warnings](const CancelToken&, TaskProgress& progress) {
-    progress.set(0.0, "materials");
-    ObjModel out;
-    OutputGroup files; // all of them or none
-    Status s = copyMaterials(*model, path, out, *warnings);
-    progress.set(0.1, "writing");
-    if (s.ok()) s = writeObj(path, out, *positions);
-    if (s.ok()) s = files.commit();
-    return s.ok() ? std::string() : s.message;
-  });
+  exportRequest_ =
+      exporter_.submit([path, model, positions, warnings, extras](const CancelToken&, TaskProgress& progress) {
+        progress.set(0.0, "writing");
+        OutputGroup files; // all of them or none
+        Status s = writeExport(*model, path, *positions, *extras, *warnings);
+        if (s.ok()) s = files.commit();
+        return s.ok() ? std::string() : s.message;
+      });
 }
 
 void Editor::pollExport() {

@@ -224,7 +224,8 @@ void Editor::openExportDialog() {
     return;
   }
   dialogs_.open(
-      "Export deformed OBJ", FileDialogMode::Save, kMeshExtensions, doc_.besideMesh("-deformed.obj"),
+      "Export deformed mesh (.obj, .ply, .glb)", FileDialogMode::Save, kExportExtensions,
+      doc_.besideMesh("-deformed.obj"),
       [this](const std::string& p) {
         exportDeformedAsync(p, exportNormalised_ ? ExportFrame::Normalised : ExportFrame::Original);
       },

@@ -116,7 +116,7 @@ const std::vector<HelpRow>& mouseHelp() {
                  {"Left drag on a boundary handle", "turn its target tangent (Shift: twist only, Ctrl: tilt only)"},
                  {"Wheel", "zoom"},
                  {"Double-click", "orbit about the surface point under the cursor"},
-                 {"Drop files", "an .obj or a session opens it, an image loads it as ρ"}});
+                 {"Drop files", "a mesh (OBJ, PLY, STL, OFF, glTF) or a session opens it, an image as ρ"}});
     return rows;
   };
   static const std::vector<HelpRow> spinpaint =

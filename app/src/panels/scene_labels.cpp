@@ -12,7 +12,7 @@ void drawSceneLabels(const Document& doc, const SolveController& solve, const Vi
   const ImU32 textColor = IM_COL32(235, 235, 235, 220), dimColor = IM_COL32(200, 200, 200, 160);
   const Rect& scene = viewport.sceneRect();
   if (!doc.loaded()) {
-    const char* hint = "Open a mesh: File > Open..., Open Recent, or drop an .obj here";
+    const char* hint = "Open a mesh: File > Open..., Open Recent, or drop a mesh file here";
     const ImVec2 size = ImGui::CalcTextSize(hint);
     draw->AddText(ImVec2(scene.x + (scene.w - size.x) / 2, scene.y + (scene.h - size.y) / 2), dimColor, hint);
     return;

@@ -115,7 +115,7 @@ Status BoundaryTool::targetFromMesh(const std::string& path) {
   Document& doc = parts_.document;
   if (!hasBoundary()) return edit([](BoundarySpec&) {});
   ObjModel model;
-  Status s = readObj(path, model);
+  Status s = readMesh(path, model);
   if (s.ok() && model.positions.size() != doc.model.positions.size())
     s = Status::invalid(fileName(path) + " has " + std::to_string(model.positions.size()) + " vertices, " +
                         fileName(doc.path) + " " + std::to_string(doc.model.positions.size()) +

@@ -26,7 +26,7 @@ Status ProjectionTool::loadTarget(const std::string& path) {
   Status s = doc.loaded() ? Status::success() : Status::invalid("open a mesh first");
   ObjModel model;
   TriMesh target;
-  if (s.ok()) s = loadMesh(path, model, target);
+  if (s.ok()) s = loadAnyMesh(path, model, target);
   if (s.ok() && (target.nVertices() != doc.mesh->nVertices() || target.F != doc.mesh->F))
     s = Status::invalid(
         fileName(path) + " has " + std::to_string(target.nVertices()) + " vertices and " +
