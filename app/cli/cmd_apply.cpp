@@ -40,8 +40,6 @@ int cmdApply(int argc, char** argv) {
   if (!a.error.empty()) return usageError(a.error);
   if (a.positional.size() != 1) return usageError("apply takes exactly one input mesh");
   if (!a.has("-o")) return usageError("apply needs -o OUT.obj (or OUT.ply, OUT.glb)");
-  if (!isWrittenMeshPath(a.get("-o")))
-    return usageError("-o " + a.get("-o") + ": the extension says the format, one of " + kWriteFormats);
   MeshWriteExtras extras;
   if (a.has("--ply-colors")) {
     const std::string c = a.get("--ply-colors");
@@ -59,6 +57,8 @@ int cmdApply(int argc, char** argv) {
   std::vector<std::string> inputs = solveInputs(a);
   inputs.push_back(input);
   if (const std::string same = overwritesInput(a, output, inputs); !same.empty()) return refuseOverwrite(same);
+  if (!isWrittenMeshPath(output))
+    return usageError("-o " + output + ": a format only read; the extension says the format, one of " + kWriteFormats);
 
   // --repair: every repair step; --largest-part alone: only that.
   RepairOptions repair;

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <map>
 #include <tuple>
+#include <unistd.h>
 
 namespace spin {
 namespace {
@@ -54,7 +55,7 @@ std::map<Key, Eigen::Vector3d> solveOf(const ObjModel& model, int* faces = nullp
 class MeshFormats : public ::testing::Test {
 protected:
   static void SetUpTestSuite() {
-    dir_ = test::tmpDir("mesh_formats");
+    dir_ = test::tmpDir("mesh_formats_" + std::to_string(getpid())); // ctest runs each test in a process of its own
     ASSERT_TRUE(writeDemoAssets(dir_, 12).ok());
     ObjModel demo;
     ASSERT_TRUE(readObj(dir_ + "/demo.obj", demo).ok());
@@ -183,7 +184,7 @@ TEST_F(MeshFormats, PlyFaceValuesAndColors) {
   EXPECT_NE(header.find("property double Q"), std::string::npos);
   EXPECT_NE(header.find("property uchar red"), std::string::npos);
   expectSameSolve(dir_ + "/values.ply"); // the extra properties are skipped
-  EXPECT_FALSE(writeMesh(dir_ + "/out.xyz", *model_, model_->positions).ok());
+  EXPECT_FALSE(writeMesh(dir_ + "/out.stl", *model_, model_->positions).ok()); // read, not written
 }
 
 } // namespace

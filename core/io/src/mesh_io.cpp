@@ -119,7 +119,7 @@ Status readMesh(const std::string& path, ObjModel& out) {
 
 bool isWrittenMeshPath(const std::string& path) {
   const std::string ext = lowerExtension(path);
-  return ext == ".obj" || ext == ".ply" || ext == ".glb";
+  return ext != ".stl" && ext != ".off" && ext != ".gltf";
 }
 
 Status writeMesh(const std::string& path, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions,
@@ -127,8 +127,11 @@ Status writeMesh(const std::string& path, const ObjModel& model, const std::vect
   const std::string ext = lowerExtension(path);
   if (ext == ".ply") return writePly(path, model, positions, extras);
   if (ext == ".glb") return writeGlb(path, model, positions);
-  if (ext == ".obj") return writeObj(path, model, positions);
-  return Status::invalid(path + ": the output's extension says the format: " + std::string(kWriteFormats));
+  if (!isWrittenMeshPath(path))
+    return Status::invalid(path + ": " + ext.substr(1) +
+                           " is read, not written: the output's extension says the format, one of " +
+                           std::string(kWriteFormats));
+  return writeObj(path, model, positions); // .obj, and any other name, as before there were other formats
 }
 
 std::vector<double> perPolygon(const ObjModel& model, const TriMesh& mesh, const Eigen::VectorXd& perTriangle) {

@@ -51,8 +51,10 @@ struct MeshWriteExtras {
 /// Writes `model` with `positions` (one per model position) in the format of the path's extension: .obj
 /// (writeObj), .ply (binary little endian: positions as double, UVs per vertex `s t` when every vertex has one,
 /// else per face `texcoord`), .glb (glTF binary with the textures embedded; vertices are split where a corner's
-/// UV differs). Atomic (temporary file, then renamed). @return InvalidInput for another extension.
-/// Whether writeMesh writes a file named `path` (its extension is .obj, .ply or .glb, in any case).
+/// UV differs), any other name as OBJ. Atomic (temporary file, then renamed). @return InvalidInput for .stl,
+/// .off and .gltf (read, not written).
+/// Whether writeMesh writes a file named `path`: false for the extensions of formats only read (.stl, .off,
+/// .gltf, in any case).
 bool isWrittenMeshPath(const std::string& path);
 
 Status writeMesh(const std::string& path, const ObjModel& model, const std::vector<Eigen::Vector3d>& positions,
