@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 namespace spin {
 namespace {
 
@@ -16,7 +18,7 @@ using test::bytes::writeFile;
 
 // readMesh's message for `bytes` written as `name`; "" when it reads.
 std::string errorOf(const std::string& name, const std::string& bytes) {
-  static const std::string dir = test::tmpDir("mesh_format_errors");
+  static const std::string dir = test::tmpDir("mesh_format_errors_" + std::to_string(getpid())); // one per process
   ObjModel m;
   const Status s = readMesh(writeFile(dir + "/" + name, bytes), m);
   if (!s.ok()) {
@@ -102,6 +104,11 @@ TEST(MeshFormatErrors, Gltf) {
     "bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":3}],
     "buffers":[{"byteLength":39,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAEH"}]})";
   EXPECT_NE(errorOf("index.gltf", badIndex).find("out of range"), std::string::npos);
+  // tinygltf 2.7 passed an image's buffer view beyond its buffer to the image loader (fuzz_gltf's find)
+  ObjModel m;
+  const Status outside = readMesh(std::string(SPIN_TEST_DATA_DIR) + "/image_view_outside_buffer.glb", m);
+  EXPECT_FALSE(outside.ok());
+  EXPECT_NE(outside.message.find("outside its buffer"), std::string::npos) << outside.message;
   EXPECT_NE(errorOf("broken.gltf", "{\"asset\": {\"version\": \"2.0\"}, ").find("broken.gltf"), std::string::npos);
 }
 

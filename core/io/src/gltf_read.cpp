@@ -49,11 +49,27 @@ bool noWrite(std::string* err, const std::string&, const std::vector<unsigned ch
   if (err) *err += "writing is not allowed while reading\n";
   return false;
 }
-// Images are kept as their bytes (decoded later by the renderer's checked decoder).
-bool keepImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
-               int size, void*) {
-  image->image.assign(bytes, bytes + std::max(size, 0));
-  return true;
+// Images are kept as their bytes (decoded later by the renderer's checked decoder). tinygltf 2.7 hands an image's
+// buffer view over without checking that it lies in its buffer (fuzz_gltf found the overflow): the bytes are
+// taken only when they lie in one of the model's buffers (`model`, the one being loaded).
+bool keepImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+               const unsigned char* bytes, int size, void* model) {
+  const std::size_t n = static_cast<std::size_t>(std::max(size, 0));
+  if (image->bufferView < 0) { // a data: URI, decoded by tinygltf into its own buffer
+    image->image.assign(bytes, bytes + n);
+    return true;
+  }
+  const auto at = reinterpret_cast<std::uintptr_t>(bytes);
+  for (const tinygltf::Buffer& b : static_cast<const tinygltf::Model*>(model)->buffers) {
+    const auto begin = reinterpret_cast<std::uintptr_t>(b.data.data());
+    if (n > 0 && at >= begin && at - begin <= b.data.size() && n <= b.data.size() - (at - begin)) {
+      image->image.assign(bytes, bytes + n);
+      return true;
+    }
+  }
+  if (n == 0) return true;
+  if (err) *err += "image " + std::to_string(index) + ": its buffer view lies outside its buffer\n";
+  return false;
 }
 
 // An embedded image written where the texture loader finds it: the temporary folder, named by its contents.
@@ -317,8 +333,8 @@ Status readGltf(const std::string& path, const std::string& text, ObjModel& out)
   out.sourcePath = path;
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({&fileExists, &expand, &readWhole, &noWrite, nullptr});
-  loader.SetImageLoader(&keepImage, nullptr);
   tinygltf::Model g;
+  loader.SetImageLoader(&keepImage, &g);
   std::string err, warn;
   const std::string base = fs::absolute(fs::path(path)).parent_path().string();
   bool ok = false;
