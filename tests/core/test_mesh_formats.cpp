@@ -184,7 +184,8 @@ TEST_F(MeshFormats, PlyFaceValuesAndColors) {
   EXPECT_NE(header.find("property double Q"), std::string::npos);
   EXPECT_NE(header.find("property uchar red"), std::string::npos);
   expectSameSolve(dir_ + "/values.ply"); // the extra properties are skipped
-  EXPECT_FALSE(writeMesh(dir_ + "/out.stl", *model_, model_->positions).ok()); // read, not written
+  // STL is read, not written
+  EXPECT_FALSE(writeMesh(dir_ + "/out.stl", *model_, model_->positions).ok());
 }
 
 } // namespace
