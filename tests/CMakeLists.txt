@@ -10,6 +10,8 @@ add_executable(spin_core_tests
   core/test_main.cpp
   core/test_obj_io.cpp
   core/test_obj_write.cpp
+  core/test_mesh_formats.cpp
+  core/test_mesh_formats_errors.cpp
   core/test_tri_mesh.cpp
   core/test_mesh_repair.cpp
   core/test_parts.cpp
@@ -78,7 +80,7 @@ if(NOT SPIN_SANITIZE)
 endif()
 
 # CLI end-to-end tests: exit codes, no partial outputs, JSON keys.
-add_executable(spin_cli_tests cli/test_cli.cpp cli/test_cli_errors.cpp)
+add_executable(spin_cli_tests cli/test_cli.cpp cli/test_cli_errors.cpp cli/test_cli_formats.cpp)
 target_link_libraries(spin_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(spin_cli_tests PRIVATE
   SPIN_CLI="$<TARGET_FILE:spinpaint-cli>"
@@ -195,7 +197,7 @@ endif()
 # The Python module's tests (pytest, tests/python; docs/python.md): one CTest test per file, with the interpreter
 # the module is built for, the build tree's package and the CLI they compare with. The timed ones run alone.
 if(SPIN_BUILD_PYTHON)
-  foreach(name arrays cli_equality cancel solver mesh_io tools examples docstrings)
+  foreach(name arrays cli_equality cancel solver mesh_io mesh_formats tools examples docstrings)
     add_test(NAME Python.${name}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py)
