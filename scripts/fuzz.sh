@@ -6,7 +6,7 @@
 # tests/fuzz/seeds (every class of input that once broke something), the test meshes and the bundled assets, with
 # the dictionaries in tests/fuzz/dict. Fails on the first crash, sanitizer report, leak, input slower than 10 s or
 # process above 2 GB (sessions: 1 GB, and no allocation over 64 MB); the input is left in the build folder as
-# crash-*, leak-*, timeout-* or oom-*: make it a seed and a regression test. Called by .ci/run with 60 s; run it longer after touching a
+# crash-*, leak-*, timeout-* or oom-*: make it a seed and a regression test. Called by .ci/run with 35 s each (11 harnesses); run it longer after touching a
 # parser: `bash scripts/fuzz.sh 600`. Installs clang and libFuzzer when they are missing.
 # The harnesses live in the clang ASan + UBSan build of scripts/asan.sh (scripts/lib/sanitized_build.sh): after it
 # only they are built here; alone, this builds the libraries and the harnesses, not the tests.

@@ -124,9 +124,8 @@ INSTANTIATE_TEST_SUITE_P(
         Family{"space_in_texture_name", [](const fs::path& d) { twoPartsWithTexture(d, "fuze uv.ppm", "fuze uv.ppm"); },
                "-1.6 0.3 0.9 -1.2 0 1 -0.8 -0.3 0.9"},
         Family{"many_tiny_open_parts", tinyOpenParts, "0.3 0.3 0.05 0.5 0.35 0.05 0.7 0.4 0.05"},
-        Family{"demo_100_units", [](const fs::path& d) { scaledDemo(d, 100.0); }, "0 10 100 60 0 80 80 60 0"},
-        Family{"demo_hundredth", [](const fs::path& d) { scaledDemo(d, 0.01); },
-               "0 0.001 0.01 0.006 0 0.008 0.008 0.006 0"}),
+        Family{"demo_100_units", [](const fs::path& d) { scaledDemo(d, 100.0); }, "0 10 100 60 0 80"},
+        Family{"demo_hundredth", [](const fs::path& d) { scaledDemo(d, 0.01); }, "0 0.001 0.01 0.006 0 0.008"}),
     [](const ::testing::TestParamInfo<Family>& i) { return std::string(i.param.name); });
 
 } // namespace

@@ -93,7 +93,7 @@ TEST(SpectrumTool, EigenvaluesSitAtTheIntegersAndTheSpheresAreReconstructions) {
 
 TEST(SpectrumTool, AComputationCanBeCancelledAndOpenMeshesAreRefused) {
   const std::string dir = tmpDir("spectrum-cancel");
-  writeIcosphere(dir + "/ico.obj", 24); // 11520 faces: takes a while
+  writeIcosphere(dir + "/ico.obj", 40); // 32000 faces: the 60 eigenvalues take 7.7 s (the CLI, alone)
   Editor editor(testSettings("", false));
   ASSERT_TRUE(editor.openMesh(dir + "/ico.obj").ok());
   SpectrumTool& tool = *editor.tool<SpectrumTool>();
@@ -108,7 +108,9 @@ TEST(SpectrumTool, AComputationCanBeCancelledAndOpenMeshesAreRefused) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_FALSE(tool.computing());
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  // Well below the computation's own time, with room for a loaded machine (at 11520 faces, whose computation
+  // takes 2.7 s, a cancel took 2.5 s once with the whole suite beside it on two cores).
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
   EXPECT_EQ(tool.spectrum(), nullptr);
   EXPECT_TRUE(tool.failed());
 
